@@ -1,0 +1,352 @@
+"""Numba kernel: exact piecewise propagation of eq. (6), with tangent dynamics.
+
+Within a contact state the solution is x(t) = x_p(t) + exp(A s)(x0 − x_p(t0)), so a
+sample step of length h = T/N is one 4×4 matrix product (no truncation error).  A
+step that may cross δ = ±b is re-done in modal form, x_p + Re(V e^{Λs} V⁻¹ (x0 − x_p)),
+where the crossing instant is a root of a scalar sum of exponentials, located to
+machine precision.  Grazing within a step is caught from a cubic Hermite bound.
+
+All phases are kept as (sample index mod N, offset) so that long runs do not lose
+digits in ωt.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .lyapunov import qr_reorthonormalize
+
+BACK, FREE, DRIVE = 0, 1, 2
+MAX_CROSSINGS_PER_STEP = 16
+BLOWUP_M = 1.0  # |δ| beyond a metre is not a gear any more: report failure
+
+
+@njit(cache=True, inline="always")
+def _region(delta, b):
+    if delta > b:
+        return DRIVE
+    if delta < -b:
+        return BACK
+    return FREE
+
+
+@njit(cache=True, inline="always")
+def _modal_coeffs(tab, r, x, phase):
+    """z = V⁻¹ (x − x_p(phase)) for region r."""
+    xp = np.empty(4)
+    c, s = math.cos(phase), math.sin(phase)
+    for i in range(4):
+        xp[i] = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * s
+    z = np.zeros(4, dtype=np.complex128)
+    for i in range(4):
+        acc = 0j
+        for j in range(4):
+            acc += tab.Vinv[r, i, j] * (x[j] - xp[j])
+        z[i] = acc
+    return z
+
+
+@njit(cache=True, inline="always")
+def _delta_at(tab, r, z, phase0, s):
+    """(δ, δ̇) at offset s from a start with modal coefficients z and phase0."""
+    ph = phase0 + tab.omega * s
+    c, sn = math.cos(ph), math.sin(ph)
+    d = tab.dc[r] + tab.dh_re[r] * c - tab.dh_im[r] * sn - tab.em - tab.er * math.sin(ph + tab.phi)
+    v = tab.vh_re[r] * c - tab.vh_im[r] * sn - tab.er * tab.omega * math.cos(ph + tab.phi)
+    for j in range(4):
+        ez = np.exp(tab.lam[r, j] * s) * z[j]
+        d += (tab.cdV[r, j] * ez).real
+        v += (tab.cvV[r, j] * ez).real
+    return d, v
+
+
+@njit(cache=True, inline="always")
+def _state_at(tab, r, z, phase0, s, out):
+    ph = phase0 + tab.omega * s
+    c, sn = math.cos(ph), math.sin(ph)
+    ez = np.empty(4, dtype=np.complex128)
+    for j in range(4):
+        ez[j] = np.exp(tab.lam[r, j] * s) * z[j]
+    for i in range(4):
+        acc = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
+        for j in range(4):
+            acc += (tab.V[r, i, j] * ez[j]).real
+        out[i] = acc
+
+
+@njit(cache=True, inline="always")
+def _expm_at(tab, r, s, out):
+    e = np.empty(4, dtype=np.complex128)
+    for j in range(4):
+        e[j] = np.exp(tab.lam[r, j] * s)
+    for i in range(4):
+        for k in range(4):
+            acc = 0j
+            for j in range(4):
+                acc += tab.V[r, i, j] * e[j] * tab.Vinv[r, j, k]
+            out[i, k] = acc.real
+
+
+@njit(cache=True)
+def _root(tab, r, z, phase0, thr, a, fa, c, fc):
+    """Root of δ(s) − thr in [a, c] (sign change given): Newton on the exact δ, δ̇,
+    falling back to bisection whenever a step leaves the bracket."""
+    ftol = 1e-14 * (tab.er + tab.b + abs(tab.em))
+    s = (a * fc - c * fa) / (fc - fa)
+    for _ in range(60):
+        fs, vs = _delta_at(tab, r, z, phase0, s)
+        fs -= thr
+        if abs(fs) <= ftol:
+            return s
+        if (fs > 0) == (fa > 0):
+            a, fa = s, fs
+        else:
+            c, fc = s, fs
+        if c - a < 1e-13 * tab.h:
+            break
+        s_new = s - fs / vs if vs != 0.0 else 0.5 * (a + c)
+        s = s_new if a < s_new < c else 0.5 * (a + c)
+    return c
+
+
+@njit(cache=True, inline="always")
+def _hermite_min(g0, gv0, g1, gv1):
+    """Minimum over the step of the cubic Hermite interpolant of g (gv = dg/du, u in [0, 1])."""
+    worst, worst_u = min(g0, g1), 0.0 if g0 < g1 else 1.0
+    if gv0 < 0.0 and gv1 > 0.0:
+        for m in range(1, 16):
+            u = m / 16.0
+            gu = ((2 * u**3 - 3 * u**2 + 1) * g0 + (u**3 - 2 * u**2 + u) * gv0
+                  + (-2 * u**3 + 3 * u**2) * g1 + (u**3 - u**2) * gv1)
+            if gu < worst:
+                worst, worst_u = gu, u
+    return worst, worst_u
+
+
+@njit(cache=True, inline="always")
+def _graze_suspect(r, b, d0, v0, d1, v1, h):
+    """Could δ touch a boundary of region r inside a step that ends in region r?"""
+    margin = 0.05 * h * (abs(v0) + abs(v1))
+    for k in range(2):
+        if r == DRIVE:
+            thr, sign = b, 1.0
+        elif r == BACK:
+            thr, sign = -b, -1.0
+        else:
+            thr, sign = (b, -1.0) if k == 0 else (-b, 1.0)
+        if (r != FREE and k == 1):
+            break
+        worst, _ = _hermite_min(sign * (d0 - thr), sign * v0 * h, sign * (d1 - thr), sign * v1 * h)
+        if worst < margin:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _first_crossing(tab, r, z, phase0, length, d0, v0):
+    """Earliest s in (0, length] where δ leaves region r; returns (s, new_region) or (-1, r)."""
+    b = tab.b
+    d1, v1 = _delta_at(tab, r, z, phase0, length)
+    best_s = -1.0
+    best_r = r
+    # thresholds bounding region r and the region entered through each
+    for k in range(2):
+        if r == DRIVE:
+            if k == 1:
+                break
+            thr, sign, nr = b, 1.0, (FREE if b > 0.0 else BACK)  # stay while sign*(δ−thr) > 0
+        elif r == BACK:
+            if k == 1:
+                break
+            thr, sign, nr = -b, -1.0, (FREE if b > 0.0 else DRIVE)
+        else:
+            if k == 0:
+                thr, sign, nr = b, -1.0, DRIVE
+            else:
+                thr, sign, nr = -b, 1.0, BACK
+        g0 = sign * (d0 - thr)
+        g1 = sign * (d1 - thr)
+        s_hit = -1.0
+        if g1 < 0.0:
+            s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, length, d1 - thr)
+        else:
+            # grazing: does the Hermite cubic through (d0, v0), (d1, v1) dip near the threshold?
+            worst, worst_u = _hermite_min(g0, sign * v0 * length, g1, sign * v1 * length)
+            if worst < 0.05 * length * (abs(v0) + abs(v1)) and 0.0 < worst_u < 1.0:
+                sm = worst_u * length
+                dm = _delta_at(tab, r, z, phase0, sm)[0]
+                if sign * (dm - thr) < 0.0:
+                    s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, sm, dm - thr)
+        if s_hit >= 0.0 and (best_s < 0.0 or s_hit < best_s):
+            best_s, best_r = s_hit, nr
+    return best_s, best_r
+
+
+@njit(cache=True, inline="always")
+def _matmul_into(A, Y, tmp):
+    """Y ← A Y for 4×4 (explicit loops: BLAS call overhead dominates at this size)."""
+    for i in range(4):
+        for k in range(4):
+            acc = 0.0
+            for j in range(4):
+                acc += A[i, j] * Y[j, k]
+            tmp[i, k] = acc
+    for i in range(4):
+        for k in range(4):
+            Y[i, k] = tmp[i, k]
+
+
+@njit(cache=True)
+def _rhs_region(tab, r, x, phase, out):
+    c, s = math.cos(phase), math.sin(phase)
+    for i in range(4):
+        acc = tab.g[r, i] + tab.gh_re[r, i] * c - tab.gh_im[r, i] * s
+        for j in range(4):
+            acc += tab.A[r, i, j] * x[j]
+        out[i] = acc
+
+
+@njit(cache=True)
+def _saltation(tab, r_old, r_new, x, phase, v, Y):
+    """Y ← S Y at a crossing where the vector field jumps (contact-only mesh damping)."""
+    f_old = np.empty(4)
+    f_new = np.empty(4)
+    _rhs_region(tab, r_old, x, phase, f_old)
+    _rhs_region(tab, r_new, x, phase, f_new)
+    cd = np.array([tab.rb1, -tab.rb2, 0.0, 0.0])
+    Yn = Y.copy()
+    for i in range(4):
+        for k in range(4):
+            acc = 0.0
+            for j in range(4):
+                acc += cd[j] * Y[j, k]
+            Yn[i, k] = Y[i, k] + (f_new[i] - f_old[i]) * acc / v
+    Y[:, :] = Yn
+
+
+@njit(cache=True)
+def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincare, cum_log,
+        stats):
+    """Advance nsteps sample steps from global step n0 (t = n0·h).
+
+    x (4,), Y (4,4), log_r (4,) are updated in place; qr_every = 0 propagates Y without
+    re-orthonormalisation (monodromy).  Every mesh-period end stores the state in
+    poincare[j] and log_r in cum_log[j].  With record, samples[i] holds the state
+    after step i.  stats accumulates [drive onsets, back onsets, δmin, δmax, Σδ²,
+    ΣF², Fmax, visited BACK, visited FREE, visited DRIVE].
+    Returns (region, status): status 0 ok, 1 non-finite/blow-up, 2 too many crossings.
+    """
+    N = tab.N
+    h = tab.h
+    cd0, cd1 = tab.rb1, -tab.rb2
+    tangent = Y.shape[0] == 4
+    xn = np.empty(4)
+    xs = np.empty(4)
+    x_start = np.empty(4)
+    E = np.empty((4, 4))
+    Ytmp = np.empty((4, 4))
+    jp = 0
+    for i in range(nsteps):
+        n = n0 + i
+        k = n % N
+        phase0 = 2.0 * math.pi * k / N
+        r = region
+        for a in range(4):
+            x_start[a] = x[a]
+        # fast path: whole step inside region r
+        for a in range(4):
+            acc = tab.xp[r, k + 1, a]
+            for bb in range(4):
+                acc += tab.Phi[r, a, bb] * (x[bb] - tab.xp[r, k, bb])
+            xn[a] = acc
+        d0 = cd0 * x[0] + cd1 * x[1] - tab.e[k]
+        v0 = cd0 * x[2] + cd1 * x[3] - tab.edot[k]
+        d1 = cd0 * xn[0] + cd1 * xn[1] - tab.e[k + 1]
+        v1 = cd0 * xn[2] + cd1 * xn[3] - tab.edot[k + 1]
+        suspect = _region(d1, tab.b) != r or _graze_suspect(r, tab.b, d0, v0, d1, v1, h)
+        if not suspect:
+            for a in range(4):
+                x[a] = xn[a]
+            if tangent:
+                _matmul_into(tab.Phi[r], Y, Ytmp)
+        else:
+            s = 0.0
+            for a in range(4):
+                xs[a] = x[a]
+            dd, vv = d0, v0
+            crossings = 0
+            while True:
+                ph = phase0 + tab.omega * s
+                z = _modal_coeffs(tab, r, xs, ph)
+                sc, nr = _first_crossing(tab, r, z, ph, h - s, dd, vv)
+                if sc < 0.0:
+                    _state_at(tab, r, z, ph, h - s, xs)
+                    if tangent:
+                        _expm_at(tab, r, h - s, E)
+                        _matmul_into(E, Y, Ytmp)
+                    break
+                _state_at(tab, r, z, ph, sc, xs)
+                if tangent:
+                    _expm_at(tab, r, sc, E)
+                    _matmul_into(E, Y, Ytmp)
+                s += sc
+                ph = phase0 + tab.omega * s
+                dd = cd0 * xs[0] + cd1 * xs[1] - tab.em - tab.er * math.sin(ph + tab.phi)
+                vv = cd0 * xs[2] + cd1 * xs[3] - tab.er * tab.omega * math.cos(ph + tab.phi)
+                if tangent and tab.contact_damping and vv != 0.0:
+                    _saltation(tab, r, nr, xs, ph, vv, Y)
+                if record:
+                    if nr == DRIVE:
+                        stats[0] += 1.0
+                    elif nr == BACK:
+                        stats[1] += 1.0
+                    stats[4 + nr] = 1.0
+                r = nr
+                crossings += 1
+                if crossings > MAX_CROSSINGS_PER_STEP:
+                    return region, 2
+            for a in range(4):
+                x[a] = xs[a]
+            region = r
+            d1 = cd0 * x[0] + cd1 * x[1] - tab.e[k + 1]
+            v1 = cd0 * x[2] + cd1 * x[3] - tab.edot[k + 1]
+        if not (abs(d1) < BLOWUP_M and math.isfinite(v1)):
+            return region, 1
+        if record:
+            for a in range(4):
+                samples[i, a] = x[a]
+            stats[4 + region] = 1.0
+            if d1 < stats[2]:
+                stats[2] = d1
+            if d1 > stats[3]:
+                stats[3] = d1
+            # exact interior extremum: δ̇ changes sign within a single-region step
+            if v0 * v1 < 0.0 and not suspect:
+                ph = phase0
+                z = _modal_coeffs(tab, region, x_start, ph)
+                sa, sb_, fa, fb = 0.0, h, v0, v1
+                for _ in range(60):
+                    sm = 0.5 * (sa + sb_)
+                    fm = _delta_at(tab, region, z, ph, sm)[1]
+                    if (fm > 0) == (fa > 0):
+                        sa, fa = sm, fm
+                    else:
+                        sb_, fb = sm, fm
+                    if sb_ - sa < 1e-13 * h:
+                        break
+                dm = _delta_at(tab, region, z, ph, 0.5 * (sa + sb_))[0]
+                if dm < stats[2]:
+                    stats[2] = dm
+                if dm > stats[3]:
+                    stats[3] = dm
+        if tangent and qr_every > 0 and ((n + 1) % qr_every == 0 or (k + 1) == N):
+            qr_reorthonormalize(Y, log_r)
+        if k + 1 == N:
+            if jp < poincare.shape[0]:
+                for a in range(4):
+                    poincare[jp, a] = x[a]
+                    cum_log[jp, a] = log_r[a]
+            jp += 1
+    return region, 0

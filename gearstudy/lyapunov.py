@@ -1,0 +1,397 @@
+"""Lyapunov exponents by the QR (Benettin) method, numba-compiled.
+
+Method
+------
+The tangent dynamics ``Y' = J(x) Y`` is integrated together with the
+trajectory ``x' = f(x)`` and the tangent matrix ``Y`` is periodically
+re-orthonormalised by a QR decomposition ``Y = Q R`` (Gram-Schmidt).  The
+running sums of ``log R_ii`` grow linearly in time with slopes equal to the
+Lyapunov exponents ``lambda_1 >= ... >= lambda_n``.
+
+References
+----------
+* G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, "Lyapunov
+  characteristic exponents for smooth dynamical systems and for Hamiltonian
+  systems; a method for computing all of them", Meccanica 15, 9-20 and 21-30
+  (1980).
+* I. Shimada, T. Nagashima, "A numerical approach to ergodic problem of
+  dissipative dynamical systems", Prog. Theor. Phys. 61, 1605-1616 (1979).
+* The interface follows ChaosTools.jl's ``lyapunovspectrum`` (one function,
+  a result object, literature-checked tests).
+
+Contents
+--------
+``qr_reorthonormalize(Y, log_r)``
+    In-place QR step (modified Gram-Schmidt with one re-orthogonalisation
+    pass, R_ii > 0) that adds ``log R_ii`` to ``log_r``.  Called from inside
+    other ``@njit`` kernels (e.g. the gear kernel in ``gearstudy.solver``).
+``lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1)``
+    Generic fixed-step RK4 Benettin integrator for an autonomous ODE given by
+    two ``@njit`` functions, returning a :class:`LyapunovResult`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import njit, types
+
+__all__ = [
+    "LyapunovResult",
+    "qr_reorthonormalize",
+    "lyapunov_spectrum",
+    "RHS_SIGNATURE",
+    "JAC_SIGNATURE",
+]
+
+LyapunovResult = namedtuple("LyapunovResult", ["exponents", "error", "t_average"])
+LyapunovResult.__doc__ = """Result of :func:`lyapunov_spectrum`.
+
+exponents : ndarray (n,)
+    Lyapunov exponents, sorted descending, in 1/(time unit of the ODE).
+error : ndarray (n,)
+    Per exponent (same order): ``|slope(first half) - slope(second half)|`` of
+    the least-squares fits of the cumulative log-R sums over the two halves
+    of the averaging window -- a convergence indicator, not a rigorous bound.
+t_average : float
+    Length of the averaging window actually used (``n_steps * dt``).
+"""
+
+# Relative size below which a column is treated as numerically dependent on
+# the preceding ones (after two orthogonalisation passes).
+_DEPENDENT_TOL = 1e-14
+
+
+@njit(cache=True)
+def qr_reorthonormalize(Y, log_r):
+    """In-place QR of the square float64 matrix ``Y`` (n x n, n small).
+
+    Modified Gram-Schmidt on the columns, with a second orthogonalisation pass
+    per column ("twice is enough"), so the result is orthonormal to machine
+    precision even when columns are nearly parallel or differ in scale by many
+    orders of magnitude (each column is normalised by its own norm, so scale
+    differences such as 1e-10 are harmless).  ``Y`` is overwritten by ``Q``;
+    ``log(R_ii)`` (``R_ii > 0`` by construction) is added to ``log_r[i]``.
+
+    If a column is exactly (numerically) dependent on the previous ones, the
+    logarithm of its (tiny or zero) residual norm is still added -- clipped at
+    1e-300 to stay finite -- and the column is replaced by a unit vector
+    orthogonal to the previous columns, so Q stays orthonormal.
+    """
+    n = Y.shape[0]
+    for j in range(n):
+        # norm before orthogonalisation (for the dependency test)
+        nrm0 = 0.0
+        for k in range(n):
+            nrm0 += Y[k, j] * Y[k, j]
+        nrm0 = math.sqrt(nrm0)
+        # two MGS passes against the already orthonormal columns 0..j-1
+        for _ in range(2):
+            for i in range(j):
+                d = 0.0
+                for k in range(n):
+                    d += Y[k, i] * Y[k, j]
+                for k in range(n):
+                    Y[k, j] -= d * Y[k, i]
+        nrm = 0.0
+        for k in range(n):
+            nrm += Y[k, j] * Y[k, j]
+        nrm = math.sqrt(nrm)
+        if nrm > _DEPENDENT_TOL * nrm0 and nrm > 0.0:
+            inv = 1.0 / nrm
+            for k in range(n):
+                Y[k, j] *= inv
+            log_r[j] += math.log(nrm)
+        else:
+            # degenerate column: R_jj ~ 0; choose the canonical basis vector
+            # with the largest residual after orthogonalisation as Q[:, j].
+            log_r[j] += math.log(max(nrm, 1e-300))
+            best = -1.0
+            best_m = 0
+            for m in range(n):
+                # residual norm^2 of e_m against columns 0..j-1 = 1 - sum Q[m, i]^2
+                s = 1.0
+                for i in range(j):
+                    s -= Y[m, i] * Y[m, i]
+                if s > best:
+                    best = s
+                    best_m = m
+            for k in range(n):
+                Y[k, j] = 0.0
+            Y[best_m, j] = 1.0
+            for _ in range(2):
+                for i in range(j):
+                    d = 0.0
+                    for k in range(n):
+                        d += Y[k, i] * Y[k, j]
+                    for k in range(n):
+                        Y[k, j] -= d * Y[k, i]
+            nrm = 0.0
+            for k in range(n):
+                nrm += Y[k, j] * Y[k, j]
+            inv = 1.0 / math.sqrt(nrm)
+            for k in range(n):
+                Y[k, j] *= inv
+
+
+@njit(cache=True)
+def _matmul_into(J, Y, out):
+    """out = J @ Y for small square matrices (no allocation)."""
+    n = J.shape[0]
+    for i in range(n):
+        for j in range(n):
+            s = 0.0
+            for k in range(n):
+                s += J[i, k] * Y[k, j]
+            out[i, j] = s
+
+
+# Signatures of the user functions.  The kernel takes them as numba
+# first-class function types (not as specialised ``Dispatcher`` types): the
+# compiled kernel is then the same for every ODE and its on-disk cache is
+# reused across processes (specialising on a Dispatcher type makes a new
+# cache entry for every process and never hits).
+RHS_SIGNATURE = types.void(types.float64[::1], types.float64[::1])
+JAC_SIGNATURE = types.void(types.float64[::1], types.float64[:, ::1])
+_KERNEL_SIGNATURE = (
+    types.FunctionType(RHS_SIGNATURE),
+    types.FunctionType(JAC_SIGNATURE),
+    types.float64[::1],
+    types.float64,
+    types.int64,
+    types.int64,
+    types.int64,
+)
+
+
+def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every):
+    """RK4 Benettin loop.
+
+    Returns (status, slope_full, slope_half1, slope_half2, x_final);
+    status 0 = ok, 1 = non-finite state or tangent encountered.
+    """
+    n = x0.shape[0]
+    x = x0.copy()
+    Y = np.eye(n)
+    J = np.empty((n, n))
+    xs = np.empty(n)
+    Ys = np.empty((n, n))
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    K1 = np.empty((n, n))
+    K2 = np.empty((n, n))
+    K3 = np.empty((n, n))
+    K4 = np.empty((n, n))
+    log_r = np.zeros(n)
+    h = dt
+    h2 = 0.5 * dt
+    h6 = dt / 6.0
+
+    n_half = n_points // 2
+    # least-squares accumulators: sum (t - tc) S and sum (t - tc)^2 with the
+    # exact means tc of the sample times (times are k * tau, k = 1..N)
+    tau = dt * reorth_every
+    tc_full = 0.5 * (n_points + 1) * tau
+    tc_1 = 0.5 * (n_half + 1) * tau
+    tc_2 = 0.5 * (n_half + 1 + n_points) * tau
+    s_full = np.zeros(n)
+    s_1 = np.zeros(n)
+    s_2 = np.zeros(n)
+    w_full = 0.0
+    w_1 = 0.0
+    w_2 = 0.0
+    # the half-window fits use S - S(start of that half) implicitly: the LS
+    # slope is invariant to a constant offset because sum (t - tc) = 0.
+
+    n_total = n_transient + n_points * reorth_every
+    point = 0
+    for step in range(n_total):
+        # ---- RK4 on (x, Y) ----
+        rhs(x, k1)
+        jac(x, J)
+        _matmul_into(J, Y, K1)
+        for i in range(n):
+            xs[i] = x[i] + h2 * k1[i]
+            for j in range(n):
+                Ys[i, j] = Y[i, j] + h2 * K1[i, j]
+        rhs(xs, k2)
+        jac(xs, J)
+        _matmul_into(J, Ys, K2)
+        for i in range(n):
+            xs[i] = x[i] + h2 * k2[i]
+            for j in range(n):
+                Ys[i, j] = Y[i, j] + h2 * K2[i, j]
+        rhs(xs, k3)
+        jac(xs, J)
+        _matmul_into(J, Ys, K3)
+        for i in range(n):
+            xs[i] = x[i] + h * k3[i]
+            for j in range(n):
+                Ys[i, j] = Y[i, j] + h * K3[i, j]
+        rhs(xs, k4)
+        jac(xs, J)
+        _matmul_into(J, Ys, K4)
+        for i in range(n):
+            x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            for j in range(n):
+                Y[i, j] += h6 * (K1[i, j] + 2.0 * K2[i, j] + 2.0 * K3[i, j] + K4[i, j])
+
+        if step < n_transient:
+            # pre-alignment: orthonormalise, discard the sums
+            if (step + 1) % reorth_every == 0 or step == n_transient - 1:
+                for i in range(n):
+                    if not math.isfinite(x[i]):
+                        return 1, s_full, s_1, s_2, x
+                qr_reorthonormalize(Y, log_r)
+                for i in range(n):
+                    log_r[i] = 0.0
+            continue
+
+        if (step + 1 - n_transient) % reorth_every != 0:
+            continue
+        for i in range(n):
+            if not math.isfinite(x[i]):
+                return 1, s_full, s_1, s_2, x
+        qr_reorthonormalize(Y, log_r)
+        for i in range(n):
+            if not math.isfinite(log_r[i]):
+                return 1, s_full, s_1, s_2, x
+        point += 1
+        t = point * tau
+        dtf = t - tc_full
+        w_full += dtf * dtf
+        for i in range(n):
+            s_full[i] += dtf * log_r[i]
+        if point <= n_half:
+            d1 = t - tc_1
+            w_1 += d1 * d1
+            for i in range(n):
+                s_1[i] += d1 * log_r[i]
+        else:
+            d2 = t - tc_2
+            w_2 += d2 * d2
+            for i in range(n):
+                s_2[i] += d2 * log_r[i]
+
+    for i in range(n):
+        s_full[i] /= w_full
+        s_1[i] /= w_1
+        s_2[i] /= w_2
+    return 0, s_full, s_1, s_2, x
+
+
+_kernel = None
+
+
+def _get_kernel():
+    """Compile (or load from the numba cache) the Benettin kernel on first use,
+    so importing this module (e.g. for qr_reorthonormalize) stays cheap."""
+    global _kernel
+    if _kernel is None:
+        _kernel = njit(_KERNEL_SIGNATURE, cache=True)(_benettin_kernel_py)
+    return _kernel
+
+
+def _check_njit_function(f, name):
+    from numba.core.registry import CPUDispatcher
+
+    if not isinstance(f, CPUDispatcher):
+        raise TypeError(
+            f"{name}: must be a numba @njit function {name}(x, out) writing into out, "
+            f"got {type(f).__name__}"
+        )
+
+
+def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
+    """Full Lyapunov spectrum of an autonomous ODE by the QR (Benettin) method.
+
+    Benettin et al. (1980); Shimada & Nagashima (1979): the trajectory
+    ``x' = f(x)`` and the tangent matrix ``Y' = J(x) Y`` (``Y(0) = I``) are
+    integrated together with fixed-step classical RK4; every ``reorth_every``
+    steps ``Y`` is re-orthonormalised by :func:`qr_reorthonormalize` and the
+    ``log R_ii`` are accumulated.  During ``t_transient`` the QR steps are
+    performed (to relax the trajectory onto the attractor and to pre-align
+    the tangent vectors with the Lyapunov directions) but their sums are
+    discarded.  Over the averaging window ``t_average`` each exponent is the
+    least-squares slope of its cumulative ``log R_ii`` sum versus time (more
+    robust than the end-point difference when the R_ii oscillate, e.g. for
+    complex-conjugate pairs).
+
+    Parameters
+    ----------
+    rhs : numba ``@njit`` function ``rhs(x, dxdt)``
+        Writes f(x) into ``dxdt`` (float64 arrays of length n).
+    jac : numba ``@njit`` function ``jac(x, J)``
+        Writes the Jacobian df/dx (n x n float64) into ``J``.
+
+        Both are passed to the compiled kernel as numba first-class functions
+        with the signatures ``RHS_SIGNATURE`` (``void(float64[::1],
+        float64[::1])``) and ``JAC_SIGNATURE`` (``void(float64[::1],
+        float64[:, ::1])``); a plain ``@njit`` function is compiled for them
+        automatically.  Parameters can be baked in as globals/closure
+        constants.
+    x0 : array_like (n,)
+        Initial state.
+    dt : float
+        Fixed RK4 step (> 0).
+    t_transient : float
+        Discarded transient (>= 0), rounded to whole steps.
+    t_average : float
+        Averaging window (> 0), rounded up to a whole number of QR intervals;
+        must contain at least 4 QR steps.
+    reorth_every : int
+        Number of RK4 steps between QR re-orthonormalisations (>= 1).
+
+    Returns
+    -------
+    LyapunovResult
+        ``exponents`` (descending, 1/time unit), ``error`` (per exponent,
+        |first-half slope - second-half slope|) and ``t_average`` (the window
+        actually used).
+
+    Raises
+    ------
+    ValueError
+        For an invalid argument (the message names it).
+    FloatingPointError
+        If the trajectory or the tangent dynamics become non-finite.
+    """
+    x0 = np.ascontiguousarray(np.asarray(x0, dtype=np.float64).ravel())
+    if x0.size < 1:
+        raise ValueError("x0: must have at least one component")
+    if not np.all(np.isfinite(x0)):
+        raise ValueError("x0: must be finite")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt: must be a finite number > 0, got {dt!r}")
+    if not (np.isfinite(t_transient) and t_transient >= 0):
+        raise ValueError(f"t_transient: must be finite and >= 0, got {t_transient!r}")
+    if not (np.isfinite(t_average) and t_average > 0):
+        raise ValueError(f"t_average: must be finite and > 0, got {t_average!r}")
+    if int(reorth_every) != reorth_every or reorth_every < 1:
+        raise ValueError(f"reorth_every: must be an integer >= 1, got {reorth_every!r}")
+    reorth_every = int(reorth_every)
+    n_transient = int(round(t_transient / dt))
+    n_points = int(math.ceil(round(t_average / dt, 9) / reorth_every))
+    if n_points < 4:
+        raise ValueError(
+            "t_average: window must contain at least 4 QR steps "
+            f"(t_average >= 4 * reorth_every * dt = {4 * reorth_every * dt!r})"
+        )
+    _check_njit_function(rhs, "rhs")
+    _check_njit_function(jac, "jac")
+    status, s_full, s_1, s_2, _ = _get_kernel()(
+        rhs, jac, x0, float(dt), n_transient, n_points, reorth_every
+    )
+    if status != 0:
+        raise FloatingPointError(
+            "lyapunov_spectrum: trajectory or tangent matrix became non-finite "
+            "(unbounded orbit or dt too large)"
+        )
+    order = np.argsort(-s_full, kind="stable")
+    exponents = s_full[order]
+    error = np.abs(s_1 - s_2)[order]
+    return LyapunovResult(exponents, error, n_points * reorth_every * float(dt))

@@ -1,0 +1,833 @@
+"""Matplotlib figures for gearstudy: one function per figure type, each returning a Figure.
+
+Every function reads tidy tables (pandas DataFrames with the column names of
+shared/CONTRACT.md) and never runs the solver. Figures are built with
+:class:`matplotlib.figure.Figure` directly (Agg rendering, no pyplot state, nothing to close).
+
+Save with :func:`save` to get byte-reproducible files: fixed SVG hash salt, text as paths
+(``svg.fonttype = "path"``, so the SVG looks the same in a browser and in WeasyPrint whatever
+fonts are installed), no dates or software versions in the metadata, PNG at 150 dpi.
+
+Units on the axes: δ and b in µm, δ' in m/s, time in ms, frequency in Hz, λ in 1/s.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # harmless if already set; we never open windows
+
+import matplotlib as mpl  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize, TwoSlopeNorm  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, Rectangle  # noqa: E402
+
+__all__ = [
+    "REGIMES",
+    "REGIME_COLORS",
+    "NOT_OK_COLOR",
+    "figure_case",
+    "regime_map",
+    "lle_map",
+    "motion_map",
+    "speed_regimes",
+    "bifurcation",
+    "amplitude_vs_backlash",
+    "save",
+]
+
+# --------------------------------------------------------------------------------------------
+# style
+# --------------------------------------------------------------------------------------------
+
+# Save-time settings also go into the global rcParams so that a plain fig.savefig(...) is
+# reproducible too; save() applies them again in a context.
+_SAVE_RC = {"svg.hashsalt": "gearstudy", "svg.fonttype": "path"}
+mpl.rcParams.update(_SAVE_RC)
+
+_STYLE = {
+    **_SAVE_RC,
+    "font.family": "DejaVu Sans",  # bundled with matplotlib: same metrics everywhere
+    "font.size": 8.0,
+    "axes.titlesize": 8.5,
+    "axes.labelsize": 8.0,
+    "xtick.labelsize": 7.0,
+    "ytick.labelsize": 7.0,
+    "legend.fontsize": 7.0,
+    "legend.title_fontsize": 7.0,
+    "figure.titlesize": 9.0,
+    "axes.linewidth": 0.7,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 4.0,
+    "axes.grid": False,
+    "grid.linewidth": 0.4,
+    "grid.alpha": 0.5,
+    "legend.frameon": False,
+    "axes.formatter.use_mathtext": True,
+    "axes.formatter.limits": (-3, 4),
+    "mathtext.default": "regular",
+    "hatch.linewidth": 0.6,
+    "hatch.color": "0.45",
+    "path.simplify": True,
+}
+
+_WIDTH_IN = 7.5  # A4 text width with ~2 cm margins
+
+#: The four contact regimes, in legend order (contract spelling).
+REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
+#: Fixed regime colours (Okabe-Ito palette, colour-blind safe).
+REGIME_COLORS = {
+    "no-contact": "#56B4E9",  # sky blue
+    "no-impact": "#009E73",  # bluish green
+    "single-sided": "#E69F00",  # orange
+    "double-sided": "#D55E00",  # vermillion
+}
+REGIME_LABELS = {
+    "no-contact": "no contact",
+    "no-impact": "no impact",
+    "single-sided": "single-sided impact",
+    "double-sided": "double-sided impact",
+}
+#: Colour (with hatching) of cases whose status is not "ok".
+NOT_OK_COLOR = "#DDDDDD"
+NOT_OK_LABEL = "not converged / failed"
+_NOT_OK_HATCH = "////"
+
+_UP_COLOR, _DOWN_COLOR = "#0072B2", "#D55E00"
+
+# period-k colours: fixed per k, blues -> greens -> yellows (k = 1 … 16)
+_PERIOD_COLORS = [
+    "#08519C", "#4292C6", "#009E73", "#74C476", "#B8DE6F", "#F0E442", "#FEC44F", "#FE9929",
+    "#EC7014", "#CC4C02", "#993404", "#8C6D31", "#BD9E39", "#E7BA52", "#E7CB94", "#C7C7C7",
+]
+_QUASI_COLOR = "#CC79A7"  # reddish purple
+_CHAOS_COLOR = "#222222"  # near black
+
+
+def _style():
+    return mpl.rc_context(_STYLE)
+
+
+# --------------------------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------------------------
+
+# axis labels and display scale per column name
+_COLUMN_AXES = {
+    "backlash_m": ("backlash b (µm)", 1e6),
+    "cm": ("mesh damping $c_m$ (N·s/m)", 1.0),
+    "damping_scale": ("damping scale (–)", 1.0),
+    "speed_rpm": ("input speed $n_1$ (rpm)", 1.0),
+    "mesh_hz": ("mesh frequency (Hz)", 1.0),
+    "km": ("mesh stiffness $k_m$ (N/m)", 1.0),
+    "em": ("mean error $e_m$ (µm)", 1e6),
+    "er": ("error amplitude $e_r$ (µm)", 1e6),
+    "T1": ("input torque $T_1$ (N·m)", 1.0),
+    "T2": ("output torque $T_2$ (N·m)", 1.0),
+}
+
+
+def _axis(col: str):
+    """(label, scale) for a column or sweep-parameter name."""
+    if col in _COLUMN_AXES:
+        return _COLUMN_AXES[col]
+    if col.endswith("_m"):
+        return (f"{col[:-2]} (µm)", 1e6)
+    return (col, 1.0)
+
+
+def _require(df: pd.DataFrame, cols, what: str):
+    if not isinstance(df, pd.DataFrame):
+        raise TypeError(f"{what}: expected a pandas DataFrame, got {type(df).__name__}")
+    missing = [c for c in cols if c not in df.columns]
+    if missing:
+        raise ValueError(f"{what}: missing column(s) {missing}; has {list(df.columns)}")
+    if len(df) == 0:
+        raise ValueError(f"{what}: empty table")
+
+
+def _ok_mask(df: pd.DataFrame) -> np.ndarray:
+    if "status" not in df.columns:
+        return np.ones(len(df), dtype=bool)
+    return (df["status"].astype(object) == "ok").to_numpy()
+
+
+def _looks_log(v: np.ndarray) -> bool:
+    """True for positive, geometrically spaced values spanning at least a decade."""
+    if v.size < 3 or np.any(v <= 0) or v.max() / v.min() < 10:
+        return False
+    d_lin, d_log = np.diff(v), np.diff(np.log(v))
+    lin_uniform = np.allclose(d_lin, d_lin[0], rtol=0.05)
+    log_uniform = np.allclose(d_log, d_log[0], rtol=0.05)
+    return log_uniform and not lin_uniform
+
+
+def _edges(v: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around sorted unique centres (midpoints, ends mirrored)."""
+    if v.size == 1:
+        c = v[0]
+        h = 0.5 * abs(c) if c != 0 else 0.5
+        return np.array([c / 1.5, c * 1.5]) if (log and c > 0) else np.array([c - h, c + h])
+    if log:
+        lv = np.log(v)
+        mid = 0.5 * (lv[1:] + lv[:-1])
+        return np.exp(np.concatenate([[lv[0] - (mid[0] - lv[0])], mid, [lv[-1] + (lv[-1] - mid[-1])]]))
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def _grid(cases: pd.DataFrame, x: str, y: str, what: str):
+    """Unique sorted axis values, display-scaled edges and the row index of each grid cell."""
+    xv = cases[x].to_numpy(dtype=float)
+    yv = cases[y].to_numpy(dtype=float)
+    if not (np.all(np.isfinite(xv)) and np.all(np.isfinite(yv))):
+        raise ValueError(f"{what}: columns {x!r} and {y!r} must be finite")
+    ux, uy = np.unique(xv), np.unique(yv)
+    ix, iy = np.searchsorted(ux, xv), np.searchsorted(uy, yv)
+    idx = np.full((uy.size, ux.size), -1, dtype=int)
+    flat = iy * ux.size + ix
+    if np.unique(flat).size != flat.size:
+        dup = pd.Series(list(zip(xv, yv)))
+        raise ValueError(
+            f"{what}: {int(dup.duplicated().sum())} duplicate ({x}, {y}) pair(s), e.g. "
+            f"{dup[dup.duplicated()].iloc[0]}; filter the table to one case per grid cell"
+        )
+    idx[iy, ix] = np.arange(len(cases))
+    (xl, xs), (yl, ys) = _axis(x), _axis(y)
+    xlog, ylog = _looks_log(ux), _looks_log(uy)
+    return dict(
+        idx=idx,
+        xc=ux * xs,
+        yc=uy * ys,
+        xe=_edges(ux, xlog) * xs,
+        ye=_edges(uy, ylog) * ys,
+        xlog=xlog,
+        ylog=ylog,
+        xlabel=xl,
+        ylabel=yl,
+    )
+
+
+def _map_axes(g, figsize=(_WIDTH_IN * 0.72, 3.2)):
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax = fig.add_subplot()
+    if g["xlog"]:
+        ax.set_xscale("log")
+    if g["ylog"]:
+        ax.set_yscale("log")
+    ax.set_xlabel(g["xlabel"])
+    ax.set_ylabel(g["ylabel"])
+    ax.set_xlim(g["xe"][0], g["xe"][-1])
+    ax.set_ylim(g["ye"][0], g["ye"][-1])
+    _grid_ticks(ax.xaxis, g["xc"])
+    _grid_ticks(ax.yaxis, g["yc"])
+    return fig, ax
+
+
+def _grid_ticks(axis, centres, max_labels=12):
+    """Ticks on the grid values themselves, plain numbers (no 10^k), thinned to <= max_labels."""
+    from matplotlib.ticker import NullLocator
+
+    c = np.asarray(centres, dtype=float)
+    if c.size > 2 * max_labels:  # dense grid: let matplotlib choose, but keep plain labels on log axes
+        if axis.get_scale() == "log":
+            from matplotlib.ticker import FuncFormatter
+
+            axis.set_major_formatter(FuncFormatter(lambda v, _: _fmt(v)))
+            axis.set_minor_locator(NullLocator())
+        return
+    step = int(np.ceil(c.size / max_labels))
+    ticks = c[::step]
+    axis.set_ticks(ticks, [_fmt(v) for v in ticks])
+    axis.set_minor_locator(NullLocator())
+
+
+def _hatch_cells(ax, g, bad_rows: np.ndarray):
+    """Grey hatched rectangles over the grid cells whose case row index is in bad_rows."""
+    bad = set(int(i) for i in bad_rows)
+    for iy in range(g["idx"].shape[0]):
+        for ix in range(g["idx"].shape[1]):
+            if g["idx"][iy, ix] in bad:
+                x0, x1 = g["xe"][ix], g["xe"][ix + 1]
+                y0, y1 = g["ye"][iy], g["ye"][iy + 1]
+                ax.add_patch(
+                    Rectangle(
+                        (x0, y0), x1 - x0, y1 - y0, facecolor=NOT_OK_COLOR,
+                        edgecolor="0.45", hatch=_NOT_OK_HATCH, linewidth=0.0, zorder=2,
+                    )
+                )
+
+
+def _not_ok_patch():
+    return Patch(facecolor=NOT_OK_COLOR, edgecolor="0.45", hatch=_NOT_OK_HATCH, label=NOT_OK_LABEL)
+
+
+def _categorical_map(cases, x, y, codes, colors, labels, title, legend_title, what):
+    """codes: int per row (-1 = not ok). colors/labels: per code >= 0."""
+    g = _grid(cases, x, y, what)
+    fig, ax = _map_axes(g)
+    ncat = len(colors)
+    z = np.full(g["idx"].shape, np.nan)
+    have = g["idx"] >= 0
+    z[have] = codes[g["idx"][have]]
+    z[z < 0] = np.nan  # not-ok cells drawn as hatched patches
+    cmap = ListedColormap(list(colors)).with_extremes(bad=(1, 1, 1, 0))
+    norm = BoundaryNorm(np.arange(-0.5, ncat + 0.5), ncat)
+    ax.pcolormesh(g["xe"], g["ye"], np.ma.masked_invalid(z), cmap=cmap, norm=norm,
+                  edgecolors="white", linewidth=0.3, zorder=1)
+    _hatch_cells(ax, g, np.flatnonzero(codes < 0))
+    handles = [Patch(facecolor=c, edgecolor="none", label=lab) for c, lab in zip(colors, labels)]
+    handles.append(_not_ok_patch())
+    fig.legend(handles=handles, loc="outside right upper", title=legend_title, alignment="left",
+               handlelength=1.4, handleheight=1.1)
+    if title:
+        ax.set_title(title, loc="left")
+    return fig
+
+
+def _regime_codes(df: pd.DataFrame, what: str) -> np.ndarray:
+    """Index into REGIMES per row; -1 where status != ok."""
+    ok = _ok_mask(df)
+    reg = df["regime"].astype(object).to_numpy()
+    codes = np.full(len(df), -1, dtype=int)
+    for i, (r, good) in enumerate(zip(reg, ok)):
+        if not good:
+            continue
+        if r not in REGIMES:
+            raise ValueError(f"{what}: row {i} has regime {r!r} with status ok; allowed {list(REGIMES)}")
+        codes[i] = REGIMES.index(r)
+    return codes
+
+
+def _regime_handles(include_not_ok=True, marker=False):
+    if marker:
+        hs = [Line2D([], [], ls="none", marker="o", mfc=REGIME_COLORS[r], mec="0.2", mew=0.5,
+                     label=REGIME_LABELS[r]) for r in REGIMES]
+        if include_not_ok:
+            hs.append(Line2D([], [], ls="none", marker="X", ms=6, mfc=NOT_OK_COLOR, mec="0.3", mew=0.6,
+                             label=NOT_OK_LABEL))
+        return hs
+    hs = [Patch(facecolor=REGIME_COLORS[r], edgecolor="none", label=REGIME_LABELS[r]) for r in REGIMES]
+    if include_not_ok:
+        hs.append(_not_ok_patch())
+    return hs
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.4g}".replace("-", "\u2212")  # typographic minus, as on matplotlib's own ticks
+
+
+# --------------------------------------------------------------------------------------------
+# Figs. 2-4: time history, spectrum, phase diagram
+# --------------------------------------------------------------------------------------------
+
+
+def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame, backlash_m: float,
+                mesh_hz: float, title: str | None = None, *, n_periods: int = 8,
+                max_order: float = 6.0, max_phase_points: int = 40000) -> Figure:
+    """The paper's three-panel case figure (Figs. 2-4).
+
+    (a) time history of δ (µm) over the first ``n_periods`` mesh periods of ``ts``, time in ms
+        from the start of the window (t − t₀; the solver aligns t₀ to a mesh-period multiple),
+        with the dead-zone edges ±b dashed;
+    (b) one-sided amplitude spectrum of δ (µm) vs frequency (Hz) up to ``max_order`` × mesh
+        frequency, drawn as stems; the DC line (the mean) is left out; mesh orders on the top axis;
+    (c) phase diagram δ (µm) vs dδ/dt (m/s) — the last ``max_phase_points`` samples of ``ts`` — with
+        ±b dashed and the Poincaré (once-per-mesh-period) points as red dots.
+
+    ts: DataFrame(t_s, dte_m, dte_rate_m_s); spectrum: DataFrame(freq_hz, order, amp_m);
+    poincare: DataFrame(dte_m, dte_rate_m_s) (may be empty).
+    """
+    _require(ts, ["t_s", "dte_m", "dte_rate_m_s"], "figure_case ts")
+    _require(spectrum, ["freq_hz", "amp_m"], "figure_case spectrum")
+    if not isinstance(poincare, pd.DataFrame) or not {"dte_m", "dte_rate_m_s"} <= set(poincare.columns):
+        raise ValueError("figure_case poincare: need a DataFrame with columns dte_m, dte_rate_m_s")
+    b_um = float(backlash_m) * 1e6
+    fm = float(mesh_hz)
+    if not (np.isfinite(fm) and fm > 0):
+        raise ValueError(f"figure_case: mesh_hz must be > 0, got {mesh_hz!r}")
+
+    t = ts["t_s"].to_numpy(dtype=float)
+    d_um = ts["dte_m"].to_numpy(dtype=float) * 1e6
+    rate = ts["dte_rate_m_s"].to_numpy(dtype=float)
+
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 2.75), layout="constrained")
+        axa, axb, axc = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.15, 1.0, 1.0]})
+
+        # (a) time history
+        t_end = t[0] + n_periods / fm
+        sel = t <= t_end * (1 + 1e-12)
+        tm = (t[sel] - t[0]) * 1e3
+        axa.plot(tm, d_um[sel], color="#0072B2", lw=1.0)
+        for s in (+1, -1):
+            axa.axhline(s * b_um, color="0.35", ls="--", lw=0.7)
+        axa.set_xlim(tm[0], tm[-1])
+        axa.set_xlabel("time $t-t_0$ (ms)")
+        axa.set_ylabel("δ (µm)")
+        _pad_ylim(axa, np.concatenate([d_um[sel], [b_um, -b_um]]))
+        # ±b labels just inside the right edge, above their lines
+        # ±b labels just outside the right edge, level with their lines (never on the curve)
+        for s, lab in ((+1, "+b"), (-1, "−b")):
+            axa.annotate(lab, xy=(1.0, s * b_um), xycoords=("axes fraction", "data"),
+                         xytext=(2, 0), textcoords="offset points", ha="left", va="center",
+                         fontsize=6.5, color="0.3", annotation_clip=False)
+
+        # (b) spectrum
+        f = spectrum["freq_hz"].to_numpy(dtype=float)
+        a_um = spectrum["amp_m"].to_numpy(dtype=float) * 1e6
+        fmax = max_order * fm
+        keep = (f > 0) & (f <= fmax * 1.0001)
+        axb.vlines(f[keep], 0.0, a_um[keep], color="#0072B2", lw=0.9)
+        axb.set_xlim(0, fmax)
+        top = float(a_um[keep].max()) if keep.any() else 1.0
+        axb.set_ylim(0, 1.1 * top if top > 0 else 1.0)
+        axb.set_xlabel("frequency (Hz)")
+        axb.set_ylabel("amplitude (µm)")
+        sec = axb.secondary_xaxis("top", functions=(lambda x: x / fm, lambda o: o * fm))
+        orders = np.arange(1, int(max_order) + 1)
+        sec.set_xticks(orders, [f"{k}×" for k in orders])
+        sec.tick_params(labelsize=6.5, length=2.5, pad=1.0)
+
+        # (c) phase diagram
+        n0 = max(0, d_um.size - int(max_phase_points))
+        axc.plot(d_um[n0:], rate[n0:], color="#0072B2", lw=0.6)
+        for s, lab in ((+1, "+b"), (-1, "−b")):
+            axc.axvline(s * b_um, color="0.35", ls="--", lw=0.7)
+            axc.annotate(lab, xy=(s * b_um, 1.0), xycoords=("data", "axes fraction"),
+                         xytext=(0, 1.5), textcoords="offset points", ha="center", va="bottom",
+                         fontsize=6.5, color="0.3", annotation_clip=False)
+        if len(poincare):
+            axc.plot(poincare["dte_m"].to_numpy(dtype=float) * 1e6,
+                     poincare["dte_rate_m_s"].to_numpy(dtype=float), ls="none", marker="o",
+                     ms=3.0, mfc="#E41A1C", mec="#7F0000", mew=0.4, zorder=3)
+        axc.set_xlabel("δ (µm)")
+        axc.set_ylabel("dδ/dt (m/s)")
+        _pad_xlim(axc, np.concatenate([d_um[n0:], [b_um, -b_um]]))
+
+        # panel labels at one fixed height above every axes (clear of the top order ticks of (b)
+        # and of the ±b labels of (c)); not titles, whose height depends on the top ticks
+        for ax, lab in zip((axa, axb, axc), ("(a)", "(b)", "(c)")):
+            ax.annotate(lab, xy=(0.0, 1.0), xycoords="axes fraction", xytext=(0, 11.5),
+                        textcoords="offset points", ha="left", va="bottom", fontweight="bold",
+                        fontsize=8.5, annotation_clip=False, gid=f"panel-{lab[1]}")
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+def _pad_ylim(ax, vals, frac=0.08):
+    lo, hi = float(np.min(vals)), float(np.max(vals))
+    pad = frac * (hi - lo if hi > lo else max(abs(hi), 1.0))
+    ax.set_ylim(lo - pad, hi + pad)
+
+
+def _pad_xlim(ax, vals, frac=0.06):
+    lo, hi = float(np.min(vals)), float(np.max(vals))
+    pad = frac * (hi - lo if hi > lo else max(abs(hi), 1.0))
+    ax.set_xlim(lo - pad, hi + pad)
+
+
+# --------------------------------------------------------------------------------------------
+# parameter maps
+# --------------------------------------------------------------------------------------------
+
+
+def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title: str | None = None) -> Figure:
+    """Contact regime over a parameter grid.
+
+    One cell per case, coloured by ``regime`` with four fixed colours (:data:`REGIME_COLORS`);
+    the legend always lists all four regimes plus the grey hatched "not converged / failed"
+    (``status != "ok"``). Columns ending in ``_m`` are shown in µm; a geometrically spaced axis
+    spanning a decade or more is drawn logarithmic. Missing grid cells stay blank.
+    """
+    _require(cases, [x, y, "regime"], "regime_map")
+    with _style():
+        codes = _regime_codes(cases, "regime_map")
+        return _categorical_map(cases, x, y, codes, [REGIME_COLORS[r] for r in REGIMES],
+                                [REGIME_LABELS[r] for r in REGIMES], title, "regime", "regime_map")
+
+
+def _motion_key(motion, ok) -> str:
+    if not ok:
+        return "not-ok"
+    m = "" if motion is None or (isinstance(motion, float) and np.isnan(motion)) else str(motion)
+    if re.fullmatch(r"period-\d+", m) or m in ("quasi-periodic", "chaotic"):
+        return m
+    raise ValueError(f"motion_map: motion {motion!r} with status ok; expected period-k, quasi-periodic or chaotic")
+
+
+def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title: str | None = None) -> Figure:
+    """Type of motion over a parameter grid.
+
+    Categories in legend order: period-1, period-2 (always listed), any other period-k present
+    (sorted by k), quasi-periodic, chaotic (always listed), not converged / failed (grey hatched,
+    ``status != "ok"``). Colours are fixed per category, so maps are comparable across figures.
+    """
+    _require(cases, [x, y, "motion"], "motion_map")
+    ok = _ok_mask(cases)
+    keys = [_motion_key(m, good) for m, good in zip(cases["motion"].astype(object), ok)]
+    periods = {1, 2} | {int(k.split("-")[1]) for k in keys if k.startswith("period-")}
+    cats = [f"period-{k}" for k in sorted(periods)] + ["quasi-periodic", "chaotic"]
+    colors = [_PERIOD_COLORS[min(k, len(_PERIOD_COLORS)) - 1] for k in sorted(periods)] + [_QUASI_COLOR, _CHAOS_COLOR]
+    codes = np.array([-1 if k == "not-ok" else cats.index(k) for k in keys], dtype=int)
+    with _style():
+        return _categorical_map(cases, x, y, codes, colors, cats, title, "motion", "motion_map")
+
+
+def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title: str | None = None) -> Figure:
+    """Largest Lyapunov exponent ``lle_per_s`` (1/s) over a parameter grid.
+
+    Diverging colour map centred on zero (blue: λ₁ < 0, attracting; white: λ₁ ≈ 0; red: λ₁ > 0,
+    chaotic); each side of zero is scaled to its own extreme, with its own colourbar ticks.
+    Cells with ``status != "ok"`` or a non-finite exponent are grey hatched.
+    """
+    _require(cases, [x, y, "lle_per_s"], "lle_map")
+    lle = cases["lle_per_s"].to_numpy(dtype=float)
+    good = _ok_mask(cases) & np.isfinite(lle)
+    with _style():
+        g = _grid(cases, x, y, "lle_map")
+        fig, ax = _map_axes(g, figsize=(_WIDTH_IN * 0.62, 3.2))
+        z = np.full(g["idx"].shape, np.nan)
+        have = g["idx"] >= 0
+        vals = np.where(good, lle, np.nan)
+        z[have] = vals[g["idx"][have]]
+        finite = vals[np.isfinite(vals)]
+        lo = float(finite.min()) if finite.size else -1.0
+        hi = float(finite.max()) if finite.size else 1.0
+        span = max(abs(lo), abs(hi), 1e-12)
+        if lo < 0 < hi:
+            norm = TwoSlopeNorm(vcenter=0.0, vmin=lo, vmax=hi)
+        else:  # one-signed data: keep zero as the neutral end so colours keep their meaning
+            norm = TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-3 * span), vmax=max(hi, 1e-3 * span))
+        cmap = mpl.colormaps["RdBu_r"].with_extremes(bad=(1, 1, 1, 0))
+        mesh = ax.pcolormesh(g["xe"], g["ye"], np.ma.masked_invalid(z), cmap=cmap, norm=norm,
+                             edgecolors="white", linewidth=0.3, zorder=1)
+        _hatch_cells(ax, g, np.flatnonzero(~good))
+        cb = fig.colorbar(mesh, ax=ax, shrink=0.9, pad=0.02)
+        # each half of the diverging scale gets its own ticks (a single locator over [lo, hi]
+        # leaves the compressed half bare)
+        from matplotlib.ticker import MaxNLocator
+
+        ticks = [0.0]
+        for a, b_ in ((norm.vmin, 0.0), (0.0, norm.vmax)):
+            tk = MaxNLocator(nbins=3, steps=[1, 2, 2.5, 5, 10]).tick_values(a, b_)
+            ticks += [v for v in tk if a - 1e-12 * span <= v <= b_ + 1e-12 * span and v != 0.0]
+        cb.set_ticks(sorted(set(ticks)), labels=[_fmt(v) for v in sorted(set(ticks))])
+        cb.minorticks_off()
+        cb.set_label("largest Lyapunov exponent λ₁ (1/s)")
+        cb.ax.tick_params(labelsize=7)
+        if (~good).any():
+            fig.legend(handles=[_not_ok_patch()], loc="outside lower center", handlelength=1.4,
+                       handleheight=1.1)
+        if title:
+            ax.set_title(title, loc="left")
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# speed sweep
+# --------------------------------------------------------------------------------------------
+
+
+def speed_regimes(speed_cases: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """DTE amplitude and regime vs input speed, one row per backlash value.
+
+    Each row: background bands coloured by the regime of each speed (extending half-way to the
+    neighbouring speeds), and ``dte_amp_m`` (µm) vs ``speed_rpm`` as a black line with markers
+    filled in the regime colour. Cases with ``status != "ok"`` get a grey hatched band and a grey
+    cross. Rows share the speed axis; when ``mesh_hz`` is present the top axis shows the mesh
+    frequency. The legend always lists the four regimes.
+    """
+    _require(speed_cases, ["speed_rpm", "backlash_m", "regime", "dte_amp_m"], "speed_regimes")
+    df = speed_cases.sort_values(["backlash_m", "speed_rpm"], kind="mergesort").reset_index(drop=True)
+    codes = _regime_codes(df, "speed_regimes")
+    bvals = np.unique(df["backlash_m"].to_numpy(dtype=float))
+    nrow = bvals.size
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 0.5 + 1.45 * nrow), layout="constrained")
+        axes = np.atleast_1d(fig.subplots(nrow, 1, sharex=True, squeeze=False)[:, 0])
+        for r, (ax, b) in enumerate(zip(axes, bvals)):
+            sub = np.flatnonzero(df["backlash_m"].to_numpy(dtype=float) == b)
+            n = df["speed_rpm"].to_numpy(dtype=float)[sub]
+            amp = df["dte_amp_m"].to_numpy(dtype=float)[sub] * 1e6
+            c = codes[sub]
+            e = _edges(n, False) if n.size > 1 else np.array([n[0] - 1, n[0] + 1])
+            for i in range(n.size):
+                if c[i] >= 0:
+                    ax.axvspan(e[i], e[i + 1], color=REGIME_COLORS[REGIMES[c[i]]], alpha=0.28, lw=0, zorder=0)
+                else:
+                    ax.axvspan(e[i], e[i + 1], facecolor=NOT_OK_COLOR, edgecolor="0.55",
+                               hatch=_NOT_OK_HATCH, lw=0, zorder=0)
+            okm = c >= 0
+            ax.plot(n, np.where(okm, amp, np.nan), color="0.15", lw=0.8, zorder=2)
+            if okm.any():
+                ax.scatter(n[okm], amp[okm], s=14, c=[REGIME_COLORS[REGIMES[k]] for k in c[okm]],
+                           edgecolors="0.15", linewidths=0.5, zorder=3)
+            bad = ~okm & np.isfinite(amp)
+            if bad.any():
+                ax.plot(n[bad], amp[bad], ls="none", marker="X", ms=6, mfc=NOT_OK_COLOR, mec="0.3",
+                        mew=0.6, zorder=3)
+            ax.set_xlim(e[0], e[-1])
+            finite = amp[np.isfinite(amp)]
+            if finite.size:
+                ax.set_ylim(0, 1.15 * finite.max() if finite.max() > 0 else 1.0)
+            # facet label in the right margin, clear of data and of the top mesh-frequency axis
+            ax.annotate(f"b = {_fmt(b * 1e6)} µm", xy=(1.0, 0.5), xycoords="axes fraction",
+                        xytext=(4, 0), textcoords="offset points", rotation=270, ha="left",
+                        va="center", fontsize=7.5, annotation_clip=False)
+            if r < nrow - 1:
+                ax.tick_params(labelbottom=False)
+        axes[-1].set_xlabel(_axis("speed_rpm")[0])
+        fig.supylabel("DTE amplitude (µm)", fontsize=8)
+        if "mesh_hz" in df.columns:
+            ratio = df["mesh_hz"].to_numpy(dtype=float) / df["speed_rpm"].to_numpy(dtype=float)
+            if np.all(np.isfinite(ratio)) and np.allclose(ratio, ratio[0], rtol=1e-9):
+                k = float(ratio[0])
+                sec = axes[0].secondary_xaxis("top", functions=(lambda x: x * k, lambda f: f / k))
+                sec.set_xlabel("mesh frequency (Hz)")
+        fig.legend(handles=_regime_handles(), loc="outside upper center", ncol=5, handlelength=1.4,
+                   handleheight=1.0, columnspacing=1.2)
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# bifurcation sweep
+# --------------------------------------------------------------------------------------------
+
+
+def _as_list(v) -> np.ndarray:
+    if v is None:
+        return np.empty(0)
+    if isinstance(v, str):
+        s = v.strip()
+        if not s:
+            return np.empty(0)
+        try:
+            return np.asarray(json.loads(s), dtype=float).ravel()
+        except json.JSONDecodeError:
+            return np.asarray([float(p) for p in re.split(r"[\s,;\[\]]+", s) if p], dtype=float)
+    if np.isscalar(v):
+        return np.empty(0) if (isinstance(v, float) and np.isnan(v)) else np.asarray([float(v)])
+    return np.asarray(v, dtype=float).ravel()
+
+
+def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale: float | None = None,
+                title: str | None = None) -> Figure:
+    """Bifurcation diagram of a continuation sweep, up and down.
+
+    Top: stroboscopic δ (µm) — every value of ``poincare_dte_m`` (a list per row; JSON or
+    space/comma separated strings are accepted too) — vs the swept value; up sweep blue dots,
+    down sweep orange open circles, so coexisting branches (hysteresis) show in two colours.
+    When a ``backlash_m`` column exists, ±b (µm) is drawn dashed. Bottom: ``lle_per_s`` vs the
+    swept value with the same colours and a zero line. Rows with ``status != "ok"`` are marked
+    by thin grey vertical lines.
+
+    The x values are ``value * x_scale``; by default ``x_scale`` is 1e6 when the swept parameter
+    (column ``sweep``) ends in ``_m`` (metres shown in µm) and 1 otherwise. ``param_label``
+    defaults to a label derived from the parameter name; pass one in the displayed units.
+    """
+    _require(sweep, ["value", "direction", "poincare_dte_m", "lle_per_s"], "bifurcation")
+    dirs = set(sweep["direction"].astype(object))
+    if not dirs <= {"up", "down"}:
+        raise ValueError(f"bifurcation: direction must be 'up' or 'down', got {sorted(map(str, dirs - {'up', 'down'}))}")
+    pname = None
+    if "sweep" in sweep.columns:
+        names = pd.unique(sweep["sweep"].astype(object))
+        if len(names) > 1:
+            raise ValueError(f"bifurcation: table holds several sweeps {list(names)}; pass one")
+        pname = str(names[0])
+    auto_label, auto_scale = _axis(pname) if pname else ("swept value", 1.0)
+    xs = auto_scale if x_scale is None else float(x_scale)
+    label = param_label if param_label is not None else auto_label
+    ok = _ok_mask(sweep)
+    val = sweep["value"].to_numpy(dtype=float) * xs
+    dirn = sweep["direction"].astype(object).to_numpy()
+    lle = sweep["lle_per_s"].to_numpy(dtype=float)
+    sty = {
+        "up": dict(color=_UP_COLOR, marker="o", ms=1.8, mfc=_UP_COLOR, mec="none", label="sweep up"),
+        "down": dict(color=_DOWN_COLOR, marker="o", ms=3.6, mfc="none", mec=_DOWN_COLOR, mew=0.5,
+                     label="sweep down"),
+    }
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 4.6), layout="constrained")
+        ax1, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2.2, 1.0]})
+        order = ["down", "up"]  # up drawn last: small filled dots inside the open circles
+        all_y = []
+        for d in order:
+            m = (dirn == d) & ok
+            if not m.any():
+                continue
+            xs_pts, ys_pts = [], []
+            for xv, pv in zip(val[m], sweep["poincare_dte_m"].to_numpy(dtype=object)[m]):
+                p = _as_list(pv) * 1e6
+                xs_pts.append(np.full(p.size, xv))
+                ys_pts.append(p)
+            xp = np.concatenate(xs_pts) if xs_pts else np.empty(0)
+            yp = np.concatenate(ys_pts) if ys_pts else np.empty(0)
+            all_y.append(yp)
+            s = dict(sty[d])
+            ax1.plot(xp, yp, ls="none", rasterized=False, **{k: v for k, v in s.items() if k != "color"})
+            srt = np.argsort(val[m], kind="mergesort")
+            ax2.plot(val[m][srt], lle[m][srt], color=s["color"], lw=0.8,
+                     marker="^" if d == "up" else "v", ms=3.0, mfc=s["color"] if d == "up" else "none",
+                     mec=s["color"], mew=0.6, label=s["label"])
+        if "backlash_m" in sweep.columns:
+            bb = sweep[["value", "backlash_m"]].drop_duplicates().sort_values("value", kind="mergesort")
+            bx = bb["value"].to_numpy(dtype=float) * xs
+            by = bb["backlash_m"].to_numpy(dtype=float) * 1e6
+            for sgn, lab in ((1, "±b"), (-1, None)):
+                ax1.plot(bx, sgn * by, color="0.4", ls="--", lw=0.7, label=lab, zorder=0)
+        ally = np.concatenate(all_y) if all_y else np.empty(0)
+        ally = ally[np.isfinite(ally)]
+        if ally.size:  # y range from the points only, so a large ±b does not squash them
+            _pad_ylim(ax1, ally, frac=0.06)
+        for xv in np.unique(val[~ok]):
+            for ax in (ax1, ax2):
+                ax.axvline(xv, color="0.7", lw=0.5, zorder=0)
+        ax2.axhline(0.0, color="0.3", lw=0.7, zorder=0)
+        ax1.set_ylabel("stroboscopic δ (µm)")
+        ax2.set_ylabel("λ₁ (1/s)")
+        ax2.set_xlabel(label)
+        handles = [Line2D([], [], ls="none", **{k: v for k, v in sty[d].items() if k != "color"}) for d in ("up", "down")]
+        for h in handles:
+            h.set_markersize(4.5)
+        if "backlash_m" in sweep.columns:
+            handles.append(Line2D([], [], color="0.4", ls="--", lw=0.7, label="±b"))
+        if (~ok).any():
+            handles.append(Line2D([], [], color="0.7", lw=0.8, label=NOT_OK_LABEL))
+        fig.legend(handles=handles, loc="outside upper center", ncol=len(handles), handlelength=1.6)
+        ax1.margins(x=0.01)
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# amplitude vs backlash
+# --------------------------------------------------------------------------------------------
+
+_LEVEL_STYLES = [("-", "o"), ("--", "s"), (":", "D"), ("-.", "^"), ((0, (5, 1, 1, 1, 1, 1)), "v"),
+                 ((0, (1, 1)), "P")]
+_LEVEL_GREYS = ["0.0", "0.25", "0.45", "0.6", "0.35", "0.15"]
+
+
+def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: str | None = None) -> Figure:
+    """DTE amplitude ``dte_amp_m`` (µm) vs backlash (µm), one line per damping level.
+
+    ``by`` is the column that distinguishes the lines; default ``damping_scale`` if present
+    and taking several values, else ``cm``. Lines are black/grey with distinct dash patterns and
+    marker shapes; markers are filled with the regime colour (four fixed colours, grey cross for
+    ``status != "ok"``; lines join the ok cases only). Legends outside the axes: regimes on top
+    (always all four), damping levels on the right.
+    """
+    _require(cases, ["backlash_m", "dte_amp_m", "regime"], "amplitude_vs_backlash")
+    if by is None:
+        if "damping_scale" in cases.columns and cases["damping_scale"].nunique() > 1:
+            by = "damping_scale"
+        elif "cm" in cases.columns:
+            by = "cm"
+        elif "damping_scale" in cases.columns:
+            by = "damping_scale"
+        else:
+            raise ValueError("amplitude_vs_backlash: need a 'cm' or 'damping_scale' column (or pass by=)")
+    _require(cases, [by], "amplitude_vs_backlash")
+    df = cases.sort_values([by, "backlash_m"], kind="mergesort").reset_index(drop=True)
+    codes = _regime_codes(df, "amplitude_vs_backlash")
+    levels = np.unique(df[by].to_numpy(dtype=float))
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 3.3), layout="constrained")
+        ax = fig.add_subplot()
+        lev_handles = []
+        for j, lv in enumerate(levels):
+            ls, mk = _LEVEL_STYLES[j % len(_LEVEL_STYLES)]
+            col = _LEVEL_GREYS[j % len(_LEVEL_GREYS)]
+            sub = np.flatnonzero(df[by].to_numpy(dtype=float) == lv)
+            bx = df["backlash_m"].to_numpy(dtype=float)[sub] * 1e6
+            amp = df["dte_amp_m"].to_numpy(dtype=float)[sub] * 1e6
+            c = codes[sub]
+            okm = c >= 0
+            ax.plot(bx[okm], amp[okm], color=col, ls=ls, lw=1.0, zorder=2)  # through ok cases only
+            if okm.any():
+                ax.scatter(bx[okm], amp[okm], marker=mk, s=22, c=[REGIME_COLORS[REGIMES[k]] for k in c[okm]],
+                           edgecolors=col, linewidths=0.6, zorder=3)
+            bad = ~okm & np.isfinite(amp)
+            if bad.any():
+                ax.plot(bx[bad], amp[bad], ls="none", marker="X", ms=6, mfc=NOT_OK_COLOR, mec="0.3", mew=0.6, zorder=3)
+            lab = f"$c_m$ = {_fmt(lv)} N·s/m" if by == "cm" else (
+                f"damping × {_fmt(lv)}" if by == "damping_scale" else f"{by} = {_fmt(lv)}")
+            lev_handles.append(Line2D([], [], color=col, ls=ls, marker=mk, mfc="white", mec=col, label=lab))
+        ax.set_xlabel(_axis("backlash_m")[0])
+        ax.set_ylabel("DTE amplitude (µm)")
+        ax.set_ylim(bottom=0)
+        ax.grid(True)
+        fig.legend(handles=lev_handles, loc="outside right upper", title="damping", alignment="left")
+        # regime legend above the axes (an axes legend, so it is centred on the axes, not the figure)
+        ax.legend(handles=_regime_handles(marker=True), loc="lower center", bbox_to_anchor=(0.5, 1.0),
+                  ncol=5, handletextpad=0.3, columnspacing=0.9, borderaxespad=0.3)
+        if title:
+            ax.set_title(title, loc="left")
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# saving
+# --------------------------------------------------------------------------------------------
+
+_METADATA = {
+    "svg": {"Date": None, "Creator": "gearstudy (matplotlib)"},
+    "png": {"Software": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": "gearstudy (matplotlib)"},
+}
+
+
+def _freeze_layout(fig: Figure) -> None:
+    """Run the constrained layout once, then fix the axes where they are.
+
+    Constrained layout is not idempotent (each draw starts from the previous positions), so a
+    figure saved twice, or as SVG then PNG, would differ by fractions of a point. Freezing after
+    one layout pass makes every save of the figure identical, and a fresh figure always gets the
+    same layout. Modify the figure before the first save.
+    """
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    eng = fig.get_layout_engine()
+    if eng is None or isinstance(eng, PlaceHolderLayoutEngine):
+        return
+    with mpl.rc_context(_STYLE):
+        fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+
+
+def save(fig: Figure, path_without_ext, formats=("svg", "png"), dpi: int = 150) -> list[Path]:
+    """Write ``fig`` to ``path_without_ext.<fmt>`` for each format; returns the paths written.
+
+    Output is byte-reproducible for a given matplotlib version: SVG hash salt "gearstudy",
+    text as paths, no date/software metadata, PNG (and raster parts) at ``dpi``. Formats:
+    svg, png, pdf. Parent directories are created. The first save freezes the figure's
+    constrained layout (see :func:`_freeze_layout`), so finish editing the figure before it.
+    """
+    base = Path(path_without_ext)
+    base.parent.mkdir(parents=True, exist_ok=True)
+    _freeze_layout(fig)
+    out = []
+    for fmt in formats:
+        fmt = fmt.lower().lstrip(".")
+        if fmt not in _METADATA:
+            raise ValueError(f"save: format {fmt!r} not supported; use one of {sorted(_METADATA)}")
+        path = base.with_name(base.name + "." + fmt)
+        with mpl.rc_context(_STYLE):
+            fig.savefig(path, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
+        out.append(path)
+    return out

@@ -1,0 +1,171 @@
+"""Frequency spectra, phase portraits and stroboscopic (Poincaré) samples of the DTE.
+
+Pure array/DataFrame functions: nothing here runs the solver.
+
+Conventions (see shared/CONTRACT.md): the dynamic transmission error ``dte_m`` (δ, metres) is
+sampled uniformly with step ``dt_s``; spectra are returned as tidy tables with the columns
+``freq_hz``, ``order`` (= freq_hz / mesh_hz) and ``amp_m``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["amplitude_spectrum", "harmonic_amplitudes", "phase_portrait", "poincare_points"]
+
+
+def _as_series(name: str, values, min_len: int = 2) -> np.ndarray:
+    arr = np.asarray(values, dtype=float)
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    if arr.size < min_len:
+        raise ValueError(f"{name} must have at least {min_len} samples, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains non-finite values")
+    return arr
+
+
+def _positive(name: str, value) -> float:
+    v = float(value)
+    if not np.isfinite(v) or v <= 0.0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return v
+
+
+def _window(window, n: int) -> np.ndarray:
+    """Periodic (DFT-even) window of length n."""
+    if window is None:
+        window = "rectangular"
+    if isinstance(window, str):
+        name = window.lower()
+        if name in ("rectangular", "rect", "boxcar", "none"):
+            return np.ones(n)
+        if name in ("hann", "hanning"):
+            # periodic Hann: exact coherent gain 1/2, a line on a DFT bin is read without scalloping
+            return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
+        from scipy.signal import get_window  # other named windows, also periodic
+
+        try:
+            return np.asarray(get_window(name, n, fftbins=True), dtype=float)
+        except ValueError as exc:
+            raise ValueError(f"window: unknown window {window!r} ({exc})") from None
+    w = np.asarray(window, dtype=float)
+    if w.shape != (n,):
+        raise ValueError(f"window: array window must have shape ({n},), got {w.shape}")
+    if not np.all(np.isfinite(w)) or w.sum() <= 0.0:
+        raise ValueError("window: array window must be finite with a positive sum")
+    return w
+
+
+def amplitude_spectrum(dte_m, dt_s: float, mesh_hz: float, window="hann") -> pd.DataFrame:
+    """One-sided amplitude spectrum of a uniformly sampled DTE series.
+
+    Parameters
+    ----------
+    dte_m : 1-D array
+        δ(t) in metres, uniformly sampled.
+    dt_s : float
+        Sample step in seconds (> 0).
+    mesh_hz : float
+        Mesh frequency in Hz (> 0); only used for the ``order`` column.
+    window : str or array, default ``"hann"``
+        ``"hann"`` (periodic Hann), ``"rectangular"`` (also ``"boxcar"``/``None``), any other name
+        understood by :func:`scipy.signal.get_window` (periodic form), or an array of length N.
+
+    Returns
+    -------
+    DataFrame with columns ``freq_hz`` (k / (N dt), k = 0 … N//2), ``order`` (freq_hz / mesh_hz)
+    and ``amp_m`` (metres, >= 0).
+
+    Notes
+    -----
+    * The mean is removed *before* windowing so that a large DC level (δ has a mean of tens of
+      µm) does not leak into the first lines through the window's side lobes. The DC line
+      (``freq_hz == 0``) is then set to ``abs(mean(dte_m))``: the spectrum keeps the mean as its
+      own line, and the remaining lines describe the fluctuation only.
+    * Amplitudes are corrected for the window's coherent gain, ``amp_k = 2 |X_k| / sum(w)`` for
+      0 < k < N/2 (and ``|X_k| / sum(w)`` at the Nyquist line for even N). A sinusoid
+      ``A sin(2π f t)`` sampled over an integer number of its periods (so f falls on a line)
+      therefore reads ``A`` at its line, exactly for the rectangular and periodic-Hann windows.
+      Off-bin tones are attenuated by the window's scalloping loss (≤ 36 % rectangular,
+      ≤ 15 % Hann) and leak into neighbouring lines; the solver's output spans an integer number
+      of mesh periods, so mesh harmonics fall on lines.
+    """
+    x = _as_series("dte_m", dte_m)
+    dt = _positive("dt_s", dt_s)
+    fm = _positive("mesh_hz", mesh_hz)
+    n = x.size
+    w = _window(window, n)
+    mean = float(np.mean(x))
+    spec = np.fft.rfft((x - mean) * w)
+    amp = np.abs(spec) * (2.0 / w.sum())
+    if n % 2 == 0:
+        amp[-1] *= 0.5  # the Nyquist line has no negative-frequency twin
+    amp[0] = abs(mean)
+    freq = np.fft.rfftfreq(n, d=dt)
+    return pd.DataFrame({"freq_hz": freq, "order": freq / fm, "amp_m": amp})
+
+
+def harmonic_amplitudes(spectrum: pd.DataFrame, orders=(1, 2, 3, 4, 5, 6)) -> pd.DataFrame:
+    """Amplitude at the spectral line nearest to each requested mesh order.
+
+    Returns DataFrame(order, freq_hz, amp_m) with one row per requested order (``order`` is the
+    requested value, ``freq_hz`` the frequency of the line actually read).
+    """
+    for col in ("freq_hz", "order", "amp_m"):
+        if col not in spectrum.columns:
+            raise ValueError(f"spectrum: missing column {col!r}")
+    o = spectrum["order"].to_numpy(dtype=float)
+    rows = []
+    for req in orders:
+        i = int(np.argmin(np.abs(o - float(req))))
+        rows.append(
+            {
+                "order": float(req),
+                "freq_hz": float(spectrum["freq_hz"].iloc[i]),
+                "amp_m": float(spectrum["amp_m"].iloc[i]),
+            }
+        )
+    return pd.DataFrame(rows, columns=["order", "freq_hz", "amp_m"])
+
+
+def phase_portrait(dte_m, dte_rate_m_s) -> pd.DataFrame:
+    """Phase-plane trajectory as DataFrame(dte_m, dte_rate_m_s) (validated, equal lengths)."""
+    x = _as_series("dte_m", dte_m, min_len=1)
+    v = _as_series("dte_rate_m_s", dte_rate_m_s, min_len=1)
+    if x.size != v.size:
+        raise ValueError(f"dte_m and dte_rate_m_s differ in length ({x.size} vs {v.size})")
+    return pd.DataFrame({"dte_m": x, "dte_rate_m_s": v})
+
+
+def poincare_points(t_s, dte_m, dte_rate_m_s, mesh_hz: float, phase: float = 0.0) -> pd.DataFrame:
+    """Stroboscopic samples of (δ, δ') once per mesh period.
+
+    Samples are taken at ``t = (k + phase) / mesh_hz`` for every integer k with that time inside
+    ``[t_s[0], t_s[-1]]``, by linear interpolation (exact when the sampling grid contains these
+    instants, as the solver's mesh-aligned output does). ``phase`` is a fraction of the mesh
+    period in [0, 1).
+
+    Returns DataFrame(t_s, dte_m, dte_rate_m_s).
+    """
+    t = _as_series("t_s", t_s, min_len=1)
+    x = _as_series("dte_m", dte_m, min_len=1)
+    v = _as_series("dte_rate_m_s", dte_rate_m_s, min_len=1)
+    if not (t.size == x.size == v.size):
+        raise ValueError(f"t_s, dte_m, dte_rate_m_s differ in length ({t.size}, {x.size}, {v.size})")
+    if t.size > 1 and np.any(np.diff(t) <= 0):
+        raise ValueError("t_s must be strictly increasing")
+    fm = _positive("mesh_hz", mesh_hz)
+    phase = float(phase)
+    if not 0.0 <= phase < 1.0:
+        raise ValueError(f"phase must be in [0, 1), got {phase!r}")
+    # tolerance: instants within 1e-9 periods of the ends still count (float round-off)
+    eps = 1e-9
+    k0 = int(np.ceil(t[0] * fm - phase - eps))
+    k1 = int(np.floor(t[-1] * fm - phase + eps))
+    ts = (np.arange(k0, k1 + 1, dtype=float) + phase) / fm
+    ts = np.clip(ts, t[0], t[-1])
+    return pd.DataFrame(
+        {"t_s": ts, "dte_m": np.interp(ts, t, x), "dte_rate_m_s": np.interp(ts, t, v)}
+    )

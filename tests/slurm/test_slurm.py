@@ -1,0 +1,153 @@
+"""The workflow gives the same tables on SLURM as locally.
+
+Copies the workflow (Snakefile, workflow/, config/) twice into a temporary
+directory, runs config/test.yaml once with ``snakemake --cores 2`` and once
+through snakemake-executor-plugin-slurm on a one-node SLURM cluster started by
+``tests/slurm/run_local_cluster.sh``, and compares every ``results/**/*.csv``.
+
+Needs root and apt-get (to install slurm-wlm and munge) or an existing
+slurm-wlm/munge installation; without them the test fails, it is never
+skipped silently. Set ``GEARSTUDY_SKIP_SLURM=1`` to skip it on purpose.
+
+Environment:
+  GEARSTUDY_SKIP_SLURM=1          skip (reported as skipped, with this reason)
+  GEARSTUDY_SLURM_REPO=DIR        take the workflow from DIR instead of this repository
+  GEARSTUDY_SLURM_TIMEOUT=SECONDS limit for each of the two runs (default 1800)
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = [
+    pytest.mark.slurm,
+    pytest.mark.skipif(
+        os.environ.get("GEARSTUDY_SKIP_SLURM") == "1",
+        reason="GEARSTUDY_SKIP_SLURM=1: SLURM end-to-end test skipped on request",
+    ),
+]
+
+HERE = Path(__file__).resolve().parent
+SCRIPT = HERE / "run_local_cluster.sh"
+REPO = Path(os.environ.get("GEARSTUDY_SLURM_REPO") or HERE.parents[1]).resolve()
+CONFIG = "config/test.yaml"
+# What makes up the workflow; "report" is copied too when the repository has it.
+REQUIRED = ("Snakefile", "workflow", "config")
+OPTIONAL = ("report",)
+TIMEOUT_S = int(os.environ.get("GEARSTUDY_SLURM_TIMEOUT", "1800"))
+SLURM_BINARIES = ("slurmctld", "slurmd", "sbatch", "squeue", "munged")
+IGNORE = shutil.ignore_patterns(".snakemake", "results", "logs", "__pycache__")
+
+
+def _require_cluster_prerequisites() -> None:
+    """Fail (not skip) with the reason when the cluster cannot be set up."""
+    if os.geteuid() != 0:
+        pytest.fail(
+            "the SLURM test must run as root: run_local_cluster.sh installs "
+            "slurm-wlm/munge with apt-get and starts munged, slurmctld and slurmd "
+            f"(euid is {os.geteuid()}). Set GEARSTUDY_SKIP_SLURM=1 to skip it on purpose."
+        )
+    have_slurm = all(shutil.which(b) for b in SLURM_BINARIES)
+    if not have_slurm and shutil.which("apt-get") is None:
+        pytest.fail(
+            "apt-get is not available and slurm-wlm/munge are not installed "
+            f"(missing: {[b for b in SLURM_BINARIES if not shutil.which(b)]}); "
+            "the SLURM test needs a Debian-like system. "
+            "Set GEARSTUDY_SKIP_SLURM=1 to skip it on purpose."
+        )
+    missing = [p for p in REQUIRED + (CONFIG,) if not (REPO / p).exists()]
+    if missing:
+        pytest.fail(f"workflow incomplete in {REPO}: missing {missing}")
+    if not (REPO / "workflow/profiles/slurm/config.yaml").is_file():
+        pytest.fail(f"no SLURM profile at {REPO}/workflow/profiles/slurm/config.yaml")
+
+
+def _copy_workflow(dest: Path) -> Path:
+    dest.mkdir(parents=True)
+    for name in REQUIRED + OPTIONAL:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=IGNORE)
+        elif src.is_file():
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def _env() -> dict[str, str]:
+    bindir = str(Path(sys.executable).parent)
+    env = dict(os.environ)
+    env["PATH"] = bindir + os.pathsep + env.get("PATH", "")
+    env["SNAKEMAKE"] = str(Path(bindir) / "snakemake")
+    return env
+
+
+def _run(cmd: list[str], cwd: Path, log: Path) -> None:
+    """Run cmd with output to log; stop it with SIGTERM (so that the cluster
+    script cancels its jobs and stops its daemons) when it overruns."""
+    with log.open("w") as out:
+        proc = subprocess.Popen(
+            cmd, cwd=cwd, env=_env(), stdout=out, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+        )
+        try:
+            rc = proc.wait(timeout=TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGTERM)
+            try:
+                proc.wait(timeout=120)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+            pytest.fail(f"{cmd[0]} did not finish in {TIMEOUT_S} s; log {log}:\n{_tail(log)}")
+    if rc != 0:
+        pytest.fail(f"{' '.join(cmd)} exited with {rc}; log {log}:\n{_tail(log)}")
+
+
+def _tail(log: Path, lines: int = 60) -> str:
+    return "\n".join(log.read_text(errors="replace").splitlines()[-lines:])
+
+
+def _tables(workdir: Path) -> dict[str, Path]:
+    results = workdir / "results"
+    return {str(p.relative_to(results)): p for p in sorted(results.rglob("*.csv"))}
+
+
+def test_slurm_run_matches_local_run(tmp_path: Path) -> None:
+    _require_cluster_prerequisites()
+    local = _copy_workflow(tmp_path / "local")
+    cluster = _copy_workflow(tmp_path / "slurm")
+
+    _run([str(Path(_env()["SNAKEMAKE"])), "--cores", "2", "--configfile", CONFIG],
+         local, tmp_path / "local.log")
+    _run(["bash", str(SCRIPT), str(cluster), CONFIG], cluster, tmp_path / "slurm.log")
+
+    # The jobs really went through SLURM (not a silent local fallback).
+    log = (tmp_path / "slurm.log").read_text(errors="replace")
+    assert "has been submitted with SLURM jobid" in log, _tail(tmp_path / "slurm.log")
+
+    local_tables, cluster_tables = _tables(local), _tables(cluster)
+    assert "cases.csv" in local_tables, f"local run wrote no results/cases.csv: {sorted(local_tables)}"
+    assert sorted(cluster_tables) == sorted(local_tables)
+
+    import pandas as pd
+
+    differing = []
+    for name, path in local_tables.items():
+        other = cluster_tables[name]
+        if path.read_bytes() == other.read_bytes():
+            continue
+        a, b = pd.read_csv(path), pd.read_csv(other)
+        try:
+            pd.testing.assert_frame_equal(a, b, check_exact=True)
+        except AssertionError as err:
+            differing.append(f"results/{name}: {err}")
+        else:
+            differing.append(f"results/{name}: same values, different bytes")
+    assert not differing, "SLURM and local results differ:\n" + "\n".join(differing)

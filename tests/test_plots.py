@@ -1,0 +1,267 @@
+"""Smoke and reproducibility tests for gearstudy.plots on small synthetic tables.
+
+The synthetic data mimic the real ones (δ mean ~40 µm, fluctuation ~30 µm, mesh 625 Hz) so the
+same builders can be used to eyeball the figures (see /work/plots_scratch).
+"""
+
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.figure import Figure
+
+from gearstudy import plots
+from gearstudy.spectra import amplitude_spectrum, poincare_points
+
+MESH_HZ = 625.0
+SPP = 128
+
+
+# ------------------------------------------------------------------------------------------
+# synthetic data
+# ------------------------------------------------------------------------------------------
+
+
+def synthetic_case(periods=64, subharmonic=0.0):
+    """ts, spectrum, poincare for a δ(t) with mesh harmonics (and optionally a 1/2 subharmonic)."""
+    w = 2 * np.pi * MESH_HZ
+    t = (10 + np.arange(periods * SPP) / SPP) / MESH_HZ  # starts on a mesh-period multiple
+    comps = [(3e-5, 1.0, 0.0), (6e-6, 2.0, 0.5), (2e-6, 3.0, 1.0), (subharmonic, 0.5, 0.3)]
+    d = 4e-5 + sum(a * np.sin(k * w * t + p) for a, k, p in comps)
+    v = sum(a * k * w * np.cos(k * w * t + p) for a, k, p in comps)
+    ts = pd.DataFrame({"t_s": t, "dte_m": d, "dte_rate_m_s": v})
+    spec = amplitude_spectrum(d, t[1] - t[0], MESH_HZ)
+    pp = poincare_points(t, d, v, MESH_HZ)[["dte_m", "dte_rate_m_s"]]
+    return ts, spec, pp
+
+
+def _regime(dmin, dmax, b):
+    if dmin > b:
+        return "no-impact"
+    if dmax <= b and dmin >= -b:
+        return "no-contact"
+    if dmin >= -b:
+        return "single-sided"
+    return "double-sided"
+
+
+def synthetic_grid():
+    rows = []
+    backlash = np.linspace(0, 1e-4, 11)
+    cms = [200.0, 400.0, 800.0, 1600.0, 3200.0]
+    for j, cm in enumerate(cms):
+        for i, b in enumerate(backlash):
+            amp = 3e-5 * (1.6 - 0.25 * j) * (1 + 0.5 * b / 1e-4)
+            mean = 4e-5 - (0.6e-4 if b > 8e-5 and cm >= 1600 else 0.0)
+            dmin, dmax = mean - amp, mean + amp
+            if b > 8e-5 and cm >= 1600:
+                dmin, dmax = -2e-5, 2e-5
+            motion = "period-1"
+            lle = -8.0 - 0.002 * cm
+            if j == 0 and 3 <= i <= 5:
+                motion, lle = "period-2", -1.5
+            if j == 0 and 6 <= i <= 7:
+                motion, lle = "chaotic", 40.0 + 10 * i
+            if j == 1 and i == 6:
+                motion, lle = "quasi-periodic", -0.05
+            status = "ok"
+            if (i, j) in ((9, 0), (4, 3)):
+                status = "not converged"
+            rows.append(
+                dict(
+                    case_id=f"g{j:02d}{i:02d}", backlash_m=b, cm=cm, damping_scale=cm / 800.0,
+                    speed_rpm=1500.0, mesh_hz=MESH_HZ, regime=_regime(dmin, dmax, b),
+                    motion=motion if status == "ok" else None, period=1, dte_min_m=dmin,
+                    dte_max_m=dmax, dte_amp_m=(dmax - dmin) / 2, lle_per_s=lle if status == "ok" else np.nan,
+                    status=status,
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+def synthetic_speed():
+    rows = []
+    for b in (2e-5, 3.2e-5, 8.8e-5):
+        for n in np.arange(300.0, 3001.0, 100.0):
+            f = n * 25 / 60
+            amp = 3e-5 * (1 + 1.2 / (1 + ((f - 196.3) / 40) ** 2) + 0.6 / (1 + ((f - 392.6) / 50) ** 2))
+            amp *= 1 + 0.3 * b / 1e-4
+            mean = 4e-5
+            rows.append(
+                dict(
+                    backlash_m=b, speed_rpm=n, mesh_hz=f, regime=_regime(mean - amp, mean + amp, b),
+                    dte_amp_m=amp, status="failed" if (b == 3.2e-5 and n == 1200.0) else "ok",
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+def synthetic_sweep():
+    rng = np.random.default_rng(0)
+    vals = np.linspace(0.0, 1e-4, 41)
+    rows = []
+    for direction, seq in (("up", vals), ("down", vals[::-1])):
+        for k, b in enumerate(seq):
+            base = 1.5e-5 + 0.3 * b
+            if direction == "down" and 5e-5 <= b <= 6.5e-5:
+                pts, lle = [base - 1.2e-5], -3.0  # coexisting branch (hysteresis)
+            elif 3e-5 <= b < 5e-5:
+                pts, lle = [base + 6e-6, base - 6e-6], -1.0
+            elif 5e-5 <= b <= 6.5e-5:
+                pts, lle = list(base + 1.5e-5 * rng.uniform(-1, 1, 60)), 35.0
+            else:
+                pts, lle = [base], -8.0 + 0.02 * k
+            rows.append(
+                dict(
+                    sweep="backlash_m", value=b, direction=direction, point=k, backlash_m=b, cm=800.0,
+                    poincare_dte_m=pts, lle_per_s=lle,
+                    status="not converged" if (direction == "up" and k == 38) else "ok",
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+def synthetic_damping_lines():
+    g = synthetic_grid()
+    return g[g["cm"].isin([200.0, 800.0, 3200.0])].reset_index(drop=True)
+
+
+def all_figures():
+    ts, spec, pp = synthetic_case()
+    ts2, spec2, pp2 = synthetic_case(subharmonic=5e-6)
+    grid = synthetic_grid()
+    return {
+        "case_fig2": plots.figure_case(ts, spec, pp, 2e-5, MESH_HZ, "Fig. 2 — b = 20 µm (synthetic)"),
+        "case_fig4": plots.figure_case(ts2, spec2, pp2, 8.8e-5, MESH_HZ, "Fig. 4 — b = 88 µm (synthetic)"),
+        "regime_map": plots.regime_map(grid),
+        "lle_map": plots.lle_map(grid, "backlash_m", "cm"),
+        "motion_map": plots.motion_map(grid, "backlash_m", "cm"),
+        "speed_regimes": plots.speed_regimes(synthetic_speed()),
+        "bifurcation": plots.bifurcation(synthetic_sweep(), "backlash b (µm)"),
+        "amplitude_vs_backlash": plots.amplitude_vs_backlash(synthetic_damping_lines(), by="cm"),
+    }
+
+
+# ------------------------------------------------------------------------------------------
+# tests
+# ------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def figures():
+    return all_figures()
+
+
+@pytest.mark.parametrize("name", [
+    "case_fig2", "case_fig4", "regime_map", "lle_map", "motion_map", "speed_regimes",
+    "bifurcation", "amplitude_vs_backlash",
+])
+def test_figure_saves_nonempty_and_reproducible(figures, name, tmp_path):
+    fig = figures[name]
+    assert isinstance(fig, Figure)
+    p1 = plots.save(fig, tmp_path / "a" / name)
+    p2 = plots.save(fig, tmp_path / "b" / name)
+    assert [p.suffix for p in p1] == [".svg", ".png"]
+    for a, b in zip(p1, p2):
+        data = a.read_bytes()
+        assert len(data) > 5000
+        assert data == b.read_bytes(), f"{a.name} differs between two saves"
+    svg = p1[0].read_text()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    assert "dc:date" not in svg
+    assert p1[1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_case_figure_panels(figures):
+    fig = figures["case_fig2"]
+    panels = [(t.get_text(), ax) for ax in fig.axes for t in ax.texts if t.get_text() in ("(a)", "(b)", "(c)")]
+    assert [p[0] for p in panels] == ["(a)", "(b)", "(c)"]
+    axa, axb, axc = [p[1] for p in panels]
+    assert "µm" in axa.get_ylabel() and "ms" in axa.get_xlabel()
+    assert "Hz" in axb.get_xlabel() and "µm" in axb.get_ylabel()
+    assert "m/s" in axc.get_ylabel()
+    assert axb.get_xlim()[1] == pytest.approx(6 * MESH_HZ)
+    # 8 mesh periods at 625 Hz = 12.8 ms
+    assert axa.get_xlim()[1] == pytest.approx(8 / MESH_HZ * 1e3, rel=1e-6)
+    w, h = fig.get_size_inches()
+    assert 7.0 <= w <= 7.6 and h < 3.2
+
+
+def _legend_texts(fig):
+    return [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+
+
+def test_regime_legend_lists_all_four_even_if_absent():
+    grid = synthetic_grid()
+    only = grid[grid["regime"] == "no-impact"]
+    fig = plots.regime_map(only)
+    texts = _legend_texts(fig)
+    for r in plots.REGIMES:
+        assert plots.REGIME_LABELS[r] in texts
+    assert plots.NOT_OK_LABEL in texts
+
+
+def test_motion_map_categories():
+    fig = plots.motion_map(synthetic_grid())
+    texts = _legend_texts(fig)
+    assert texts[:2] == ["period-1", "period-2"]
+    assert texts[-3:] == ["quasi-periodic", "chaotic", plots.NOT_OK_LABEL]
+
+
+def test_map_validation():
+    grid = synthetic_grid()
+    with pytest.raises(ValueError, match="duplicate"):
+        plots.regime_map(pd.concat([grid, grid.iloc[:1]]))
+    with pytest.raises(ValueError, match="missing column"):
+        plots.regime_map(grid.drop(columns="regime"))
+    bad = grid.copy()
+    bad.loc[0, "regime"] = "sideways"
+    with pytest.raises(ValueError, match="sideways"):
+        plots.regime_map(bad)
+
+
+def test_bifurcation_accepts_string_lists(tmp_path):
+    sw = synthetic_sweep()
+    sw["poincare_dte_m"] = [json.dumps([float(v) for v in p]) for p in sw["poincare_dte_m"]]
+    sw.loc[0, "poincare_dte_m"] = "4.5e-05 4.6e-05"  # space separated also accepted
+    fig = plots.bifurcation(sw)
+    assert "µm" in fig.axes[1].get_xlabel()
+    plots.save(fig, tmp_path / "bif", formats=("svg",))
+
+
+def test_single_row_grid_and_pdf(tmp_path):
+    grid = synthetic_grid()
+    fig = plots.regime_map(grid[grid["cm"] == 800.0])
+    paths = plots.save(fig, tmp_path / "one", formats=("pdf",))
+    assert paths[0].read_bytes()[:4] == b"%PDF"
+    with pytest.raises(ValueError, match="format"):
+        plots.save(fig, tmp_path / "one", formats=("bmp",))
+
+
+def test_reproducible_across_processes(tmp_path):
+    """A fresh interpreter writes the same bytes (no hash randomisation, dates or ids leak in)."""
+    here = Path(__file__).resolve().parent
+    code = textwrap.dedent(
+        f"""
+        import sys
+        sys.path[:0] = [{str(here)!r}, {str(here.parent)!r}]
+        import test_plots as tp
+        from gearstudy import plots
+        ts, spec, pp = tp.synthetic_case()
+        plots.save(plots.figure_case(ts, spec, pp, 2e-5, tp.MESH_HZ, "x"), sys.argv[1])
+        plots.save(plots.regime_map(tp.synthetic_grid()), sys.argv[2])
+        """
+    )
+    outs = []
+    for run in ("r1", "r2"):
+        d = tmp_path / run
+        subprocess.run([sys.executable, "-c", code, str(d / "case"), str(d / "map")], check=True,
+                       env={"PYTHONHASHSEED": "random", "PATH": ""}, cwd=tmp_path)
+        outs.append(d)
+    for name in ("case.svg", "case.png", "map.svg", "map.png"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
