@@ -40,6 +40,9 @@ from numba import njit, types
 
 __all__ = [
     "LyapunovResult",
+    "fit_exponents",
+    "floquet_exponents",
+    "nolds_lle",
     "qr_reorthonormalize",
     "lyapunov_spectrum",
     "RHS_SIGNATURE",
@@ -395,3 +398,49 @@ def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
     exponents = s_full[order]
     error = np.abs(s_1 - s_2)[order]
     return LyapunovResult(exponents, error, n_points * reorth_every * float(dt))
+
+
+def fit_exponents(t_s: np.ndarray, cum_log: np.ndarray):
+    """Exponents from cumulative log R_ii sampled at times t_s, with an error estimate.
+
+    A weighted Birkhoff average of the increments with the smooth bump weight
+    exp(−1/(u(1−u))) (Das & Yorke, Nonlinearity 31, 2018): for periodic and
+    quasi-periodic orbits it converges faster than any power of the window, where the
+    plain average (or a least-squares slope) carries the O(1/T) bias of the bounded
+    rotation of a complex-conjugate multiplier pair.  The error is the spread between
+    the estimates of the two halves.  Sorted descending.
+    """
+    def average(t, L):
+        rate = np.diff(L, axis=0) / np.diff(t)[:, None]
+        u = (np.arange(len(rate)) + 0.5) / len(rate)
+        w = np.exp(-1.0 / (u * (1.0 - u)))
+        return (w @ rate) / w.sum()
+    half = len(t_s) // 2
+    exps = average(t_s, cum_log)
+    err = np.abs(average(t_s[:half + 1], cum_log[:half + 1]) - average(t_s[half:], cum_log[half:]))
+    order = np.argsort(-exps, kind="stable")
+    return exps[order], err[order]
+
+
+def floquet_exponents(multipliers, period_s: float) -> np.ndarray:
+    """log|μ| / (k·T) of the monodromy multipliers over one orbit period (1/s), descending."""
+    rates = np.log(np.abs(np.asarray(multipliers))) / period_s
+    return np.sort(rates)[::-1]
+
+
+def nolds_lle(dte_m, dt_s: float, max_samples: int = 4000, emb_dim: int = 6,
+              trajectory_len: int = 20):
+    """Data-driven largest exponent of the δ series (Rosenstein et al. 1993, nolds.lyap_r).
+
+    ``tau = dt_s`` makes the result 1/s; ``fit="poly"`` keeps it deterministic.  The
+    cost is O(N²) in time and memory, so the series is cut to its last ``max_samples``.
+    The method resolves positive rates; for contracting (periodic) responses it
+    measures little more than the divergence of near neighbours on a closed curve, so
+    only its sign is compared with the variational LLE.  Returns (rate, samples used).
+    """
+    import nolds  # heavy import (pkg_resources), only where used
+
+    x = np.asarray(dte_m, dtype=float)[-max_samples:]
+    rate = nolds.lyap_r(x, emb_dim=emb_dim, lag=1, min_tsep=None, tau=dt_s,
+                        trajectory_len=trajectory_len, fit="poly")
+    return float(rate), len(x)

@@ -400,7 +400,10 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
 
         # (c) phase diagram
         n0 = max(0, d_um.size - int(max_phase_points))
-        axc.plot(d_um[n0:], rate[n0:], color="#0072B2", lw=0.6)
+        n_pp = len(poincare)
+        # many Poincaré points = non-periodic motion = a dense trajectory: thinner line, smaller dots
+        dense = n_pp > 32
+        axc.plot(d_um[n0:], rate[n0:], color="#0072B2", lw=0.3 if dense else 0.6)
         for s, lab in ((+1, "+b"), (-1, "−b")):
             axc.axvline(s * b_um, color="0.35", ls="--", lw=0.7)
             axc.annotate(lab, xy=(s * b_um, 1.0), xycoords=("data", "axes fraction"),
@@ -409,7 +412,8 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
         if len(poincare):
             axc.plot(poincare["dte_m"].to_numpy(dtype=float) * 1e6,
                      poincare["dte_rate_m_s"].to_numpy(dtype=float), ls="none", marker="o",
-                     ms=3.0, mfc="#E41A1C", mec="#7F0000", mew=0.4, zorder=3)
+                     ms=1.6 if dense else 3.0, mfc="#E41A1C", mec="#7F0000" if not dense else "none",
+                     mew=0.4, zorder=3)
         axc.set_xlabel("δ (µm)")
         axc.set_ylabel("dδ/dt (m/s)")
         _pad_xlim(axc, np.concatenate([d_um[n0:], [b_um, -b_um]]))
@@ -488,7 +492,8 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     """Largest Lyapunov exponent ``lle_per_s`` (1/s) over a parameter grid.
 
     Diverging colour map centred on zero (blue: λ₁ < 0, attracting; white: λ₁ ≈ 0; red: λ₁ > 0,
-    chaotic); each side of zero is scaled to its own extreme, with its own colourbar ticks.
+    chaotic); each side of zero is scaled to its own extreme, with its own colourbar ticks. When
+    all exponents have one sign only that half of the map is used (white still means λ₁ = 0).
     Cells with ``status != "ok"`` or a non-finite exponent are grey hatched.
     """
     _require(cases, [x, y, "lle_per_s"], "lle_map")
@@ -505,11 +510,17 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
         lo = float(finite.min()) if finite.size else -1.0
         hi = float(finite.max()) if finite.size else 1.0
         span = max(abs(lo), abs(hi), 1e-12)
+        full = mpl.colormaps["RdBu_r"]
         if lo < 0 < hi:
             norm = TwoSlopeNorm(vcenter=0.0, vmin=lo, vmax=hi)
-        else:  # one-signed data: keep zero as the neutral end so colours keep their meaning
-            norm = TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-3 * span), vmax=max(hi, 1e-3 * span))
-        cmap = mpl.colormaps["RdBu_r"].with_extremes(bad=(1, 1, 1, 0))
+            cmap = full
+        elif hi <= 0:  # all attracting (the usual case): blue half only, white at λ₁ = 0
+            norm = Normalize(vmin=min(lo, -1e-3 * span), vmax=0.0)
+            cmap = ListedColormap(full(np.linspace(0.0, 0.5, 128)))
+        else:  # all λ₁ >= 0: red half only
+            norm = Normalize(vmin=0.0, vmax=max(hi, 1e-3 * span))
+            cmap = ListedColormap(full(np.linspace(0.5, 1.0, 128)))
+        cmap = cmap.with_extremes(bad=(1, 1, 1, 0))
         mesh = ax.pcolormesh(g["xe"], g["ye"], np.ma.masked_invalid(z), cmap=cmap, norm=norm,
                              edgecolors="white", linewidth=0.3, zorder=1)
         _hatch_cells(ax, g, np.flatnonzero(~good))
@@ -520,7 +531,10 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
 
         ticks = [0.0]
         for a, b_ in ((norm.vmin, 0.0), (0.0, norm.vmax)):
-            tk = MaxNLocator(nbins=3, steps=[1, 2, 2.5, 5, 10]).tick_values(a, b_)
+            if b_ - a <= 1e-3 * span * 1.0001:  # empty half
+                continue
+            nb = 3 if isinstance(norm, TwoSlopeNorm) else 5
+            tk = MaxNLocator(nbins=nb, steps=[1, 2, 2.5, 5, 10]).tick_values(a, b_)
             ticks += [v for v in tk if a - 1e-12 * span <= v <= b_ + 1e-12 * span and v != 0.0]
         cb.set_ticks(sorted(set(ticks)), labels=[_fmt(v) for v in sorted(set(ticks))])
         cb.minorticks_off()

@@ -18,6 +18,7 @@ import scipy.linalg
 from . import model
 from .params import GearPair
 from .kernel import run
+from .lyapunov import fit_exponents
 
 MAX_PERIOD = 16
 STATUS = ("ok", "not converged", "failed")
@@ -125,28 +126,6 @@ class CaseResult:
                 {"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))} for m in fm],
             "samples_per_period": self.samples_per_period, "message": self.message,
         }
-
-
-def fit_exponents(t_s: np.ndarray, cum_log: np.ndarray):
-    """Exponents from cumulative log R_ii sampled at times t_s, with an error estimate.
-
-    A weighted Birkhoff average of the increments with the smooth bump weight
-    exp(−1/(u(1−u))) (Das & Yorke, Nonlinearity 31, 2018): for periodic and
-    quasi-periodic orbits it converges faster than any power of the window, where the
-    plain average (or a least-squares slope) carries the O(1/T) bias of the bounded
-    rotation of a complex-conjugate multiplier pair.  The error is the spread between
-    the estimates of the two halves.  Sorted descending.
-    """
-    def average(t, L):
-        rate = np.diff(L, axis=0) / np.diff(t)[:, None]
-        u = (np.arange(len(rate)) + 0.5) / len(rate)
-        w = np.exp(-1.0 / (u * (1.0 - u)))
-        return (w @ rate) / w.sum()
-    half = len(t_s) // 2
-    exps = average(t_s, cum_log)
-    err = np.abs(average(t_s[:half + 1], cum_log[:half + 1]) - average(t_s[half:], cum_log[half:]))
-    order = np.argsort(-exps, kind="stable")
-    return exps[order], err[order]
 
 
 def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | None:

@@ -225,6 +225,17 @@ def test_map_validation():
         plots.regime_map(bad)
 
 
+@pytest.mark.parametrize("sign", [-1.0, 1.0])
+def test_lle_map_one_signed(sign, tmp_path):
+    grid = synthetic_grid()
+    grid["lle_per_s"] = sign * (7.0 + grid["cm"] / 1000.0)
+    fig = plots.lle_map(grid)
+    plots.save(fig, tmp_path / f"lle{sign:+.0f}")
+    cb = [ax for ax in fig.axes if ax.get_ylabel().startswith("largest")][0]
+    ticks = cb.get_yticks()
+    assert 0.0 in ticks and np.all(sign * ticks >= 0)
+
+
 def test_bifurcation_accepts_string_lists(tmp_path):
     sw = synthetic_sweep()
     sw["poincare_dte_m"] = [json.dumps([float(v) for v in p]) for p in sw["poincare_dte_m"]]

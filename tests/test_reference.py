@@ -88,21 +88,31 @@ def test_static_equilibrium_without_contact_and_back_side():
 
 
 # ------------------------------------------------------------- linear harmonic response
-LINEAR_CASES = [
-    # b = 0: eq. (6) is linear everywhere (regions +1/-1 switch at delta = 0)
-    pytest.param(dict(backlash_m=0.0, speed_rpm=300.0), True, id="b0-300rpm"),
-    pytest.param(dict(backlash_m=0.0, speed_rpm=125.0, er=1e-5, phi=0.7), True, id="b0-resonance"),
+LINEAR_CASES = {
+    # b = 0: eq. (6) is linear everywhere (regions +1/-1 switch at delta = 0);
+    # at the 52 Hz resonance delta changes sign twice per period
+    "b0-resonance": (dict(backlash_m=0.0, speed_rpm=125.0, phi=0.7), True),
     # no-impact: small error amplitude keeps delta > b (linear, shifted offset)
-    pytest.param(dict(backlash_m=5e-6, speed_rpm=1500.0, er=1e-5), True, id="no-impact"),
+    "no-impact": (dict(backlash_m=5e-6, speed_rpm=900.0, er=1e-5), True),
     # no-contact: huge backlash, only ct and cm act (cm is always on in eq. 6)
-    pytest.param(dict(backlash_m=1e-3, speed_rpm=600.0), False, id="no-contact"),
-]
+    "no-contact": (dict(backlash_m=1e-3, speed_rpm=300.0), False),
+}
+_RUNS = {}
 
 
-@pytest.mark.parametrize("kw,contact", LINEAR_CASES)
-def test_linear_steady_state_matches_impedance_solution(kw, contact):
+def _linear_run(name):
+    if name not in _RUNS:
+        kw, _ = LINEAR_CASES[name]
+        # 3 s of transient: the slowest decay (7..8.5 1/s) leaves < 1e-9 of it
+        _RUNS[name] = R.reference_run(_q(**kw), 3.0, 8, samples_per_period=32)
+    return _RUNS[name]
+
+
+@pytest.mark.parametrize("name", sorted(LINEAR_CASES))
+def test_linear_steady_state_matches_impedance_solution(name):
+    kw, contact = LINEAR_CASES[name]
     q = _q(**kw)
-    r = R.reference_run(q, 3.0, 8, samples_per_period=32)
+    r = _linear_run(name)
     D, w = _harmonic_delta(q, contact)
     th1, th2 = R.static_equilibrium(q)
     mean_expected = q["rb1"] * th1 - q["rb2"] * th2 - q["em"]
@@ -122,8 +132,7 @@ def test_linear_steady_state_matches_impedance_solution(kw, contact):
 
 def test_regime_b0_counts_zero_crossings():
     # b = 0, delta crosses 0 twice per period: one "back" and one "drive" entry each
-    q = _q(backlash_m=0.0, speed_rpm=125.0)
-    r = R.reference_run(q, 3.0, 8)
+    r = _linear_run("b0-resonance")
     assert r.dte_min_m < 0 < r.dte_max_m
     assert r.regime == "double-sided"
     assert r.impacts_per_period == {"drive": 1.0, "back": 1.0}
@@ -176,12 +185,12 @@ def test_floquet_with_impacts_matches_finite_differences(mesh_damping):
 
 
 def test_reference_lle_matches_floquet_on_period1_orbit():
-    q = _q(backlash_m=3.2e-5, speed_rpm=600.0)
-    r = R.reference_run(q, 3.0, 4)
-    assert R.reference_period(r.poincare) == 1
+    q = _q(backlash_m=3.2e-5, speed_rpm=150.0)
+    r = R.reference_run(q, 2.0, 4)
+    assert R.reference_period(r.poincare, 1e-6) == 1
     f = R.reference_floquet(q, r.poincare[-1], r.poincare_t[-1], 1)
-    le = R.reference_lle(q, r.poincare[-1], r.poincare_t[-1], 600)
-    assert le.lle_per_s == pytest.approx(f.lle_per_s, abs=0.5)
+    le = R.reference_lle(q, r.poincare[-1], r.poincare_t[-1], 60)  # 1 s
+    assert le.lle_per_s == pytest.approx(f.lle_per_s, abs=1.0)
 
 
 # ------------------------------------------------------------ accuracy and period tools

@@ -17,7 +17,10 @@
 #      stops exactly those pids when the script exits;
 #   4. waits until sinfo reports the node idle, then runs
 #      snakemake --workflow-profile workflow/profiles/slurm --configfile CONFIGFILE \
-#                --slurm-no-account --slurm-status-command squeue ...
+#                --slurm-no-account --slurm-status-command squeue \
+#                --slurm-init-seconds-before-status-checks 2 --max-threads $(nproc)
+#      (--max-threads: a job asking for more CPUs than the node has would
+#      never start; a local --cores N run caps threads the same way).
 # The exit status is snakemake's. Safe to run repeatedly.
 #
 # Environment:
@@ -300,6 +303,7 @@ cmd=("$SNAKEMAKE"
      --slurm-no-account
      --slurm-status-command squeue
      --slurm-init-seconds-before-status-checks 2
+     --max-threads "$CPUS"
      "$@")
 log "running in $WORKDIR: ${cmd[*]}"
 t0=$SECONDS

@@ -1,0 +1,56 @@
+"""Continuation sweeps: stroboscopic δ against a swept parameter, up and down.
+
+Each point starts from the final state of the previous point, so a sweep follows one
+attractor until it disappears; running the sweep in both directions exposes jumps and
+coexisting responses (hysteresis).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .params import GearPair
+from .solver import simulate
+from .tables import case_row
+
+SWEEP_PARAMS = ("backlash_m", "cm", "speed_rpm", "damping_scale")
+DIRECTIONS = ("up", "down", "both")
+
+
+def apply_param(pair: GearPair, name: str, value: float) -> GearPair:
+    """The pair with one swept parameter set; damping_scale scales ct1, ct2 and cm of `pair`."""
+    if name == "damping_scale":
+        return pair.replace(ct1=pair.ct1 * value, ct2=pair.ct2 * value, cm=pair.cm * value)
+    if name not in SWEEP_PARAMS:
+        raise ValueError(f"sweep parameter {name!r} is not supported: allowed {', '.join(SWEEP_PARAMS)}")
+    return pair.replace(**{name: value})
+
+
+def sweep(pair: GearPair, param: str, values, direction: str = "both", progress=None,
+          **simulate_kw) -> pd.DataFrame:
+    """Tidy table, one row per point per direction, with `poincare_dte_m` (list per row)."""
+    if direction not in DIRECTIONS:
+        raise ValueError(f"direction {direction!r}: allowed one of {', '.join(DIRECTIONS)}")
+    values = np.asarray(values, dtype=float)
+    if values.ndim != 1 or len(values) < 2 or not np.all(np.diff(values) > 0):
+        raise ValueError("sweep values must be at least 2 increasing numbers (use --from < --to)")
+    apply_param(pair, param, float(values[0]))  # validates the name and the range early
+    apply_param(pair, param, float(values[-1]))
+    rows = []
+    runs = {"up": values, "down": values[::-1]}
+    for name in (("up", "down") if direction == "both" else (direction,)):
+        state = None
+        for i, value in enumerate(runs[name]):
+            p = apply_param(pair, param, float(value))
+            res = simulate(p, x0=state, **simulate_kw)
+            if res.status != "failed":
+                state = res.final_state
+            poincare = res.poincare
+            strobe = (poincare[:, 0] * p.rb1 - poincare[:, 1] * p.rb2 - p.em - p.er * np.sin(p.phi))
+            row = case_row(p, res, sweep=param, value=float(value), direction=name, point=i)
+            row["damping_scale"] = float(value) if param == "damping_scale" else 1.0
+            row["poincare_dte_m"] = strobe.tolist()
+            rows.append(row)
+            if progress:
+                progress(len(rows), len(values) * (2 if direction == "both" else 1))
+    return pd.DataFrame(rows)
