@@ -75,7 +75,7 @@ def cmd_sweep(args) -> int:
 def cmd_stage(args) -> int:
     from . import study
 
-    study.run_stage(args.stage, args.config, args.out, args.chunk)
+    study.run_stage(args.stage, args.config, args.out, chunk=args.chunk, name=args.name, inputs=args.inputs)
     return 0
 
 
@@ -111,7 +111,9 @@ def main(argv=None) -> int:
     p.add_argument("stage")
     p.add_argument("--config", required=True)
     p.add_argument("--out", required=True, nargs="+")
-    p.add_argument("--chunk", type=int, default=None)
+    p.add_argument("--chunk", type=int, default=None, help="chunk index (grid, speed)")
+    p.add_argument("--name", default=None, help="figure case or bifurcation parameter")
+    p.add_argument("--inputs", nargs="*", default=None, help="upstream files (tables, figures)")
     p.set_defaults(func=cmd_stage)
 
     args = parser.parse_args(argv)

@@ -32,20 +32,20 @@ def _region(delta, b):
     return FREE
 
 
+# Modal form: x(s) = x_p + Σ_m w_m Re(V[:, j_m] e^{λ_j s} z_j) over one representative j_m of
+# each real eigenvalue (w = 1) or conjugate pair (w = 2): half the complex exponentials.
+
 @njit(cache=True, inline="always")
-def _modal_coeffs(tab, r, x, phase):
-    """z = V⁻¹ (x − x_p(phase)) for region r."""
-    xp = np.empty(4)
+def _modal_coeffs(tab, r, x, phase, z):
+    """z_j ← (V⁻¹ (x − x_p(phase)))_j for the representative modes of region r."""
     c, s = math.cos(phase), math.sin(phase)
-    for i in range(4):
-        xp[i] = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * s
-    z = np.zeros(4, dtype=np.complex128)
-    for i in range(4):
-        acc = 0j
-        for j in range(4):
-            acc += tab.Vinv[r, i, j] * (x[j] - xp[j])
-        z[i] = acc
-    return z
+    y0 = x[0] - (tab.xc[r, 0] + tab.xh_re[r, 0] * c - tab.xh_im[r, 0] * s)
+    y1 = x[1] - (tab.xc[r, 1] + tab.xh_re[r, 1] * c - tab.xh_im[r, 1] * s)
+    y2 = x[2] - (tab.xc[r, 2] + tab.xh_re[r, 2] * c - tab.xh_im[r, 2] * s)
+    y3 = x[3] - (tab.xc[r, 3] + tab.xh_re[r, 3] * c - tab.xh_im[r, 3] * s)
+    for m in range(tab.n_modes[r]):
+        j = tab.mode[r, m]
+        z[m] = tab.Vinv[r, j, 0] * y0 + tab.Vinv[r, j, 1] * y1 + tab.Vinv[r, j, 2] * y2 + tab.Vinv[r, j, 3] * y3
 
 
 @njit(cache=True, inline="always")
@@ -55,46 +55,44 @@ def _delta_at(tab, r, z, phase0, s):
     c, sn = math.cos(ph), math.sin(ph)
     d = tab.dc[r] + tab.dh_re[r] * c - tab.dh_im[r] * sn - tab.em - tab.er * math.sin(ph + tab.phi)
     v = tab.vh_re[r] * c - tab.vh_im[r] * sn - tab.er * tab.omega * math.cos(ph + tab.phi)
-    for j in range(4):
-        ez = np.exp(tab.lam[r, j] * s) * z[j]
-        d += (tab.cdV[r, j] * ez).real
-        v += (tab.cvV[r, j] * ez).real
+    for m in range(tab.n_modes[r]):
+        j = tab.mode[r, m]
+        ez = np.exp(tab.lam[r, j] * s) * z[m]
+        d += tab.weight[r, m] * (tab.cdV[r, j] * ez).real
+        v += tab.weight[r, m] * (tab.cvV[r, j] * ez).real
     return d, v
 
 
 @njit(cache=True, inline="always")
-def _state_at(tab, r, z, phase0, s, out):
+def _propagate(tab, r, z, phase0, s, out, E, tangent):
+    """out ← x(s) in region r; with tangent also E ← exp(A_r s) (same exponentials)."""
     ph = phase0 + tab.omega * s
     c, sn = math.cos(ph), math.sin(ph)
-    ez = np.empty(4, dtype=np.complex128)
-    for j in range(4):
-        ez[j] = np.exp(tab.lam[r, j] * s) * z[j]
     for i in range(4):
-        acc = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
-        for j in range(4):
-            acc += (tab.V[r, i, j] * ez[j]).real
-        out[i] = acc
-
-
-@njit(cache=True, inline="always")
-def _expm_at(tab, r, s, out):
-    e = np.empty(4, dtype=np.complex128)
-    for j in range(4):
-        e[j] = np.exp(tab.lam[r, j] * s)
-    for i in range(4):
-        for k in range(4):
-            acc = 0j
-            for j in range(4):
-                acc += tab.V[r, i, j] * e[j] * tab.Vinv[r, j, k]
-            out[i, k] = acc.real
+        out[i] = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
+    if tangent:
+        E[:, :] = 0.0
+    for m in range(tab.n_modes[r]):
+        j = tab.mode[r, m]
+        w = tab.weight[r, m]
+        e = np.exp(tab.lam[r, j] * s)
+        ez = e * z[m]
+        for i in range(4):
+            out[i] += w * (tab.V[r, i, j] * ez).real
+        if tangent:
+            for i in range(4):
+                vi = w * tab.V[r, i, j] * e
+                for k in range(4):
+                    E[i, k] += (vi * tab.Vinv[r, j, k]).real
 
 
 @njit(cache=True)
-def _root(tab, r, z, phase0, thr, a, fa, c, fc):
-    """Root of δ(s) − thr in [a, c] (sign change given): Newton on the exact δ, δ̇,
-    falling back to bisection whenever a step leaves the bracket."""
+def _root(tab, r, z, phase0, thr, a, fa, c, fc, s):
+    """Root of δ(s) − thr in [a, c] (sign change given) from the first guess s: Newton on
+    the exact δ, δ̇, falling back to bisection whenever a step leaves the bracket."""
     ftol = 1e-14 * (tab.er + tab.b + abs(tab.em))
-    s = (a * fc - c * fa) / (fc - fa)
+    if not (a < s < c):
+        s = (a * fc - c * fa) / (fc - fa)
     for _ in range(60):
         fs, vs = _delta_at(tab, r, z, phase0, s)
         fs -= thr
@@ -123,6 +121,33 @@ def _hermite_min(g0, gv0, g1, gv1):
             if gu < worst:
                 worst, worst_u = gu, u
     return worst, worst_u
+
+
+@njit(cache=True, inline="always")
+def _hermite(u, g0, gv0, g1, gv1):
+    return ((2 * u**3 - 3 * u**2 + 1) * g0 + (u**3 - 2 * u**2 + u) * gv0
+            + (-2 * u**3 + 3 * u**2) * g1 + (u**3 - u**2) * gv1)
+
+
+@njit(cache=True, inline="always")
+def _hermite_root(g0, gv0, g1, gv1):
+    """First root in (0, 1] of the cubic Hermite interpolant of g (g0 > 0 > g1), by a
+    16-point scan and bisection: (guess, upper end of its sign-change cell).  Within
+    O(h⁴) of the exact first crossing, so Newton on the exact δ needs one or two steps."""
+    lo, hi = 0.0, 1.0
+    for m in range(1, 17):
+        u = m / 16.0
+        if _hermite(u, g0, gv0, g1, gv1) < 0.0:
+            lo, hi = (m - 1) / 16.0, u
+            break
+    top = hi
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        if _hermite(mid, g0, gv0, g1, gv1) < 0.0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi), top
 
 
 @njit(cache=True, inline="always")
@@ -170,15 +195,22 @@ def _first_crossing(tab, r, z, phase0, length, d0, v0):
         g1 = sign * (d1 - thr)
         s_hit = -1.0
         if g1 < 0.0:
-            s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, length, d1 - thr)
+            u, top = _hermite_root(g0, sign * v0 * length, g1, sign * v1 * length)
+            s_top, f_top = length, d1 - thr
+            if top < 1.0:
+                f_cell = _delta_at(tab, r, z, phase0, top * length)[0] - thr
+                if sign * f_cell < 0.0:
+                    s_top, f_top = top * length, f_cell
+            s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, s_top, f_top, u * length)
         else:
             # grazing: does the Hermite cubic through (d0, v0), (d1, v1) dip near the threshold?
             worst, worst_u = _hermite_min(g0, sign * v0 * length, g1, sign * v1 * length)
+            # (a dip to the wrong side inside the step: its bottom brackets the first root)
             if worst < 0.05 * length * (abs(v0) + abs(v1)) and 0.0 < worst_u < 1.0:
                 sm = worst_u * length
                 dm = _delta_at(tab, r, z, phase0, sm)[0]
                 if sign * (dm - thr) < 0.0:
-                    s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, sm, dm - thr)
+                    s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, sm, dm - thr, 0.5 * sm)
         if s_hit >= 0.0 and (best_s < 0.0 or s_hit < best_s):
             best_s, best_r = s_hit, nr
     return best_s, best_r
@@ -234,7 +266,7 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
     x (4,), Y (4,4), log_r (4,) are updated in place; qr_every = 0 propagates Y without
     re-orthonormalisation (monodromy).  Every mesh-period end stores the state in
     poincare[j] and log_r in cum_log[j].  With record, samples[i] holds the state
-    after step i.  stats accumulates [drive onsets, back onsets, δmin, δmax, Σδ²,
+    at the start of step i (t = (n0 + i)·h).  stats accumulates [drive onsets, back onsets, δmin, δmax, Σδ²,
     ΣF², Fmax, visited BACK, visited FREE, visited DRIVE].
     Returns (region, status): status 0 ok, 1 non-finite/blow-up, 2 too many crossings.
     """
@@ -247,6 +279,7 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
     x_start = np.empty(4)
     E = np.empty((4, 4))
     Ytmp = np.empty((4, 4))
+    z = np.empty(4, dtype=np.complex128)
     jp = 0
     for i in range(nsteps):
         n = n0 + i
@@ -279,17 +312,15 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
             crossings = 0
             while True:
                 ph = phase0 + tab.omega * s
-                z = _modal_coeffs(tab, r, xs, ph)
+                _modal_coeffs(tab, r, xs, ph, z)
                 sc, nr = _first_crossing(tab, r, z, ph, h - s, dd, vv)
                 if sc < 0.0:
-                    _state_at(tab, r, z, ph, h - s, xs)
+                    _propagate(tab, r, z, ph, h - s, xs, E, tangent)
                     if tangent:
-                        _expm_at(tab, r, h - s, E)
                         _matmul_into(E, Y, Ytmp)
                     break
-                _state_at(tab, r, z, ph, sc, xs)
+                _propagate(tab, r, z, ph, sc, xs, E, tangent)
                 if tangent:
-                    _expm_at(tab, r, sc, E)
                     _matmul_into(E, Y, Ytmp)
                 s += sc
                 ph = phase0 + tab.omega * s
@@ -316,7 +347,7 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
             return region, 1
         if record:
             for a in range(4):
-                samples[i, a] = x[a]
+                samples[i, a] = x_start[a]
             stats[4 + region] = 1.0
             if d1 < stats[2]:
                 stats[2] = d1
@@ -325,7 +356,7 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
             # exact interior extremum: δ̇ changes sign within a single-region step
             if v0 * v1 < 0.0 and not suspect:
                 ph = phase0
-                z = _modal_coeffs(tab, region, x_start, ph)
+                _modal_coeffs(tab, region, x_start, ph, z)
                 sa, sb_, fa, fb = 0.0, h, v0, v1
                 for _ in range(60):
                     sm = 0.5 * (sa + sb_)

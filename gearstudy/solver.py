@@ -27,7 +27,23 @@ REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
 Tables = namedtuple("Tables", [
     "N", "h", "omega", "em", "er", "phi", "b", "rb1", "rb2", "km", "cm", "contact_damping",
     "A", "g", "gh_re", "gh_im", "Phi", "lam", "V", "Vinv", "xc", "xh_re", "xh_im", "xp",
-    "e", "edot", "dc", "dh_re", "dh_im", "vh_re", "vh_im", "cdV", "cvV"])
+    "e", "edot", "dc", "dh_re", "dh_im", "vh_re", "vh_im", "cdV", "cvV", "n_modes", "mode", "weight"])
+
+
+def _modes(lam: np.ndarray):
+    """Representative eigenvalue indices (real: weight 1; conjugate pair: the +imag one, weight 2)."""
+    idx, w = [], []
+    for j, value in enumerate(lam):
+        if abs(value.imag) <= 1e-12 * abs(value):
+            idx.append(j)
+            w.append(1.0)
+        elif value.imag > 0:
+            partner = int(np.argmin(np.abs(lam - value.conjugate())))
+            if partner == j or abs(lam[partner] - value.conjugate()) > 1e-9 * abs(value):
+                raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
+            idx.append(j)
+            w.append(2.0)
+    return idx + [0] * (4 - len(idx)), w + [0.0] * (4 - len(w)), len(idx)
 
 
 def samples_per_period_for(pair: GearPair, requested: int) -> int:
@@ -47,16 +63,21 @@ def build_tables(pair: GearPair, samples_per_period: int) -> Tables:
     cd = model.contact_vector(pair)
     cv = np.roll(cd, 2)
     phases = 2 * np.pi * np.arange(N + 1) / N
-    parts = {k: [] for k in ("A", "g", "gh", "Phi", "lam", "V", "Vinv", "xc", "xh", "xp")}
+    parts = {k: [] for k in ("A", "g", "gh", "Phi", "lam", "V", "Vinv", "xc", "xh", "xp", "mode", "weight", "n")}
     for r in model.REGIONS:
         A, g, gh = model.region_system(pair, r)
         xc, xh = model.particular_solution(A, g, gh, w)
         lam, V = np.linalg.eig(A)
+        lam = np.where(np.abs(lam.imag) <= 1e-12 * np.abs(lam), lam.real, lam)
         parts["A"].append(A)
         parts["g"].append(g)
         parts["gh"].append(gh)
         parts["Phi"].append(scipy.linalg.expm(A * h))
         parts["lam"].append(lam.astype(complex))
+        mode, weight, count = _modes(lam.astype(complex))
+        parts["mode"].append(mode)
+        parts["weight"].append(weight)
+        parts["n"].append(count)
         parts["V"].append(V.astype(complex))
         parts["Vinv"].append(np.linalg.inv(V).astype(complex))
         parts["xc"].append(xc)
@@ -75,7 +96,8 @@ def build_tables(pair: GearPair, samples_per_period: int) -> Tables:
         dc=P["xc"] @ cd, dh_re=(P["xh"] @ cd).real.copy(), dh_im=(P["xh"] @ cd).imag.copy(),
         vh_re=(P["xh"] @ cv).real.copy(), vh_im=(P["xh"] @ cv).imag.copy(),
         cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, P["V"])),
-        cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, P["V"])))
+        cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, P["V"])),
+        n_modes=P["n"].astype(np.int64), mode=P["mode"].astype(np.int64), weight=P["weight"].astype(float))
 
 
 @dataclasses.dataclass
@@ -110,6 +132,7 @@ class CaseResult:
     dte_rate_m_s: np.ndarray
     poincare: np.ndarray
     final_state: np.ndarray
+    convergence_m: np.ndarray  # transient: max |P_j − P_{j−k}| per mesh period (metres)
 
     def summary(self) -> dict:
         """JSON-ready scalars (the `gearstudy case --json` object)."""
@@ -160,13 +183,16 @@ def classify_regime(visited: np.ndarray) -> str:
 def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8,
              max_transient_s: float = 30.0, window_periods: int = 64,
              lyapunov_window_s: float = 1.0, lyapunov_max_s: float = 32.0,
-             lyapunov_rtol: float = 0.005, x0: np.ndarray | None = None) -> CaseResult:
+             lyapunov_rtol: float = 0.005, lyapunov: bool = True,
+             x0: np.ndarray | None = None) -> CaseResult:
     """Steady-state response of one gear pair (see module docstring).
 
     rtol: Poincaré points must repeat to rtol·max(e_r, b) (state in metres on the line of action);
     window_periods: length of the recorded steady window (rounded up to whole orbit periods);
     lyapunov_window_s: first averaging window of the Lyapunov spectrum, doubled until the
         two halves agree to lyapunov_rtol·|LLE| or the window reaches lyapunov_max_s;
+    lyapunov: False skips the tangent dynamics (no exponents, no Floquet multipliers, and a
+        response that does not settle is then reported as not converged);
     x0: start state at t = 0 (continuation), default the static equilibrium.
     """
     for name, value, lo in (("samples_per_period", samples_per_period, 4), ("rtol", rtol, 0.0),
@@ -184,7 +210,7 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
         raise ValueError("x0 must be 4 finite numbers [θ1, θ2, θ̇1, θ̇2]")
     cd = model.contact_vector(pair)
     region = model.region_of(cd @ x - pair.em - pair.er * math.sin(pair.phi), pair.backlash_m)
-    Y = np.eye(4)
+    Y = np.eye(4) if lyapunov else np.zeros((0, 0))
     log_r = np.zeros(4)
     rates = np.concatenate([np.abs(np.linalg.eigvals(tab.A[r]).real) for r in range(3)])
     # re-orthonormalise before the fastest contraction (~e^-4) can swamp the slow directions
@@ -220,6 +246,9 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
         if period:
             break
     transient_s = n * tab.h
+    history = np.concatenate(points) * scale
+    k = period or 1
+    convergence = np.max(np.abs(history[k:] - history[:-k]), axis=1) if len(history) > k else np.zeros(0)
     W = int(math.ceil(window_periods / (period or 1)) * (period or 1))
     stats[:] = [0, 0, np.inf, -np.inf, 0, 0, 0]
     region, code, P, L, S = advance(n, region, W, True)
@@ -230,7 +259,9 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
     # Lyapunov averaging continues from the window on, without recording samples
     logs = [L]
     target = int(math.ceil(lyapunov_window_s / T))
-    while True:
+    exponents, errors = np.full(4, np.nan), np.full(4, np.nan)
+    lle, lle_err = math.nan, math.nan
+    while lyapunov:
         done = sum(len(v) for v in logs)
         if done < target:
             region, code, _, L_more, _ = advance(n, region, target - done, False)
@@ -247,12 +278,13 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
         target = 2 * len(cum)
     floquet = None
     if period:
-        M = np.eye(4)
-        run(tab, x_window.copy(), n_window, region_window, period * N, M, np.zeros(4), 0, False, no_samples,
-            np.zeros((period, 4)), np.zeros((period, 4)), np.zeros(7))
-        mu = np.linalg.eigvals(M)
-        floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
         motion, status, message = f"period-{period}", "ok", ""
+        if lyapunov:
+            M = np.eye(4)
+            run(tab, x_window.copy(), n_window, region_window, period * N, M, np.zeros(4), 0, False,
+                no_samples, np.zeros((period, 4)), np.zeros((period, 4)), np.zeros(7))
+            mu = np.linalg.eigvals(M)
+            floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
     elif lle > 2 * lle_err:
         motion, status, message = "chaotic", "ok", ""
     elif abs(lle) <= max(2 * lle_err, 1e-3 * abs(pair.trace_per_s())):
@@ -261,9 +293,9 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
         motion, status = "unclassified", "not converged"
         message = (f"Poincaré points did not repeat (period <= {MAX_PERIOD}) to rtol={rtol:g} within "
                    f"{max_transient_s:g} s and LLE {lle:.3g} ± {lle_err:.3g} 1/s is neither > 0 nor ≈ 0")
-    t = (n_window + np.arange(1, W * N + 1)) * tab.h
-    dte = S[:, 0] * pair.rb1 - S[:, 1] * pair.rb2 - np.tile(tab.e[1:], W)
-    rate = S[:, 2] * pair.rb1 - S[:, 3] * pair.rb2 - np.tile(tab.edot[1:], W)
+    t = (n_window + np.arange(W * N)) * tab.h
+    dte = S[:, 0] * pair.rb1 - S[:, 1] * pair.rb2 - np.tile(tab.e[:-1], W)
+    rate = S[:, 2] * pair.rb1 - S[:, 3] * pair.rb2 - np.tile(tab.edot[:-1], W)
     spring = pair.km * model.dead_zone(dte, pair.backlash_m)
     damping = pair.cm if pair.mesh_damping == "always" else pair.cm * (np.abs(dte) > pair.backlash_m)
     force = spring + damping * rate
@@ -279,7 +311,7 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
         floquet_multipliers=floquet, message=message,
         t_s=t, theta1_rad=S[:, 0].copy(), theta2_rad=S[:, 1].copy(),
         dtheta1_rad_s=S[:, 2].copy(), dtheta2_rad_s=S[:, 3].copy(), dte_m=dte, dte_rate_m_s=rate,
-        poincare=P, final_state=x.copy())
+        poincare=P, final_state=x.copy(), convergence_m=convergence)
 
 
 def _code_message(code: int) -> str:
@@ -298,4 +330,4 @@ def _failed_result(pair: GearPair, N: int, transient_s: float, message: str) -> 
         lle_per_s=math.nan, lle_error_per_s=math.nan, lyapunov_spectrum_per_s=np.full(4, math.nan),
         floquet_multipliers=None, message=message, t_s=empty, theta1_rad=empty, theta2_rad=empty,
         dtheta1_rad_s=empty, dtheta2_rad_s=empty, dte_m=empty, dte_rate_m_s=empty,
-        poincare=np.zeros((0, 4)), final_state=np.full(4, math.nan))
+        poincare=np.zeros((0, 4)), final_state=np.full(4, math.nan), convergence_m=np.zeros(0))

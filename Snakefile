@@ -1,0 +1,28 @@
+# gearstudy: nonlinear dynamics of a backlash spur-gear pair (eq. (6)), Figs. 2-4 and parameter studies.
+# Run: snakemake --cores 2   (report: report/output/report.html and .pdf)
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+localrules:
+    all,
+    tables,
+    claims,
+
+
+rule all:
+    input:
+        REPORT_HTML,
+        REPORT_PDF,
+    default_target: True

@@ -1,0 +1,118 @@
+"""The paper's claims, each tested against the computed tables (never assumed)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+TREND = 0.8  # |Spearman ρ| above which a trend along backlash counts as monotone
+
+
+def _um(x: float) -> str:
+    return f"{x * 1e6:.3g} µm"
+
+
+def _trend(df: pd.DataFrame, by: str, x: str, y: str) -> pd.Series:
+    """Spearman ρ of y against x within each level of `by` (ok cases only)."""
+    ok = df[(df["status"] == "ok") & np.isfinite(df[y])]
+    return ok.groupby(by)[y].apply(lambda s: s.corr(ok.loc[s.index, x], method="spearman")).dropna()
+
+
+def _verdict(share: float) -> str:
+    return "yes" if share >= 0.999 else ("no" if share <= 0.001 else "partly")
+
+
+def _speed_ranges(speeds: np.ndarray) -> str:
+    if len(speeds) == 0:
+        return "no speed"
+    speeds = np.sort(speeds)
+    return f"{len(speeds)} of the sampled speeds, {speeds[0]:.4g}–{speeds[-1]:.4g} rpm"
+
+
+def evaluate(config: dict, results: Path) -> list[dict]:
+    cases = pd.read_parquet(results / "cases.parquet")
+    speed = pd.read_parquet(results / "speed.parquet")
+    figs = pd.read_parquet(results / "figure_cases.parquet")
+    damping = config["grid"]["damping_axis"]
+    n_rpm = config["speed_rpm"]
+    at = f"at {n_rpm:g} rpm (assumed speed)"
+    claims = []
+
+    # 1. three different states for the three figure backlashes
+    regimes = [f"{r.figure} (b = {_um(r.backlash_m)}): {r.regime}" for r in figs.itertuples()]
+    distinct = figs["regime"].nunique() == len(figs)
+    per_speed = speed[speed["status"] == "ok"].groupby("speed_rpm")["regime"].nunique()
+    all_three = per_speed[per_speed == len(figs)].index.to_numpy()
+    claims.append(dict(
+        claim="Three backlash values give three different states",
+        paper_says="Figs. 2–4 show no-impact, single-sided and double-sided impact for b = 20, 32, 88 µm",
+        finding=f"{'; '.join(regimes)} {at}. Three distinct regimes occur at {_speed_ranges(all_three)}.",
+        holds="yes" if distinct else ("partly" if len(all_three) else "no"),
+        conditions=f"{at}; speed sweep {speed['speed_rpm'].min():.4g}–{speed['speed_rpm'].max():.4g} rpm"))
+
+    # 2./3. amplitude vs backlash: the paper says both "increases" and "decreases"
+    rho = _trend(cases, damping, "backlash_m", "dte_amp_m")
+    up, down = float(np.mean(rho > TREND)) if len(rho) else 0.0, float(np.mean(rho < -TREND)) if len(rho) else 0.0
+    claims.append(dict(
+        claim="Response amplitude increases with backlash",
+        paper_says="Abstract and conclusion: amplitude increases and vibration is enhanced as backlash grows",
+        finding=(f"DTE amplitude rises monotonically with backlash (Spearman ρ > {TREND}) for {np.sum(rho > TREND)} "
+                 f"of {len(rho)} damping levels; median ρ = {np.median(rho):.2f}" if len(rho) else "no ok cases"),
+        holds=_verdict(up), conditions=f"{at}; {damping} from {cases[damping].min():g} to {cases[damping].max():g}"))
+    claims.append(dict(
+        claim="Response amplitude decreases with backlash",
+        paper_says=("Body text: 'When backlash increases gradually, the response amplitude is decreased "
+                    "obviously' — this contradicts the abstract and the conclusion"),
+        finding=f"amplitude falls monotonically (ρ < −{TREND}) for {np.sum(rho < -TREND)} of {len(rho)} damping levels",
+        holds=_verdict(down), conditions=at))
+
+    # 4. larger backlash -> less nonlinear response (harmonic content of δ)
+    rho_h = _trend(cases, damping, "backlash_m", "harmonic_ratio")
+    less = float(np.mean(rho_h < -TREND)) if len(rho_h) else 0.0
+    claims.append(dict(
+        claim="Larger backlash makes the response less nonlinear; smaller backlash more",
+        paper_says="'the backlash increases, the nonlinear system response becomes less'",
+        finding=(f"harmonic ratio √ΣA²(2–6×)/A(1×) of δ falls with backlash (ρ < −{TREND}) for {np.sum(rho_h < -TREND)} "
+                 f"of {len(rho_h)} damping levels (median ρ = {np.median(rho_h):.2f}); at large backlash the teeth "
+                 "separate for good (no-contact) and the response is linear again" if len(rho_h) else "no ok cases"),
+        holds=_verdict(less), conditions=at))
+
+    # 5. smaller backlash controls the (nonlinear) vibration
+    rho_f = _trend(cases, damping, "backlash_m", "force_max_N")
+    claims.append(dict(
+        claim="Decreasing the backlash controls the nonlinear vibration",
+        paper_says="Conclusion: 'the decrease of the backlash could effectively control the nonlinear vibration'",
+        finding=(f"peak dynamic mesh force grows with backlash (ρ > {TREND}) for {np.sum(rho_f > TREND)} of "
+                 f"{len(rho_f)} damping levels, falls for {np.sum(rho_f < -TREND)}; impacts per period at the "
+                 f"smallest/largest backlash: {_impacts(cases, 'min')} / {_impacts(cases, 'max')}"),
+        holds=_verdict(float(np.mean(rho_f > TREND)) if len(rho_f) else 0.0), conditions=at))
+
+    # 6. influence of damping (the paper names it but shows no result)
+    rho_d = _trend(cases, "backlash_m", damping, "dte_amp_m")
+    changes = cases[cases["status"] == "ok"].groupby("backlash_m")["regime"].nunique()
+    claims.append(dict(
+        claim="Damping influences the response (quantified)",
+        paper_says="Abstract: 'the influences of backlash and damping coefficient are given quantitatively' (no damping result is shown)",
+        finding=(f"DTE amplitude falls with {damping} (ρ < −{TREND}) at {np.sum(rho_d < -TREND)} of {len(rho_d)} backlash "
+                 f"values and rises at {np.sum(rho_d > TREND)}; the regime changes with {damping} at "
+                 f"{int(np.sum(changes > 1))} of {len(changes)} backlash values"),
+        holds="n/a", conditions=at))
+
+    # 7. impacts mean unstable motion (the paper's reading of its ref. [16])
+    impact = cases[(cases["status"] == "ok") & cases["regime"].isin(["single-sided", "double-sided"])]
+    stable = impact[impact["lle_per_s"] + impact["lle_error_per_s"] < 0]
+    claims.append(dict(
+        claim="Impacting responses are unstable",
+        paper_says="'when the system exits the impacts ... the system presents an unstable motion state'",
+        finding=(f"{len(stable)} of {len(impact)} impacting grid cases have a negative largest Lyapunov exponent "
+                 "(asymptotically stable periodic motion)"),
+        holds=_verdict(1.0 - len(stable) / len(impact)) if len(impact) else "n/a", conditions=at))
+    return claims
+
+
+def _impacts(cases: pd.DataFrame, which: str) -> str:
+    ok = cases[cases["status"] == "ok"]
+    b = ok["backlash_m"].min() if which == "min" else ok["backlash_m"].max()
+    sel = ok[ok["backlash_m"] == b]
+    return f"{(sel['impacts_drive'] + sel['impacts_back']).mean():.2g} (b = {_um(b)})"

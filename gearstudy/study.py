@@ -1,0 +1,267 @@
+"""Workflow stages: config → cases → tables → figures → claims → report.
+
+Each stage reads the (already schema-validated) config and upstream files and writes
+its outputs atomically; Snakemake rules call them through `gearstudy stage NAME`.
+Nothing downstream re-simulates what an upstream stage computed.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from . import plots, spectra
+from .bifurcation import apply_param, sweep
+from .params import GearPair
+from .solver import simulate
+from .tables import CASE_COLUMNS, case_row, write_table, write_text
+
+
+def load_config(source) -> dict:
+    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule)."""
+    text = str(source)
+    if text.lstrip().startswith("{"):
+        return json.loads(text)
+    with open(text, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def check_config(config: dict) -> None:
+    """Physical checks the schema cannot express; raises ValueError naming the key."""
+    base_pair(config)
+    for f in config["figures"]:
+        base_pair(config).replace(backlash_m=f["backlash_m"])
+    for key in ("grid.backlash_m", "grid.damping", "speed"):
+        section, _, sub = key.partition(".")
+        spec = config[section][sub] if sub else config[section]
+        if spec["from"] >= spec["to"]:
+            raise ValueError(f"{key}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
+    for name, spec in config["bifurcation"].items():
+        if spec["from"] >= spec["to"]:
+            raise ValueError(f"bifurcation.{name}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
+        if name == "speed_rpm" and spec["from"] <= 0:
+            raise ValueError(f"bifurcation.speed_rpm.from = {spec['from']}: allowed > 0 rpm")
+    names = [f["name"] for f in config["figures"]]
+    if len(set(names)) != len(names):
+        raise ValueError(f"figures: names must be unique, got {names}")
+
+
+def figure_names(config: dict) -> list[str]:
+    """Base names of every figure the figures stage writes (the rule's declared outputs)."""
+    fixed = ["regime_map", "lle_map", "motion_map", "amplitude_vs_backlash", "speed_regimes", "convergence"]
+    return ([f["name"] for f in config["figures"]] + fixed
+            + [f"bifurcation_{name}" for name in config["bifurcation"]])
+
+
+def base_pair(config: dict) -> GearPair:
+    values = dict(config.get("params") or {})
+    values["speed_rpm"] = config["speed_rpm"]
+    values["mesh_damping"] = config.get("mesh_damping", "always")
+    return GearPair().replace(**values)
+
+
+def solver_options(config: dict) -> dict:
+    return dict(config.get("solver") or {})
+
+
+def axis(spec: dict) -> np.ndarray:
+    """A grid axis: {from, to, points} linear, or {values: [...]}."""
+    if "values" in spec:
+        return np.array(spec["values"], dtype=float)
+    return np.linspace(spec["from"], spec["to"], spec["points"])
+
+
+def _progress(label):
+    def report(done, total):
+        if done == total or done % max(1, total // 20) == 0:
+            print(f"{label}: {done}/{total} cases done", file=sys.stderr, flush=True)
+    return report
+
+
+def harmonic_ratio(res, pair: GearPair) -> float:
+    """√(Σ A_k², k = 2..6) / A_1 of the δ spectrum: how far from a sinusoid the response is."""
+    if res.status != "ok" or len(res.dte_m) < 8:
+        return math.nan
+    spec = spectra.amplitude_spectrum(res.dte_m, res.t_s[1] - res.t_s[0], pair.mesh_hz)
+    amps = spectra.harmonic_amplitudes(spec, orders=(1, 2, 3, 4, 5, 6))["amp_m"].to_numpy()
+    return float(np.sqrt(np.sum(amps[1:] ** 2)) / amps[0]) if amps[0] > 0 else math.nan
+
+
+def _row(pair, res, **labels):
+    row = case_row(pair, res, **labels)
+    row["harmonic_ratio"] = harmonic_ratio(res, pair)
+    return row
+
+
+# ---------------------------------------------------------------- simulation stages
+
+def grid_chunks(config) -> int:
+    g = config["grid"]
+    return math.ceil(len(axis(g["damping"])) / g["chunk_rows"])
+
+
+def stage_grid(config, out, chunk):
+    """Backlash × damping cases for damping rows [chunk·rows, (chunk+1)·rows)."""
+    g = config["grid"]
+    pair0 = base_pair(config)
+    damping = axis(g["damping"])[chunk * g["chunk_rows"]:(chunk + 1) * g["chunk_rows"]]
+    backlash = axis(g["backlash_m"])
+    report = _progress(f"grid chunk {chunk}")
+    rows, total = [], len(damping) * len(backlash)
+    for j, d in enumerate(damping):
+        for i, b in enumerate(backlash):
+            pair = apply_param(pair0, g["damping_axis"], float(d)).replace(backlash_m=float(b))
+            res = simulate(pair, **solver_options(config))
+            row = _row(pair, res, case_id=f"grid-b{i:03d}-d{chunk * g['chunk_rows'] + j:03d}")
+            row["damping_scale"] = float(d) if g["damping_axis"] == "damping_scale" else 1.0
+            rows.append(row)
+            report(len(rows), total)
+    write_table(_ordered(pd.DataFrame(rows)), out[0])
+
+
+def speed_chunks(config) -> int:
+    return math.ceil(len(axis(config["speed"])) / config["speed"]["chunk"])
+
+
+def stage_speed(config, out, chunk):
+    """Independent cases (each from static equilibrium) over the speed grid, per figure backlash."""
+    s = config["speed"]
+    speeds = axis(s)[chunk * s["chunk"]:(chunk + 1) * s["chunk"]]
+    pair0 = base_pair(config)
+    report = _progress(f"speed chunk {chunk}")
+    rows, total = [], len(speeds) * len(config["figures"])
+    for fig in config["figures"]:
+        for i, n in enumerate(speeds):
+            pair = pair0.replace(backlash_m=fig["backlash_m"], speed_rpm=float(n))
+            res = simulate(pair, **solver_options(config))
+            rows.append(_row(pair, res, case_id=f"speed-{fig['name']}-{chunk * s['chunk'] + i:04d}"))
+            report(len(rows), total)
+    write_table(_ordered(pd.DataFrame(rows)), out[0])
+
+
+def stage_bifurcation(config, out, name):
+    spec = config["bifurcation"][name]
+    pair = base_pair(config)
+    if "backlash_m" in spec and name != "backlash_m":
+        pair = pair.replace(backlash_m=spec["backlash_m"])
+    values = axis(spec)
+    df = sweep(pair, name, values, spec.get("direction", "both"),
+               progress=_progress(f"bifurcation {name}"), **solver_options(config))
+    df["case_id"] = [f"bif-{name}-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
+    write_table(df, out[0])
+
+
+def stage_figure_case(config, out, name):
+    """One figure case: time series, spectrum, Poincaré points, convergence, verification row."""
+    from .lyapunov import floquet_exponents, nolds_lle
+    from .reference import crosscheck
+
+    fig = next(f for f in config["figures"] if f["name"] == name)
+    pair = base_pair(config).replace(backlash_m=fig["backlash_m"])
+    opts = solver_options(config)
+    res = simulate(pair, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256)})
+    dt = res.t_s[1] - res.t_s[0]
+    ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s})
+    spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz)
+    strobe = res.poincare[:, 0] * pair.rb1 - res.poincare[:, 1] * pair.rb2 - pair.em - pair.er * np.sin(pair.phi)
+    strobe_rate = res.poincare[:, 2] * pair.rb1 - res.poincare[:, 3] * pair.rb2 - pair.er * pair.omega_rad_s * np.cos(pair.phi)
+    conv = pd.DataFrame({"t_s": pair.mesh_period_s * np.arange(1, len(res.convergence_m) + 1),
+                         "residual_m": res.convergence_m})
+    row = _row(pair, res, case_id=name, figure=fig.get("label", name))
+    nolds_rate, nolds_n = nolds_lle(res.dte_m, dt, max_samples=config["nolds"]["max_samples"])
+    floquet = (floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
+               if res.floquet_multipliers is not None else math.nan)
+    xerr = crosscheck(pair, res, periods=config["verification"]["crosscheck_periods"])
+    row.update(nolds_lle_per_s=nolds_rate, nolds_samples=nolds_n, floquet_lle_per_s=floquet,
+               lyapunov_sum_per_s=float(res.lyapunov_spectrum_per_s.sum()), trace_per_s=pair.trace_per_s(),
+               xcheck_dte_error=xerr, samples_per_period=res.samples_per_period,
+               lyapunov_spectrum_per_s=[float(v) for v in res.lyapunov_spectrum_per_s])
+    ts_out, spec_out, poincare_out, conv_out, row_out = out
+    write_table(ts, ts_out)
+    write_table(spec, spec_out)
+    write_table(pd.DataFrame({"dte_m": strobe, "dte_rate_m_s": strobe_rate}), poincare_out)
+    write_table(conv, conv_out)
+    write_table(pd.DataFrame([row]), row_out)
+
+
+# ---------------------------------------------------------------- tables, figures, claims
+
+def _ordered(df: pd.DataFrame) -> pd.DataFrame:
+    first = [c for c in CASE_COLUMNS if c in df.columns]
+    return df[first + [c for c in df.columns if c not in first]]
+
+
+def stage_tables(config, out, inputs):
+    """Concatenate chunk files into one sorted table (parquet + csv)."""
+    df = pd.concat([pd.read_parquet(p) for p in inputs], ignore_index=True)
+    df = _ordered(df.sort_values("case_id", kind="stable").reset_index(drop=True))
+    for path in out:
+        write_table(df, path)
+
+
+def stage_figures(config, results: Path, out_dir: Path):
+    cases = pd.read_parquet(results / "cases.parquet")
+    speed = pd.read_parquet(results / "speed.parquet")
+    damping = config["grid"]["damping_axis"]
+    made = []
+
+    def keep(fig, name):
+        made.extend(plots.save(fig, out_dir / name))
+
+    for f in config["figures"]:
+        d = results / "figure_cases"
+        ts = pd.read_parquet(d / f"{f['name']}_timeseries.parquet")
+        spec = pd.read_parquet(d / f"{f['name']}_spectrum.parquet")
+        poin = pd.read_parquet(d / f"{f['name']}_poincare.parquet")
+        pair = base_pair(config).replace(backlash_m=f["backlash_m"])
+        keep(plots.figure_case(ts, spec, poin, f["backlash_m"], pair.mesh_hz,
+                               title=f"{f.get('label', f['name'])}: b = {f['backlash_m'] * 1e6:g} µm"), f["name"])
+    keep(plots.regime_map(cases, x="backlash_m", y=damping), "regime_map")
+    keep(plots.lle_map(cases, x="backlash_m", y=damping), "lle_map")
+    keep(plots.motion_map(cases, x="backlash_m", y=damping), "motion_map")
+    keep(plots.amplitude_vs_backlash(cases, by=damping), "amplitude_vs_backlash")
+    keep(plots.speed_regimes(speed), "speed_regimes")
+    for name in config["bifurcation"]:
+        keep(plots.bifurcation(pd.read_parquet(results / "bifurcation" / f"{name}.parquet")), f"bifurcation_{name}")
+    conv = {f["name"]: pd.read_parquet(results / "figure_cases" / f"{f['name']}_convergence.parquet")
+            for f in config["figures"]}
+    keep(plots.convergence(conv), "convergence")
+    return made
+
+
+def stage_report(config, results: Path, out):
+    from . import provenance, report
+
+    write_text(yaml.safe_dump(config, sort_keys=True), results / "config.resolved.yaml")
+    write_text(json.dumps(provenance.collect(config, results), indent=2, sort_keys=True) + "\n",
+               results / "provenance.json")
+    report.build_report(results, out[0], out[1])
+
+
+def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None):
+    config = load_config(config_path)
+    out = [Path(p) for p in out]
+    if stage == "grid":
+        stage_grid(config, out, chunk)
+    elif stage == "speed":
+        stage_speed(config, out, chunk)
+    elif stage == "bifurcation":
+        stage_bifurcation(config, out, name)
+    elif stage == "figure-case":
+        stage_figure_case(config, out, name)
+    elif stage == "tables":
+        stage_tables(config, out, inputs)
+    elif stage == "figures":
+        stage_figures(config, Path(inputs[0]), out[0].parent)
+    elif stage == "report":
+        stage_report(config, Path(inputs[0]), out)
+    elif stage == "claims":
+        from .claims import evaluate
+        write_text(json.dumps(evaluate(config, Path(inputs[0])), indent=2, allow_nan=False) + "\n", out[0])
+    else:
+        raise ValueError(f"unknown stage {stage!r}")
