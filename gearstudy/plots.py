@@ -72,7 +72,7 @@ _STYLE = {
     "grid.linewidth": 0.4,
     "grid.alpha": 0.5,
     "legend.frameon": False,
-    "axes.formatter.use_mathtext": True,
+    "axes.formatter.use_mathtext": False,  # mathtext tick labels cost ~2/3 of the render time
     "axes.formatter.limits": (-3, 4),
     "mathtext.default": "regular",
     "hatch.linewidth": 0.6,

@@ -64,7 +64,8 @@ REGIME_LABELS = {
     "single-sided": "single-sided impact", "double-sided": "double-sided impact",
 }
 REGIME_ABBR = {"no-contact": "NC", "no-impact": "NI", "single-sided": "SS", "double-sided": "DS"}
-HOLDS_LABELS = {"yes": "holds", "no": "does not hold", "partly": "holds partly"}
+HOLDS_LABELS = {"yes": "holds", "no": "does not hold", "partly": "holds partly", "n/a": "not decidable"}
+HOLDS_CLASS = {"yes": "yes", "no": "no", "partly": "partly", "n/a": "na"}
 
 # how a swept / tabulated parameter is shown: (label html, unit, scale from SI, significant digits)
 AXES = {
@@ -137,20 +138,21 @@ def fmt_num(x, sig: int = 3, unit: str | None = None, scale: float = 1.0, sci_lo
     return f"{s}{NBSP}{unit}" if unit else s
 
 
-def fmt_pm(value, error, unit: str | None = None) -> tuple[str, str]:
-    """(value, error) strings: the error to 2 significant digits, the value to the same decimal
-    place (falls back to 3 significant digits when the error is missing or outside 1e-3…1e5)."""
+def fmt_pm(value, error, unit: str | None = None, max_sig: int = 6) -> tuple[str, str]:
+    """(value, error) strings: the error to 2 significant digits and the value to the same decimal
+    place, as long as that needs at most ``max_sig`` digits of the value; otherwise (or when the
+    error is missing/zero) each is formatted on its own."""
     if not _finite(value):
         return DASH, fmt_num(error, 2)
-    if not _finite(error) or float(error) <= 0 or not (1e-3 <= abs(float(error)) < 1e5) \
-            or abs(float(value)) >= 1e5:
-        return fmt_num(value, 3, unit), fmt_num(error, 2)
-    e = math.floor(math.log10(abs(float(error))))
-    decimals = max(1 - e, 0)
-    v = f"{round(float(value), decimals):.{decimals}f}".replace("-", "−")
-    if v in ("−0", "−0." + "0" * decimals):
-        v = v[1:]
-    return (f"{v}{NBSP}{unit}" if unit else v), f"{round(float(error), decimals):.{decimals}f}"
+    v, err = float(value), float(error) if _finite(error) else math.nan
+    if not (err > 0) or not (1e-6 <= err < 1e5) or abs(v) >= 1e6:
+        return fmt_num(v, 3, unit), fmt_num(error, 2)
+    decimals = max(1 - math.floor(math.log10(err)), 0)
+    if v != 0 and decimals + 1 + math.floor(math.log10(abs(v))) > max_sig:
+        return fmt_num(v, max_sig, unit), fmt_num(err, 2)
+    vs = f"{round(v, decimals):.{decimals}f}"
+    vs = vs[1:] if re.fullmatch(r"-0\.?0*", vs) else vs.replace("-", "−")
+    return (f"{vs}{NBSP}{unit}" if unit else vs), f"{round(err, decimals):.{decimals}f}"
 
 
 def fmt_pct(x, sig: int = 2) -> str:
@@ -266,7 +268,7 @@ def load_results(results_dir) -> dict:
                 [n for n in names if n not in ("backlash_m", "cm", "speed_rpm")]
         for name in order:
             out["sweeps"][name] = _read_table(bif / f"{name}.parquet", SWEEP_COLUMNS, f"sweep {name}")
-    for slug in (_slug(f) for f in out["figure_cases"]["figure"]):
+    for slug in (_case_slug(r) for r in out["figure_cases"].itertuples(index=False)):
         arrays = {}
         for kind, cols in (("timeseries", ("t_s", "dte_m", "dte_rate_m_s")),
                            ("spectrum", ("freq_hz", "order", "amp_m")),
@@ -274,6 +276,18 @@ def load_results(results_dir) -> dict:
             arrays[kind] = _read_optional(res / "figure_cases" / f"{slug}_{kind}.parquet", cols, kind)
         out["arrays"][slug] = arrays
     return out
+
+
+def _figure_number(label) -> int:
+    digits = re.findall(r"\d+", str(label))
+    return int(digits[0]) if digits else 10**6
+
+
+def _case_slug(row) -> str:
+    """File stem and section id of a figure case: its case_id (= the config figure name, e.g.
+    "fig2", which names results/figure_cases/fig2_*.parquet and figures/fig2.svg)."""
+    cid = str(getattr(row, "case_id", "") or "")
+    return cid if re.fullmatch(r"[A-Za-z][\w-]*", cid) else _slug(row.figure)
 
 
 def _slug(figure_label) -> str:
@@ -435,7 +449,7 @@ def _motion_order(m: str):
     return (0, int(mm.group(1)), "") if mm else (1, 0, str(m))
 
 
-def _intervals(df: pd.DataFrame, x: str, label_fn, unit_col: str | None = None) -> str:
+def _intervals(df: pd.DataFrame, x: str, label_fn, unit_col: str | None = None, max_runs: int = 12) -> str:
     """'300–750 rpm: no impact; 900 rpm: single-sided impact; …' over the sorted column x
     (formatted with the units of ``unit_col``, default x)."""
     d = df.sort_values(x)
@@ -445,7 +459,10 @@ def _intervals(df: pd.DataFrame, x: str, label_fn, unit_col: str | None = None) 
             runs[-1][1] = v
         else:
             runs.append([v, v, lab])
-    return "; ".join(f"{fmt_range(unit_col or x, [a, b])}: {lab}" for a, b, lab in runs)
+    parts = [f"{fmt_range(unit_col or x, [a, b])}: {lab}" for a, b, lab in runs]
+    if len(parts) > max_runs:
+        parts = parts[:max_runs] + [f"… {len(parts) - max_runs} further changes (see the figure)"]
+    return "; ".join(parts)
 
 
 def _case_label(r) -> str:
@@ -478,10 +495,10 @@ def _dominant_orders(spec: pd.DataFrame | None, n=3) -> str:
 
 def _figure_case_items(data, res: Path) -> list[dict]:
     fc = data["figure_cases"].copy()
-    fc["_n"] = [int(re.findall(r"\d+", str(f))[0]) if re.findall(r"\d+", str(f)) else 999 for f in fc["figure"]]
+    fc["_n"] = [_figure_number(f) for f in fc["figure"]]
     items = []
     for r in fc.sort_values(["_n", "figure"]).itertuples(index=False):
-        slug = _slug(r.figure)
+        slug = _case_slug(r)
         arr = data["arrays"].get(slug, {})
         ok = r.status == "ok"
         ts, pp, conv = arr.get("timeseries"), arr.get("poincare"), arr.get("convergence")
@@ -540,11 +557,11 @@ VERIFICATION_ROWS = (
 def _verification(data) -> dict:
     """Checks × figure cases (transposed so that it fits a page and a phone)."""
     fc = data["figure_cases"].copy()
-    fc["_n"] = [(int(_slug(f)[3:]) if _slug(f)[3:].isdigit() else 999, str(f)) for f in fc["figure"]]
-    fc = fc.sort_values("_n")
+    fc["_n"] = [_figure_number(f) for f in fc["figure"]]
+    fc = fc.sort_values(["_n", "figure"])
     per_case, notes = [], []
     for r in fc.itertuples(index=False):
-        slug = _slug(r.figure)
+        slug = _case_slug(r)
         conv = data["arrays"].get(slug, {}).get("convergence")
         if _finite(r.nolds_lle_per_s) and _finite(r.lle_per_s):
             agree = "yes" if np.sign(r.nolds_lle_per_s) == np.sign(r.lle_per_s) else "no"
@@ -686,7 +703,7 @@ def _claims(data) -> tuple[list[dict], dict]:
         holds = str(c.get("holds", "")).strip().lower()
         tally[holds if holds in tally else "other"] += 1
         rows.append({"claim": _text(c.get("claim")), "paper_says": _text(c.get("paper_says")),
-                     "finding": _text(c.get("finding")), "holds": holds if holds in HOLDS_LABELS else "unknown",
+                     "finding": _text(c.get("finding")), "holds": HOLDS_CLASS.get(holds, "unknown"),
                      "holds_label": HOLDS_LABELS.get(holds, _text(c.get("holds"))),
                      "conditions": _text(c.get("conditions"))})
     return rows, tally
@@ -746,7 +763,8 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
     n_claims = sum(claims_tally.values())
     if n_claims:
         s = (f"Of {n_claims} claims of the paper checked against the tables, {claims_tally['yes']} hold, "
-             f"{claims_tally['partly']} hold partly and {claims_tally['no']} do not hold")
+             f"{claims_tally['partly']} hold partly, {claims_tally['no']} do not hold"
+             + (f" and {claims_tally['other']} cannot be decided from the tables" if claims_tally["other"] else ""))
         no = [c["claim"] for c in claim_rows if c["holds"] == "no"]
         findings.append(s + (f" ({'; '.join(no)})." if no else "."))
     return {"run": run, "findings": findings}
@@ -754,7 +772,7 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
 
 def _provenance(prov: dict, cfg: dict) -> dict:
     known = ("git_commit", "git_dirty", "packages", "versions", "config_sha256", "platform", "python",
-             "run_date_utc", "wall_time_s", "numba_threads")
+             "run_date_utc", "wall_time_s", "numba_threads", "cpu_count", "jobs", "job_time_s")
     dirty = prov.get("git_dirty")
     commit = _text(prov.get("git_commit"))
     rows = [
@@ -767,6 +785,9 @@ def _provenance(prov: dict, cfg: dict) -> dict:
         ("platform", _text(prov.get("platform"))),
         ("Python", _text(prov.get("python"))),
         ("numba threads", _text(prov.get("numba_threads"))),
+        ("CPU count", _text(prov.get("cpu_count"))),
+        ("pipeline jobs", _text(prov.get("jobs"))),
+        ("summed job time", fmt_duration(prov.get("job_time_s"))),
     ]
     for k in sorted(set(prov) - set(known)):
         v = prov[k]
@@ -850,8 +871,16 @@ def _join_figs(labels) -> str:
 
 
 def _iso_meta(value) -> str:
-    s = _text(value)
-    return s if re.match(r"^\d{4}-\d{2}-\d{2}", s) else ""
+    """W3C date-time for the PDF metadata from 'YYYY-MM-DD[ T]HH:MM:SS[ UTC|Z|±hh:mm]'; '' if unparsable."""
+    m = re.match(r"^(\d{4}-\d{2}-\d{2})(?:[ T](\d{2}:\d{2}(?::\d{2})?))?\s*(UTC|Z|[+-]\d{2}:?\d{2})?$",
+                 _text(value).strip())
+    if not m:
+        return ""
+    date, time, zone = m.groups()
+    if not time:
+        return date
+    zone = "Z" if zone in (None, "UTC", "Z") else (zone if ":" in zone else zone[:3] + ":" + zone[3:])
+    return f"{date}T{time}{zone}"
 
 
 # ------------------------------------------------------------------------------------------------

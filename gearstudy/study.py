@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from . import plots, spectra
+from . import spectra
 from .bifurcation import apply_param, sweep
 from .params import GearPair
 from .solver import simulate
@@ -87,7 +87,8 @@ def harmonic_ratio(res, pair: GearPair) -> float:
     """√(Σ A_k², k = 2..6) / A_1 of the δ spectrum: how far from a sinusoid the response is."""
     if res.status != "ok" or len(res.dte_m) < 8:
         return math.nan
-    spec = spectra.amplitude_spectrum(res.dte_m, res.t_s[1] - res.t_s[0], pair.mesh_hz)
+    spec = spectra.amplitude_spectrum(res.dte_m, res.t_s[1] - res.t_s[0], pair.mesh_hz,
+                                      window="rectangular" if res.period else "hann")
     amps = spectra.harmonic_amplitudes(spec, orders=(1, 2, 3, 4, 5, 6))["amp_m"].to_numpy()
     return float(np.sqrt(np.sum(amps[1:] ** 2)) / amps[0]) if amps[0] > 0 else math.nan
 
@@ -167,7 +168,10 @@ def stage_figure_case(config, out, name):
     res = simulate(pair, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256)})
     dt = res.t_s[1] - res.t_s[0]
     ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s})
-    spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz)
+    # a periodic record spans whole orbit periods, so the rectangular window has no leakage
+    # and gives exact lines; anything else gets a Hann window
+    spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz,
+                                      window="rectangular" if res.period else "hann")
     strobe = res.poincare[:, 0] * pair.rb1 - res.poincare[:, 1] * pair.rb2 - pair.em - pair.er * np.sin(pair.phi)
     strobe_rate = res.poincare[:, 2] * pair.rb1 - res.poincare[:, 3] * pair.rb2 - pair.er * pair.omega_rad_s * np.cos(pair.phi)
     conv = pd.DataFrame({"t_s": pair.mesh_period_s * np.arange(1, len(res.convergence_m) + 1),
@@ -205,6 +209,8 @@ def stage_tables(config, out, inputs):
 
 
 def stage_figures(config, results: Path, out_dir: Path):
+    from . import plots  # matplotlib: only this stage pays for it
+
     cases = pd.read_parquet(results / "cases.parquet")
     speed = pd.read_parquet(results / "speed.parquet")
     damping = config["grid"]["damping_axis"]
@@ -219,8 +225,11 @@ def stage_figures(config, results: Path, out_dir: Path):
         spec = pd.read_parquet(d / f"{f['name']}_spectrum.parquet")
         poin = pd.read_parquet(d / f"{f['name']}_poincare.parquet")
         pair = base_pair(config).replace(backlash_m=f["backlash_m"])
+        # the phase portrait of a settled orbit needs a few orbits, not the whole record
         keep(plots.figure_case(ts, spec, poin, f["backlash_m"], pair.mesh_hz,
-                               title=f"{f.get('label', f['name'])}: b = {f['backlash_m'] * 1e6:g} µm"), f["name"])
+                               title=f"{f.get('label', f['name'])}: b = {f['backlash_m'] * 1e6:g} µm",
+                               max_phase_points=64 * int(round(1.0 / (pair.mesh_hz * (ts["t_s"].iloc[1] - ts["t_s"].iloc[0]))))),
+             f["name"])
     keep(plots.regime_map(cases, x="backlash_m", y=damping), "regime_map")
     keep(plots.lle_map(cases, x="backlash_m", y=damping), "lle_map")
     keep(plots.motion_map(cases, x="backlash_m", y=damping), "motion_map")

@@ -1,0 +1,360 @@
+"""Benchmark: gearstudy.simulate against scipy solve_ivp, Lyapunov cost, sweep cost.
+
+Run:  /work/venv/bin/python benchmarks/solver.py [--quick] [--backlash 2e-5] [--speed-rpm 1500]
+
+What is measured
+----------------
+1. gearstudy: ``simulate(GearPair(backlash_m=b, speed_rpm=n))`` (default options: transient,
+   64-period steady window, full Lyapunov spectrum, Floquet multipliers), single core
+   (NUMBA_NUM_THREADS=1), numba cache warmed by one call first.  Also timed: the same call
+   with the Lyapunov averaging cut to the steady window (``lyapunov_window_s`` and
+   ``lyapunov_max_s`` tiny), which simulates exactly the span scipy integrates.
+2. scipy: one ``solve_ivp`` call per run with the plain (non-smooth) right-hand side of
+   eq. (6) written the obvious scalar way, from the static equilibrium at t = 0 to
+   ``res.t_s[-1]``, ``max_step = T/4`` (T mesh period), ``t_eval = res.t_s`` and a
+   non-terminal event on d(delta)/dt = 0 so the DTE extremes are located (not just
+   sampled).  atol = rtol * [1e-5, 1e-5, 1e-2, 1e-2] (the reference's state scale).
+   For each method rtol is scanned from 1e-4 downwards; the loosest rtol whose
+   DTE-extreme error is <= gearstudy's is selected, otherwise the most accurate run.
+3. Errors are relative to the reference DTE range (max - min over the window):
+   "ext" = max(|min - min_ref|, |max - max_ref|), "samp" = max |dte - dte_ref| over the
+   window samples.  Reference: tests/reference.py ``reference_run`` (independent,
+   region-by-region DOP853 with located switching events), run at rtol = 3e-14 by
+   default because at its default 1e-12 its own sample error (~2e-11) is larger than
+   gearstudy's.  In the full run the reference is also run at 1e-13 and the difference
+   is printed as the reference's resolution.
+4. Lyapunov: time of ``simulate`` per figure case and |LLE - Floquet exponent| / |Floquet|.
+5. Continuation sweep over backlash_m (200 values x 2 directions in the full run).
+
+The machine may be shared: timings are best (and median) of several repeats, and the
+gearstudy / scipy runs are interleaved so that ratios are measured side by side.
+The last printed line is machine-readable:
+``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err>``
+(ratio = selected scipy run time / gearstudy simulate time, errors = "ext" errors).
+"""
+from __future__ import annotations
+
+import os
+
+os.environ["NUMBA_NUM_THREADS"] = "1"
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse  # noqa: E402
+import math  # noqa: E402
+import statistics  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+import timeit  # noqa: E402
+import warnings  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+from gearstudy import model  # noqa: E402
+from gearstudy.bifurcation import sweep  # noqa: E402
+from gearstudy.params import GearPair  # noqa: E402
+from gearstudy.solver import simulate  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+STATE_SCALE = np.array([1e-5, 1e-5, 1e-2, 1e-2])
+FIGURE_BACKLASH = (("Fig. 2", 2.0e-5), ("Fig. 3", 3.2e-5), ("Fig. 4", 8.8e-5))
+
+
+def load_reference():
+    path = REPO / "tests" / "reference.py"
+    if not path.exists():
+        return None
+    sys.path.insert(0, str(path.parent))
+    try:
+        import reference  # type: ignore
+    finally:
+        sys.path.pop(0)
+    return reference if hasattr(reference, "reference_run") else None
+
+
+def best_median(fn, repeats):
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return min(times), statistics.median(times), out
+
+
+# ----------------------------------------------------------------------------- scipy side
+def make_rhs(pair: GearPair):
+    """Eq. (6) written the obvious way: scalars, math.sin, one array per call."""
+    I1, I2, rb1, rb2 = pair.I1, pair.I2, pair.rb1, pair.rb2
+    kt1, kt2, ct1, ct2, cm, km = pair.kt1, pair.kt2, pair.ct1, pair.ct2, pair.cm, pair.km
+    em, er, T1, T2, phi, b = pair.em, pair.er, pair.T1, pair.T2, pair.phi, pair.backlash_m
+    w = pair.omega_rad_s
+    contact_only = pair.mesh_damping == "contact"
+
+    def rhs(t, x):
+        s = w * t + phi
+        d = rb1 * x[0] - rb2 * x[1] - em - er * math.sin(s)
+        dd = rb1 * x[2] - rb2 * x[3] - er * w * math.cos(s)
+        if d > b:
+            f = d - b
+        elif d < -b:
+            f = d + b
+        else:
+            f = 0.0
+        F = km * f + (0.0 if (contact_only and f == 0.0) else cm) * dd
+        return np.array([x[2], x[3], (T1 - ct1 * x[2] - kt1 * x[0] - rb1 * F) / I1,
+                         (-T2 - ct2 * x[3] - kt2 * x[1] + rb2 * F) / I2])
+
+    def ddelta(t, x):
+        return rb1 * x[2] - rb2 * x[3] - er * w * math.cos(w * t + phi)
+
+    return rhs, ddelta
+
+
+def dte_of(pair, t, X):
+    return pair.rb1 * X[..., 0] - pair.rb2 * X[..., 1] - pair.em - pair.er * np.sin(
+        pair.omega_rad_s * t + pair.phi)
+
+
+def scipy_run(pair, method, rtol, t_eval, t_window0, max_step):
+    rhs, ddelta = make_rhs(pair)
+    x0 = model.static_equilibrium(pair)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sol = solve_ivp(rhs, (0.0, float(t_eval[-1])), x0, method=method, rtol=rtol,
+                        atol=rtol * STATE_SCALE, max_step=max_step, t_eval=t_eval, events=ddelta)
+    if sol.status != 0 or sol.y.shape[1] != len(t_eval):
+        raise RuntimeError(f"solve_ivp {method} rtol={rtol:g}: {sol.message}")
+    dte = dte_of(pair, t_eval, sol.y.T)
+    te, ye = sol.t_events[0], sol.y_events[0]
+    keep = te >= t_window0
+    extrema = np.concatenate([dte_of(pair, te[keep], ye[keep]), dte])
+    return dte, float(extrema.min()), float(extrema.max()), sol.nfev
+
+
+# ----------------------------------------------------------------------------- errors
+class Reference:
+    """Reference DTE at gearstudy's window sample times, and the exact window extremes."""
+
+    def __init__(self, R, pair, res, rtol):
+        q = {k: getattr(pair, k) for k in R.PAPER}
+        N = res.samples_per_period
+        W = len(res.t_s) // N
+        t0 = time.perf_counter()
+        ref = R.reference_run(q, res.transient_s, W, N, mesh_damping=pair.mesh_damping,
+                              rtol=rtol, atol=rtol * R.STATE_SCALE)
+        self.seconds = time.perf_counter() - t0
+        self.nfev, self.rtol = ref.nfev, rtol
+        # gearstudy samples sit at t_tr + (j+1) h, the reference's at t_tr + k h (k from 0);
+        # the last gearstudy sample is the window end (the reference's x_end).
+        t_ref = np.append(ref.t_s, ref.t_end)
+        d_ref = np.append(ref.dte_m, dte_of(pair, ref.t_end, ref.x_end))
+        h = pair.mesh_period_s / N
+        if len(t_ref) != len(res.t_s) + 1 or np.max(np.abs(t_ref[1:] - res.t_s)) > 1e-6 * h:
+            raise RuntimeError("reference and gearstudy sample times do not line up")
+        self.dte = d_ref[1:]
+        self.dmin, self.dmax = ref.dte_min_m, ref.dte_max_m
+        self.range = ref.dte_max_m - ref.dte_min_m
+        self.regime = ref.regime
+
+    def errors(self, dte, dmin, dmax):
+        ext = max(abs(dmin - self.dmin), abs(dmax - self.dmax)) / self.range
+        samp = float(np.max(np.abs(dte - self.dte))) / self.range
+        return ext, samp
+
+
+# ----------------------------------------------------------------------------- main
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--backlash", type=float, default=2.0e-5, help="backlash_m (default 2e-5)")
+    ap.add_argument("--speed-rpm", type=float, default=1500.0, help="input speed (default 1500)")
+    ap.add_argument("--quick", action="store_true", help="~1 minute version")
+    ap.add_argument("--repeats", type=int, default=None,
+                    help="extra timed runs of each selected scipy run (default 3, quick 1); "
+                         "gearstudy is timed 5 times per round")
+    ap.add_argument("--max-step-frac", type=float, default=4.0, help="scipy max_step = T / this")
+    ap.add_argument("--ref-rtol", type=float, default=3e-14, help="reference rtol (default 3e-14)")
+    ap.add_argument("--max-run-s", type=float, default=60.0,
+                    help="stop tightening a scipy method once one run takes longer than this")
+    a = ap.parse_args(argv)
+    quick = a.quick
+    reps = a.repeats or (1 if quick else 3)
+    gs_reps = 5
+    rtols = [1e-4, 1e-8, 1e-12] if quick else [10.0 ** -k for k in range(4, 14)]
+    sweep_n = 20 if quick else 200
+    t_start = time.perf_counter()
+
+    pair = GearPair(backlash_m=a.backlash, speed_rpm=a.speed_rpm)
+    T = pair.mesh_period_s
+    print(f"gearstudy solver benchmark ({'quick' if quick else 'full'}); NUMBA_NUM_THREADS="
+          f"{os.environ['NUMBA_NUM_THREADS']}, rounds={reps} (gearstudy x{gs_reps} per round), "
+          f"cpus={os.cpu_count()}")
+    print(f"case: paper parameters, backlash_m={pair.backlash_m:g} m, speed_rpm={pair.speed_rpm:g} "
+          f"(mesh {pair.mesh_hz:g} Hz, T={T:.6g} s)")
+
+    # --- gearstudy (warm the numba cache first)
+    simulate(pair)
+    steady_kw = dict(lyapunov_window_s=1e-9, lyapunov_max_s=1e-9)
+    res = simulate(pair)
+    res_s = simulate(pair, **steady_kw)
+    if res.status != "ok":
+        print(f"WARNING: simulate status {res.status!r}: {res.message}")
+    N = res.samples_per_period
+    W = len(res.t_s) // N
+    t_end = float(res.t_s[-1])
+    same = np.array_equal(res.dte_m, res_s.dte_m)
+    print(f"gearstudy: status={res.status} regime={res.regime} motion={res.motion} "
+          f"transient={res.transient_s:.6g} s, window {W} periods x {N} samples, "
+          f"t_s[0]={res.t_s[0]:.6g} s, t_s[-1]={t_end:.6g} s "
+          f"(= {t_end / T:.1f} mesh periods simulated for the trajectory)")
+    print(f"  steady-only variant gives the same window: {same}")
+
+    # --- reference
+    R = load_reference()
+    if R is None:
+        raise SystemExit("tests/reference.py with reference_run is required")
+    ref = Reference(R, pair, res, a.ref_rtol)
+    print(f"reference: tests/reference.py reference_run rtol={ref.rtol:g}, {ref.seconds:.1f} s, "
+          f"nfev={ref.nfev}, regime={ref.regime}, DTE [{ref.dmin:.6e}, {ref.dmax:.6e}] m, "
+          f"range {ref.range:.4e} m")
+    r_ext = r_samp = None
+    if not quick:
+        ref2 = Reference(R, pair, res, 1e-13)
+        r_ext, r_samp = ref.errors(ref2.dte, ref2.dmin, ref2.dmax)
+        print(f"  reference resolution |ref(1e-13) - ref({ref.rtol:g})|: ext={r_ext:.2e} "
+              f"samp={r_samp:.2e} (errors below this are not resolved)")
+    gs_ext, gs_samp = ref.errors(res.dte_m, res.dte_min_m, res.dte_max_m)
+    print(f"gearstudy error vs reference: ext={gs_ext:.2e} samp={gs_samp:.2e}")
+    if r_ext is not None and gs_ext <= r_ext:
+        print("  note: gearstudy's ext error is below the reference's resolution, so it is an "
+              "upper bound at the noise floor, and 'equal accuracy' at that level is not resolved")
+
+    # --- scipy scan
+    max_step = T / a.max_step_frac
+    print(f"\nscipy solve_ivp scan: t in [0, {t_end:.6g}] s, max_step=T/{a.max_step_frac:g}, "
+          f"atol=rtol*{STATE_SCALE.tolist()}, t_eval=res.t_s, event d(delta)/dt=0 (1 run each)")
+    rows = {}
+    chosen = {}
+    for method in ("LSODA", "DOP853"):
+        for rtol in rtols:
+            t0 = time.perf_counter()
+            dte, dmin, dmax, nfev = scipy_run(pair, method, rtol, res.t_s, res.transient_s, max_step)
+            el = time.perf_counter() - t0
+            ext, samp = ref.errors(dte, dmin, dmax)
+            rows[(method, rtol)] = dict(t=el, n=1, ext=ext, samp=samp, nfev=nfev, med=el)
+            meets = ext <= gs_ext
+            print(f"  {method:6s} rtol={rtol:7.0e} {el:7.2f} s nfev={nfev:8d} ext={ext:.2e} "
+                  f"samp={samp:.2e}{'  <= gearstudy (ext)' if meets else ''}", flush=True)
+            if meets:
+                chosen[method] = (rtol, True)
+                break
+            if el > a.max_run_s:
+                print(f"  {method}: run exceeded {a.max_run_s:g} s, not tightening further")
+                break
+        if method not in chosen:
+            best = min((k for k in rows if k[0] == method), key=lambda k: rows[k]["ext"])
+            chosen[method] = (best[1], False)
+
+    # --- side-by-side timing: gearstudy default, gearstudy steady-only, selected scipy runs
+    times = {"gs": [], "gs_steady": []}
+    for m in chosen:
+        times[m] = []
+    for _ in range(reps):
+        for key in times:
+            for _ in range(gs_reps if key.startswith("gs") else 1):
+                t0 = time.perf_counter()
+                if key == "gs":
+                    simulate(pair)
+                elif key == "gs_steady":
+                    simulate(pair, **steady_kw)
+                else:
+                    scipy_run(pair, key, chosen[key][0], res.t_s, res.transient_s, max_step)
+                times[key].append(time.perf_counter() - t0)
+    # add the single scan run of each selected row to its repeats
+    for m, (rtol, _) in chosen.items():
+        row = rows[(m, rtol)]
+        allt = times[m] + [row["t"]]
+        row.update(t=min(allt), med=statistics.median(allt), n=len(allt))
+    gs_t, gs_med = min(times["gs"]), statistics.median(times["gs"])
+    gss_t, gss_med = min(times["gs_steady"]), statistics.median(times["gs_steady"])
+
+    # --- table
+    print(f"\n{'method':28s} {'rtol':>7s} {'time[s]':>9s} {'median':>9s} {'n':>3s} "
+          f"{'ext err':>9s} {'samp err':>9s} {'nfev':>8s} {'ratio':>8s}")
+    print(f"{'gearstudy simulate':28s} {'-':>7s} {gs_t:9.4f} {gs_med:9.4f} {len(times['gs']):3d} "
+          f"{gs_ext:9.2e} {gs_samp:9.2e} {'-':>8s} {1.0:8.1f}")
+    print(f"{'gearstudy simulate, no LLE':28s} {'-':>7s} {gss_t:9.4f} {gss_med:9.4f} {len(times['gs_steady']):3d} "
+          f"{gs_ext:9.2e} {gs_samp:9.2e} {'-':>8s} {gss_t / gs_t:8.2f}")
+    for (m, rtol), row in rows.items():
+        mark = ""
+        if chosen[m][0] == rtol:
+            mark = " <- selected (ext <= gearstudy)" if chosen[m][1] else " <- selected (most accurate)"
+        print(f"{'scipy ' + m:28s} {rtol:7.0e} {row['t']:9.3f} {row['med']:9.3f} {row['n']:3d} "
+              f"{row['ext']:9.2e} {row['samp']:9.2e} {row['nfev']:8d} {row['t'] / gs_t:8.1f}{mark}")
+    print("ratio = time / gearstudy simulate time (best of repeats); 'n' = runs timed; "
+          "unselected scipy rows are single runs")
+
+    meeting = [m for m, (_, ok) in chosen.items() if ok]
+    if meeting:
+        sel = min(meeting, key=lambda m: rows[(m, chosen[m][0])]["t"])
+        why = "fastest scipy method with ext error <= gearstudy's"
+    else:
+        sel = min(chosen, key=lambda m: rows[(m, chosen[m][0])]["ext"])
+        why = "no scipy run reached gearstudy's ext error: most accurate scipy run"
+    srow = rows[(sel, chosen[sel][0])]
+    speedup = srow["t"] / gs_t
+    print(f"\nselected baseline: scipy {sel} rtol={chosen[sel][0]:g} ({why})")
+    print(f"  speedup vs gearstudy simulate (incl. Lyapunov+Floquet): {speedup:.1f}x best, "
+          f"{srow['med'] / gs_med:.1f}x median; vs same-span steady-only simulate: "
+          f"{srow['t'] / gss_t:.1f}x; target 500x: {'MET' if speedup >= 500 else 'NOT met'}")
+    if srow["samp"] > gs_samp:
+        print(f"  note: its sampled-DTE error {srow['samp']:.2e} is worse than gearstudy's {gs_samp:.2e}")
+    # rhs cost: gearstudy.model.rhs instead of the scalar rhs above
+    f_rhs, _ = make_rhs(pair)
+    x_test = model.static_equilibrium(pair)
+    us_own = min(timeit.repeat(lambda: f_rhs(0.1, x_test), number=2000, repeat=3)) / 2000
+    us_mod = min(timeit.repeat(lambda: model.rhs(pair, 0.1, x_test), number=2000, repeat=3)) / 2000
+    print(f"  rhs cost: scalar rhs {us_own * 1e6:.2f} us/call, gearstudy.model.rhs {us_mod * 1e6:.2f} us/call;"
+          f" with model.rhs the selected run would take ~{srow['t'] + srow['nfev'] * (us_mod - us_own):.2f} s")
+    fastest = min(rows.values(), key=lambda r: r["t"])
+    print(f"  fastest scipy run at any accuracy: {fastest['t']:.2f} s (ext error {fastest['ext']:.1e})"
+          f" = {fastest['t'] / gs_t:.1f}x gearstudy")
+
+    # --- Lyapunov
+    print("\nLyapunov: simulate() time (incl. full spectrum + Floquet) and |LLE - Floquet| / |Floquet|"
+          " (target <= 1 % in <= 0.1 s)")
+    cases = [("benchmark case", pair)] + [(f, GearPair(backlash_m=b, speed_rpm=a.speed_rpm))
+                                          for f, b in FIGURE_BACKLASH]
+    for name, p in cases:
+        tb, tm, r = best_median(lambda p=p: simulate(p), gs_reps)
+        if r.floquet_multipliers is not None and r.period:
+            fl = math.log(abs(r.floquet_multipliers[0])) / (r.period / r.mesh_hz)
+            rel = abs(r.lle_per_s - fl) / abs(fl)
+            ok = rel <= 0.01 and tb <= 0.1
+            print(f"  {name:14s} b={p.backlash_m:.3g} {r.regime:12s} {r.motion:9s} time {tb:.4f} s "
+                  f"(median {tm:.4f}) LLE={r.lle_per_s:.6g}/s +- {r.lle_error_per_s:.2g} "
+                  f"Floquet={fl:.6g}/s rel.diff={rel:.2e} -> {'ok' if ok else 'MISSED'}")
+        else:
+            print(f"  {name:14s} b={p.backlash_m:.3g} {r.regime:12s} {r.motion:9s} time {tb:.4f} s "
+                  f"LLE={r.lle_per_s:.6g}/s +- {r.lle_error_per_s:.2g} (no Floquet: not periodic)")
+
+    # --- continuation sweep
+    values = np.linspace(0.0, 1e-4, sweep_n)
+    t0 = time.perf_counter()
+    df = sweep(pair, "backlash_m", values, "both")
+    el = time.perf_counter() - t0
+    npts = len(df)
+    status = df["status"].value_counts().to_dict()
+    print(f"\ncontinuation sweep backlash_m in [0, 1e-4], {sweep_n} values x 2 directions = {npts} points: "
+          f"{el:.2f} s total, {el / npts * 1e3:.1f} ms/point (status {status})")
+    if npts != 400:
+        print(f"  (quick: a 400-point sweep would take ~{el / npts * 400:.1f} s)")
+
+    print(f"\ntotal benchmark wall time {time.perf_counter() - t_start:.1f} s")
+    print(f"speedup_vs_scipy={speedup:.4g} dte_error_gearstudy={gs_ext:.3e} "
+          f"dte_error_scipy={srow['ext']:.3e}")
+
+
+if __name__ == "__main__":
+    main()
