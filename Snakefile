@@ -19,6 +19,8 @@ localrules:
     all,
     tables,
     claims,
+    figures,
+    report,
 
 
 rule all:

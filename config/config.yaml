@@ -35,12 +35,13 @@ speed:                        # independent cases over speed, for each figure ba
   from: 60.0
   to: 3000.0
   points: 148
-  chunk: 37                   # speeds per job
+  resonance_points: 15        # extra speeds within +-5 % of each contact-mode resonance (computed)
+  chunk: 45                   # speeds per job
 
 bifurcation:                  # continuation sweeps, up and down
   backlash_m: {from: 0.0, to: 1.0e-4, points: 101}
   cm: {from: 0.0, to: 2400.0, points: 61, backlash_m: 2.0e-5}
-  speed_rpm: {from: 60.0, to: 3000.0, points: 148, backlash_m: 2.0e-5}
+  speed_rpm: {from: 60.0, to: 3000.0, points: 148, resonance_points: 15, backlash_m: 2.0e-5}
 
 nolds:
   max_samples: 4000           # lyap_r is O(N^2) in time and memory

@@ -39,16 +39,23 @@ def evaluate(config: dict, results: Path) -> list[dict]:
     at = f"at {n_rpm:g} rpm (assumed speed)"
     claims = []
 
-    # 1. three different states for the three figure backlashes
+    # 1. three different states for the three figure backlashes (the paper's "state of shock"
+    # is read as no-impact: its three states are no-impact, single-sided, double-sided)
+    paper_states = {"no-impact", "single-sided", "double-sided"}
     regimes = [f"{r.figure} (b = {_um(r.backlash_m)}): {r.regime}" for r in figs.itertuples()]
-    distinct = figs["regime"].nunique() == len(figs)
-    per_speed = speed[speed["status"] == "ok"].groupby("speed_rpm")["regime"].nunique()
-    all_three = per_speed[per_speed == len(figs)].index.to_numpy()
+    ok_speed = speed[speed["status"] == "ok"]
+    sets = ok_speed.groupby("speed_rpm")["regime"].agg(lambda r: frozenset(r))
+    distinct = ok_speed.groupby("speed_rpm")["regime"].nunique() == len(figs)
+    as_paper = sets.map(lambda s: s == paper_states) & distinct
+    default_as_paper = set(figs["regime"]) == paper_states and figs["regime"].nunique() == len(figs)
     claims.append(dict(
         claim="Three backlash values give three different states",
-        paper_says="Figs. 2–4 show no-impact, single-sided and double-sided impact for b = 20, 32, 88 µm",
-        finding=f"{'; '.join(regimes)} {at}. Three distinct regimes occur at {_speed_ranges(all_three)}.",
-        holds="yes" if distinct else ("partly" if len(all_three) else "no"),
+        paper_says=("Figs. 2–4: 'three completely different states': no impact ('state of shock'), "
+                    "single-sided and double-sided impact, for b = 20, 32, 88 µm"),
+        finding=(f"{'; '.join(regimes)} {at}. Three distinct regimes at {_speed_ranges(distinct[distinct].index.to_numpy())}; "
+                 f"the paper's three (no-impact, single-sided, double-sided) at "
+                 f"{_speed_ranges(as_paper[as_paper].index.to_numpy())}."),
+        holds="yes" if default_as_paper else ("partly" if as_paper.any() or distinct.any() else "no"),
         conditions=f"{at}; speed sweep {speed['speed_rpm'].min():.4g}–{speed['speed_rpm'].max():.4g} rpm"))
 
     # 2./3. amplitude vs backlash: the paper says both "increases" and "decreases"

@@ -35,7 +35,7 @@ def _region(delta, b):
 # Modal form: x(s) = x_p + Σ_m w_m Re(V[:, j_m] e^{λ_j s} z_j) over one representative j_m of
 # each real eigenvalue (w = 1) or conjugate pair (w = 2): half the complex exponentials.
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _modal_coeffs(tab, r, x, phase, z):
     """z_j ← (V⁻¹ (x − x_p(phase)))_j for the representative modes of region r."""
     c, s = math.cos(phase), math.sin(phase)
@@ -48,7 +48,7 @@ def _modal_coeffs(tab, r, x, phase, z):
         z[m] = tab.Vinv[r, j, 0] * y0 + tab.Vinv[r, j, 1] * y1 + tab.Vinv[r, j, 2] * y2 + tab.Vinv[r, j, 3] * y3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _delta_at(tab, r, z, phase0, s):
     """(δ, δ̇) at offset s from a start with modal coefficients z and phase0."""
     ph = phase0 + tab.omega * s
@@ -63,7 +63,7 @@ def _delta_at(tab, r, z, phase0, s):
     return d, v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _propagate(tab, r, z, phase0, s, out, E, tangent):
     """out ← x(s) in region r; with tangent also E ← exp(A_r s) (same exponentials)."""
     ph = phase0 + tab.omega * s
@@ -129,7 +129,7 @@ def _hermite(u, g0, gv0, g1, gv1):
             + (-2 * u**3 + 3 * u**2) * g1 + (u**3 - u**2) * gv1)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _hermite_root(g0, gv0, g1, gv1):
     """First root in (0, 1] of the cubic Hermite interpolant of g (g0 > 0 > g1), by a
     16-point scan and bisection: (guess, upper end of its sign-change cell).  Within

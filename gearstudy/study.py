@@ -17,63 +17,9 @@ import yaml
 
 from . import spectra
 from .bifurcation import apply_param, sweep
-from .params import GearPair
+from .config import axis, base_pair, load_config, solver_options, speed_axis
 from .solver import simulate
 from .tables import CASE_COLUMNS, case_row, write_table, write_text
-
-
-def load_config(source) -> dict:
-    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule)."""
-    text = str(source)
-    if text.lstrip().startswith("{"):
-        return json.loads(text)
-    with open(text, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
-
-
-def check_config(config: dict) -> None:
-    """Physical checks the schema cannot express; raises ValueError naming the key."""
-    base_pair(config)
-    for f in config["figures"]:
-        base_pair(config).replace(backlash_m=f["backlash_m"])
-    for key in ("grid.backlash_m", "grid.damping", "speed"):
-        section, _, sub = key.partition(".")
-        spec = config[section][sub] if sub else config[section]
-        if spec["from"] >= spec["to"]:
-            raise ValueError(f"{key}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
-    for name, spec in config["bifurcation"].items():
-        if spec["from"] >= spec["to"]:
-            raise ValueError(f"bifurcation.{name}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
-        if name == "speed_rpm" and spec["from"] <= 0:
-            raise ValueError(f"bifurcation.speed_rpm.from = {spec['from']}: allowed > 0 rpm")
-    names = [f["name"] for f in config["figures"]]
-    if len(set(names)) != len(names):
-        raise ValueError(f"figures: names must be unique, got {names}")
-
-
-def figure_names(config: dict) -> list[str]:
-    """Base names of every figure the figures stage writes (the rule's declared outputs)."""
-    fixed = ["regime_map", "lle_map", "motion_map", "amplitude_vs_backlash", "speed_regimes", "convergence"]
-    return ([f["name"] for f in config["figures"]] + fixed
-            + [f"bifurcation_{name}" for name in config["bifurcation"]])
-
-
-def base_pair(config: dict) -> GearPair:
-    values = dict(config.get("params") or {})
-    values["speed_rpm"] = config["speed_rpm"]
-    values["mesh_damping"] = config.get("mesh_damping", "always")
-    return GearPair().replace(**values)
-
-
-def solver_options(config: dict) -> dict:
-    return dict(config.get("solver") or {})
-
-
-def axis(spec: dict) -> np.ndarray:
-    """A grid axis: {from, to, points} linear, or {values: [...]}."""
-    if "values" in spec:
-        return np.array(spec["values"], dtype=float)
-    return np.linspace(spec["from"], spec["to"], spec["points"])
 
 
 def _progress(label):
@@ -101,11 +47,6 @@ def _row(pair, res, **labels):
 
 # ---------------------------------------------------------------- simulation stages
 
-def grid_chunks(config) -> int:
-    g = config["grid"]
-    return math.ceil(len(axis(g["damping"])) / g["chunk_rows"])
-
-
 def stage_grid(config, out, chunk):
     """Backlash × damping cases for damping rows [chunk·rows, (chunk+1)·rows)."""
     g = config["grid"]
@@ -125,14 +66,10 @@ def stage_grid(config, out, chunk):
     write_table(_ordered(pd.DataFrame(rows)), out[0])
 
 
-def speed_chunks(config) -> int:
-    return math.ceil(len(axis(config["speed"])) / config["speed"]["chunk"])
-
-
 def stage_speed(config, out, chunk):
     """Independent cases (each from static equilibrium) over the speed grid, per figure backlash."""
     s = config["speed"]
-    speeds = axis(s)[chunk * s["chunk"]:(chunk + 1) * s["chunk"]]
+    speeds = speed_axis(config, s)[chunk * s["chunk"]:(chunk + 1) * s["chunk"]]
     pair0 = base_pair(config)
     report = _progress(f"speed chunk {chunk}")
     rows, total = [], len(speeds) * len(config["figures"])
@@ -150,7 +87,7 @@ def stage_bifurcation(config, out, name):
     pair = base_pair(config)
     if "backlash_m" in spec and name != "backlash_m":
         pair = pair.replace(backlash_m=spec["backlash_m"])
-    values = axis(spec)
+    values = speed_axis(config, spec) if name == "speed_rpm" else axis(spec)
     df = sweep(pair, name, values, spec.get("direction", "both"),
                progress=_progress(f"bifurcation {name}"), **solver_options(config))
     df["case_id"] = [f"bif-{name}-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]

@@ -107,7 +107,7 @@ def load_cases(path):
             "overrides": over,
             "boundary": bool(c.get("boundary", False)),
             "intent": c.get("intent"),
-            "transient_s": float(c.get("transient_s", defaults.get("transient_s", 6.0))),
+            "transient_s": float(c.get("transient_s", defaults.get("transient_s", 4.0))),
             "window_periods": int(c.get("window_periods", defaults.get("window_periods", 64))),
             "samples_per_period": int(defaults.get("samples_per_period", 32)),
         })
@@ -139,21 +139,22 @@ def derive(case):
     if t_tr < 4.0:
         raise Refused(f"{case['id']}: transient_s must be >= 4 s")
     n_win = case["window_periods"]
+    T = R.mesh_period_s(p)
+    t_tr = math.ceil(t_tr / T - 1e-9) * T  # whole mesh periods, never below the request
     for attempt in range(3):
         r = R.reference_run(p, t_tr, n_win, case["samples_per_period"], mesh_damping=md)
-        k = R.reference_period(r.poincare, PERIOD_TOL)
-        if k is not None and R.poincare_drift(r.poincare, k) <= CONV_TOL:
+        k = R.reference_period(r.poincare, PERIOD_TOL, scale=r.state_scale)
+        if k is not None and R.poincare_drift(r.poincare, k, scale=r.state_scale) <= CONV_TOL:
             break
         if k is None:
             # maybe non-periodic: decide with the Lyapunov exponent below
             le = R.reference_lle(p, r.x_end, r.t_end, NONPERIODIC_LLE_PERIODS, mesh_damping=md)
             if le.lle_per_s > -CHAOS_LLE:
                 break
-        t_tr *= 2.0
+        t_tr = 2 * round(t_tr / T) * T
     else:
         raise Refused(f"{case['id']}: not converged after a {t_tr / 2:g} s transient")
 
-    T = r.mesh_period_s
     if k is not None:
         fl = R.reference_floquet(p, r.x_end, r.t_end, k, mesh_damping=md)
         if fl.closure > 1e-6:
@@ -214,12 +215,22 @@ def _derive_safe(case):
         return case["id"], None, str(e), time.time() - t0
 
 
+def _cost(case):
+    # rough cost estimate: mesh periods to integrate (longest jobs first keeps both
+    # processes busy until the end); results are returned in cases.yaml order
+    return case["speed_rpm"] * case["transient_s"] + 30.0 * case["window_periods"]
+
+
 def run_all(cases, jobs):
+    order = sorted(range(len(cases)), key=lambda i: (-_cost(cases[i]), i))
     if jobs > 1:
         with Pool(jobs) as pool:
-            out = list(pool.imap(_derive_safe, cases, chunksize=1))
+            res = list(pool.imap(_derive_safe, [cases[i] for i in order], chunksize=1))
     else:
-        out = [_derive_safe(c) for c in cases]
+        res = [_derive_safe(cases[i]) for i in order]
+    out = [None] * len(cases)
+    for i, r in zip(order, res):
+        out[i] = r
     return out
 
 

@@ -53,6 +53,13 @@ WORKDIR=$(cd "$WORKDIR" && pwd)
 
 [[ $(id -u) -eq 0 ]] || die "must run as root (it installs slurm-wlm/munge with apt-get and starts munged, slurmctld, slurmd); current uid is $(id -u)"
 
+# One run at a time: a second run would share, and then stop, the first's daemons.
+exec 9> /run/gearstudy-slurm.lock
+if ! flock -n 9; then
+    echo "[run_local_cluster] another run_local_cluster.sh is running; waiting for it" >&2
+    flock 9
+fi
+
 SNAKEMAKE=${SNAKEMAKE:-$(command -v snakemake || true)}
 [[ -n $SNAKEMAKE && -x $SNAKEMAKE ]] \
     || die "snakemake not found: put it on PATH or set SNAKEMAKE=/path/to/venv/bin/snakemake"
@@ -224,7 +231,7 @@ trap 'exit 143' TERM
 start() {
     local name=$1
     shift
-    "$@" >> "$LOGDIR/$name.out" 2>&1 &
+    "$@" >> "$LOGDIR/$name.out" 2>&1 9>&- &
     STARTED_PIDS+=("$!")
     STARTED_NAMES+=("$name")
     log "started $name (pid $!; output $LOGDIR/$name.out)"
@@ -313,7 +320,7 @@ t0=$SECONDS
 # for them. (A background job of a script starts with SIGINT ignored; the
 # subshell resets that.) The EXIT trap then cancels whatever is still queued
 # and stops the daemons.
-( trap - INT TERM; exec "${cmd[@]}" ) &
+( trap - INT TERM; exec "${cmd[@]}" 9>&- ) &
 SMK_PID=$!
 forward() {
     log "received SIG$1; interrupting snakemake (pid $SMK_PID)"

@@ -13,6 +13,7 @@ Environment:
   GEARSTUDY_SKIP_SLURM=1          skip (reported as skipped, with this reason)
   GEARSTUDY_SLURM_REPO=DIR        take the workflow from DIR instead of this repository
   GEARSTUDY_SLURM_TIMEOUT=SECONDS limit for each of the two runs (default 1800)
+  GEARSTUDY_SLURM_TARGETS="a b"   snakemake targets for both runs (default: the default target)
 """
 
 from __future__ import annotations
@@ -43,7 +44,16 @@ REQUIRED = ("Snakefile", "workflow", "config")
 OPTIONAL = ("report",)
 TIMEOUT_S = int(os.environ.get("GEARSTUDY_SLURM_TIMEOUT", "1800"))
 SLURM_BINARIES = ("slurmctld", "slurmd", "sbatch", "squeue", "munged")
-IGNORE = shutil.ignore_patterns(".snakemake", "results", "logs", "__pycache__")
+# Targets for both runs (default: the workflow's default target).
+TARGETS = os.environ.get("GEARSTUDY_SLURM_TARGETS", "").split()
+
+
+def _ignore(directory: str, names: list[str]) -> set[str]:
+    """Leave out earlier outputs and caches when copying the workflow."""
+    skip = {".snakemake", "results", "logs", "__pycache__"}
+    if Path(directory).resolve() == (REPO / "report").resolve():
+        skip.add("output")  # report/output/: rendered reports
+    return skip.intersection(names)
 
 
 def _require_cluster_prerequisites() -> None:
@@ -74,10 +84,27 @@ def _copy_workflow(dest: Path) -> Path:
     for name in REQUIRED + OPTIONAL:
         src = REPO / name
         if src.is_dir():
-            shutil.copytree(src, dest / name, ignore=IGNORE)
+            shutil.copytree(src, dest / name, ignore=_ignore)
         elif src.is_file():
             shutil.copy2(src, dest / name)
     return dest
+
+
+_PKG_SNAPSHOT: list[Path] = []
+
+
+def _snapshot_package(dest: Path) -> None:
+    """Copy the gearstudy package once, so that both runs import the same code
+    even while the repository is being edited (the editable install would
+    pick up every edit, and a change between the two runs would show up as a
+    difference). The copy goes first on PYTHONPATH, which sbatch passes on."""
+    if not (REPO / "gearstudy").is_dir():
+        return
+    # report/ too: the package finds its templates beside itself (../report).
+    for name in ("gearstudy", *OPTIONAL):
+        if (REPO / name).is_dir():
+            shutil.copytree(REPO / name, dest / name, ignore=_ignore)
+    _PKG_SNAPSHOT[:] = [dest]
 
 
 def _env() -> dict[str, str]:
@@ -85,6 +112,9 @@ def _env() -> dict[str, str]:
     env = dict(os.environ)
     env["PATH"] = bindir + os.pathsep + env.get("PATH", "")
     env["SNAKEMAKE"] = str(Path(bindir) / "snakemake")
+    if _PKG_SNAPSHOT:
+        env["PYTHONPATH"] = os.pathsep.join(
+            [str(_PKG_SNAPSHOT[0])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     return env
 
 
@@ -121,16 +151,24 @@ def _tables(workdir: Path) -> dict[str, Path]:
 
 def test_slurm_run_matches_local_run(tmp_path: Path) -> None:
     _require_cluster_prerequisites()
+    _snapshot_package(tmp_path / "pkg")
     local = _copy_workflow(tmp_path / "local")
     cluster = _copy_workflow(tmp_path / "slurm")
 
-    _run([str(Path(_env()["SNAKEMAKE"])), "--cores", "2", "--configfile", CONFIG],
+    # Targets go first: --configfile takes several values and would eat them.
+    _run([_env()["SNAKEMAKE"], *TARGETS, "--cores", "2", "--configfile", CONFIG],
          local, tmp_path / "local.log")
-    _run(["bash", str(SCRIPT), str(cluster), CONFIG], cluster, tmp_path / "slurm.log")
+    _run(["bash", str(SCRIPT), str(cluster), CONFIG, *TARGETS], cluster, tmp_path / "slurm.log")
 
     # The jobs really went through SLURM (not a silent local fallback).
     log = (tmp_path / "slurm.log").read_text(errors="replace")
     assert "has been submitted with SLURM jobid" in log, _tail(tmp_path / "slurm.log")
+    # ... and imported the snapshot of the package.
+    if _PKG_SNAPSHOT:
+        probe = subprocess.run(
+            [sys.executable, "-c", "import gearstudy; print(gearstudy.__file__)"],
+            cwd=cluster, env=_env(), capture_output=True, text=True, check=True)
+        assert probe.stdout.strip().startswith(str(_PKG_SNAPSHOT[0])), probe.stdout
 
     local_tables, cluster_tables = _tables(local), _tables(cluster)
     assert "cases.csv" in local_tables, f"local run wrote no results/cases.csv: {sorted(local_tables)}"

@@ -4,23 +4,22 @@ import json
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from gearstudy import study
-from gearstudy.params import GearPair
+from gearstudy import config as study_config
 
 
 validate(config, schema="../schemas/config.schema.yaml")
 try:
-    study.check_config(config)
+    study_config.check_config(config)
 except ValueError as exc:
     raise WorkflowError(f"config error: {exc}")
 
 REPORT_HTML = "report/output/report.html"
 REPORT_PDF = "report/output/report.pdf"
-GRID_CHUNKS = range(study.grid_chunks(config))
-SPEED_CHUNKS = range(study.speed_chunks(config))
+GRID_CHUNKS = range(study_config.grid_chunks(config))
+SPEED_CHUNKS = range(study_config.speed_chunks(config))
 FIGURES = [f["name"] for f in config["figures"]]
 SWEEPS = list(config["bifurcation"])
-FIGURE_FILES = study.figure_names(config)
+FIGURE_FILES = study_config.figure_names(config)
 
 
 def stage_config(*sections):

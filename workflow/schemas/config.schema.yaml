@@ -22,6 +22,8 @@ $defs:
       points: {type: integer, minimum: 2, maximum: 5000}
       backlash_m: {type: number, minimum: 0, maximum: 0.01}
       direction: {enum: [up, down, both]}
+      resonance_points: {type: integer, minimum: 0, maximum: 1000}
+      resonance_band: {type: number, exclusiveMinimum: 0, maximum: 0.5}
 properties:
   title: {type: string, maxLength: 300}
   params:
@@ -87,6 +89,8 @@ properties:
       to: {type: number, exclusiveMinimum: 0}
       points: {type: integer, minimum: 2, maximum: 5000}
       chunk: {type: integer, minimum: 1}
+      resonance_points: {type: integer, minimum: 0, maximum: 1000}
+      resonance_band: {type: number, exclusiveMinimum: 0, maximum: 0.5}
   bifurcation:
     type: object
     additionalProperties: false
