@@ -50,12 +50,15 @@ def test_lle_agrees_with_floquet(results, name):
     assert abs(res.lle_per_s - floquet) <= max(3 * res.lle_error_per_s, 1e-3 * abs(floquet))
 
 
-def test_floquet_multipliers_against_finite_differences(results):
-    """Monodromy from the tangent kernel vs central differences of the Poincaré map."""
+@pytest.mark.parametrize("mesh_damping", ["always", "contact"])
+def test_floquet_multipliers_against_finite_differences(mesh_damping):
+    """Monodromy from the tangent kernel vs central differences of the Poincaré map; with
+    contact-only damping the vector field jumps at δ = ±b, so this also checks the saltation."""
     from gearstudy.solver import build_tables
     from gearstudy.kernel import run
 
-    pair, res = results["single-sided"]
+    pair = GearPair(backlash_m=2e-5, mesh_damping=mesh_damping)  # all four |μ| > 0.05: FD resolves them
+    res = simulate(pair)
     tab = build_tables(pair, res.samples_per_period)
     x0 = res.final_state
 
@@ -69,8 +72,17 @@ def test_floquet_multipliers_against_finite_differences(results):
 
     step = np.array([1e-9, 1e-10, 1e-6, 1e-7])
     J = np.column_stack([(strobe(x0 + d) - strobe(x0 - d)) / (2 * d[i]) for i, d in enumerate(np.diag(step))])
+    M = np.eye(4)  # the kernel's monodromy over one period from the same state
+    c = model.contact_vector(pair)
+    region = model.region_of(c @ x0 - pair.em - pair.er * np.sin(pair.phi), pair.backlash_m)
+    run(tab, x0.copy(), 0, region, tab.N, M, np.zeros(4), 0, False, np.zeros((0, 4)),
+        np.zeros((1, 4)), np.zeros((1, 4)), np.zeros(7))
+    # the whole matrix, not only its eigenvalues: these turn out the same with and without the
+    # saltation matrix, the entries do not
+    assert np.max(np.abs(J - M)) < 1e-5 * np.max(np.abs(M))
     mu_fd = np.sort(np.abs(np.linalg.eigvals(J)))[::-1]
-    assert mu_fd[:2] == pytest.approx(np.abs(res.floquet_multipliers[:2]), rel=1e-5)
+    assert mu_fd == pytest.approx(np.abs(res.floquet_multipliers), rel=1e-5)
+    assert res.lle_per_s == pytest.approx(np.log(mu_fd[0]) * pair.mesh_hz, rel=0.01)
 
 
 def test_nolds_cross_check_units_and_determinism(results):
