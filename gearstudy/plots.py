@@ -387,9 +387,10 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
         a_um = spectrum["amp_m"].to_numpy(dtype=float) * 1e6
         fmax = max_order * fm
         keep = (f > 0) & (f <= fmax * 1.0001)
-        axb.vlines(f[keep], 0.0, a_um[keep], color="#0072B2", lw=0.9)
-        axb.set_xlim(0, fmax)
         top = float(a_um[keep].max()) if keep.any() else 1.0
+        visible = keep & (a_um > 1e-4 * top)  # lines below 0.01 % of the top are below a pixel
+        axb.vlines(f[visible], 0.0, a_um[visible], color="#0072B2", lw=0.9)
+        axb.set_xlim(0, fmax)
         axb.set_ylim(0, 1.1 * top if top > 0 else 1.0)
         axb.set_xlabel("frequency (Hz)")
         axb.set_ylabel("amplitude (µm)")
@@ -410,8 +411,9 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
                          xytext=(0, 1.5), textcoords="offset points", ha="center", va="bottom",
                          fontsize=6.5, color="0.3", annotation_clip=False)
         if len(poincare):
-            axc.plot(poincare["dte_m"].to_numpy(dtype=float) * 1e6,
-                     poincare["dte_rate_m_s"].to_numpy(dtype=float), ls="none", marker="o",
+            pts = np.unique(np.round(np.column_stack([poincare["dte_m"].to_numpy(dtype=float) * 1e6,
+                                                      poincare["dte_rate_m_s"].to_numpy(dtype=float)]), 4), axis=0)
+            axc.plot(pts[:, 0], pts[:, 1], ls="none", marker="o",
                      ms=1.6 if dense else 3.0, mfc="#E41A1C", mec="#7F0000" if not dense else "none",
                      mew=0.4, zorder=3)
         axc.set_xlabel("δ (µm)")
@@ -637,6 +639,12 @@ def _as_list(v) -> np.ndarray:
     return np.asarray(v, dtype=float).ravel()
 
 
+def _distinct(values: np.ndarray) -> np.ndarray:
+    """Drop repeats (a period-k orbit gives k distinct points however long the record): the
+    figure looks the same and its SVG stays small."""
+    return np.unique(np.round(values, 4))  # 0.1 nm: far below a pixel, above the orbit tolerance
+
+
 def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale: float | None = None,
                 title: str | None = None) -> Figure:
     """Bifurcation diagram of a continuation sweep, up and down.
@@ -685,7 +693,7 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
                 continue
             xs_pts, ys_pts = [], []
             for xv, pv in zip(val[m], sweep["poincare_dte_m"].to_numpy(dtype=object)[m]):
-                p = _as_list(pv) * 1e6
+                p = _distinct(_as_list(pv) * 1e6)
                 xs_pts.append(np.full(p.size, xv))
                 ys_pts.append(p)
             xp = np.concatenate(xs_pts) if xs_pts else np.empty(0)
