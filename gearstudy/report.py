@@ -726,7 +726,7 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
         run.append((f"bifurcation sweep over {AXIS_TEXT.get(s['name'], s['name'])}",
                     f"{s['n_points']} points ({s['range']}), {s['directions']}"))
     run.append(("figure cases", f"{len(fig_items)} ({', '.join(i['label'] + ': b = ' + i['b'] for i in fig_items)})"))
-    run.append(("wall time of the run", fmt_duration(prov.get("wall_time_s"))))
+    run.append(("wall time, first job to report", fmt_duration(prov.get("wall_time_s"))))
     run.append(("run date (UTC)", _text(prov.get("run_date_utc"))))
 
     findings = []
@@ -780,7 +780,7 @@ def _provenance(prov: dict, cfg: dict) -> dict:
         ("working tree", DASH if dirty is None else ("dirty (uncommitted changes)" if dirty else "clean")),
         ("config SHA-256", _text(prov.get("config_sha256"))),
         ("run date (UTC)", _text(prov.get("run_date_utc"))),
-        ("wall time", fmt_duration(prov.get("wall_time_s"))
+        ("wall time, first job to report", fmt_duration(prov.get("wall_time_s"))
          + (f" ({fmt_num(prov.get('wall_time_s'), 4, 's')})" if _finite(prov.get("wall_time_s")) else "")),
         ("platform", _text(prov.get("platform"))),
         ("Python", _text(prov.get("python"))),
