@@ -107,23 +107,44 @@ def _snapshot_package(dest: Path) -> None:
     _PKG_SNAPSHOT[:] = [dest]
 
 
-def _env() -> dict[str, str]:
+_PLUGIN_DIR: list[Path] = []
+
+
+def _install_plugin(dest: Path) -> None:
+    """The executor plugin (the `slurm` extra of pyproject.toml) goes into a directory of its
+    own, on PYTHONPATH for the cluster run only: installed beside snakemake it runs
+    `scontrol show config` whenever snakemake starts, which takes ~9 s on a machine with
+    slurm-wlm installed and no controller running, and would slow every other run."""
+    import importlib.util
+    import tomllib
+
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm"):
+        return  # already installed (pip install -e '.[slurm]')
+    extra = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]["slurm"]
+    # its own dependencies beyond what snakemake already brings
+    extra = [*extra, "snakemake-executor-plugin-slurm-jobstep", "throttler"]
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(dest), *extra],
+                   check=True, stdin=subprocess.DEVNULL)
+    _PLUGIN_DIR[:] = [dest]
+
+
+def _env(slurm: bool = False) -> dict[str, str]:
     bindir = str(Path(sys.executable).parent)
     env = dict(os.environ)
     env["PATH"] = bindir + os.pathsep + env.get("PATH", "")
     env["SNAKEMAKE"] = str(Path(bindir) / "snakemake")
-    if _PKG_SNAPSHOT:
-        env["PYTHONPATH"] = os.pathsep.join(
-            [str(_PKG_SNAPSHOT[0])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+    extra = [str(p) for p in _PKG_SNAPSHOT[:1] + (_PLUGIN_DIR if slurm else [])]
+    if extra:
+        env["PYTHONPATH"] = os.pathsep.join(extra + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     return env
 
 
-def _run(cmd: list[str], cwd: Path, log: Path) -> None:
+def _run(cmd: list[str], cwd: Path, log: Path, slurm: bool = False) -> None:
     """Run cmd with output to log; stop it with SIGTERM (so that the cluster
     script cancels its jobs and stops its daemons) when it overruns."""
     with log.open("w") as out:
         proc = subprocess.Popen(
-            cmd, cwd=cwd, env=_env(), stdout=out, stderr=subprocess.STDOUT,
+            cmd, cwd=cwd, env=_env(slurm), stdout=out, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
         )
         try:
@@ -152,13 +173,14 @@ def _tables(workdir: Path) -> dict[str, Path]:
 def test_slurm_run_matches_local_run(tmp_path: Path) -> None:
     _require_cluster_prerequisites()
     _snapshot_package(tmp_path / "pkg")
+    _install_plugin(tmp_path / "plugin")
     local = _copy_workflow(tmp_path / "local")
     cluster = _copy_workflow(tmp_path / "slurm")
 
     # Targets go first: --configfile takes several values and would eat them.
     _run([_env()["SNAKEMAKE"], *TARGETS, "--cores", "2", "--configfile", CONFIG],
          local, tmp_path / "local.log")
-    _run(["bash", str(SCRIPT), str(cluster), CONFIG, *TARGETS], cluster, tmp_path / "slurm.log")
+    _run(["bash", str(SCRIPT), str(cluster), CONFIG, *TARGETS], cluster, tmp_path / "slurm.log", slurm=True)
 
     # The jobs really went through SLURM (not a silent local fallback).
     log = (tmp_path / "slurm.log").read_text(errors="replace")
