@@ -18,7 +18,7 @@ What is measured
    DTE-extreme error is <= gearstudy's is selected, otherwise the most accurate run.
 3. Errors are relative to the reference DTE range (max - min over the window):
    "ext" = max(|min - min_ref|, |max - max_ref|), "samp" = max |dte - dte_ref| over the
-   window samples.  Reference: tests/reference.py ``reference_run`` (independent,
+   window samples.  Reference: gearstudy/reference.py ``reference_run`` (independent,
    region-by-region DOP853 with located switching events), run at rtol = 3e-14 by
    default because at its default 1e-12 its own sample error (~2e-11) is larger than
    gearstudy's.  In the full run the reference is also run at 1e-13 and the difference
@@ -63,15 +63,10 @@ FIGURE_BACKLASH = (("Fig. 2", 2.0e-5), ("Fig. 3", 3.2e-5), ("Fig. 4", 8.8e-5))
 
 
 def load_reference():
-    path = REPO / "tests" / "reference.py"
-    if not path.exists():
-        return None
-    sys.path.insert(0, str(path.parent))
-    try:
-        import reference  # type: ignore
-    finally:
-        sys.path.pop(0)
-    return reference if hasattr(reference, "reference_run") else None
+    """The independent event-located DOP853 integrator (shares no code with the kernel)."""
+    from gearstudy import reference
+
+    return reference
 
 
 def best_median(fn, repeats):
@@ -213,9 +208,9 @@ def main(argv=None):
     # --- reference
     R = load_reference()
     if R is None:
-        raise SystemExit("tests/reference.py with reference_run is required")
+        raise SystemExit("gearstudy/reference.py with reference_run is required")
     ref = Reference(R, pair, res, a.ref_rtol)
-    print(f"reference: tests/reference.py reference_run rtol={ref.rtol:g}, {ref.seconds:.1f} s, "
+    print(f"reference: gearstudy/reference.py reference_run rtol={ref.rtol:g}, {ref.seconds:.1f} s, "
           f"nfev={ref.nfev}, regime={ref.regime}, DTE [{ref.dmin:.6e}, {ref.dmax:.6e}] m, "
           f"range {ref.range:.4e} m")
     r_ext = r_samp = None

@@ -1,7 +1,8 @@
 """Independent high-accuracy reference integrator for eq. (6) of the paper.
 
-This module deliberately does NOT import ``gearstudy``: it is used to verify the
-package, so it re-derives the model from the contract with plain numpy/scipy.
+This module deliberately imports nothing else from ``gearstudy``: it is used to verify
+the package (tests, regression goldens, the report's cross-check), so it re-derives the
+model from the paper with plain numpy/scipy.
 
 Model (SI units), state x = [theta1, theta2, dtheta1, dtheta2]::
 
@@ -150,6 +151,9 @@ class _System:
 
     def __init__(self, p, mesh_damping="always"):
         self.q = q = _params(p)
+        if "mesh_damping" in q and q["mesh_damping"] != mesh_damping:
+            raise ValueError(f"p['mesh_damping']={q['mesh_damping']!r} conflicts with "
+                             f"mesh_damping={mesh_damping!r}: pass it as the argument")
         self.mesh_damping = mesh_damping
         self.w = _omega(q)
         self.T = 2.0 * math.pi / self.w
@@ -460,7 +464,8 @@ def reference_run(p, t_transient_s, n_window_periods, samples_per_period=32,
     delta > b / delta < -b per mesh period in the window (impact_times_s: the entry
     times); poincare ((n_window+1) x 4
     states at t_s[0] + j*T, j = 0..n_window); poincare_t; transient_s; mesh_period_s;
-    regions_visited; margin (see dte_margin); n_segments; n_redo; nfev.
+    state_scale (max |x_c| over the window, for reference_period); regions_visited;
+    margin (see dte_margin); n_segments; n_redo; nfev.
     """
     sys = _System(p, mesh_damping)
     T = sys.T
@@ -535,6 +540,7 @@ def reference_run(p, t_transient_s, n_window_periods, samples_per_period=32,
                             "back": len(entries["back"]) / n_win},
         impact_times_s={"drive": np.array(entries["drive"]), "back": np.array(entries["back"])},
         poincare=X[::spp].copy(),
+        state_scale=np.max(np.abs(X), axis=0),
         poincare_t=t_samp[::spp].copy(),
         regions_visited=sorted(visits),
         transient_s=t_tr,
@@ -664,18 +670,25 @@ def reference_flow(p, x0, t0, t1, mesh_damping="always"):
 
 
 # ------------------------------------------------------------------------------ period
-def reference_period(poincare, tol=1e-7):
+def _poincare_scale(P, scale):
+    if scale is None:
+        scale = np.maximum(np.max(np.abs(P), axis=0), STATE_SCALE[: P.shape[1]])
+    return np.asarray(scale, dtype=float)
+
+
+def reference_period(poincare, tol=1e-7, scale=None):
     """Smallest k <= 16 such that the Poincare points repeat with period k, else None.
 
-    Each state component is scaled by max(max_j |P_jc|, STATE_SCALE_c * 1e-3) and the
-    points are compared pairwise, |P_{j+k} - P_j| <= tol for all j (needs at least
-    2k+1 points; uses all available points).
+    Component c is divided by scale[c]; default scale = max(max_j |P_jc|, STATE_SCALE_c)
+    (pass reference_run(...).state_scale, the largest |x_c| over the whole window, for
+    the natural orbit scale: the Poincare value of a rate can be far smaller than its
+    amplitude).  Period k if max_j |P_{j+k} - P_j| / scale <= tol for all available j
+    (needs at least 2k+1 points).
     """
     P = np.asarray(poincare, dtype=float)
     if P.ndim != 2 or P.shape[0] < 3:
         raise ValueError("poincare must be an (n>=3) x 4 array")
-    scale = np.maximum(np.max(np.abs(P), axis=0), STATE_SCALE[: P.shape[1]] * 1e-3)
-    Z = P / scale
+    Z = P / _poincare_scale(P, scale)
     for k in range(1, 17):
         if P.shape[0] < 2 * k + 1:
             break
@@ -684,11 +697,10 @@ def reference_period(poincare, tol=1e-7):
     return None
 
 
-def poincare_drift(poincare, k):
-    """max_j |P_{j+k} - P_j| in the scaled norm of reference_period."""
+def poincare_drift(poincare, k, scale=None):
+    """max_j |P_{j+k} - P_j| / scale in the scaled norm of reference_period."""
     P = np.asarray(poincare, dtype=float)
-    scale = np.maximum(np.max(np.abs(P), axis=0), STATE_SCALE[: P.shape[1]] * 1e-3)
-    Z = P / scale
+    Z = P / _poincare_scale(P, scale)
     return float(np.max(np.abs(Z[k:] - Z[:-k])))
 
 

@@ -1,9 +1,9 @@
-"""Sanity tests of the independent reference integrator (tests/reference.py).
+"""Sanity tests of the independent reference integrator (gearstudy/reference.py).
 
 Every check compares the reference against something it did not produce itself:
 closed-form linear algebra, the complex-impedance harmonic solution of the 2-DOF
-system, matrix exponentials, finite differences of the flow.  These tests do not
-import gearstudy.
+system, matrix exponentials, finite differences of the flow.  They use nothing of
+gearstudy but its independent reference module.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-sys.path.insert(0, os.path.dirname(__file__))
-import reference as R  # noqa: E402
+
+from gearstudy import reference as R  # noqa: E402
 
 
 def _q(**kw):
@@ -118,13 +118,13 @@ def test_linear_steady_state_matches_impedance_solution(name):
     mean_expected = q["rb1"] * th1 - q["rb2"] * th2 - q["em"]
     mean, amp, resid = _fit_harmonic(r.t_s, r.dte_m, w)
     scale = abs(D)
-    assert resid < 1e-9 * scale                      # purely harmonic
-    assert abs(amp - D) < 1e-8 * scale               # amplitude and phase
-    assert abs(np.angle(amp / D)) < 1e-8
-    assert mean == pytest.approx(mean_expected, rel=0, abs=1e-9 * scale)
+    assert resid < 1e-10 * scale                     # purely harmonic (measured <= 3e-12)
+    assert abs(amp - D) < 1e-10 * scale              # amplitude and phase (measured <= 2e-13)
+    assert abs(np.angle(amp / D)) < 1e-10
+    assert mean == pytest.approx(mean_expected, rel=0, abs=1e-10 * scale)
     # exact extremes (from d(delta)/dt = 0 events) = mean -+ |D|
-    assert r.dte_max_m == pytest.approx(mean_expected + abs(D), abs=1e-9 * scale)
-    assert r.dte_min_m == pytest.approx(mean_expected - abs(D), abs=1e-9 * scale)
+    assert r.dte_max_m == pytest.approx(mean_expected + abs(D), abs=1e-10 * scale)
+    assert r.dte_min_m == pytest.approx(mean_expected - abs(D), abs=1e-10 * scale)
     if q["backlash_m"] > 0:
         assert r.regime == ("no-impact" if contact else "no-contact")
     assert R.reference_period(r.poincare) == 1

@@ -1,9 +1,9 @@
 #!/usr/bin/env python
 """Generate tests/regression/regimes.csv from tests/regression/cases.yaml.
 
-Every row is computed by the independent reference integrator tests/reference.py
+Every row is computed by the independent reference integrator gearstudy/reference.py
 (scipy DOP853, rtol 1e-12, region by region with event-located switches); nothing
-here imports gearstudy.
+here uses the gearstudy kernel or solver.
 
 Usage
 -----
@@ -53,8 +53,8 @@ import numpy as np
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-import reference as R  # noqa: E402
+
+from gearstudy import reference as R  # noqa: E402
 
 COLUMNS = [
     "case_id", "backlash_m", "speed_rpm", "overrides", "expected_regime",
@@ -96,9 +96,15 @@ def load_cases(path):
         if cid in seen:
             raise ValueError(f"duplicate case id {cid}")
         seen.add(cid)
-        over = dict(c.get("overrides") or {})
-        for k in over:
-            if k not in R.PAPER and k != "mesh_damping":
+        over = {}
+        for k, v in (c.get("overrides") or {}).items():
+            if k == "mesh_damping":
+                if v not in ("always", "contact"):
+                    raise ValueError(f"case {cid}: mesh_damping must be always|contact")
+                over[k] = v
+            elif k in R.PAPER:
+                over[k] = float(v)  # YAML 1.1 reads 1.2e7 (no exponent sign) as a string
+            else:
                 raise ValueError(f"case {cid}: unknown override {k}")
         cases.append({
             "id": cid,
@@ -118,7 +124,7 @@ def overrides_str(over):
     parts = []
     for k in sorted(over):
         v = over[k]
-        parts.append(f"{k}={fmt(float(v)) if not isinstance(v, str) else v}")
+        parts.append(f"{k}={v if isinstance(v, str) else fmt(float(v))}")
     return ";".join(parts)
 
 
