@@ -30,7 +30,8 @@ The machine may be shared: timings are best (and median) of several repeats, and
 gearstudy / scipy runs are interleaved so that ratios are measured side by side.
 The last printed line is machine-readable:
 ``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err>``
-(ratio = selected scipy run time / gearstudy simulate time, errors = "ext" errors).
+(ratio = selected scipy run time / time of the same-span steady-state simulate, i.e. the
+same trajectory without the Lyapunov spectrum, which scipy does not compute; errors = "ext").
 """
 from __future__ import annotations
 
@@ -141,14 +142,11 @@ class Reference:
                               rtol=rtol, atol=rtol * R.STATE_SCALE)
         self.seconds = time.perf_counter() - t0
         self.nfev, self.rtol = ref.nfev, rtol
-        # gearstudy samples sit at t_tr + (j+1) h, the reference's at t_tr + k h (k from 0);
-        # the last gearstudy sample is the window end (the reference's x_end).
-        t_ref = np.append(ref.t_s, ref.t_end)
-        d_ref = np.append(ref.dte_m, dte_of(pair, ref.t_end, ref.x_end))
+        # both sample the window at t_tr + k h, k = 0 .. W N − 1
         h = pair.mesh_period_s / N
-        if len(t_ref) != len(res.t_s) + 1 or np.max(np.abs(t_ref[1:] - res.t_s)) > 1e-6 * h:
+        if len(ref.t_s) != len(res.t_s) or np.max(np.abs(ref.t_s - res.t_s)) > 1e-6 * h:
             raise RuntimeError("reference and gearstudy sample times do not line up")
-        self.dte = d_ref[1:]
+        self.dte = ref.dte_m
         self.dmin, self.dmax = ref.dte_min_m, ref.dte_max_m
         self.range = ref.dte_max_m - ref.dte_min_m
         self.regime = ref.regime
@@ -190,7 +188,7 @@ def main(argv=None):
 
     # --- gearstudy (warm the numba cache first)
     simulate(pair)
-    steady_kw = dict(lyapunov_window_s=1e-9, lyapunov_max_s=1e-9)
+    steady_kw = dict(lyapunov=False)  # steady state only: no tangent dynamics, no LLE window
     res = simulate(pair)
     res_s = simulate(pair, **steady_kw)
     if res.status != "ok":
@@ -298,11 +296,13 @@ def main(argv=None):
         sel = min(chosen, key=lambda m: rows[(m, chosen[m][0])]["ext"])
         why = "no scipy run reached gearstudy's ext error: most accurate scipy run"
     srow = rows[(sel, chosen[sel][0])]
-    speedup = srow["t"] / gs_t
+    # like for like: the same trajectory over the same span (scipy computes no exponents)
+    speedup = srow["t"] / gss_t
     print(f"\nselected baseline: scipy {sel} rtol={chosen[sel][0]:g} ({why})")
-    print(f"  speedup vs gearstudy simulate (incl. Lyapunov+Floquet): {speedup:.1f}x best, "
-          f"{srow['med'] / gs_med:.1f}x median; vs same-span steady-only simulate: "
-          f"{srow['t'] / gss_t:.1f}x; target 500x: {'MET' if speedup >= 500 else 'NOT met'}")
+    print(f"  speedup vs same-span steady-state simulate(lyapunov=False): {speedup:.1f}x; "
+          f"target 500x: {'MET' if speedup >= 500 else 'NOT met'}")
+    print(f"  vs simulate with the Lyapunov spectrum + Floquet multipliers on top (default): "
+          f"{srow['t'] / gs_t:.1f}x best, {srow['med'] / gs_med:.1f}x median")
     if srow["samp"] > gs_samp:
         print(f"  note: its sampled-DTE error {srow['samp']:.2e} is worse than gearstudy's {gs_samp:.2e}")
     # rhs cost: gearstudy.model.rhs instead of the scalar rhs above
