@@ -55,9 +55,9 @@ LyapunovResult.__doc__ = """Result of :func:`lyapunov_spectrum`.
 exponents : ndarray (n,)
     Lyapunov exponents, sorted descending, in 1/(time unit of the ODE).
 error : ndarray (n,)
-    Per exponent (same order): ``|slope(first half) - slope(second half)|`` of
-    the least-squares fits of the cumulative log-R sums over the two halves
-    of the averaging window -- a convergence indicator, not a rigorous bound.
+    Per exponent (same order): the spread between the estimates over the two
+    halves of the averaging window (see :func:`fit_exponents`) -- a convergence
+    indicator, not a rigorous bound.
 t_average : float
     Length of the averaging window actually used (``n_steps * dt``).
 """
@@ -151,6 +151,10 @@ def _matmul_into(J, Y, out):
             out[i, j] = s
 
 
+# Cumulative sums kept for the average (every stride-th QR step): enough for the weighted
+# Birkhoff average, small enough for memory.
+MAX_RECORDS = 20000
+
 # Signatures of the user functions.  The kernel takes them as numba
 # first-class function types (not as specialised ``Dispatcher`` types): the
 # compiled kernel is then the same for every ODE and its on-disk cache is
@@ -166,14 +170,16 @@ _KERNEL_SIGNATURE = (
     types.int64,
     types.int64,
     types.int64,
+    types.float64[:, ::1],
 )
 
 
-def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every):
-    """RK4 Benettin loop.
+def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every, cum_log):
+    """RK4 Benettin loop; the cumulative log R_ii after every ``stride``-th QR step of the
+    averaging window go to ``cum_log`` (row 0: the start of the window, zeros), where
+    stride = n_points // (len(cum_log) - 1).
 
-    Returns (status, slope_full, slope_half1, slope_half2, x_final);
-    status 0 = ok, 1 = non-finite state or tangent encountered.
+    Returns (status, x_final); status 0 = ok, 1 = non-finite state or tangent encountered.
     """
     n = x0.shape[0]
     x = x0.copy()
@@ -194,21 +200,8 @@ def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every):
     h2 = 0.5 * dt
     h6 = dt / 6.0
 
-    n_half = n_points // 2
-    # least-squares accumulators: sum (t - tc) S and sum (t - tc)^2 with the
-    # exact means tc of the sample times (times are k * tau, k = 1..N)
-    tau = dt * reorth_every
-    tc_full = 0.5 * (n_points + 1) * tau
-    tc_1 = 0.5 * (n_half + 1) * tau
-    tc_2 = 0.5 * (n_half + 1 + n_points) * tau
-    s_full = np.zeros(n)
-    s_1 = np.zeros(n)
-    s_2 = np.zeros(n)
-    w_full = 0.0
-    w_1 = 0.0
-    w_2 = 0.0
-    # the half-window fits use S - S(start of that half) implicitly: the LS
-    # slope is invariant to a constant offset because sum (t - tc) = 0.
+    n_rec = cum_log.shape[0] - 1
+    stride = n_points // n_rec
 
     n_total = n_transient + n_points * reorth_every
     point = 0
@@ -248,7 +241,7 @@ def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every):
             if (step + 1) % reorth_every == 0 or step == n_transient - 1:
                 for i in range(n):
                     if not math.isfinite(x[i]):
-                        return 1, s_full, s_1, s_2, x
+                        return 1, x
                 qr_reorthonormalize(Y, log_r)
                 for i in range(n):
                     log_r[i] = 0.0
@@ -258,33 +251,17 @@ def _benettin_kernel_py(rhs, jac, x0, dt, n_transient, n_points, reorth_every):
             continue
         for i in range(n):
             if not math.isfinite(x[i]):
-                return 1, s_full, s_1, s_2, x
+                return 1, x
         qr_reorthonormalize(Y, log_r)
         for i in range(n):
             if not math.isfinite(log_r[i]):
-                return 1, s_full, s_1, s_2, x
+                return 1, x
         point += 1
-        t = point * tau
-        dtf = t - tc_full
-        w_full += dtf * dtf
-        for i in range(n):
-            s_full[i] += dtf * log_r[i]
-        if point <= n_half:
-            d1 = t - tc_1
-            w_1 += d1 * d1
+        if point % stride == 0 and point // stride <= n_rec:
             for i in range(n):
-                s_1[i] += d1 * log_r[i]
-        else:
-            d2 = t - tc_2
-            w_2 += d2 * d2
-            for i in range(n):
-                s_2[i] += d2 * log_r[i]
+                cum_log[point // stride, i] = log_r[i]
 
-    for i in range(n):
-        s_full[i] /= w_full
-        s_1[i] /= w_1
-        s_2[i] /= w_2
-    return 0, s_full, s_1, s_2, x
+    return 0, x
 
 
 _kernel = None
@@ -320,9 +297,8 @@ def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
     performed (to relax the trajectory onto the attractor and to pre-align
     the tangent vectors with the Lyapunov directions) but their sums are
     discarded.  Over the averaging window ``t_average`` each exponent is the
-    least-squares slope of its cumulative ``log R_ii`` sum versus time (more
-    robust than the end-point difference when the R_ii oscillate, e.g. for
-    complex-conjugate pairs).
+    weighted Birkhoff average of the growth rates of ``log R_ii``
+    (:func:`fit_exponents`, the same estimator as the gear kernel's).
 
     Parameters
     ----------
@@ -386,17 +362,17 @@ def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
         )
     _check_njit_function(rhs, "rhs")
     _check_njit_function(jac, "jac")
-    status, s_full, s_1, s_2, _ = _get_kernel()(
-        rhs, jac, x0, float(dt), n_transient, n_points, reorth_every
-    )
+    n_rec = min(n_points, MAX_RECORDS)
+    n_points -= n_points % n_rec  # whole strides
+    cum_log = np.zeros((n_rec + 1, x0.size))
+    status, _ = _get_kernel()(rhs, jac, x0, float(dt), n_transient, n_points, reorth_every, cum_log)
     if status != 0:
         raise FloatingPointError(
             "lyapunov_spectrum: trajectory or tangent matrix became non-finite "
             "(unbounded orbit or dt too large)"
         )
-    order = np.argsort(-s_full, kind="stable")
-    exponents = s_full[order]
-    error = np.abs(s_1 - s_2)[order]
+    t = np.arange(n_rec + 1) * (n_points // n_rec) * reorth_every * float(dt)
+    exponents, error = fit_exponents(t, cum_log)
     return LyapunovResult(exponents, error, n_points * reorth_every * float(dt))
 
 
