@@ -23,11 +23,12 @@ speed:
   from: 100.0
   to: 3000.0
   points: 6
+  resonance_points: 0   # explicit: a --configfile is merged over config/config.yaml, key by key
   chunk: 3
 bifurcation:
   backlash_m: {from: 0.0, to: 1.0e-4, points: 6}
   cm: {from: 400.0, to: 1200.0, points: 4, backlash_m: 2.0e-5}
-  speed_rpm: {from: 100.0, to: 3000.0, points: 5, backlash_m: 2.0e-5}
+  speed_rpm: {from: 100.0, to: 3000.0, points: 5, resonance_points: 0, backlash_m: 2.0e-5}
 nolds:
   max_samples: 1500
 verification:

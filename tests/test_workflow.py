@@ -11,6 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from gearstudy.config import axis, speed_axis
+
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 REGIMES = {"no-contact", "no-impact", "single-sided", "double-sided"}
@@ -43,8 +45,9 @@ def study(tmp_path_factory):
 
 def test_every_declared_output_exists_and_is_sane(study):
     workdir, proc = study
-    config = yaml.safe_load((workdir / "config/test.yaml").read_text())
     res = workdir / "results"
+    # the config as the run saw it (Snakemake merges --configfile over config/config.yaml)
+    config = yaml.safe_load((res / "config.resolved.yaml").read_text())
     cases = pd.read_parquet(res / "cases.parquet")
     g = config["grid"]
     assert len(cases) == g["backlash_m"]["points"] * g["damping"]["points"]
@@ -53,12 +56,13 @@ def test_every_declared_output_exists_and_is_sane(study):
     numeric = cases[["dte_min_m", "dte_max_m", "dte_rms_m", "force_rms_N", "lle_per_s", "lle_error_per_s"]]
     assert np.isfinite(numeric.to_numpy()).all()
     speed = pd.read_parquet(res / "speed.parquet")
-    assert len(speed) == config["speed"]["points"] * len(config["figures"])
+    assert len(speed) == len(speed_axis(config, config["speed"])) * len(config["figures"])
     figs = pd.read_parquet(res / "figure_cases.parquet")
     assert list(figs["case_id"]) == ["fig2", "fig3", "fig4"]
     for name in config["bifurcation"]:
         sweep = pd.read_parquet(res / "bifurcation" / f"{name}.parquet")
-        assert len(sweep) == 2 * config["bifurcation"][name]["points"]
+        spec = config["bifurcation"][name]
+        assert len(sweep) == 2 * len(speed_axis(config, spec) if name == "speed_rpm" else axis(spec))
         assert set(sweep["direction"]) == {"up", "down"}
         assert all(len(v) > 0 for v in sweep["poincare_dte_m"])
     for svg in (res / "figures").glob("*.svg"):
