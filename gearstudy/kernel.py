@@ -263,12 +263,13 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
         stats):
     """Advance nsteps sample steps from global step n0 (t = n0·h).
 
-    x (4,), Y (4,4), log_r (4,) are updated in place; qr_every = 0 propagates Y without
-    re-orthonormalisation (monodromy).  Every mesh-period end stores the state in
-    poincare[j] and log_r in cum_log[j].  With record, samples[i] holds the state
-    at the start of step i (t = (n0 + i)·h).  stats accumulates [drive onsets, back onsets, δmin, δmax, Σδ²,
-    ΣF², Fmax, visited BACK, visited FREE, visited DRIVE].
-    Returns (region, status): status 0 ok, 1 non-finite/blow-up, 2 too many crossings.
+    x (4,), Y (4,4), log_r (4,) are updated in place; a Y of shape (0, 0) skips the tangent
+    dynamics, qr_every = 0 propagates Y without re-orthonormalisation (monodromy).  Every
+    mesh-period end stores the state in poincare[j] and log_r in cum_log[j].  With record,
+    samples[i] holds the state at the start of step i (t = (n0 + i)·h) and stats
+    accumulates [drive onsets, back onsets, δmin, δmax, visited BACK, visited FREE,
+    visited DRIVE].  Returns (region, status): status 0 ok, 1 non-finite or diverging
+    state, 2 too many contact switches within one step.
     """
     N = tab.N
     h = tab.h
