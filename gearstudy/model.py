@@ -106,9 +106,3 @@ def natural_frequencies_hz(pair: GearPair, region: int = DRIVE) -> np.ndarray:
     A, _, _ = region_system(pair.replace(ct1=0.0, ct2=0.0, cm=0.0), region)
     w = np.sqrt(np.abs(np.linalg.eigvals(A[2:, :2] * -1.0)))
     return np.sort(w) / (2 * np.pi)
-
-
-def eigenvalues_per_s(pair: GearPair, region: int = DRIVE) -> np.ndarray:
-    """Eigenvalues of A_r (1/s); their real parts are the Lyapunov exponents of a no-impact orbit."""
-    A, _, _ = region_system(pair, region)
-    return np.linalg.eigvals(A)

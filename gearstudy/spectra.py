@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["amplitude_spectrum", "harmonic_amplitudes", "phase_portrait", "poincare_points"]
+__all__ = ["amplitude_spectrum", "harmonic_amplitudes"]
 
 
 def _as_series(name: str, values, min_len: int = 2) -> np.ndarray:
@@ -128,44 +128,3 @@ def harmonic_amplitudes(spectrum: pd.DataFrame, orders=(1, 2, 3, 4, 5, 6)) -> pd
             }
         )
     return pd.DataFrame(rows, columns=["order", "freq_hz", "amp_m"])
-
-
-def phase_portrait(dte_m, dte_rate_m_s) -> pd.DataFrame:
-    """Phase-plane trajectory as DataFrame(dte_m, dte_rate_m_s) (validated, equal lengths)."""
-    x = _as_series("dte_m", dte_m, min_len=1)
-    v = _as_series("dte_rate_m_s", dte_rate_m_s, min_len=1)
-    if x.size != v.size:
-        raise ValueError(f"dte_m and dte_rate_m_s differ in length ({x.size} vs {v.size})")
-    return pd.DataFrame({"dte_m": x, "dte_rate_m_s": v})
-
-
-def poincare_points(t_s, dte_m, dte_rate_m_s, mesh_hz: float, phase: float = 0.0) -> pd.DataFrame:
-    """Stroboscopic samples of (δ, δ') once per mesh period.
-
-    Samples are taken at ``t = (k + phase) / mesh_hz`` for every integer k with that time inside
-    ``[t_s[0], t_s[-1]]``, by linear interpolation (exact when the sampling grid contains these
-    instants, as the solver's mesh-aligned output does). ``phase`` is a fraction of the mesh
-    period in [0, 1).
-
-    Returns DataFrame(t_s, dte_m, dte_rate_m_s).
-    """
-    t = _as_series("t_s", t_s, min_len=1)
-    x = _as_series("dte_m", dte_m, min_len=1)
-    v = _as_series("dte_rate_m_s", dte_rate_m_s, min_len=1)
-    if not (t.size == x.size == v.size):
-        raise ValueError(f"t_s, dte_m, dte_rate_m_s differ in length ({t.size}, {x.size}, {v.size})")
-    if t.size > 1 and np.any(np.diff(t) <= 0):
-        raise ValueError("t_s must be strictly increasing")
-    fm = _positive("mesh_hz", mesh_hz)
-    phase = float(phase)
-    if not 0.0 <= phase < 1.0:
-        raise ValueError(f"phase must be in [0, 1), got {phase!r}")
-    # tolerance: instants within 1e-9 periods of the ends still count (float round-off)
-    eps = 1e-9
-    k0 = int(np.ceil(t[0] * fm - phase - eps))
-    k1 = int(np.floor(t[-1] * fm - phase + eps))
-    ts = (np.arange(k0, k1 + 1, dtype=float) + phase) / fm
-    ts = np.clip(ts, t[0], t[-1])
-    return pd.DataFrame(
-        {"t_s": ts, "dte_m": np.interp(ts, t, x), "dte_rate_m_s": np.interp(ts, t, v)}
-    )

@@ -16,7 +16,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from gearstudy import plots
-from gearstudy.spectra import amplitude_spectrum, poincare_points
+from gearstudy.spectra import amplitude_spectrum
 
 MESH_HZ = 625.0
 SPP = 128
@@ -36,7 +36,8 @@ def synthetic_case(periods=64, subharmonic=0.0):
     v = sum(a * k * w * np.cos(k * w * t + p) for a, k, p in comps)
     ts = pd.DataFrame({"t_s": t, "dte_m": d, "dte_rate_m_s": v})
     spec = amplitude_spectrum(d, t[1] - t[0], MESH_HZ)
-    pp = poincare_points(t, d, v, MESH_HZ)[["dte_m", "dte_rate_m_s"]]
+    strobe = slice(0, None, int(round(1 / (MESH_HZ * (t[1] - t[0])))))  # once per mesh period
+    pp = pd.DataFrame({"dte_m": d[strobe], "dte_rate_m_s": v[strobe]})
     return ts, spec, pp
 
 

@@ -5,8 +5,6 @@ import pytest
 from gearstudy.spectra import (
     amplitude_spectrum,
     harmonic_amplitudes,
-    phase_portrait,
-    poincare_points,
 )
 
 MESH_HZ = 625.0
@@ -121,32 +119,3 @@ def test_amplitude_spectrum_validation(kwargs, match):
         amplitude_spectrum(**kwargs)
 
 
-def test_phase_portrait():
-    pp = phase_portrait([1.0, 2.0], [3.0, 4.0])
-    assert list(pp.columns) == ["dte_m", "dte_rate_m_s"]
-    with pytest.raises(ValueError, match="length"):
-        phase_portrait([1.0, 2.0], [3.0])
-
-
-def test_poincare_points_mesh_aligned():
-    periods = 12
-    t = 3.0 / MESH_HZ + _t(periods)  # start on a mesh-period multiple, as the solver does
-    w = 2 * np.pi * MESH_HZ
-    x = 4e-5 + 3e-5 * np.sin(w * t + 0.4)
-    v = 3e-5 * w * np.cos(w * t + 0.4)
-    p = poincare_points(t, x, v, MESH_HZ)
-    assert list(p.columns) == ["t_s", "dte_m", "dte_rate_m_s"]
-    assert len(p) == periods  # last sample is one step short of the next period
-    np.testing.assert_allclose(p["t_s"] * MESH_HZ, np.arange(3, 3 + periods), atol=1e-9)
-    # a period-1 signal gives one repeated point
-    np.testing.assert_allclose(p["dte_m"], 4e-5 + 3e-5 * np.sin(0.4), rtol=1e-9)
-    np.testing.assert_allclose(p["dte_rate_m_s"], 3e-5 * w * np.cos(0.4), rtol=1e-9)
-    # half-period phase, period-2 signal -> two distinct points alternating
-    x2 = np.sin(w * t / 2)
-    p2 = poincare_points(t, x2, np.zeros_like(t), MESH_HZ, phase=0.25)
-    vals = np.round(p2["dte_m"].to_numpy(), 9)
-    assert len(np.unique(vals)) == 2
-    with pytest.raises(ValueError, match="phase"):
-        poincare_points(t, x, v, MESH_HZ, phase=1.0)
-    with pytest.raises(ValueError, match="increasing"):
-        poincare_points(t[::-1], x, v, MESH_HZ)
