@@ -216,6 +216,22 @@ def _first_crossing(tab, r, z, phase0, length, d0, v0):
     return best_s, best_r
 
 
+@njit(cache=True)
+def _extremum(tab, r, z, phase0, length, v_start, stats):
+    """Locate the zero of δ̇ in (0, length) (sign change given) by bisection on the exact
+    modal form and widen [stats[2], stats[3]] = [δmin, δmax] by δ there."""
+    sa, sb, fa = 0.0, length, v_start
+    while sb - sa > 1e-13 * tab.h:
+        sm = 0.5 * (sa + sb)
+        if (_delta_at(tab, r, z, phase0, sm)[1] > 0) == (fa > 0):
+            sa = sm
+        else:
+            sb = sm
+    d = _delta_at(tab, r, z, phase0, 0.5 * (sa + sb))[0]
+    stats[2] = min(stats[2], d)
+    stats[3] = max(stats[3], d)
+
+
 @njit(cache=True, inline="always")
 def _matmul_into(A, Y, tmp):
     """Y ← A Y for 4×4 (explicit loops: BLAS call overhead dominates at this size)."""
@@ -315,6 +331,10 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
                 ph = phase0 + tab.omega * s
                 _modal_coeffs(tab, r, xs, ph, z)
                 sc, nr = _first_crossing(tab, r, z, ph, h - s, dd, vv)
+                if record:  # an extremum inside this piece of the step
+                    piece = h - s if sc < 0.0 else sc
+                    if vv * _delta_at(tab, r, z, ph, piece)[1] < 0.0:
+                        _extremum(tab, r, z, ph, piece, vv, stats)
                 if sc < 0.0:
                     _propagate(tab, r, z, ph, h - s, xs, E, tangent)
                     if tangent:
@@ -356,23 +376,8 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
                 stats[3] = d1
             # exact interior extremum: δ̇ changes sign within a single-region step
             if v0 * v1 < 0.0 and not suspect:
-                ph = phase0
-                _modal_coeffs(tab, region, x_start, ph, z)
-                sa, sb_, fa, fb = 0.0, h, v0, v1
-                for _ in range(60):
-                    sm = 0.5 * (sa + sb_)
-                    fm = _delta_at(tab, region, z, ph, sm)[1]
-                    if (fm > 0) == (fa > 0):
-                        sa, fa = sm, fm
-                    else:
-                        sb_, fb = sm, fm
-                    if sb_ - sa < 1e-13 * h:
-                        break
-                dm = _delta_at(tab, region, z, ph, 0.5 * (sa + sb_))[0]
-                if dm < stats[2]:
-                    stats[2] = dm
-                if dm > stats[3]:
-                    stats[3] = dm
+                _modal_coeffs(tab, region, x_start, phase0, z)
+                _extremum(tab, region, z, phase0, h, v0, stats)
         if tangent and qr_every > 0 and ((n + 1) % qr_every == 0 or (k + 1) == N):
             qr_reorthonormalize(Y, log_r)
         if k + 1 == N:
