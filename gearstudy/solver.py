@@ -287,7 +287,7 @@ def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8
             floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
     elif lle > 2 * lle_err:
         motion, status, message = "chaotic", "ok", ""
-    elif abs(lle) <= max(2 * lle_err, 1e-3 * abs(pair.trace_per_s())):
+    elif abs(lle) <= max(2 * lle_err, 1e-3 * rates.min()):  # ≈ 0 against the slowest decay
         motion, status, message = "quasi-periodic", "ok", ""
     else:
         motion, status = "unclassified", "not converged"
