@@ -1,14 +1,16 @@
-"""Tidy rows and atomic table output (one row per case, stable column order)."""
+"""Tidy rows and atomic file output (one row per case, stable column order)."""
 from __future__ import annotations
 
 import os
-import tempfile
+import secrets
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
-from .params import GearPair
-from .solver import CaseResult
+if TYPE_CHECKING:  # the report and the figures write files too; they need not import the solver
+    from .params import GearPair
+    from .solver import CaseResult
 
 CASE_COLUMNS = [
     "case_id", "backlash_m", "cm", "damping_scale", "speed_rpm", "mesh_hz", "status", "regime",
@@ -32,17 +34,33 @@ def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
     return row
 
 
-def _atomic(path: Path, write) -> None:
+def atomic_write(path, data) -> Path:
+    """Write ``path`` all at once: to a temporary file beside it, then rename (never half-written).
+
+    ``data`` is ``bytes``, ``str`` (UTF-8) or a function ``write(tmp_path)`` that writes the file
+    (``df.to_parquet``, ``fig.savefig``…). The temporary file is created with mode 0o666 minus the
+    umask (0644 under umask 022), so results stay readable by group and others, as any file
+    ``open()`` creates; ``tempfile.mkstemp`` would leave 0600. The package's only atomic writer.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    while True:
+        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            break
+        except FileExistsError:
+            continue
     try:
-        write(tmp)
+        if callable(data):
+            data(tmp)
+        else:
+            tmp.write_bytes(data.encode("utf-8") if isinstance(data, str) else bytes(data))
         os.replace(tmp, path)
     except BaseException:
-        os.unlink(tmp)
+        tmp.unlink(missing_ok=True)
         raise
+    return path
 
 
 def write_table(df: pd.DataFrame, path) -> None:
@@ -50,13 +68,10 @@ def write_table(df: pd.DataFrame, path) -> None:
     path = Path(path)
     if path.suffix == ".csv":
         flat = df.drop(columns=[c for c in df.columns if df[c].map(type).eq(list).any()])
-        _atomic(path, lambda tmp: flat.to_csv(tmp, index=False, float_format="%.10g"))
+        atomic_write(path, lambda tmp: flat.to_csv(tmp, index=False, float_format="%.10g"))
     else:
-        _atomic(path, lambda tmp: df.to_parquet(tmp, index=False))
+        atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False))
 
 
 def write_text(text: str, path) -> None:
-    def write(tmp):
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-    _atomic(Path(path), write)
+    atomic_write(path, text)
