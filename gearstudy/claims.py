@@ -19,6 +19,26 @@ def _trend(df: pd.DataFrame, by: str, x: str, y: str) -> pd.Series:
     return ok.groupby(by)[y].apply(lambda s: s.corr(ok.loc[s.index, x], method="spearman")).dropna()
 
 
+def trend_of(rho: float) -> str:
+    """The one rule for a monotone trend: "increases" if ρ > TREND, "decreases" if ρ < −TREND,
+    else "none". The claims below and the report's sentences both use it."""
+    return "increases" if rho > TREND else ("decreases" if rho < -TREND else "none")
+
+
+def backlash_trend(cases: pd.DataFrame, by: str, y: str = "dte_amp_m") -> pd.Series:
+    """Spearman ρ of ``y`` against backlash at each level of ``by`` (ok cases only); classify each
+    with :func:`trend_of`."""
+    return _trend(cases, by, "backlash_m", y)
+
+
+def _share(rho: pd.Series, direction: str) -> float:
+    return float(np.mean(rho.map(trend_of) == direction)) if len(rho) else 0.0
+
+
+def _count(rho: pd.Series, direction: str) -> int:
+    return int(np.sum(rho.map(trend_of) == direction)) if len(rho) else 0
+
+
 def _verdict(share: float) -> str:
     return "yes" if share >= 0.999 else ("no" if share <= 0.001 else "partly")
 
@@ -30,10 +50,12 @@ def _speed_ranges(speeds: np.ndarray) -> str:
     return f"{len(speeds)} of the sampled speeds, {speeds[0]:.4g}–{speeds[-1]:.4g} rpm"
 
 
-def evaluate(config: dict, results: Path) -> list[dict]:
-    cases = pd.read_parquet(results / "cases.parquet")
-    speed = pd.read_parquet(results / "speed.parquet")
-    figs = pd.read_parquet(results / "figure_cases.parquet")
+def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path) -> list[dict]:
+    """Each claim as {claim, paper_says, finding, holds, conditions}, from the three tables
+    (paths); ``config`` gives the damping axis and the speed."""
+    cases = pd.read_parquet(cases)
+    speed = pd.read_parquet(speed)
+    figs = pd.read_parquet(figure_cases)
     damping = config["grid"]["damping_axis"]
     n_rpm = config["speed_rpm"]
     at = f"at {n_rpm:g} rpm (assumed speed)"
@@ -59,41 +81,41 @@ def evaluate(config: dict, results: Path) -> list[dict]:
         conditions=f"{at}; speed sweep {speed['speed_rpm'].min():.4g}–{speed['speed_rpm'].max():.4g} rpm"))
 
     # 2./3. amplitude vs backlash: the paper says both "increases" and "decreases"
-    rho = _trend(cases, damping, "backlash_m", "dte_amp_m")
-    up, down = float(np.mean(rho > TREND)) if len(rho) else 0.0, float(np.mean(rho < -TREND)) if len(rho) else 0.0
+    rho = backlash_trend(cases, damping)
+    up, down = _share(rho, "increases"), _share(rho, "decreases")
     claims.append(dict(
         claim="Response amplitude increases with backlash",
         paper_says="Abstract and conclusion: amplitude increases and vibration is enhanced as backlash grows",
-        finding=(f"DTE amplitude rises monotonically with backlash (Spearman ρ > {TREND}) for {np.sum(rho > TREND)} "
+        finding=(f"DTE amplitude rises monotonically with backlash (Spearman ρ > {TREND}) for {_count(rho, 'increases')} "
                  f"of {len(rho)} damping levels; median ρ = {np.median(rho):.2f}" if len(rho) else "no ok cases"),
         holds=_verdict(up), conditions=f"{at}; {damping} from {cases[damping].min():g} to {cases[damping].max():g}"))
     claims.append(dict(
         claim="Response amplitude decreases with backlash",
         paper_says=("Body text: 'When backlash increases gradually, the response amplitude is decreased "
                     "obviously' — this contradicts the abstract and the conclusion"),
-        finding=f"amplitude falls monotonically (ρ < −{TREND}) for {np.sum(rho < -TREND)} of {len(rho)} damping levels",
+        finding=f"amplitude falls monotonically (ρ < −{TREND}) for {_count(rho, 'decreases')} of {len(rho)} damping levels",
         holds=_verdict(down), conditions=at))
 
     # 4. larger backlash -> less nonlinear response (harmonic content of δ)
-    rho_h = _trend(cases, damping, "backlash_m", "harmonic_ratio")
-    less = float(np.mean(rho_h < -TREND)) if len(rho_h) else 0.0
+    rho_h = backlash_trend(cases, damping, "harmonic_ratio")
+    less = _share(rho_h, "decreases")
     claims.append(dict(
         claim="Larger backlash makes the response less nonlinear; smaller backlash more",
         paper_says="'the backlash increases, the nonlinear system response becomes less'",
-        finding=(f"harmonic ratio √ΣA²(2–6×)/A(1×) of δ falls with backlash (ρ < −{TREND}) for {np.sum(rho_h < -TREND)} "
+        finding=(f"harmonic ratio √ΣA²(2–6×)/A(1×) of δ falls with backlash (ρ < −{TREND}) for {_count(rho_h, 'decreases')} "
                  f"of {len(rho_h)} damping levels (median ρ = {np.median(rho_h):.2f}); at large backlash the teeth "
                  "separate for good (no-contact) and the response is linear again" if len(rho_h) else "no ok cases"),
         holds=_verdict(less), conditions=at))
 
     # 5. smaller backlash controls the (nonlinear) vibration
-    rho_f = _trend(cases, damping, "backlash_m", "force_max_N")
+    rho_f = backlash_trend(cases, damping, "force_max_N")
     claims.append(dict(
         claim="Decreasing the backlash controls the nonlinear vibration",
         paper_says="Conclusion: 'the decrease of the backlash could effectively control the nonlinear vibration'",
-        finding=(f"peak dynamic mesh force grows with backlash (ρ > {TREND}) for {np.sum(rho_f > TREND)} of "
-                 f"{len(rho_f)} damping levels, falls for {np.sum(rho_f < -TREND)}; impacts per period at the "
+        finding=(f"peak dynamic mesh force grows with backlash (ρ > {TREND}) for {_count(rho_f, 'increases')} of "
+                 f"{len(rho_f)} damping levels, falls for {_count(rho_f, 'decreases')}; impacts per period at the "
                  f"smallest/largest backlash: {_impacts(cases, 'min')} / {_impacts(cases, 'max')}"),
-        holds=_verdict(float(np.mean(rho_f > TREND)) if len(rho_f) else 0.0), conditions=at))
+        holds=_verdict(_share(rho_f, "increases")), conditions=at))
 
     # 6. influence of damping (the paper names it but shows no result)
     rho_d = _trend(cases, "backlash_m", damping, "dte_amp_m")
@@ -101,8 +123,8 @@ def evaluate(config: dict, results: Path) -> list[dict]:
     claims.append(dict(
         claim="Damping influences the response (quantified)",
         paper_says="Abstract: 'the influences of backlash and damping coefficient are given quantitatively' (no damping result is shown)",
-        finding=(f"DTE amplitude falls with {damping} (ρ < −{TREND}) at {np.sum(rho_d < -TREND)} of {len(rho_d)} backlash "
-                 f"values and rises at {np.sum(rho_d > TREND)}; the regime changes with {damping} at "
+        finding=(f"DTE amplitude falls with {damping} (ρ < −{TREND}) at {_count(rho_d, 'decreases')} of {len(rho_d)} backlash "
+                 f"values and rises at {_count(rho_d, 'increases')}; the regime changes with {damping} at "
                  f"{int(np.sum(changes > 1))} of {len(changes)} backlash values"),
         holds="n/a", conditions=at))
 

@@ -518,7 +518,7 @@ def test_pdf(built):
 
 def test_missing_figure_and_cli(built, tmp_path, capsys, monkeypatch):
     # the PDF path is covered by test_pdf; a stub keeps this test fast
-    monkeypatch.setattr(report, "render_pdf", lambda html: b"%PDF-1.7 stub")
+    monkeypatch.setattr(report.render, "render_pdf", lambda html: b"%PDF-1.7 stub")
     res = tmp_path / "results"
     shutil.copytree(built["res"], res)  # (already without lle_map.svg)
     for name in ("convergence.svg", "convergence.png", "motion_map.svg", "motion_map.png"):

@@ -1,0 +1,44 @@
+"""The gearstudy report: pipeline results -> one self-contained HTML file and an A4 PDF.
+
+One concern per module: :mod:`.format` (numbers and labels), :mod:`.load` (reading the declared
+input files), :mod:`.context` (every number and sentence shown), :mod:`.render` (template, HTML,
+PDF). It never runs the solver; every number shown is computed from the tables. In the pipeline
+``gearstudy stage report`` calls :func:`build_report`; by hand: ``python -m gearstudy.report
+RESULTS_DIR OUT_HTML OUT_PDF``.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import render
+from .context import build_context
+from .format import fmt_duration, fmt_num, fmt_pm
+from .load import ReportInputs, load_results
+from .render import STYLESHEET, TEMPLATE, render_html, render_pdf
+
+__all__ = ["ReportInputs", "build_report", "build_context", "render_html", "render_pdf", "load_results",
+           "fmt_num", "fmt_pm", "fmt_duration", "main", "TEMPLATE", "STYLESHEET"]
+
+
+def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None):
+    return render.build_report(inputs, out_html, out_pdf, template=template, style=style)
+
+
+build_report.__doc__ = render.build_report.__doc__
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m gearstudy.report",
+                                 description="Build the gearstudy report (HTML + PDF) from a results directory.")
+    ap.add_argument("results_dir", help="results directory written by the pipeline")
+    ap.add_argument("out_html", help="output HTML file (self-contained)")
+    ap.add_argument("out_pdf", help="output PDF file (A4)")
+    ap.add_argument("--template", default=None, help=f"Jinja2 template (default {TEMPLATE})")
+    ap.add_argument("--style", default=None, help=f"stylesheet (default {STYLESHEET})")
+    args = ap.parse_args(argv)
+    html, pdf = build_report(args.results_dir, args.out_html, args.out_pdf, template=args.template,
+                             style=args.style)
+    print(html)
+    print(pdf)
+    return 0

@@ -1,0 +1,89 @@
+"""Rendering: one Jinja2 template and one stylesheet give a self-contained HTML file and an A4 PDF.
+
+The template and stylesheet ship with the package (``gearstudy/report/templates/``), so the report
+builds from a non-editable install too; the workflow passes the files its `report` rule declares
+(``--template``, ``--style``). The HTML embeds the figures as ``data:`` URIs and the stylesheet
+inline; the PDF goes through WeasyPrint (``@media print``: A4, page numbers, table of contents via
+``target-counter``). Both files are written atomically and are a pure function of the inputs (no
+build timestamp; the run date shown is the one in provenance.json).
+"""
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import jinja2
+from markupsafe import Markup
+
+from ..tables import atomic_write
+from .context import build_context
+from .format import fmt_num
+from .load import load_results
+
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+TEMPLATE = TEMPLATES / "template.html.j2"
+STYLESHEET = TEMPLATES / "style.css"
+
+
+def _environment(template_dir: Path) -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(template_dir)),
+        autoescape=True,  # config titles, claims etc. are data: always escaped
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+    )
+    env.filters["num"] = fmt_num
+    return env
+
+
+def render_html(context: dict, template=None, style=None) -> str:
+    """The report HTML from ``context`` (:func:`build_context`); ``template`` and ``style`` are
+    file paths, by default the package's own."""
+    template = Path(template) if template else TEMPLATE
+    css = Path(style or STYLESHEET).read_text(encoding="utf-8")
+    env = _environment(template.parent)
+    return env.get_template(template.name).render(**context, stylesheet=Markup(css))
+
+
+def _data_only_fetcher():
+    """A WeasyPrint URL fetcher that serves data: URIs only (the report must be self-contained)."""
+    try:  # WeasyPrint >= 66
+        from weasyprint.urls import URLFetcher
+
+        return URLFetcher(allowed_protocols={"data"})
+    except ImportError:  # older WeasyPrint: a plain function
+        from weasyprint import default_url_fetcher
+
+        def fetch(url, *args, **kwargs):
+            if not url.startswith("data:"):
+                raise ValueError(f"report is self-contained; refusing to fetch {url}")
+            return default_url_fetcher(url, *args, **kwargs)
+
+        return fetch
+
+
+def render_pdf(html: str) -> bytes:
+    """The PDF of the report HTML (WeasyPrint, print media)."""
+    import weasyprint
+
+    log = logging.getLogger("weasyprint")
+    level = log.level
+    log.setLevel(logging.ERROR)  # screen-only CSS (overflow-x, …) would otherwise warn
+    try:
+        return weasyprint.HTML(string=html, url_fetcher=_data_only_fetcher(), base_url=".").write_pdf()
+    finally:
+        log.setLevel(level)
+
+
+def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None) -> tuple[Path, Path | None]:
+    """Render the report of ``inputs`` (:class:`~gearstudy.report.load.ReportInputs` or a results
+    directory) to ``out_html`` (self-contained HTML) and ``out_pdf`` (A4 PDF; skipped if None).
+    Returns the two paths. The PDF is rendered before either file is replaced, so a failure
+    leaves the old files."""
+    data = load_results(inputs)
+    html = render_html(build_context(data), template, style)
+    pdf = render_pdf(html) if out_pdf is not None else None
+    out_html = atomic_write(out_html, html)
+    if out_pdf is not None:
+        out_pdf = atomic_write(out_pdf, pdf)
+    return out_html, out_pdf
