@@ -1,5 +1,6 @@
 # gearstudy: nonlinear dynamics of a backlash spur-gear pair (eq. (6)), Figs. 2-4 and parameter studies.
 # Run: snakemake --cores 2   (report: report/output/report.html and .pdf)
+# The profile profiles/default/ next to this file applies to every local run.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -20,6 +21,7 @@ localrules:
     tables,
     claims,
     figures,
+    provenance,
     report,
 
 

@@ -75,7 +75,11 @@ def cmd_sweep(args) -> int:
 def cmd_stage(args) -> int:
     from . import study
 
-    study.run_stage(args.stage, args.config, args.out, chunk=args.chunk, name=args.name, inputs=args.inputs)
+    inputs = {}
+    for key, *paths in args.input:
+        inputs.setdefault(key, []).extend(paths)
+    study.run_stage(args.stage, args.config, args.out, chunk=args.chunk, name=args.name, inputs=inputs,
+                    template=args.template, style=args.style)
     return 0
 
 
@@ -113,7 +117,10 @@ def main(argv=None) -> int:
     p.add_argument("--out", required=True, nargs="+")
     p.add_argument("--chunk", type=int, default=None, help="chunk index (grid, speed)")
     p.add_argument("--name", default=None, help="figure case or bifurcation parameter")
-    p.add_argument("--inputs", nargs="*", default=None, help="upstream files (tables, figures)")
+    p.add_argument("--input", nargs="+", action="append", default=[], metavar=("KEY", "PATH"),
+                   help="named upstream files: --input KEY PATH [PATH ...] (repeatable; the rule's named inputs)")
+    p.add_argument("--template", default=None, help="report template (report stage)")
+    p.add_argument("--style", default=None, help="report stylesheet (report stage)")
     p.set_defaults(func=cmd_stage)
 
     args = parser.parse_args(argv)

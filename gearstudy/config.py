@@ -42,11 +42,49 @@ def check_config(config: dict) -> None:
         raise ValueError(f"figures: names must be unique, got {names}")
 
 
+# figures drawn once per study (name = kind), from the grid, speed and figure-case tables
+STUDY_FIGURES = ("regime_map", "lle_map", "motion_map", "amplitude_vs_backlash", "speed_regimes", "convergence")
+
+
+def figure_registry(config: dict) -> dict[str, dict]:
+    """The one list of figures: base name -> {"kind", "subject"}. The `figures` rule declares
+    these as outputs and the figures stage draws exactly these. Kinds: "case" (one per figure
+    case, subject = its name), "bifurcation" (one per sweep, subject = the swept parameter) and
+    each of :data:`STUDY_FIGURES`."""
+    reg = {f["name"]: {"kind": "case", "subject": f["name"]} for f in config["figures"]}
+    reg.update({name: {"kind": name, "subject": None} for name in STUDY_FIGURES})
+    reg.update({f"bifurcation_{name}": {"kind": "bifurcation", "subject": name} for name in config["bifurcation"]})
+    return reg
+
+
 def figure_names(config: dict) -> list[str]:
     """Base names of every figure the figures stage writes (the rule's declared outputs)."""
-    fixed = ["regime_map", "lle_map", "motion_map", "amplitude_vs_backlash", "speed_regimes", "convergence"]
-    return ([f["name"] for f in config["figures"]] + fixed
-            + [f"bifurcation_{name}" for name in config["bifurcation"]])
+    return list(figure_registry(config))
+
+
+SHARED_SECTIONS = ("params", "speed_rpm", "mesh_damping", "solver")
+
+
+def stage_config(config: dict, *sections, **only) -> dict:
+    """The config a stage reads: the shared sections, ``sections`` whole, and for each
+    ``only={section: key}`` one entry of that section (one sweep, one figure case), so that editing
+    anything else does not rerun the stage."""
+    out = {k: config[k] for k in SHARED_SECTIONS + sections if k in config}
+    for section, key in only.items():
+        if section == "figures":
+            out["figures"] = [f for f in config["figures"] if f["name"] == key]
+        else:
+            out[section] = {key: config[section][key]}
+    return out
+
+
+def report_files() -> dict[str, str]:
+    """The report's template and stylesheet, shipped as package data (an editable install points
+    into the checkout, a plain one into site-packages); the `report` rule declares them."""
+    from importlib.resources import files
+
+    root = files("gearstudy") / "report" / "templates"
+    return {"template": str(root / "template.html.j2"), "style": str(root / "style.css")}
 
 
 def base_pair(config: dict) -> GearPair:

@@ -8,7 +8,6 @@ import os
 import platform
 import subprocess
 import sys
-import time
 from importlib import metadata
 from pathlib import Path
 
@@ -25,23 +24,25 @@ def _git(*args) -> str | None:
     return out.stdout.strip() if out.returncode == 0 else None
 
 
-def _timing(bench_dir: Path) -> dict:
-    """Per-job wall times from Snakemake `benchmark:` files; span from the first job's start."""
+def _timing(benchmarks) -> dict:
+    """Job count, summed job time and wall span (first job's start to last job's end) from the
+    Snakemake `benchmark:` files of this run's jobs (the paths the rule declares, nothing else)."""
     rows = []
-    for path in sorted(bench_dir.glob("*.tsv")):
-        if path.name == "report.tsv":
-            continue
+    for path in map(Path, benchmarks):
         lines = path.read_text().splitlines()
         if len(lines) >= 2:
             seconds = float(lines[1].split("\t")[0])
-            rows.append((path.stat().st_mtime - seconds, seconds))
+            end = path.stat().st_mtime
+            rows.append((end - seconds, end, seconds))
     if not rows:
         return {"jobs": 0, "job_time_s": None, "wall_time_s": None}
-    return {"jobs": len(rows), "job_time_s": round(sum(s for _, s in rows), 3),
-            "wall_time_s": round(time.time() - min(start for start, _ in rows), 3)}
+    return {"jobs": len(rows), "job_time_s": round(sum(s for *_, s in rows), 3),
+            "wall_time_s": round(max(e for _, e, _ in rows) - min(s for s, _, _ in rows), 3)}
 
 
-def collect(config: dict, results: Path, bench_dir: Path = Path("logs/benchmarks")) -> dict:
+def collect(config: dict, benchmarks=()) -> dict:
+    """Code version, environment, config hash and the timing of the jobs whose ``benchmarks``
+    (Snakemake benchmark files) are given."""
     versions = {}
     for name in PACKAGES:
         try:
@@ -59,5 +60,5 @@ def collect(config: dict, results: Path, bench_dir: Path = Path("logs/benchmarks
         "cpu_count": os.cpu_count(),
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS"),
         "run_date_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
-        **_timing(bench_dir),
+        **_timing(benchmarks),
     }

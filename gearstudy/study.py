@@ -1,8 +1,9 @@
-"""Workflow stages: config → cases → tables → figures → claims → report.
+"""Workflow stages: config → cases → tables → figures → claims → provenance → report.
 
-Each stage reads the (already schema-validated) config and upstream files and writes
-its outputs atomically; Snakemake rules call them through `gearstudy stage NAME`.
-Nothing downstream re-simulates what an upstream stage computed.
+Each stage reads the (already schema-validated) config and exactly the upstream files it is given
+(named inputs: ``gearstudy stage NAME --input KEY PATH… --out PATH…``, the files the rule declares;
+no stage builds a path of its own) and writes its declared outputs atomically. Snakemake rules call
+them through `gearstudy stage NAME`. Nothing downstream re-simulates what an upstream stage computed.
 """
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ import yaml
 
 from . import spectra
 from .bifurcation import apply_param, sweep
-from .config import axis, base_pair, load_config, solver_options, speed_axis
+from .config import axis, base_pair, figure_registry, load_config, solver_options, speed_axis
+from .params import GearPair
 from .solver import simulate
 from .tables import CASE_COLUMNS, case_row, write_table, write_text
 
@@ -139,59 +141,114 @@ def _ordered(df: pd.DataFrame) -> pd.DataFrame:
 
 def stage_tables(config, out, inputs):
     """Concatenate chunk files into one sorted table (parquet + csv)."""
-    df = pd.concat([pd.read_parquet(p) for p in inputs], ignore_index=True)
+    df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
     df = _ordered(df.sort_values("case_id", kind="stable").reset_index(drop=True))
     for path in out:
         write_table(df, path)
 
 
-def stage_figures(config, results: Path, out_dir: Path):
+def _files(inputs: dict, key: str, count: int | None = None) -> list[Path]:
+    """The files given as ``--input KEY …``; ``count`` checks how many (one per config entry)."""
+    if key not in inputs:
+        raise ValueError(f"missing input {key!r} (give it as --input {key} PATH ...)")
+    files = [Path(p) for p in inputs[key]]
+    if count is not None and len(files) != count:
+        raise ValueError(f"input {key!r}: expected {count} files, got {len(files)}")
+    return files
+
+
+def _file(inputs: dict, key: str) -> Path:
+    return _files(inputs, key, 1)[0]
+
+
+def _per_figure_case(config, inputs, key) -> dict[str, Path]:
+    """Files of one kind per figure case, given in config order (as the rule's expand() lists them)."""
+    names = [f["name"] for f in config["figures"]]
+    return dict(zip(names, _files(inputs, key, len(names))))
+
+
+def stage_figures(config, out, inputs):
+    """Every figure of :func:`gearstudy.config.figure_registry`, to the declared ``out`` paths."""
     from . import plots  # matplotlib: only this stage pays for it
 
-    cases = pd.read_parquet(results / "cases.parquet")
-    speed = pd.read_parquet(results / "speed.parquet")
+    targets = {}
+    for path in out:
+        targets.setdefault(path.with_suffix(""), []).append(path.suffix.lstrip("."))
+    by_name = {base.name: base for base in targets}
+    registry = figure_registry(config)
+    if set(by_name) != set(registry):
+        raise ValueError(f"figures: outputs {sorted(by_name)} do not match the registry {sorted(registry)}")
+
+    cases = pd.read_parquet(_file(inputs, "cases"))
+    speed = pd.read_parquet(_file(inputs, "speed"))
+    arrays = {kind: _per_figure_case(config, inputs, kind)
+              for kind in ("timeseries", "spectrum", "poincare", "convergence")}
+    sweeps = dict(zip(config["bifurcation"], _files(inputs, "sweeps", len(config["bifurcation"]))))
     damping = config["grid"]["damping_axis"]
-    made = []
+    figures = {f["name"]: f for f in config["figures"]}
 
-    def keep(fig, name):
-        made.extend(plots.save(fig, out_dir / name))
-
-    for f in config["figures"]:
-        d = results / "figure_cases"
-        ts = pd.read_parquet(d / f"{f['name']}_timeseries.parquet")
-        spec = pd.read_parquet(d / f"{f['name']}_spectrum.parquet")
-        poin = pd.read_parquet(d / f"{f['name']}_poincare.parquet")
+    def case_figure(name):
+        f = figures[name]
+        ts = pd.read_parquet(arrays["timeseries"][name])
         pair = base_pair(config).replace(backlash_m=f["backlash_m"])
         # the phase portrait of a settled orbit needs a few orbits, not the whole record
-        keep(plots.figure_case(ts, spec, poin, f["backlash_m"], pair.mesh_hz,
-                               title=f"{f.get('label', f['name'])}: b = {f['backlash_m'] * 1e6:g} µm",
-                               max_phase_points=64 * int(round(1.0 / (pair.mesh_hz * (ts["t_s"].iloc[1] - ts["t_s"].iloc[0]))))),
-             f["name"])
-    keep(plots.regime_map(cases, x="backlash_m", y=damping), "regime_map")
-    keep(plots.lle_map(cases, x="backlash_m", y=damping), "lle_map")
-    keep(plots.motion_map(cases, x="backlash_m", y=damping), "motion_map")
-    keep(plots.amplitude_vs_backlash(cases, by=damping), "amplitude_vs_backlash")
-    keep(plots.speed_regimes(speed), "speed_regimes")
-    for name in config["bifurcation"]:
-        keep(plots.bifurcation(pd.read_parquet(results / "bifurcation" / f"{name}.parquet")), f"bifurcation_{name}")
-    conv = {f["name"]: pd.read_parquet(results / "figure_cases" / f"{f['name']}_convergence.parquet")
-            for f in config["figures"]}
-    keep(plots.convergence(conv), "convergence")
+        per_period = int(round(1.0 / (pair.mesh_hz * (ts["t_s"].iloc[1] - ts["t_s"].iloc[0]))))
+        return plots.figure_case(ts, pd.read_parquet(arrays["spectrum"][name]),
+                                 pd.read_parquet(arrays["poincare"][name]), f["backlash_m"], pair.mesh_hz,
+                                 title=f"{f.get('label', name)}: b = {f['backlash_m'] * 1e6:g} µm",
+                                 max_phase_points=64 * per_period)
+
+    draw = {
+        "case": case_figure,
+        "regime_map": lambda _: plots.regime_map(cases, x="backlash_m", y=damping),
+        "lle_map": lambda _: plots.lle_map(cases, x="backlash_m", y=damping),
+        "motion_map": lambda _: plots.motion_map(cases, x="backlash_m", y=damping),
+        "amplitude_vs_backlash": lambda _: plots.amplitude_vs_backlash(cases, by=damping),
+        "speed_regimes": lambda _: plots.speed_regimes(speed),
+        "bifurcation": lambda name: plots.bifurcation(pd.read_parquet(sweeps[name])),
+        "convergence": lambda _: plots.convergence({n: pd.read_parquet(p) for n, p in arrays["convergence"].items()}),
+    }
+    made = []
+    for name, spec in registry.items():
+        made.extend(plots.save(draw[spec["kind"]](spec["subject"]), by_name[name], formats=targets[by_name[name]]))
     return made
 
 
-def stage_report(config, results: Path, out):
-    from . import provenance, report
+def stage_claims(config, out, inputs):
+    from .claims import evaluate
 
-    write_text(yaml.safe_dump(config, sort_keys=True), results / "config.resolved.yaml")
-    write_text(json.dumps(provenance.collect(config, results), indent=2, sort_keys=True) + "\n",
-               results / "provenance.json")
-    report.build_report(results, out[0], out[1])
+    claims = evaluate(config, cases=_file(inputs, "cases"), speed=_file(inputs, "speed"),
+                      figure_cases=_file(inputs, "figure_cases"))
+    write_text(json.dumps(claims, indent=2, allow_nan=False) + "\n", out[0])
 
 
-def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None):
+def stage_provenance(config, out, inputs):
+    """The config this run used and its provenance (code, environment, timing from the run's
+    declared benchmark files): metadata kept out of the data files."""
+    from . import provenance
+
+    resolved, prov = out
+    write_text(yaml.safe_dump(config, sort_keys=True), resolved)
+    record = provenance.collect(config, benchmarks=_files(inputs, "benchmarks"))
+    write_text(json.dumps(record, indent=2, sort_keys=True) + "\n", prov)
+
+
+def stage_report(config, out, inputs, template=None, style=None):
+    from .report import ReportInputs, build_report
+
+    files = ReportInputs(
+        cases=_file(inputs, "cases"), speed=_file(inputs, "speed"), figure_cases=_file(inputs, "figure_cases"),
+        claims=_file(inputs, "claims"), provenance=_file(inputs, "provenance"), config=_file(inputs, "config"),
+        sweeps=tuple(_files(inputs, "sweeps")), arrays=tuple(_files(inputs, "arrays")),
+        figures=tuple(_files(inputs, "figures")))
+    build_report(files, out[0], out[1], template=template, style=style)
+
+
+def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None, template=None, style=None):
+    """Run one stage. ``inputs``: {key: [paths]} (the rule's named inputs)."""
     config = load_config(config_path)
     out = [Path(p) for p in out]
+    inputs = inputs or {}
     if stage == "grid":
         stage_grid(config, out, chunk)
     elif stage == "speed":
@@ -203,11 +260,12 @@ def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None):
     elif stage == "tables":
         stage_tables(config, out, inputs)
     elif stage == "figures":
-        stage_figures(config, Path(inputs[0]), out[0].parent)
-    elif stage == "report":
-        stage_report(config, Path(inputs[0]), out)
+        stage_figures(config, out, inputs)
     elif stage == "claims":
-        from .claims import evaluate
-        write_text(json.dumps(evaluate(config, Path(inputs[0])), indent=2, allow_nan=False) + "\n", out[0])
+        stage_claims(config, out, inputs)
+    elif stage == "provenance":
+        stage_provenance(config, out, inputs)
+    elif stage == "report":
+        stage_report(config, out, inputs, template, style)
     else:
         raise ValueError(f"unknown stage {stage!r}")

@@ -2,8 +2,11 @@
 import json
 import os
 import shutil
+import signal
+import stat
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +22,7 @@ REGIMES = {"no-contact", "no-impact", "single-sided", "double-sided"}
 
 
 def _copy_workflow(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "report"):
+    for name in ("Snakefile", "workflow", "profiles", "config", "report"):
         src = ROOT / name
         if src.is_dir():
             shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("output", "__pycache__"))
@@ -28,11 +31,33 @@ def _copy_workflow(dest: Path) -> Path:
     return dest
 
 
-def _run(workdir: Path, *args, timeout=600):
+def _env():
     # the rules call the `gearstudy` entry point of the interpreter running the tests
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    return {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
+def _run(workdir: Path, *args, timeout=600):
     return subprocess.run(SNAKEMAKE + ["--cores", "2", *args], cwd=workdir, capture_output=True,
-                          text=True, timeout=timeout, env=env)
+                          text=True, timeout=timeout, env=_env())
+
+
+def _tables(workdir: Path) -> dict:
+    """Every table of a run (bytes), by path relative to results/."""
+    res = workdir / "results"
+    return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
+            if p.suffix in (".parquet", ".csv") and "chunks" not in p.parts}
+
+
+def _jobs(dry_run_stdout: str) -> list[str]:
+    """(rule, wildcards) of each job a dry run would execute."""
+    jobs, rule = [], None
+    for line in dry_run_stdout.splitlines():
+        if line.startswith("rule ") and line.rstrip().endswith(":"):
+            rule = line[5:].rstrip(":").strip()
+            jobs.append(rule)
+        elif rule and line.strip().startswith("wildcards:"):
+            jobs[-1] = f"{rule} {line.split(':', 1)[1].strip()}"
+    return jobs
 
 
 @pytest.fixture(scope="module")
@@ -89,6 +114,61 @@ def test_rerun_does_nothing_and_tables_are_deterministic(study):
     assert (workdir / "results/speed.csv").read_bytes() == speed_before
 
 
+def test_plain_snakemake_uses_the_workflow_profile(tmp_path):
+    workdir = _copy_workflow(tmp_path)
+    proc = subprocess.run(SNAKEMAKE + ["-n"], cwd=workdir, capture_output=True, text=True, timeout=300,
+                          env=_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "Using workflow specific profile profiles/default" in proc.stderr
+
+
+def test_results_are_readable_by_group_and_others(study):
+    workdir, _ = study
+    files = [p for d in ("results", "report/output") for p in (workdir / d).rglob("*") if p.is_file()]
+    assert len(files) > 30
+    closed = [str(p) for p in files if stat.S_IMODE(p.stat().st_mode) & 0o044 != 0o044]
+    assert not closed
+
+
+def test_sigkill_midway_then_unlock_and_rerun_gives_identical_tables(study, tmp_path):
+    """A hard kill (power loss, OOM): kill -9 the whole run mid-way, `snakemake --unlock`, run again;
+    the profile's rerun-incomplete redoes the interrupted jobs and the tables match a clean run."""
+    reference, _ = study
+    workdir = _copy_workflow(tmp_path)
+    proc = subprocess.Popen(SNAKEMAKE + ["--configfile", "config/test.yaml"], cwd=workdir, env=_env(),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    bench = workdir / "logs" / "benchmarks"
+    try:  # kill once a few jobs are done and others are running
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline and proc.poll() is None:
+            if bench.is_dir() and len(list(bench.glob("*.tsv"))) >= 3:
+                break
+            time.sleep(0.2)
+        assert proc.poll() is None, "the run ended before it could be killed"
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert not (workdir / "results" / "cases.parquet").exists()
+    assert _run(workdir, "--unlock", "--configfile", "config/test.yaml").returncode == 0
+    rerun = _run(workdir, "--configfile", "config/test.yaml")
+    assert rerun.returncode == 0, rerun.stderr[-3000:]
+    assert _tables(workdir) == _tables(reference)
+
+
+def test_editing_one_sweep_reruns_only_that_sweep(study):
+    workdir, _ = study
+    config = yaml.safe_load((workdir / "config/test.yaml").read_text())
+    config["bifurcation"]["cm"]["points"] += 1
+    (workdir / "config/one_sweep.yaml").write_text(yaml.safe_dump(config))
+    proc = _run(workdir, "--configfile", "config/one_sweep.yaml", "-n")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    jobs = _jobs(proc.stdout)
+    simulated = sorted(j for j in jobs if j.split()[0] in ("simulate_grid", "speed_sweep", "figure_case",
+                                                           "bifurcation"))
+    assert simulated == ["bifurcation sweep=cm"], jobs
+    assert {"figures", "provenance", "report"} <= set(jobs) and "claims" not in jobs and "tables" not in jobs
+
+
 def test_one_config_change_reruns_only_what_depends_on_it(study):
     workdir, _ = study
     config = yaml.safe_load((workdir / "config/test.yaml").read_text())
@@ -96,9 +176,9 @@ def test_one_config_change_reruns_only_what_depends_on_it(study):
     (workdir / "config/changed.yaml").write_text(yaml.safe_dump(config))
     proc = _run(workdir, "--configfile", "config/changed.yaml", "-n")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    out = proc.stdout
-    assert "figure_case" in out and "simulate_grid" not in out and "speed_sweep" not in out
-    assert "bifurcation " not in out.replace("bifurcation_", "")
+    rules = {j.split()[0] for j in _jobs(proc.stdout)}
+    assert "figure_case" in rules
+    assert not rules & {"simulate_grid", "speed_sweep", "bifurcation"}, rules
 
 
 BAD = {

@@ -3,8 +3,8 @@
 
 rule tables:
     input:
-        grid=expand("results/chunks/grid_{chunk}.parquet", chunk=GRID_CHUNKS),
-        speed=expand("results/chunks/speed_{chunk}.parquet", chunk=SPEED_CHUNKS),
+        grid=GRID_CHUNK_FILES,
+        speed=SPEED_CHUNK_FILES,
         figures=expand("results/figure_cases/{fig}_row.parquet", fig=FIGURES),
     output:
         cases=multiext("results/cases", ".parquet", ".csv"),
@@ -14,25 +14,29 @@ rule tables:
         "../envs/gearstudy.yaml"
     log:
         "logs/tables.log",
+    benchmark:
+        "logs/benchmarks/tables.tsv"
     shell:
-        "(gearstudy stage tables --config '{{}}' --inputs {input.grid} --out {output.cases} && "
-        "gearstudy stage tables --config '{{}}' --inputs {input.speed} --out {output.speed} && "
-        "gearstudy stage tables --config '{{}}' --inputs {input.figures} --out {output.figures}) 2> {log}"
+        "(gearstudy stage tables --config '{{}}' --input chunks {input.grid} --out {output.cases} && "
+        "gearstudy stage tables --config '{{}}' --input chunks {input.speed} --out {output.speed} && "
+        "gearstudy stage tables --config '{{}}' --input chunks {input.figures} --out {output.figures}) 2> {log}"
 
 
 rule claims:
     input:
-        "results/cases.parquet",
-        "results/speed.parquet",
-        "results/figure_cases.parquet",
-        expand("results/bifurcation/{sweep}.parquet", sweep=SWEEPS),
+        cases="results/cases.parquet",
+        speed="results/speed.parquet",
+        figure_cases="results/figure_cases.parquet",
     output:
         "results/claims.json",
     params:
-        cfg=stage_config("figures", "grid", "speed", "bifurcation"),
+        cfg=stage_config("grid"),
     conda:
         "../envs/gearstudy.yaml"
     log:
         "logs/claims.log",
+    benchmark:
+        "logs/benchmarks/claims.tsv"
     shell:
-        "gearstudy stage claims --config {params.cfg:q} --inputs results --out {output} 2> {log}"
+        "gearstudy stage claims --config {params.cfg:q} --input cases {input.cases} --input speed {input.speed} "
+        "--input figure_cases {input.figure_cases} --out {output} 2> {log}"

@@ -1,13 +1,16 @@
-# Figures read tables only (PNG for a quick look, SVG for the report).
+# Figures read tables only (PNG for a quick look, SVG for the report); the list of figures is
+# gearstudy.config.figure_registry (FIGURE_FILES).
 
 
 rule figures:
     input:
-        "results/cases.parquet",
-        "results/speed.parquet",
-        expand("results/figure_cases/{fig}_{part}.parquet", fig=FIGURES,
-               part=["timeseries", "spectrum", "poincare", "convergence"]),
-        expand("results/bifurcation/{sweep}.parquet", sweep=SWEEPS),
+        cases="results/cases.parquet",
+        speed="results/speed.parquet",
+        timeseries=figure_case_files("timeseries"),
+        spectrum=figure_case_files("spectrum"),
+        poincare=figure_case_files("poincare"),
+        convergence=figure_case_files("convergence"),
+        sweeps=SWEEP_FILES,
     output:
         expand("results/figures/{name}.{ext}", name=FIGURE_FILES, ext=["svg", "png"]),
     params:
@@ -19,4 +22,7 @@ rule figures:
     benchmark:
         "logs/benchmarks/figures.tsv"
     shell:
-        "gearstudy stage figures --config {params.cfg:q} --inputs results --out {output} 2> {log}"
+        "gearstudy stage figures --config {params.cfg:q} --input cases {input.cases} --input speed {input.speed} "
+        "--input timeseries {input.timeseries} --input spectrum {input.spectrum} "
+        "--input poincare {input.poincare} --input convergence {input.convergence} "
+        "--input sweeps {input.sweeps} --out {output} 2> {log}"

@@ -1,4 +1,5 @@
 # Simulation stages: every case of the grid, speed sweep, figure cases and bifurcation sweeps.
+# Each job gets only the config it reads: editing one sweep or one figure case reruns only that job.
 
 
 rule simulate_grid:
@@ -37,13 +38,13 @@ rule speed_sweep:
 
 rule figure_case:
     output:
-        "results/figure_cases/{fig}_timeseries.parquet",
-        "results/figure_cases/{fig}_spectrum.parquet",
-        "results/figure_cases/{fig}_poincare.parquet",
-        "results/figure_cases/{fig}_convergence.parquet",
-        "results/figure_cases/{fig}_row.parquet",
+        timeseries="results/figure_cases/{fig}_timeseries.parquet",
+        spectrum="results/figure_cases/{fig}_spectrum.parquet",
+        poincare="results/figure_cases/{fig}_poincare.parquet",
+        convergence="results/figure_cases/{fig}_convergence.parquet",
+        row="results/figure_cases/{fig}_row.parquet",
     params:
-        cfg=stage_config("figures", "nolds", "verification"),
+        cfg=lambda wc: stage_config("nolds", "verification", figures=wc.fig),
     conda:
         "../envs/gearstudy.yaml"
     log:
@@ -53,14 +54,14 @@ rule figure_case:
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage figure-case --config {params.cfg:q} --name {wildcards.fig} "
-        "--out {output} 2> {log}"
+        "--out {output.timeseries} {output.spectrum} {output.poincare} {output.convergence} {output.row} 2> {log}"
 
 
 rule bifurcation:
     output:
         "results/bifurcation/{sweep}.parquet",
     params:
-        cfg=lambda wc: stage_config("bifurcation"),
+        cfg=lambda wc: stage_config(bifurcation=wc.sweep),
     conda:
         "../envs/gearstudy.yaml"
     log:
