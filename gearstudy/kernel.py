@@ -1,27 +1,240 @@
 """Numba kernel: exact piecewise propagation of eq. (6), with tangent dynamics.
 
 Within a contact state the solution is x(t) = x_p(t) + exp(A s)(x0 − x_p(t0)), so a
-sample step of length h = T/N is one 4×4 matrix product (no truncation error).  A
-step that may cross δ = ±b is re-done in modal form, x_p + Re(V e^{Λs} V⁻¹ (x0 − x_p)),
-where the crossing instant is a root of a scalar sum of exponentials, located to
-machine precision.  Grazing within a step is caught from a cubic Hermite bound.
+sample step of length h = T/N is one matrix-vector product (no truncation error).  A
+step that may leave its contact state is re-done in modal form,
+x_p + Re(V e^{Λs} V⁻¹ (x0 − x_p)), where crossings of δ = ±b and extrema of δ are roots
+of short sums of exponentials, located to machine precision.
 
-All phases are kept as (sample index mod N, offset) so that long runs do not lose
-digits in ωt.
+Python API (everything a caller needs; the compiled loop ``_run`` stays private):
+
+``build_tables(pair, samples_per_period) -> Tables``
+    everything the loop needs for one gear pair and step size;
+``propagate(tab, x, n0, region, periods) -> Flow``
+    advance whole mesh periods, stroboscopic points included;
+``monodromy(tab, x, n0, region, periods) -> Flow``
+    the same with the Jacobian of the flow (saltation matrices included);
+``benettin(tab, x, n0, region, periods, Y, log_r, qr_every) -> Flow``
+    tangent dynamics with QR re-orthonormalisation (Lyapunov spectrum);
+``record_window(tab, x, n0, region, periods) -> Window``
+    samples, exact DTE extremes, contact onsets and visited contact states.
+
+Phases are kept as (sample index mod N, offset) so long runs do not lose digits in ωt.
+The state may have any small dimension nx (4 for eq. (6): [θ1, θ2, θ̇1, θ̇2]); δ = cd·x − e
+and δ̇ = cv·x − ė.
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
+import scipy.linalg
 from numba import njit
 
+from . import model
 from .lyapunov import qr_reorthonormalize
+from .model import BACK, DRIVE, FREE
 
-BACK, FREE, DRIVE = 0, 1, 2
-MAX_CROSSINGS_PER_STEP = 16
+MAX_CROSSINGS_PER_STEP = 16  # a step is ≤ 1/16 of the fastest period: more is a numerical failure
 BLOWUP_M = 1.0  # |δ| beyond a metre is not a gear any more: report failure
+OK, DIVERGED, TOO_MANY_SWITCHES = 0, 1, 2
+STATUS_MESSAGES = {
+    DIVERGED: "numerical failure: non-finite or diverging state (|δ| > 1 m)",
+    TOO_MANY_SWITCHES: f"numerical failure: more than {MAX_CROSSINGS_PER_STEP} contact switches within one sample step",
+}
 
+
+class Tables(NamedTuple):
+    """Precomputed data of one gear pair for the compiled loop. r indexes the contact state
+    (BACK, FREE, DRIVE), k the sample instant t = k·h within the mesh period (k = 0..N)."""
+
+    N: int                 # samples (steps) per mesh period
+    h: float               # step length (s)
+    omega: float           # mesh angular frequency ω (rad/s)
+    em: float              # mean transmission error (m)
+    er: float              # transmission-error amplitude (m)
+    phi: float             # transmission-error phase (rad)
+    b: float               # backlash, half-width of the dead zone (m)
+    contact_damping: int   # 1: c_m acts only in contact, so crossings need a saltation matrix
+    cd: np.ndarray         # (nx,) δ = cd·x − e
+    cv: np.ndarray         # (nx,) δ̇ = cv·x − ė
+    A: np.ndarray          # (3, nx, nx) system matrix per contact state
+    g: np.ndarray          # (3, nx) constant forcing
+    gh_re: np.ndarray      # (3, nx) harmonic forcing: Re(ĝ e^{iωt}) = gh_re cos − gh_im sin
+    gh_im: np.ndarray
+    Phi: np.ndarray        # (3, nx, nx) exp(A h)
+    lam: np.ndarray        # (3, nx) eigenvalues of A (complex)
+    V: np.ndarray          # (3, nx, nx) eigenvectors (columns)
+    Vinv: np.ndarray       # (3, nx, nx) their inverse
+    xc: np.ndarray         # (3, nx) particular solution x_p = xc + Re(x̂ e^{iωt}) ...
+    xh_re: np.ndarray      # (3, nx) ... x̂ = xh_re + i xh_im
+    xh_im: np.ndarray
+    xp: np.ndarray         # (3, N+1, nx) x_p at the sample instants
+    e: np.ndarray          # (N+1,) e(t) at the sample instants
+    edot: np.ndarray       # (N+1,) ė(t)
+    dc: np.ndarray         # (3,) cd·xc
+    dh_re: np.ndarray      # (3,) cd·x̂ (real, imaginary part)
+    dh_im: np.ndarray
+    vh_re: np.ndarray      # (3,) cv·x̂
+    vh_im: np.ndarray
+    cdV: np.ndarray        # (3, nx) cd·V (complex)
+    cvV: np.ndarray        # (3, nx) cv·V
+    n_modes: np.ndarray    # (3,) representative modes: one per real eigenvalue or conjugate pair
+    mode: np.ndarray       # (3, nx) their eigenvalue indices
+    weight: np.ndarray     # (3, nx) 1 (real) or 2 (pair: Re of one member, doubled)
+
+
+class Flow(NamedTuple):
+    """Result of propagate / monodromy / benettin (the state itself is advanced in place)."""
+
+    region: int            # contact state at the end
+    status: int            # OK, DIVERGED or TOO_MANY_SWITCHES
+    poincare: np.ndarray   # (periods, nx) state at every mesh-period end
+    jacobian: np.ndarray   # (nx, nx) d x_end / d x_start (monodromy); Q of the QR (benettin)
+    cum_log: np.ndarray    # (periods, nx) running Σ log R_ii at every period end (benettin)
+
+
+class Window(NamedTuple):
+    """Result of record_window over a steady window of whole mesh periods."""
+
+    region: int
+    status: int
+    samples: np.ndarray    # (periods·N, nx) state at every step start t = (n0 + i)·h
+    poincare: np.ndarray   # (periods, nx) state at every mesh-period end
+    onsets_drive: int      # entries into drive-flank contact
+    onsets_back: int       # entries into back-flank contact
+    dte_min_m: float       # exact extremes of δ over the window
+    dte_max_m: float
+    visited: np.ndarray    # (3,) bool: BACK, FREE, DRIVE visited
+
+
+def _modes(lam: np.ndarray):
+    """Representative eigenvalue indices (real: weight 1; conjugate pair: the +imag one, weight 2)."""
+    n = len(lam)
+    idx, w = [], []
+    for j, value in enumerate(lam):
+        if abs(value.imag) <= 1e-12 * abs(value):
+            idx.append(j)
+            w.append(1.0)
+        elif value.imag > 0:
+            partner = int(np.argmin(np.abs(lam - value.conjugate())))
+            if partner == j or abs(lam[partner] - value.conjugate()) > 1e-9 * abs(value):
+                raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
+            idx.append(j)
+            w.append(2.0)
+    return idx + [0] * (n - len(idx)), w + [0.0] * (n - len(w)), len(idx)
+
+
+def expm(A: np.ndarray, balance: np.ndarray | None = None) -> np.ndarray:
+    """exp(A) of a small matrix or a stack of them: balanced by the diagonal similarity
+    `balance` (angles and rates differ in scale by ~ω), Taylor series of degree 20 on B/2^s
+    with ‖B/2^s‖₁ ≤ 1/2, then s squarings: truncation < 1e-25 relative, as accurate as
+    scipy's expm (checked against 40-digit arithmetic) at a fraction of its cost here."""
+    if balance is None:
+        balance = scipy.linalg.matrix_balance(A if A.ndim == 2 else A[-1], permute=False, separate=True)[1][0]
+    B = A * balance[None, :] / balance[:, None] if A.ndim == 2 else A * balance[None, None, :] / balance[None, :, None]
+    norm = float(np.max(np.sum(np.abs(B), axis=-2)))
+    s = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
+    B = B / 2.0**s
+    term = np.broadcast_to(np.eye(A.shape[-1]), A.shape).copy()
+    result = term.copy()
+    for j in range(1, 21):
+        term = term @ B / j
+        result = result + term
+    for _ in range(s):
+        result = result @ result
+    return result * balance[:, None] / balance[None, :]
+
+
+def samples_per_period_for(pair, requested: int) -> int:
+    """Samples per mesh period: as requested, but ≥ 16 per period of the fastest mode.
+
+    The grazing screen in the loop assumes a step that is short against every natural
+    period (at most one extremum of δ per step), not only against the mesh period.
+    """
+    f_fast = float(model.natural_frequencies_hz(pair).max())
+    return int(max(requested, math.ceil(16.0 * f_fast / pair.mesh_hz)))
+
+
+def build_tables(pair, samples_per_period: int) -> Tables:
+    N = samples_per_period
+    h = pair.mesh_period_s / N
+    w = pair.omega_rad_s
+    cd = model.contact_vector(pair)
+    cv = np.roll(cd, len(cd) // 2)
+    phases = 2 * np.pi * np.arange(N + 1) / N
+    A, g, gh = model.region_systems(pair)
+    xc, xh = model.particular_solution(A, g, gh, w)
+    lam, V = np.linalg.eig(A)
+    lam = np.where(np.abs(lam.imag) <= 1e-12 * np.abs(lam), lam.real, lam).astype(complex)
+    V = V.astype(complex)
+    modes = [_modes(lam[r]) for r in model.REGIONS]
+    e, edot = model.mesh_error(pair, phases / w)
+    xp = xc[:, None, :] + np.real(np.exp(1j * phases)[None, :, None] * xh[:, None, :])
+    return Tables(
+        N=N, h=h, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
+        contact_damping=int(pair.mesh_damping == "contact"), cd=cd, cv=cv,
+        A=A, g=g, gh_re=gh.real.copy(), gh_im=gh.imag.copy(), Phi=expm(A * h), lam=lam, V=V,
+        Vinv=np.linalg.inv(V), xc=xc, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp,
+        e=np.ascontiguousarray(e), edot=np.ascontiguousarray(edot),
+        dc=xc @ cd, dh_re=(xh @ cd).real.copy(), dh_im=(xh @ cd).imag.copy(),
+        vh_re=(xh @ cv).real.copy(), vh_im=(xh @ cv).imag.copy(),
+        cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, V)),
+        cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, V)),
+        n_modes=np.array([m[2] for m in modes], dtype=np.int64),
+        mode=np.array([m[0] for m in modes], dtype=np.int64),
+        weight=np.array([m[1] for m in modes], dtype=float))
+
+
+# ---------------------------------------------------------------- Python API
+
+_NO_SAMPLES = np.zeros((0, 0))
+_NO_TANGENT = np.zeros((0, 0))
+
+
+def _call(tab, x, n0, region, periods, Y, log_r, qr_every, record):
+    nx = len(x)
+    poincare = np.zeros((periods, nx))
+    cum_log = np.zeros((periods, nx))
+    samples = np.zeros((periods * tab.N, nx)) if record else np.zeros((0, nx))
+    stats = np.array([0.0, 0.0, np.inf, -np.inf, 0.0, 0.0, 0.0])
+    region, status = _run(tab, x, n0, region, periods * tab.N, Y, log_r, qr_every, record, samples,
+                          poincare, cum_log, stats)
+    return region, status, poincare, cum_log, samples, stats
+
+
+def propagate(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
+    """Advance x (in place) by whole mesh periods from global step n0 (t = n0·h)."""
+    region, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, _NO_TANGENT, np.zeros(len(x)), 0, False)
+    return Flow(region, status, poincare, _NO_TANGENT, _NO_SAMPLES)
+
+
+def monodromy(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
+    """Advance x (in place) and return the Jacobian of the flow over `periods` mesh periods
+    (the monodromy matrix of a periodic orbit through x; saltation included)."""
+    M = np.eye(len(x))
+    region, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, M, np.zeros(len(x)), 0, False)
+    return Flow(region, status, poincare, M, _NO_SAMPLES)
+
+
+def benettin(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: np.ndarray,
+             log_r: np.ndarray, qr_every: int) -> Flow:
+    """Advance x and the tangent basis Y (both in place), re-orthonormalising Y every
+    qr_every steps and at each period end; log R_ii accumulate in log_r (in place)."""
+    region, status, poincare, cum_log, _, _ = _call(tab, x, n0, region, periods, Y, log_r, qr_every, False)
+    return Flow(region, status, poincare, Y, cum_log)
+
+
+def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Window:
+    """Advance x (in place) over a window, recording samples, exact extremes and contacts."""
+    region, status, poincare, _, samples, stats = _call(
+        tab, x, n0, region, periods, _NO_TANGENT, np.zeros(len(x)), 0, True)
+    return Window(region, status, samples, poincare, int(stats[0]), int(stats[1]), float(stats[2]),
+                  float(stats[3]), stats[4:7] > 0)
+
+
+# ---------------------------------------------------------------- compiled loop
 
 @njit(cache=True, inline="always")
 def _region(delta, b):
@@ -38,14 +251,17 @@ def _region(delta, b):
 @njit(cache=True)
 def _modal_coeffs(tab, r, x, phase, z):
     """z_j ← (V⁻¹ (x − x_p(phase)))_j for the representative modes of region r."""
+    nx = x.shape[0]
     c, s = math.cos(phase), math.sin(phase)
-    y0 = x[0] - (tab.xc[r, 0] + tab.xh_re[r, 0] * c - tab.xh_im[r, 0] * s)
-    y1 = x[1] - (tab.xc[r, 1] + tab.xh_re[r, 1] * c - tab.xh_im[r, 1] * s)
-    y2 = x[2] - (tab.xc[r, 2] + tab.xh_re[r, 2] * c - tab.xh_im[r, 2] * s)
-    y3 = x[3] - (tab.xc[r, 3] + tab.xh_re[r, 3] * c - tab.xh_im[r, 3] * s)
+    y = np.empty(nx)
+    for i in range(nx):
+        y[i] = x[i] - (tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * s)
     for m in range(tab.n_modes[r]):
         j = tab.mode[r, m]
-        z[m] = tab.Vinv[r, j, 0] * y0 + tab.Vinv[r, j, 1] * y1 + tab.Vinv[r, j, 2] * y2 + tab.Vinv[r, j, 3] * y3
+        acc = 0j
+        for i in range(nx):
+            acc += tab.Vinv[r, j, i] * y[i]
+        z[m] = acc
 
 
 @njit(cache=True)
@@ -64,11 +280,12 @@ def _delta_at(tab, r, z, phase0, s):
 
 
 @njit(cache=True)
-def _propagate(tab, r, z, phase0, s, out, E, tangent):
+def _propagate_modal(tab, r, z, phase0, s, out, E, tangent):
     """out ← x(s) in region r; with tangent also E ← exp(A_r s) (same exponentials)."""
+    nx = out.shape[0]
     ph = phase0 + tab.omega * s
     c, sn = math.cos(ph), math.sin(ph)
-    for i in range(4):
+    for i in range(nx):
         out[i] = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
     if tangent:
         E[:, :] = 0.0
@@ -77,23 +294,24 @@ def _propagate(tab, r, z, phase0, s, out, E, tangent):
         w = tab.weight[r, m]
         e = np.exp(tab.lam[r, j] * s)
         ez = e * z[m]
-        for i in range(4):
+        for i in range(nx):
             out[i] += w * (tab.V[r, i, j] * ez).real
         if tangent:
-            for i in range(4):
+            for i in range(nx):
                 vi = w * tab.V[r, i, j] * e
-                for k in range(4):
+                for k in range(nx):
                     E[i, k] += (vi * tab.Vinv[r, j, k]).real
 
 
 @njit(cache=True)
-def _root(tab, r, z, phase0, thr, a, fa, c, fc, s):
-    """Root of δ(s) − thr in [a, c] (sign change given) from the first guess s: Newton on
-    the exact δ, δ̇, falling back to bisection whenever a step leaves the bracket."""
-    ftol = 1e-14 * (tab.er + tab.b + abs(tab.em))
+def _root(tab, r, z, phase0, thr, a, fa, c, fc):
+    """Root of δ(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
+    secant guess, falling back to bisection whenever a step leaves the bracket."""
+    ftol = 1e-15 * (tab.er + tab.b + abs(tab.em))
+    s = (a * fc - c * fa) / (fc - fa)
     if not (a < s < c):
-        s = (a * fc - c * fa) / (fc - fa)
-    for _ in range(60):
+        s = 0.5 * (a + c)
+    for _ in range(80):
         fs, vs = _delta_at(tab, r, z, phase0, s)
         fs -= thr
         if abs(fs) <= ftol:
@@ -102,251 +320,244 @@ def _root(tab, r, z, phase0, thr, a, fa, c, fc, s):
             a, fa = s, fs
         else:
             c, fc = s, fs
-        if c - a < 1e-13 * tab.h:
+        if c - a < 1e-14 * tab.h:
             break
         s_new = s - fs / vs if vs != 0.0 else 0.5 * (a + c)
         s = s_new if a < s_new < c else 0.5 * (a + c)
     return c
 
 
+@njit(cache=True)
+def _rate_root(tab, r, z, phase0, a, va, c):
+    """Zero of δ̇ in [a, c] (sign change given, va = δ̇(a)) by bisection on the exact modal form."""
+    while c - a > 1e-14 * tab.h:
+        m = 0.5 * (a + c)
+        if (_delta_at(tab, r, z, phase0, m)[1] > 0) == (va > 0):
+            a = m
+        else:
+            c = m
+    return 0.5 * (a + c)
+
+
 @njit(cache=True, inline="always")
 def _hermite_min(g0, gv0, g1, gv1):
     """Minimum over the step of the cubic Hermite interpolant of g (gv = dg/du, u in [0, 1])."""
-    worst, worst_u = min(g0, g1), 0.0 if g0 < g1 else 1.0
+    worst = min(g0, g1)
     if gv0 < 0.0 and gv1 > 0.0:
         for m in range(1, 16):
             u = m / 16.0
             gu = ((2 * u**3 - 3 * u**2 + 1) * g0 + (u**3 - 2 * u**2 + u) * gv0
                   + (-2 * u**3 + 3 * u**2) * g1 + (u**3 - u**2) * gv1)
-            if gu < worst:
-                worst, worst_u = gu, u
-    return worst, worst_u
+            worst = min(worst, gu)
+    return worst
 
 
 @njit(cache=True, inline="always")
-def _hermite(u, g0, gv0, g1, gv1):
-    return ((2 * u**3 - 3 * u**2 + 1) * g0 + (u**3 - 2 * u**2 + u) * gv0
-            + (-2 * u**3 + 3 * u**2) * g1 + (u**3 - u**2) * gv1)
+def _thresholds(r, b, k):
+    """k-th surface bounding region r: (thr, sign, entered region); inside is sign·(δ − thr) > 0.
+    Returns sign = 0 when region r has fewer surfaces."""
+    if r == DRIVE:
+        return (b, 1.0, FREE if b > 0.0 else BACK) if k == 0 else (0.0, 0.0, r)
+    if r == BACK:
+        return (-b, -1.0, FREE if b > 0.0 else DRIVE) if k == 0 else (0.0, 0.0, r)
+    return (b, -1.0, DRIVE) if k == 0 else (-b, 1.0, BACK)
 
 
 @njit(cache=True)
-def _hermite_root(g0, gv0, g1, gv1):
-    """First root in (0, 1] of the cubic Hermite interpolant of g (g0 > 0 > g1), by a
-    16-point scan and bisection: (guess, upper end of its sign-change cell).  Within
-    O(h⁴) of the exact first crossing, so Newton on the exact δ needs one or two steps."""
-    lo, hi = 0.0, 1.0
-    for m in range(1, 17):
-        u = m / 16.0
-        if _hermite(u, g0, gv0, g1, gv1) < 0.0:
-            lo, hi = (m - 1) / 16.0, u
-            break
-    top = hi
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        if _hermite(mid, g0, gv0, g1, gv1) < 0.0:
-            hi = mid
-        else:
-            lo = mid
-    return 0.5 * (lo + hi), top
-
-
-@njit(cache=True, inline="always")
 def _graze_suspect(r, b, d0, v0, d1, v1, h):
-    """Could δ touch a boundary of region r inside a step that ends in region r?"""
+    """Could δ touch a surface of region r inside a step that starts and ends in region r?
+    The cubic Hermite bound is within O(h⁴) of the exact minimum; the margin covers that."""
     margin = 0.05 * h * (abs(v0) + abs(v1))
     for k in range(2):
-        if r == DRIVE:
-            thr, sign = b, 1.0
-        elif r == BACK:
-            thr, sign = -b, -1.0
-        else:
-            thr, sign = (b, -1.0) if k == 0 else (-b, 1.0)
-        if (r != FREE and k == 1):
+        thr, sign, _ = _thresholds(r, b, k)
+        if sign == 0.0:
             break
-        worst, _ = _hermite_min(sign * (d0 - thr), sign * v0 * h, sign * (d1 - thr), sign * v1 * h)
-        if worst < margin:
+        if _hermite_min(sign * (d0 - thr), sign * v0 * h, sign * (d1 - thr), sign * v1 * h) < margin:
             return True
     return False
 
 
 @njit(cache=True)
-def _first_crossing(tab, r, z, phase0, length, d0, v0):
-    """Earliest s in (0, length] where δ leaves region r; returns (s, new_region) or (-1, r)."""
-    b = tab.b
+def _first_crossing(tab, r, z, phase0, length, d0, v0, on_surface):
+    """Earliest s in [0, length] where δ leaves region r: (s, entered region, surface δ value),
+    or (-1, r, 0).
+
+    on_surface: the piece starts on the surface just crossed (+1: δ = +b, -1: δ = −b, 0: no).
+    There g(0) = 0 exactly, whatever rounding says, so that crossing is never found again
+    (likewise a start within rounding of a surface).  With at most one extremum of δ per
+    step, δ leaves through a surface either by ending outside it (one root) or by an
+    interior extremum beyond it (a root before the extremum); a piece that starts on the
+    surface and ends outside returns after its extremum.  Extrema are located exactly (zero
+    of δ̇), so a dip of any depth is found at any step size.
+    """
+    best_s, best_r, best_thr = -1.0, r, 0.0
+    if length <= 1e-13 * tab.h:
+        return best_s, best_r, best_thr
+    gtol = 1e-12 * (tab.er + tab.b + abs(tab.em))
     d1, v1 = _delta_at(tab, r, z, phase0, length)
-    best_s = -1.0
-    best_r = r
-    # thresholds bounding region r and the region entered through each
     for k in range(2):
-        if r == DRIVE:
-            if k == 1:
-                break
-            thr, sign, nr = b, 1.0, (FREE if b > 0.0 else BACK)  # stay while sign*(δ−thr) > 0
-        elif r == BACK:
-            if k == 1:
-                break
-            thr, sign, nr = -b, -1.0, (FREE if b > 0.0 else DRIVE)
-        else:
-            if k == 0:
-                thr, sign, nr = b, -1.0, DRIVE
-            else:
-                thr, sign, nr = -b, 1.0, BACK
+        thr, sign, nr = _thresholds(r, tab.b, k)
+        if sign == 0.0:
+            break
         g0 = sign * (d0 - thr)
-        g1 = sign * (d1 - thr)
+        on = (on_surface != 0 and thr == on_surface * tab.b) or abs(g0) <= gtol
+        if on:
+            g0 = 0.0
+        gv0, g1, gv1 = sign * v0, sign * (d1 - thr), sign * v1
+        inside = sign * 1e-300  # f = δ − thr just inside the region
         s_hit = -1.0
-        if g1 < 0.0:
-            u, top = _hermite_root(g0, sign * v0 * length, g1, sign * v1 * length)
-            s_top, f_top = length, d1 - thr
-            if top < 1.0:
-                f_cell = _delta_at(tab, r, z, phase0, top * length)[0] - thr
-                if sign * f_cell < 0.0:
-                    s_top, f_top = top * length, f_cell
-            s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, s_top, f_top, u * length)
-        else:
-            # grazing: does the Hermite cubic through (d0, v0), (d1, v1) dip near the threshold?
-            worst, worst_u = _hermite_min(g0, sign * v0 * length, g1, sign * v1 * length)
-            # (a dip to the wrong side inside the step: its bottom brackets the first root)
-            if worst < 0.05 * length * (abs(v0) + abs(v1)) and 0.0 < worst_u < 1.0:
-                sm = worst_u * length
-                dm = _delta_at(tab, r, z, phase0, sm)[0]
-                if sign * (dm - thr) < 0.0:
-                    s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, sm, dm - thr, 0.5 * sm)
+        if g0 < 0.0:
+            s_hit = 0.0  # starts outside: only a zero-width dead zone (b = 0) gets here
+        elif g1 < 0.0:
+            if not on:
+                s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, length, d1 - thr)
+            elif gv0 <= 0.0:
+                s_hit = 0.0  # on the surface, moving out: leaves at once
+            elif gv1 < 0.0:  # in and out again: the way out lies beyond the extremum
+                se = _rate_root(tab, r, z, phase0, 0.0, v0, length)
+                fe = _delta_at(tab, r, z, phase0, se)[0] - thr
+                s_hit = _root(tab, r, z, phase0, thr, se, fe, length, d1 - thr) if sign * fe > 0.0 else se
+            else:
+                s_hit = _root(tab, r, z, phase0, thr, 0.0, inside, length, d1 - thr)
+        elif gv0 < 0.0 < gv1 and not on:  # a dip inside the step: is its bottom outside?
+            se = _rate_root(tab, r, z, phase0, 0.0, v0, length)
+            fe = _delta_at(tab, r, z, phase0, se)[0] - thr
+            if sign * fe < 0.0:
+                s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, se, fe)
         if s_hit >= 0.0 and (best_s < 0.0 or s_hit < best_s):
-            best_s, best_r = s_hit, nr
-    return best_s, best_r
+            best_s, best_r, best_thr = s_hit, nr, thr
+    return best_s, best_r, best_thr
 
 
 @njit(cache=True)
 def _extremum(tab, r, z, phase0, length, v_start, stats):
-    """Locate the zero of δ̇ in (0, length) (sign change given) by bisection on the exact
-    modal form and widen [stats[2], stats[3]] = [δmin, δmax] by δ there."""
-    sa, sb, fa = 0.0, length, v_start
-    while sb - sa > 1e-13 * tab.h:
-        sm = 0.5 * (sa + sb)
-        if (_delta_at(tab, r, z, phase0, sm)[1] > 0) == (fa > 0):
-            sa = sm
-        else:
-            sb = sm
-    d = _delta_at(tab, r, z, phase0, 0.5 * (sa + sb))[0]
+    """Widen [stats[2], stats[3]] = [δmin, δmax] by δ at the zero of δ̇ in (0, length)."""
+    d = _delta_at(tab, r, z, phase0, _rate_root(tab, r, z, phase0, 0.0, v_start, length))[0]
     stats[2] = min(stats[2], d)
     stats[3] = max(stats[3], d)
 
 
 @njit(cache=True, inline="always")
 def _matmul_into(A, Y, tmp):
-    """Y ← A Y for 4×4 (explicit loops: BLAS call overhead dominates at this size)."""
-    for i in range(4):
-        for k in range(4):
+    """Y ← A Y (explicit loops: BLAS call overhead dominates at this size)."""
+    n = Y.shape[0]
+    for i in range(n):
+        for k in range(n):
             acc = 0.0
-            for j in range(4):
+            for j in range(n):
                 acc += A[i, j] * Y[j, k]
             tmp[i, k] = acc
-    for i in range(4):
-        for k in range(4):
+    for i in range(n):
+        for k in range(n):
             Y[i, k] = tmp[i, k]
 
 
 @njit(cache=True)
 def _rhs_region(tab, r, x, phase, out):
+    nx = x.shape[0]
     c, s = math.cos(phase), math.sin(phase)
-    for i in range(4):
+    for i in range(nx):
         acc = tab.g[r, i] + tab.gh_re[r, i] * c - tab.gh_im[r, i] * s
-        for j in range(4):
+        for j in range(nx):
             acc += tab.A[r, i, j] * x[j]
         out[i] = acc
 
 
 @njit(cache=True)
 def _saltation(tab, r_old, r_new, x, phase, v, Y):
-    """Y ← S Y at a crossing where the vector field jumps (contact-only mesh damping)."""
-    f_old = np.empty(4)
-    f_new = np.empty(4)
+    """Y ← S Y at a crossing where the vector field jumps (contact-only mesh damping):
+    S = I + (f_new − f_old) ∇δᵀ / δ̇."""
+    nx = x.shape[0]
+    f_old = np.empty(nx)
+    f_new = np.empty(nx)
     _rhs_region(tab, r_old, x, phase, f_old)
     _rhs_region(tab, r_new, x, phase, f_new)
-    cd = np.array([tab.rb1, -tab.rb2, 0.0, 0.0])
     Yn = Y.copy()
-    for i in range(4):
-        for k in range(4):
-            acc = 0.0
-            for j in range(4):
-                acc += cd[j] * Y[j, k]
+    for k in range(nx):
+        acc = 0.0
+        for j in range(nx):
+            acc += tab.cd[j] * Y[j, k]
+        for i in range(nx):
             Yn[i, k] = Y[i, k] + (f_new[i] - f_old[i]) * acc / v
     Y[:, :] = Yn
 
 
 @njit(cache=True)
-def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincare, cum_log,
-        stats):
-    """Advance nsteps sample steps from global step n0 (t = n0·h).
+def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincare, cum_log, stats):
+    """Advance nsteps sample steps from global step n0 (t = n0·h); see the Python API above.
 
-    x (4,), Y (4,4), log_r (4,) are updated in place; a Y of shape (0, 0) skips the tangent
-    dynamics, qr_every = 0 propagates Y without re-orthonormalisation (monodromy).  Every
-    mesh-period end stores the state in poincare[j] and log_r in cum_log[j].  With record,
-    samples[i] holds the state at the start of step i (t = (n0 + i)·h) and stats
-    accumulates [drive onsets, back onsets, δmin, δmax, visited BACK, visited FREE,
-    visited DRIVE].  Returns (region, status): status 0 ok, 1 non-finite or diverging
-    state, 2 too many contact switches within one step.
+    x, Y, log_r are updated in place; Y of shape (0, 0) skips the tangent dynamics, and
+    qr_every = 0 propagates Y without re-orthonormalisation.  stats accumulates
+    [drive onsets, back onsets, δmin, δmax, visited BACK, FREE, DRIVE] when record is set.
+    Returns (region, status).
     """
     N = tab.N
     h = tab.h
-    cd0, cd1 = tab.rb1, -tab.rb2
-    tangent = Y.shape[0] == 4
-    xn = np.empty(4)
-    xs = np.empty(4)
-    x_start = np.empty(4)
-    E = np.empty((4, 4))
-    Ytmp = np.empty((4, 4))
-    z = np.empty(4, dtype=np.complex128)
+    nx = x.shape[0]
+    tangent = Y.shape[0] == nx
+    xn = np.empty(nx)
+    xs = np.empty(nx)
+    x_start = np.empty(nx)
+    E = np.empty((nx, nx))
+    Ytmp = np.empty((nx, nx))
+    z = np.empty(nx, dtype=np.complex128)
     jp = 0
     for i in range(nsteps):
         n = n0 + i
         k = n % N
         phase0 = 2.0 * math.pi * k / N
         r = region
-        for a in range(4):
+        for a in range(nx):
             x_start[a] = x[a]
-        # fast path: whole step inside region r
-        for a in range(4):
+        # fast path: the whole step inside region r
+        for a in range(nx):
             acc = tab.xp[r, k + 1, a]
-            for bb in range(4):
+            for bb in range(nx):
                 acc += tab.Phi[r, a, bb] * (x[bb] - tab.xp[r, k, bb])
             xn[a] = acc
-        d0 = cd0 * x[0] + cd1 * x[1] - tab.e[k]
-        v0 = cd0 * x[2] + cd1 * x[3] - tab.edot[k]
-        d1 = cd0 * xn[0] + cd1 * xn[1] - tab.e[k + 1]
-        v1 = cd0 * xn[2] + cd1 * xn[3] - tab.edot[k + 1]
-        suspect = _region(d1, tab.b) != r or _graze_suspect(r, tab.b, d0, v0, d1, v1, h)
+        d0, v0, d1, v1 = -tab.e[k], -tab.edot[k], -tab.e[k + 1], -tab.edot[k + 1]
+        for a in range(nx):
+            d0 += tab.cd[a] * x[a]
+            v0 += tab.cv[a] * x[a]
+            d1 += tab.cd[a] * xn[a]
+            v1 += tab.cv[a] * xn[a]
+        suspect = _region(d1, tab.b) != r or _graze_suspect(
+            r, tab.b, d0, v0, d1, v1, h)
         if not suspect:
-            for a in range(4):
+            for a in range(nx):
                 x[a] = xn[a]
             if tangent:
                 _matmul_into(tab.Phi[r], Y, Ytmp)
         else:
             s = 0.0
-            for a in range(4):
+            for a in range(nx):
                 xs[a] = x[a]
             dd, vv = d0, v0
+            on_surface = 0
             crossings = 0
             while True:
                 ph = phase0 + tab.omega * s
                 _modal_coeffs(tab, r, xs, ph, z)
-                sc, nr = _first_crossing(tab, r, z, ph, h - s, dd, vv)
+                sc, nr, thr = _first_crossing(tab, r, z, ph, h - s, dd, vv, on_surface)
                 if record:  # an extremum inside this piece of the step
                     piece = h - s if sc < 0.0 else sc
-                    if vv * _delta_at(tab, r, z, ph, piece)[1] < 0.0:
+                    if piece > 0.0 and vv * _delta_at(tab, r, z, ph, piece)[1] < 0.0:
                         _extremum(tab, r, z, ph, piece, vv, stats)
                 if sc < 0.0:
-                    _propagate(tab, r, z, ph, h - s, xs, E, tangent)
+                    _propagate_modal(tab, r, z, ph, h - s, xs, E, tangent)
                     if tangent:
                         _matmul_into(E, Y, Ytmp)
                     break
-                _propagate(tab, r, z, ph, sc, xs, E, tangent)
+                _propagate_modal(tab, r, z, ph, sc, xs, E, tangent)
                 if tangent:
                     _matmul_into(E, Y, Ytmp)
                 s += sc
                 ph = phase0 + tab.omega * s
-                dd = cd0 * xs[0] + cd1 * xs[1] - tab.em - tab.er * math.sin(ph + tab.phi)
-                vv = cd0 * xs[2] + cd1 * xs[3] - tab.er * tab.omega * math.cos(ph + tab.phi)
+                on_surface = 1 if thr > 0.0 or (thr == 0.0 and nr == DRIVE) else -1
+                dd = thr  # on the surface by construction
+                vv = -tab.er * tab.omega * math.cos(ph + tab.phi)
+                for a in range(nx):
+                    vv += tab.cv[a] * xs[a]
                 if tangent and tab.contact_damping and vv != 0.0:
                     _saltation(tab, r, nr, xs, ph, vv, Y)
                 if record:
@@ -358,22 +569,22 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
                 r = nr
                 crossings += 1
                 if crossings > MAX_CROSSINGS_PER_STEP:
-                    return region, 2
-            for a in range(4):
+                    return region, TOO_MANY_SWITCHES
+            for a in range(nx):
                 x[a] = xs[a]
             region = r
-            d1 = cd0 * x[0] + cd1 * x[1] - tab.e[k + 1]
-            v1 = cd0 * x[2] + cd1 * x[3] - tab.edot[k + 1]
+            d1, v1 = -tab.e[k + 1], -tab.edot[k + 1]
+            for a in range(nx):
+                d1 += tab.cd[a] * x[a]
+                v1 += tab.cv[a] * x[a]
         if not (abs(d1) < BLOWUP_M and math.isfinite(v1)):
-            return region, 1
+            return region, DIVERGED
         if record:
-            for a in range(4):
+            for a in range(nx):
                 samples[i, a] = x_start[a]
             stats[4 + region] = 1.0
-            if d1 < stats[2]:
-                stats[2] = d1
-            if d1 > stats[3]:
-                stats[3] = d1
+            stats[2] = min(stats[2], d1)
+            stats[3] = max(stats[3], d1)
             # exact interior extremum: δ̇ changes sign within a single-region step
             if v0 * v1 < 0.0 and not suspect:
                 _modal_coeffs(tab, region, x_start, phase0, z)
@@ -382,8 +593,8 @@ def run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poincar
             qr_reorthonormalize(Y, log_r)
         if k + 1 == N:
             if jp < poincare.shape[0]:
-                for a in range(4):
+                for a in range(nx):
                     poincare[jp, a] = x[a]
                     cum_log[jp, a] = log_r[a]
             jp += 1
-    return region, 0
+    return region, OK

@@ -16,6 +16,7 @@ from .params import GearPair
 
 BACK, FREE, DRIVE = 0, 1, 2
 REGIONS = (BACK, FREE, DRIVE)
+STATE_NAMES = ("θ1", "θ2", "θ̇1", "θ̇2")
 
 
 def dead_zone(delta_m, backlash_m):
@@ -40,31 +41,45 @@ def mesh_damping_in(pair: GearPair, region: int) -> float:
     return pair.cm if (pair.mesh_damping == "always" or region != FREE) else 0.0
 
 
-def region_system(pair: GearPair, region: int):
-    """(A, g, ĝ) of the linear system valid in one contact state."""
+def _mass_stiffness_damping(pair: GearPair):
+    """M (diagonal), K_r and C_r of the three contact states, stacked (BACK, FREE, DRIVE)."""
     M = np.array([pair.I1, pair.I2])
     c = np.array([pair.rb1, -pair.rb2])
-    stiff = 0.0 if region == FREE else pair.km
-    sign_b = {BACK: -1.0, FREE: 0.0, DRIVE: 1.0}[region]
-    cm = mesh_damping_in(pair, region)
-    K = np.diag([pair.kt1, pair.kt2]) + stiff * np.outer(c, c)
-    C = np.diag([pair.ct1, pair.ct2]) + cm * np.outer(c, c)
-    A = np.zeros((4, 4))
-    A[:2, 2:] = np.eye(2)
-    A[2:, :2] = -K / M[:, None]
-    A[2:, 2:] = -C / M[:, None]
-    force_const = np.array([pair.T1, -pair.T2]) + c * stiff * (pair.em + sign_b * pair.backlash_m)
+    cc = np.outer(c, c)
+    stiff = np.array([pair.km, 0.0, pair.km])
+    damp = np.array([pair.cm, pair.cm if pair.mesh_damping == "always" else 0.0, pair.cm])
+    K = np.diag([pair.kt1, pair.kt2])[None] + stiff[:, None, None] * cc[None]
+    C = np.diag([pair.ct1, pair.ct2])[None] + damp[:, None, None] * cc[None]
+    return M, c, stiff, damp, K, C
+
+
+def region_systems(pair: GearPair):
+    """(A, g, ĝ) of the linear systems of the three contact states, stacked (BACK, FREE, DRIVE)."""
+    M, c, stiff, damp, K, C = _mass_stiffness_damping(pair)
+    A = np.zeros((3, 4, 4))
+    A[:, :2, 2:] = np.eye(2)
+    A[:, 2:, :2] = -K / M[None, :, None]
+    A[:, 2:, 2:] = -C / M[None, :, None]
+    sign_b = np.array([-1.0, 0.0, 1.0])
+    force_const = np.array([pair.T1, -pair.T2])[None] + c[None] * (stiff * (pair.em + sign_b * pair.backlash_m))[:, None]
     # e − e_m = Re(−i·er·e^{i(ωt+φ)}),  ė = Re(ω·er·e^{i(ωt+φ)})
-    force_hat = c * pair.er * np.exp(1j * pair.phi) * (cm * pair.omega_rad_s - 1j * stiff)
-    g = np.concatenate([np.zeros(2), force_const / M])
-    g_hat = np.concatenate([np.zeros(2, complex), force_hat / M])
+    force_hat = c[None] * (pair.er * np.exp(1j * pair.phi) * (damp * pair.omega_rad_s - 1j * stiff))[:, None]
+    g = np.concatenate([np.zeros((3, 2)), force_const / M], axis=1)
+    g_hat = np.concatenate([np.zeros((3, 2), complex), force_hat / M], axis=1)
     return A, g, g_hat
 
 
+def region_system(pair: GearPair, region: int):
+    """(A, g, ĝ) of the linear system valid in one contact state."""
+    A, g, g_hat = region_systems(pair)
+    return A[region], g[region], g_hat[region]
+
+
 def particular_solution(A, g, g_hat, omega_rad_s):
-    """x_p(t) = x_c + Re(x̂ e^{iωt}) solving ẋ = A x + g + Re(ĝ e^{iωt})."""
-    x_const = -np.linalg.solve(A, g)
-    x_hat = np.linalg.solve(1j * omega_rad_s * np.eye(4) - A, g_hat)
+    """x_p(t) = x_c + Re(x̂ e^{iωt}) solving ẋ = A x + g + Re(ĝ e^{iωt}) (A may be a stack)."""
+    x_const = -np.linalg.solve(A, g[..., None])[..., 0]
+    eye = np.eye(A.shape[-1])
+    x_hat = np.linalg.solve(1j * omega_rad_s * eye - A, g_hat[..., None])[..., 0]
     return x_const, x_hat
 
 
@@ -79,14 +94,13 @@ def region_of(delta_m: float, backlash_m: float) -> int:
 def static_equilibrium(pair: GearPair) -> np.ndarray:
     """Rest state under the mean load (e = e_m): the unique region-consistent fixed point."""
     c = contact_vector(pair)
+    A, g, _ = region_systems(pair)
+    rest = -np.linalg.solve(A, g[..., None])[..., 0]
     for region in (DRIVE, FREE, BACK):
-        A, g, _ = region_system(pair, region)
-        x = -np.linalg.solve(A, g)
-        if region_of(c @ x - pair.em, pair.backlash_m) == region:
-            return x
+        if region_of(c @ rest[region] - pair.em, pair.backlash_m) == region:
+            return rest[region]
     # Only reachable exactly on a boundary; the free solution is then consistent.
-    A, g, _ = region_system(pair, FREE)
-    return -np.linalg.solve(A, g)
+    return rest[FREE]
 
 
 def rhs(pair: GearPair, t_s: float, x: np.ndarray) -> np.ndarray:
@@ -103,6 +117,36 @@ def rhs(pair: GearPair, t_s: float, x: np.ndarray) -> np.ndarray:
 
 def natural_frequencies_hz(pair: GearPair, region: int = DRIVE) -> np.ndarray:
     """Undamped natural frequencies of one contact state (Hz, ascending)."""
-    A, _, _ = region_system(pair.replace(ct1=0.0, ct2=0.0, cm=0.0), region)
-    w = np.sqrt(np.abs(np.linalg.eigvals(A[2:, :2] * -1.0)))
-    return np.sort(w) / (2 * np.pi)
+    M, _, _, _, K, _ = _mass_stiffness_damping(pair)
+    s = 1.0 / np.sqrt(M)
+    w2 = np.linalg.eigvalsh(K[region] * s[:, None] * s[None, :])
+    return np.sqrt(np.abs(w2)) / (2 * np.pi)
+
+
+def state_scale_m(pair: GearPair) -> np.ndarray:
+    """Per-component factors that turn a state difference into metres on the line of action
+    (velocities over ω), so one tolerance in metres applies to the whole state."""
+    return np.array([pair.rb1, pair.rb2, pair.rb1 / pair.omega_rad_s, pair.rb2 / pair.omega_rad_s])
+
+
+def angles_of(pair: GearPair, states: np.ndarray) -> dict:
+    """Named angle and rate columns of a state array (rows: samples)."""
+    return {"theta1_rad": states[:, 0].copy(), "theta2_rad": states[:, 1].copy(),
+            "dtheta1_rad_s": states[:, 2].copy(), "dtheta2_rad_s": states[:, 3].copy()}
+
+
+def mesh_force_N(pair: GearPair, dte_m, dte_rate_m_s) -> np.ndarray:
+    """Total mesh force k_m f(δ) + c δ̇ along the line of action (N); c = c_m always, or only
+    in contact with ``mesh_damping: contact``."""
+    dte_m = np.asarray(dte_m, dtype=float)
+    spring = pair.km * dead_zone(dte_m, pair.backlash_m)
+    damping = pair.cm if pair.mesh_damping == "always" else pair.cm * (np.abs(dte_m) > pair.backlash_m)
+    return spring + damping * np.asarray(dte_rate_m_s, dtype=float)
+
+
+def stroboscopic_dte(pair: GearPair, poincare: np.ndarray):
+    """(δ, δ̇) at the stroboscopic instants t = j·T from the section states (rows)."""
+    P = np.asarray(poincare, dtype=float).reshape(-1, 4)
+    delta = P[:, 0] * pair.rb1 - P[:, 1] * pair.rb2 - pair.em - pair.er * np.sin(pair.phi)
+    rate = P[:, 2] * pair.rb1 - P[:, 3] * pair.rb2 - pair.er * pair.omega_rad_s * np.cos(pair.phi)
+    return delta, rate

@@ -1,103 +1,93 @@
-"""Steady-state simulation of one case: transient, steady window, regime, Lyapunov, Floquet.
+"""Steady-state response of one case: transient, shooting, steady window, regime, exponents.
 
-``simulate(pair)`` starts from rest at the static equilibrium of the mean load, runs the
-exact piecewise propagator (``gearstudy.kernel``) until the stroboscopic (Poincaré) points
-repeat with some period k ≤ 16 to ``rtol``, then records a steady window.  A response
-that does not settle is classified only when its Lyapunov exponent says why
-(chaotic: LLE > 0; quasi-periodic: LLE ≈ 0); otherwise it is reported ``not converged``.
+``simulate(pair)`` starts from rest at the static equilibrium of the mean load (or from
+``x0``) and finds the steady state on the stroboscopic section t = j·T (T the mesh
+period) with the exact propagator of ``gearstudy.kernel``:
+
+1. **Shooting.**  After a short transient, Newton on P^k(x) = x (P the stroboscopic
+   map, its Jacobian the monodromy matrix, saltation included) for the period k that the
+   recent section points suggest, k ≤ 16.  The orbit is accepted only as the attractor of
+   *this* trajectory: Newton converged, every Floquet multiplier inside the unit circle,
+   and the trajectory, integrated on, follows the linearised approach to the orbit (so it
+   is inside the orbit's linear neighbourhood and converges to it).
+2. **Fallback: integration.**  Otherwise the trajectory runs on until its section points
+   repeat with a period k ≤ 16 to rtol (the transient grows geometrically, shooting is
+   retried at each stage).  A response that never settles is classified by its largest
+   Lyapunov exponent (Benettin): chaotic if > 0 beyond its error, quasi-periodic if ≈ 0,
+   otherwise ``not converged``.
+
+Periodic orbits get their Lyapunov spectrum from the Floquet multipliers (exact); the
+Benettin estimate is available as a cross-check (``benettin_check``).
 """
 from __future__ import annotations
 
 import dataclasses
 import math
-from collections import namedtuple
 
 import numpy as np
-import scipy.linalg
 
-from . import model
-from .params import GearPair
-from .kernel import run
+from . import kernel, model
 from .lyapunov import fit_exponents
+from .params import GearPair
+from .vocabulary import REGIMES, STATUS  # noqa: F401  (re-exported: the one vocabulary)
 
 MAX_PERIOD = 16
-STATUS = ("ok", "not converged", "failed")
-REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
 
-Tables = namedtuple("Tables", [
-    "N", "h", "omega", "em", "er", "phi", "b", "rb1", "rb2", "km", "cm", "contact_damping",
-    "A", "g", "gh_re", "gh_im", "Phi", "lam", "V", "Vinv", "xc", "xh_re", "xh_im", "xp",
-    "e", "edot", "dc", "dh_re", "dh_im", "vh_re", "vh_im", "cdV", "cvV", "n_modes", "mode", "weight"])
-
-
-def _modes(lam: np.ndarray):
-    """Representative eigenvalue indices (real: weight 1; conjugate pair: the +imag one, weight 2)."""
-    idx, w = [], []
-    for j, value in enumerate(lam):
-        if abs(value.imag) <= 1e-12 * abs(value):
-            idx.append(j)
-            w.append(1.0)
-        elif value.imag > 0:
-            partner = int(np.argmin(np.abs(lam - value.conjugate())))
-            if partner == j or abs(lam[partner] - value.conjugate()) > 1e-9 * abs(value):
-                raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
-            idx.append(j)
-            w.append(2.0)
-    return idx + [0] * (4 - len(idx)), w + [0.0] * (4 - len(w)), len(idx)
+# Transient before the first shooting attempt (mesh periods): enough for the start-up
+# impact sequence to pass; the stages then grow by GROWTH up to max_transient_s.
+FIRST_STAGE_PERIODS = 8
+GROWTH = 4
+CHUNK_S, MIN_CHUNK_PERIODS = 0.1, 32  # brute force: test for a period every 0.1 s (≥ 32 periods)
+CHUNK_HISTORY = 3 * MIN_CHUNK_PERIODS
+NEWTON_MAX_ITER = 25
+NEWTON_TOL = 1e-3          # Newton stops at NEWTON_TOL·tol: the orbit is far better than the section test
+CANDIDATES_PER_STAGE = 3   # periods tried by Newton per stage (k = 1 and the best recurrences)
+LINEAR_CHECK_RTOL = 0.1    # the trajectory follows the linearised approach to within 10 %
+QR_CONTRACTION = 4.0       # re-orthonormalise before the fastest mode contracts by e^-4
+RESOLVED = 1e-6            # eig(M) gives log|μ| to ~1e-10 for |μ| above this fraction of max|μ|
+ORTHOGONAL_PERIODS = 8     # orthogonal iteration for the unresolved multipliers (orbit periods)
+QUASI_PERIODIC_RTOL = 1e-3  # |LLE| ≈ 0: against the slowest decay rate of the linear system
 
 
-def samples_per_period_for(pair: GearPair, requested: int) -> int:
-    """Samples per mesh period: as requested, but ≥ 16 per period of the fastest mode.
+@dataclasses.dataclass(frozen=True)
+class SolverOptions:
+    """Options of :func:`simulate` (the config's ``solver`` section)."""
 
-    The grazing screen and the cubic bounds in the kernel assume a step that is short
-    against every natural period, not only against the mesh period.
-    """
-    f_fast = float(model.natural_frequencies_hz(pair).max())
-    return int(max(requested, math.ceil(16.0 * f_fast / pair.mesh_hz)))
+    samples_per_period: int = 32     # sample steps per mesh period (raised for slow meshes)
+    rtol: float = 1e-8               # steady when section points repeat to rtol·max(e_r, b)
+    max_transient_s: float = 30.0    # give up (not converged) after this much simulated time
+    window_periods: int = 64         # recorded steady window (rounded up to whole orbit periods)
+    lyapunov_window_s: float = 1.0   # first Benettin averaging window, doubled until converged
+    lyapunov_max_s: float = 32.0
+    lyapunov_rtol: float = 0.005     # Benettin: the two halves agree to this fraction of |LLE|
+    lyapunov: bool = True            # False: no exponents, no multipliers
+    shooting: bool = True            # False: brute-force integration only (validation)
+    benettin_check: bool = False     # also run Benettin on periodic orbits (cross-check of Floquet)
+    repeat_orbit: bool = True        # periodic: record one orbit period and repeat it over the window
 
+    def __post_init__(self):
+        for name, lo in (("samples_per_period", 4), ("rtol", 0.0), ("max_transient_s", 0.0),
+                         ("window_periods", 1), ("lyapunov_window_s", 0.0), ("lyapunov_max_s", 0.0),
+                         ("lyapunov_rtol", 0.0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    math.isfinite(value) and value > lo):
+                raise ValueError(f"{name} = {value!r} is out of range: allowed > {lo}")
+        for name in ("samples_per_period", "window_periods"):
+            if getattr(self, name) != int(getattr(self, name)):
+                raise ValueError(f"{name} = {getattr(self, name)!r} must be a whole number")
+        for name in ("lyapunov", "shooting", "benettin_check", "repeat_orbit"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} = {getattr(self, name)!r}: allowed true or false")
 
-def build_tables(pair: GearPair, samples_per_period: int) -> Tables:
-    N = samples_per_period
-    h = pair.mesh_period_s / N
-    w = pair.omega_rad_s
-    cd = model.contact_vector(pair)
-    cv = np.roll(cd, 2)
-    phases = 2 * np.pi * np.arange(N + 1) / N
-    parts = {k: [] for k in ("A", "g", "gh", "Phi", "lam", "V", "Vinv", "xc", "xh", "xp", "mode", "weight", "n")}
-    for r in model.REGIONS:
-        A, g, gh = model.region_system(pair, r)
-        xc, xh = model.particular_solution(A, g, gh, w)
-        lam, V = np.linalg.eig(A)
-        lam = np.where(np.abs(lam.imag) <= 1e-12 * np.abs(lam), lam.real, lam)
-        parts["A"].append(A)
-        parts["g"].append(g)
-        parts["gh"].append(gh)
-        parts["Phi"].append(scipy.linalg.expm(A * h))
-        parts["lam"].append(lam.astype(complex))
-        mode, weight, count = _modes(lam.astype(complex))
-        parts["mode"].append(mode)
-        parts["weight"].append(weight)
-        parts["n"].append(count)
-        parts["V"].append(V.astype(complex))
-        parts["Vinv"].append(np.linalg.inv(V).astype(complex))
-        parts["xc"].append(xc)
-        parts["xh"].append(xh)
-        parts["xp"].append(xc + np.real(np.exp(1j * phases)[:, None] * xh[None, :]))
-    P = {k: np.ascontiguousarray(np.array(v)) for k, v in parts.items()}
-    e, edot = model.mesh_error(pair, phases / w)
-    return Tables(
-        N=N, h=h, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
-        rb1=pair.rb1, rb2=pair.rb2, km=pair.km, cm=pair.cm,
-        contact_damping=int(pair.mesh_damping == "contact"),
-        A=P["A"], g=P["g"], gh_re=P["gh"].real.copy(), gh_im=P["gh"].imag.copy(),
-        Phi=P["Phi"], lam=P["lam"], V=P["V"], Vinv=P["Vinv"], xc=P["xc"],
-        xh_re=P["xh"].real.copy(), xh_im=P["xh"].imag.copy(), xp=P["xp"],
-        e=np.ascontiguousarray(e), edot=np.ascontiguousarray(edot),
-        dc=P["xc"] @ cd, dh_re=(P["xh"] @ cd).real.copy(), dh_im=(P["xh"] @ cd).imag.copy(),
-        vh_re=(P["xh"] @ cv).real.copy(), vh_im=(P["xh"] @ cv).imag.copy(),
-        cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, P["V"])),
-        cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, P["V"])),
-        n_modes=P["n"].astype(np.int64), mode=P["mode"].astype(np.int64), weight=P["weight"].astype(float))
+    @classmethod
+    def from_mapping(cls, values: dict | None) -> "SolverOptions":
+        values = dict(values or {})
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown solver option {unknown[0]!r}: allowed {', '.join(sorted(known))}")
+        return cls(**values)
 
 
 @dataclasses.dataclass
@@ -110,7 +100,8 @@ class CaseResult:
     period: int | None
     mesh_hz: float
     samples_per_period: int
-    transient_s: float
+    transient_s: float        # time until the response is within rtol of the steady state
+    method: str               # "shooting", "integration", or "" (not converged / failed)
     dte_min_m: float
     dte_max_m: float
     dte_rms_m: float
@@ -122,6 +113,8 @@ class CaseResult:
     lle_error_per_s: float
     lyapunov_spectrum_per_s: np.ndarray
     floquet_multipliers: np.ndarray | None
+    benettin_lle_per_s: float  # Benettin estimate (non-periodic, or periodic with benettin_check)
+    benettin_error_per_s: float
     message: str
     t_s: np.ndarray
     theta1_rad: np.ndarray
@@ -140,6 +133,7 @@ class CaseResult:
         return {
             "status": self.status, "regime": self.regime, "motion": self.motion,
             "period": self.period, "mesh_hz": self.mesh_hz, "transient_s": self.transient_s,
+            "method": self.method,
             "dte_min": self.dte_min_m, "dte_max": self.dte_max_m, "dte_rms": self.dte_rms_m,
             "dte_amp": self.dte_amp_m, "force_rms": self.force_rms_N, "force_max": self.force_max_N,
             "impacts_per_period": self.impacts_per_period,
@@ -171,6 +165,16 @@ def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | 
     return None
 
 
+def candidate_periods(poincare: np.ndarray, scale: np.ndarray) -> list[int]:
+    """Periods to try by Newton: 1, then the k whose recent recurrence |P_j − P_{j−k}| is smallest."""
+    P = poincare * scale
+    scores = []
+    for k in range(2, MAX_PERIOD + 1):
+        if len(P) >= 2 * k:
+            scores.append((float(np.max(np.abs(P[-k:] - P[-2 * k:-k]))), k))
+    return [1] + [k for _, k in sorted(scores)[:CANDIDATES_PER_STAGE - 1]]
+
+
 def classify_regime(visited: np.ndarray) -> str:
     back, free, drive = (bool(v) for v in visited)
     if back:
@@ -180,154 +184,302 @@ def classify_regime(visited: np.ndarray) -> str:
     return "no-contact" if free else "no-impact"
 
 
-def simulate(pair: GearPair, *, samples_per_period: int = 32, rtol: float = 1e-8,
-             max_transient_s: float = 30.0, window_periods: int = 64,
-             lyapunov_window_s: float = 1.0, lyapunov_max_s: float = 32.0,
-             lyapunov_rtol: float = 0.005, lyapunov: bool = True,
-             x0: np.ndarray | None = None) -> CaseResult:
-    """Steady-state response of one gear pair (see module docstring).
+class _Case:
+    """One gear pair on the stroboscopic section: tables, scales, tolerances."""
 
-    rtol: Poincaré points must repeat to rtol·max(e_r, b) (state in metres on the line of action);
-    window_periods: length of the recorded steady window (rounded up to whole orbit periods);
-    lyapunov_window_s: first averaging window of the Lyapunov spectrum, doubled until the
-        two halves agree to lyapunov_rtol·|LLE| or the window reaches lyapunov_max_s;
-    lyapunov: False skips the tangent dynamics (no exponents, no Floquet multipliers, and a
-        response that does not settle is then reported as not converged);
-    x0: start state at t = 0 (continuation), default the static equilibrium.
-    """
-    for name, value, lo in (("samples_per_period", samples_per_period, 4), ("rtol", rtol, 0.0),
-                            ("max_transient_s", max_transient_s, 0.0),
-                            ("window_periods", window_periods, 1),
-                            ("lyapunov_window_s", lyapunov_window_s, 0.0),
-                            ("lyapunov_max_s", lyapunov_max_s, 0.0), ("lyapunov_rtol", lyapunov_rtol, 0.0)):
-        if not (np.isfinite(value) and value > lo):
-            raise ValueError(f"{name} = {value!r} is out of range: allowed > {lo}")
-    N = samples_per_period_for(pair, samples_per_period)
-    tab = build_tables(pair, N)
-    T = pair.mesh_period_s
-    x = (model.static_equilibrium(pair) if x0 is None else np.array(x0, dtype=float)).copy()
-    if x.shape != (4,) or not np.all(np.isfinite(x)):
-        raise ValueError("x0 must be 4 finite numbers [θ1, θ2, θ̇1, θ̇2]")
-    cd = model.contact_vector(pair)
-    region = model.region_of(cd @ x - pair.em - pair.er * math.sin(pair.phi), pair.backlash_m)
-    Y = np.eye(4) if lyapunov else np.zeros((0, 0))
-    log_r = np.zeros(4)
-    rates = np.concatenate([np.abs(np.linalg.eigvals(tab.A[r]).real) for r in range(3)])
-    # re-orthonormalise before the fastest contraction (~e^-4) can swamp the slow directions
-    qr_every = max(1, int(4.0 / rates.max() / tab.h))
-    scale = np.array([pair.rb1, pair.rb2, pair.rb1 / pair.omega_rad_s, pair.rb2 / pair.omega_rad_s])
-    tol = rtol * max(pair.er, pair.backlash_m, 1e-6)
-    stats = np.zeros(7)
-    no_samples = np.zeros((0, 4))
+    def __init__(self, pair: GearPair, opts: SolverOptions):
+        self.pair, self.opts = pair, opts
+        self.N = kernel.samples_per_period_for(pair, opts.samples_per_period)
+        self.tab = kernel.build_tables(pair, self.N)
+        self.T = pair.mesh_period_s
+        self.scale = model.state_scale_m(pair)
+        self.tol = opts.rtol * max(pair.er, pair.backlash_m, 1e-6)
+        self.rates = np.concatenate([np.abs(np.linalg.eigvals(self.tab.A[r]).real) for r in model.REGIONS])
 
-    def advance(n0, region, periods, record, qr=qr_every, Ymat=Y, logs=log_r):
-        P = np.zeros((periods, 4))
-        L = np.zeros((periods, 4))
-        S = np.zeros((periods * N, 4)) if record else no_samples
-        region, code = run(tab, x, n0, region, periods * N, Ymat, logs, qr, record, S, P, L, stats)
-        return region, code, P, L, S
+    def region_at_section(self, x) -> int:
+        return model.region_of(float(self.tab.cd @ x - self.tab.e[0]), self.pair.backlash_m)
 
-    def failed(message, n):
-        return _failed_result(pair, N, n * tab.h, message)
+    def distance_m(self, a, b) -> float:
+        return float(np.max(np.abs((a - b) * self.scale)))
 
-    chunk = max(32, int(0.1 * pair.mesh_hz))
-    max_periods = int(math.ceil(max_transient_s / T))
-    n = 0
+    def shoot(self, x_guess, n, k):
+        """Newton on P^k(x) = x from x_guess at global step n (a period boundary):
+        (x*, monodromy) of a converged orbit, or None."""
+        x = x_guess.copy()
+        last = math.inf
+        for _ in range(NEWTON_MAX_ITER):
+            x_end = x.copy()
+            flow = kernel.monodromy(self.tab, x_end, n, self.region_at_section(x), k)
+            if flow.status:
+                return None
+            F = x_end - x
+            res = self.distance_m(F, 0.0)
+            if res <= NEWTON_TOL * self.tol or (res <= self.tol and res >= 0.5 * last):
+                return x, flow
+            try:
+                dx = np.linalg.solve(flow.jacobian - np.eye(len(x)), -F)
+            except np.linalg.LinAlgError:
+                return None
+            if not np.all(np.isfinite(dx)):
+                return None
+            last = res
+            x = x + dx
+        return None
+
+    def minimal_period(self, x_star, flow, k) -> int:
+        """Smallest divisor d of k with P^d(x*) = x* (to tol)."""
+        for d in range(1, k):
+            if k % d == 0 and self.distance_m(flow.poincare[d - 1], x_star) <= self.tol:
+                return d
+        return k
+
+
+def _settle(case: _Case, x, n, region):
+    """Transient + shooting (+ brute-force fallback) on the section. Returns a dict with
+    x (on the section), n, region, period, method, transient_s, multipliers, history."""
+    opts, N, T = case.opts, case.N, case.T
+    max_periods = int(math.ceil(opts.max_transient_s / T))
+    chunk = max(MIN_CHUNK_PERIODS, int(CHUNK_S / T))  # brute force: period test after each chunk
     points = []
-    period = None
-    while n // N < max_periods:
-        region, code, P, _, _ = advance(n, region, chunk, False)
-        n += chunk * N
-        if code:
-            return failed(_code_message(code), n)
-        points.append(P)
-        recent = np.concatenate(points[-3:])
-        period = detect_period(recent, scale, tol)
+    next_shot = FIRST_STAGE_PERIODS
+    done = 0
+    while done < max_periods:
+        periods = min(chunk, next_shot - done if opts.shooting else chunk, max_periods - done)
+        flow = kernel.propagate(case.tab, x, n, region, periods)
+        if flow.status:
+            return {"status": flow.status, "n": n + periods * N}
+        region = flow.region
+        n += periods * N
+        done += periods
+        points.append(flow.poincare)
+        recent = np.concatenate(points[-3:])[-4 * MAX_PERIOD - CHUNK_HISTORY:]
+        if opts.shooting and done >= next_shot:
+            next_shot *= GROWTH
+            for k in candidate_periods(recent, case.scale):
+                found = _accept_orbit(case, x, n, region, k)
+                if found is not None:
+                    found["history"] = np.concatenate(points)
+                    return found
+        period = detect_period(recent, case.scale, case.tol)
         if period:
-            break
-    transient_s = n * tab.h
-    history = np.concatenate(points) * scale
-    k = period or 1
-    convergence = np.max(np.abs(history[k:] - history[:-k]), axis=1) if len(history) > k else np.zeros(0)
-    W = int(math.ceil(window_periods / (period or 1)) * (period or 1))
-    stats[:] = [0, 0, np.inf, -np.inf, 0, 0, 0]
-    region, code, P, L, S = advance(n, region, W, True)
-    if code:
-        return failed(_code_message(code), n)
-    n_window, region_window, x_window = n, region, x.copy()
-    n += W * N
-    # Lyapunov averaging continues from the window on, without recording samples
-    logs = [L]
-    target = int(math.ceil(lyapunov_window_s / T))
-    exponents, errors = np.full(4, np.nan), np.full(4, np.nan)
-    lle, lle_err = math.nan, math.nan
-    while lyapunov:
+            return {"status": 0, "x": x, "n": n, "region": region, "period": period, "method": "integration",
+                    "transient_s": n * case.tab.h, "history": np.concatenate(points), "multipliers": None}
+    return {"status": 0, "x": x, "n": n, "region": region, "period": None, "method": "",
+            "transient_s": n * case.tab.h, "history": np.concatenate(points) if points else np.zeros((0, len(x))),
+            "multipliers": None}
+
+
+def _accept_orbit(case: _Case, x_traj, n, region, k):
+    """A stable period-k orbit that the trajectory at x_traj (section, step n) approaches, or None.
+
+    The trajectory is integrated on for a few orbit periods and must follow the linearised
+    approach M^j (x − x*) to within LINEAR_CHECK_RTOL: it is then in the orbit's linear
+    neighbourhood, where |μ| < 1 makes it converge.
+    """
+    shot = case.shoot(x_traj, n, k)
+    if shot is None:
+        return None
+    x_star, flow = shot
+    d = case.minimal_period(x_star, flow, k)
+    if d != k:
+        flow = kernel.monodromy(case.tab, x_star.copy(), n, case.region_at_section(x_star), d)
+        if flow.status:
+            return None
+    M = flow.jacobian
+    mu = np.linalg.eigvals(M)
+    mu_max = float(np.max(np.abs(mu)))
+    if not mu_max < 1.0:
+        return None
+    dev = x_traj - x_star
+    d0 = case.distance_m(dev, 0.0)
+    if d0 > case.tol:
+        cycles = 4
+        x_check = x_traj.copy()
+        predicted = dev.copy()
+        probe = kernel.propagate(case.tab, x_check, n, region, cycles * d)
+        if probe.status:
+            return None
+        for _ in range(cycles):
+            predicted = M @ predicted
+        actual = x_check - x_star
+        err = case.distance_m(actual, predicted)
+        if err > LINEAR_CHECK_RTOL * case.distance_m(predicted, 0.0) + case.tol:
+            return None
+        # time for the deviation to shrink below tol at the slowest rate
+        settle = d * case.T * math.log(case.tol / d0) / math.log(mu_max) if mu_max > 0.0 else 0.0
+    else:
+        settle = 0.0
+    order = np.argsort(-np.abs(mu), kind="stable")
+    return {"status": 0, "x": x_star.copy(), "n": n, "region": case.region_at_section(x_star), "period": d,
+            "method": "shooting", "transient_s": n * case.tab.h + settle, "multipliers": mu[order],
+            "monodromy_x": x_star}
+
+
+def _floquet_spectrum(case: _Case, x_star, n, k, mu):
+    """Lyapunov spectrum of a period-k orbit: log|μ_i| / (kT), descending.
+
+    eig(M) resolves the multipliers within RESOLVED of the largest; slower-decaying ones
+    are lost in M's rounding (at low speed they span 1e-13).  Those come from QR through
+    the steps of ORTHOGONAL_PERIODS orbit periods (orthogonal iteration: the columns
+    converge to the moduli in order; each period's Σ log R_ii is log|det M| to rounding),
+    averaged over each conjugate pair and shifted to that exact total."""
+    period_s = k * case.T
+    with np.errstate(divide="ignore"):  # an unresolved μ may come out as 0; replaced below
+        rates = np.log(np.abs(mu)) / period_s
+    resolved = np.abs(mu) >= RESOLVED * np.abs(mu[0])
+    if resolved.all():
+        return rates
+    nx = len(x_star)
+    qr_every = max(1, int(QR_CONTRACTION / case.rates.max() / case.tab.h))
+    flow = kernel.benettin(case.tab, x_star.copy(), n, case.region_at_section(x_star), ORTHOGONAL_PERIODS * k,
+                           np.eye(nx), np.zeros(nx), qr_every)
+    if flow.status:
+        return None
+    last = (flow.cum_log[-1] - flow.cum_log[-1 - k]) / period_s
+    tail = np.flatnonzero(~resolved)
+    i = 0
+    while i < len(tail):  # conjugate pairs share their modulus
+        j = tail[i]
+        if i + 1 < len(tail) and mu[j].imag != 0.0 and np.isclose(mu[tail[i + 1]], np.conj(mu[j]), rtol=1e-3):
+            rates[[j, tail[i + 1]]] = last[[j, tail[i + 1]]].mean()
+            i += 2
+        else:
+            rates[j] = last[j]
+            i += 1
+    rates[tail] += (last.sum() - rates.sum()) / len(tail)
+    return np.sort(rates)[::-1]
+
+
+def _benettin(case: _Case, x, n, region):
+    """Benettin spectrum from (x, n): (exponents, errors) after the averaging windows."""
+    opts, tab, T = case.opts, case.tab, case.T
+    nx = len(x)
+    x = x.copy()
+    Y, log_r = np.eye(nx), np.zeros(nx)
+    qr_every = max(1, int(QR_CONTRACTION / case.rates.max() / tab.h))
+    logs = []
+    n_start = n
+    target = int(math.ceil(opts.lyapunov_window_s / T))
+    while True:
         done = sum(len(v) for v in logs)
         if done < target:
-            region, code, _, L_more, _ = advance(n, region, target - done, False)
-            if code:
-                return failed(_code_message(code), n)
-            n += (target - done) * N
-            logs.append(L_more)
+            flow = kernel.benettin(tab, x, n, region, target - done, Y, log_r, qr_every)
+            if flow.status:
+                return None, flow.status
+            region = flow.region
+            n += (target - done) * case.N
+            logs.append(flow.cum_log)
         cum = np.concatenate(logs)
-        t_log = n_window * tab.h + T * np.arange(1, len(cum) + 1)
+        t_log = n_start * tab.h + T * np.arange(1, len(cum) + 1)
         exponents, errors = fit_exponents(t_log, cum)
-        lle, lle_err = float(exponents[0]), float(errors[0])
-        if lle_err <= lyapunov_rtol * abs(lle) or len(cum) * T >= lyapunov_max_s:
-            break
+        if errors[0] <= opts.lyapunov_rtol * abs(exponents[0]) or len(cum) * T >= opts.lyapunov_max_s:
+            return (exponents, errors), 0
         target = 2 * len(cum)
-    floquet = None
+
+
+def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=None, **option_values) -> CaseResult:
+    """Steady-state response of one gear pair (see the module docstring).
+
+    options: a SolverOptions, or its fields as a mapping / keyword arguments;
+    x0: start state at t = 0 (continuation), default the static equilibrium.
+    """
+    if isinstance(options, SolverOptions):
+        opts = dataclasses.replace(options, **option_values) if option_values else options
+    else:
+        opts = SolverOptions.from_mapping({**dict(options or {}), **option_values})
+    case = _Case(pair, opts)
+    nx = case.tab.A.shape[1]
+    x = (model.static_equilibrium(pair) if x0 is None else np.array(x0, dtype=float)).copy()
+    if x.shape != (nx,) or not np.all(np.isfinite(x)):
+        raise ValueError(f"x0 must be {nx} finite numbers {model.STATE_NAMES}")
+    region = model.region_of(float(case.tab.cd @ x - pair.em - pair.er * math.sin(pair.phi)), pair.backlash_m)
+
+    s = _settle(case, x, 0, region)
+    if s["status"]:
+        return _failed_result(pair, case.N, s["n"] * case.tab.h, kernel.STATUS_MESSAGES[s["status"]])
+    period = s["period"]
+    history = s["history"] * case.scale
+    k = period or 1
+    convergence = np.max(np.abs(history[k:] - history[:-k]), axis=1) if len(history) > k else np.zeros(0)
+
+    W = int(math.ceil(opts.window_periods / k) * k)
+    n_window, x_window = s["n"], s["x"].copy()
+    x = s["x"].copy()
+    # a periodic orbit is recorded over one orbit period and repeated: its statistics over
+    # whole periods are exact, and the repeated record is the orbit to within rtol
+    recorded = period if (period and opts.repeat_orbit) else W
+    win = kernel.record_window(case.tab, x, n_window, s["region"], recorded)
+    if win.status:
+        return _failed_result(pair, case.N, n_window * case.tab.h, kernel.STATUS_MESSAGES[win.status])
+    repeats = W // recorded
+
+    exponents, errors = np.full(nx, np.nan), np.full(nx, np.nan)
+    floquet = s["multipliers"]
+    benettin = None
+    if opts.lyapunov:
+        if period and floquet is None:
+            flow = kernel.monodromy(case.tab, x_window.copy(), n_window, case.region_at_section(x_window), period)
+            mu = np.linalg.eigvals(flow.jacobian)
+            floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
+        if period is None or opts.benettin_check:
+            benettin, code = _benettin(case, x.copy(), n_window + recorded * case.N, win.region)
+            if code:
+                return _failed_result(pair, case.N, n_window * case.tab.h, kernel.STATUS_MESSAGES[code])
+        if period:
+            exponents = _floquet_spectrum(case, x_window, n_window, period, floquet)
+            if exponents is None:
+                return _failed_result(pair, case.N, n_window * case.tab.h, kernel.STATUS_MESSAGES[kernel.DIVERGED])
+            errors = np.zeros(nx)
+        else:
+            exponents, errors = benettin
+    else:
+        floquet = None
+    lle, lle_err = float(exponents[0]), float(errors[0])
     if period:
         motion, status, message = f"period-{period}", "ok", ""
-        if lyapunov:
-            M = np.eye(4)
-            run(tab, x_window.copy(), n_window, region_window, period * N, M, np.zeros(4), 0, False,
-                no_samples, np.zeros((period, 4)), np.zeros((period, 4)), np.zeros(7))
-            mu = np.linalg.eigvals(M)
-            floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
     elif lle > 2 * lle_err:
         motion, status, message = "chaotic", "ok", ""
-    elif abs(lle) <= max(2 * lle_err, 1e-3 * rates.min()):  # ≈ 0 against the slowest decay
+    elif abs(lle) <= max(2 * lle_err, QUASI_PERIODIC_RTOL * case.rates.min()):
         motion, status, message = "quasi-periodic", "ok", ""
     else:
         motion, status = "unclassified", "not converged"
-        message = (f"Poincaré points did not repeat (period <= {MAX_PERIOD}) to rtol={rtol:g} within "
-                   f"{max_transient_s:g} s and LLE {lle:.3g} ± {lle_err:.3g} 1/s is neither > 0 nor ≈ 0")
-    t = (n_window + np.arange(W * N)) * tab.h
-    dte = S[:, 0] * pair.rb1 - S[:, 1] * pair.rb2 - np.tile(tab.e[:-1], W)
-    rate = S[:, 2] * pair.rb1 - S[:, 3] * pair.rb2 - np.tile(tab.edot[:-1], W)
-    spring = pair.km * model.dead_zone(dte, pair.backlash_m)
-    damping = pair.cm if pair.mesh_damping == "always" else pair.cm * (np.abs(dte) > pair.backlash_m)
-    force = spring + damping * rate
-    regime = classify_regime(stats[4:7]) if status == "ok" else "unclassified"
+        message = (f"Poincaré points did not repeat (period <= {MAX_PERIOD}) to rtol={opts.rtol:g} within "
+                   f"{opts.max_transient_s:g} s and LLE {lle:.3g} ± {lle_err:.3g} 1/s is neither > 0 nor ≈ 0")
+
+    t = (n_window + np.arange(W * case.N)) * case.tab.h
+    S = np.tile(win.samples, (repeats, 1))
+    dte = S @ case.tab.cd - np.tile(case.tab.e[:-1], W)
+    rate = S @ case.tab.cv - np.tile(case.tab.edot[:-1], W)
+    force = model.mesh_force_N(pair, dte, rate)
+    regime = classify_regime(win.visited) if status == "ok" else "unclassified"
+    angles = model.angles_of(pair, S)
     return CaseResult(
         status=status, regime=regime, motion=motion, period=period, mesh_hz=pair.mesh_hz,
-        samples_per_period=N, transient_s=transient_s,
-        dte_min_m=float(stats[2]), dte_max_m=float(stats[3]),
-        dte_rms_m=float(np.sqrt(np.mean(dte**2))), dte_amp_m=float(0.5 * (stats[3] - stats[2])),
+        samples_per_period=case.N, transient_s=float(s["transient_s"]),
+        method=s["method"] if status == "ok" else "",
+        dte_min_m=win.dte_min_m, dte_max_m=win.dte_max_m,
+        dte_rms_m=float(np.sqrt(np.mean(dte**2))), dte_amp_m=float(0.5 * (win.dte_max_m - win.dte_min_m)),
         force_rms_N=float(np.sqrt(np.mean(force**2))), force_max_N=float(np.max(np.abs(force))),
-        impacts_per_period={"drive": float(stats[0] / W), "back": float(stats[1] / W)},
+        impacts_per_period={"drive": win.onsets_drive / recorded, "back": win.onsets_back / recorded},
         lle_per_s=lle, lle_error_per_s=lle_err, lyapunov_spectrum_per_s=exponents,
-        floquet_multipliers=floquet, message=message,
-        t_s=t, theta1_rad=S[:, 0].copy(), theta2_rad=S[:, 1].copy(),
-        dtheta1_rad_s=S[:, 2].copy(), dtheta2_rad_s=S[:, 3].copy(), dte_m=dte, dte_rate_m_s=rate,
-        poincare=P, final_state=x.copy(), convergence_m=convergence)
-
-
-def _code_message(code: int) -> str:
-    return {1: "numerical failure: non-finite or diverging state (|δ| > 1 m)",
-            2: "numerical failure: more than 16 contact switches within one sample step"}[code]
+        floquet_multipliers=floquet,
+        benettin_lle_per_s=float(benettin[0][0]) if benettin else math.nan,
+        benettin_error_per_s=float(benettin[1][0]) if benettin else math.nan,
+        message=message, t_s=t, **angles, dte_m=dte, dte_rate_m_s=rate,
+        poincare=np.tile(win.poincare, (repeats, 1)), final_state=x.copy(), convergence_m=convergence)
 
 
 def _failed_result(pair: GearPair, N: int, transient_s: float, message: str) -> CaseResult:
     empty = np.zeros(0)
+    nan4 = np.full(4, math.nan)
     return CaseResult(
         status="failed", regime="unclassified", motion="unclassified", period=None,
-        mesh_hz=pair.mesh_hz, samples_per_period=N, transient_s=transient_s,
+        mesh_hz=pair.mesh_hz, samples_per_period=N, transient_s=transient_s, method="",
         dte_min_m=math.nan, dte_max_m=math.nan, dte_rms_m=math.nan, dte_amp_m=math.nan,
         force_rms_N=math.nan, force_max_N=math.nan,
         impacts_per_period={"drive": math.nan, "back": math.nan},
-        lle_per_s=math.nan, lle_error_per_s=math.nan, lyapunov_spectrum_per_s=np.full(4, math.nan),
-        floquet_multipliers=None, message=message, t_s=empty, theta1_rad=empty, theta2_rad=empty,
+        lle_per_s=math.nan, lle_error_per_s=math.nan, lyapunov_spectrum_per_s=nan4,
+        floquet_multipliers=None, benettin_lle_per_s=math.nan, benettin_error_per_s=math.nan,
+        message=message, t_s=empty, theta1_rad=empty, theta2_rad=empty,
         dtheta1_rad_s=empty, dtheta2_rad_s=empty, dte_m=empty, dte_rate_m_s=empty,
-        poincare=np.zeros((0, 4)), final_state=np.full(4, math.nan), convergence_m=np.zeros(0))
+        poincare=np.zeros((0, 4)), final_state=nan4, convergence_m=np.zeros(0))

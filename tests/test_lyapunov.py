@@ -54,29 +54,24 @@ def test_lle_agrees_with_floquet(results, name):
 def test_floquet_multipliers_against_finite_differences(mesh_damping):
     """Monodromy from the tangent kernel vs central differences of the Poincaré map; with
     contact-only damping the vector field jumps at δ = ±b, so this also checks the saltation."""
-    from gearstudy.solver import build_tables
-    from gearstudy.kernel import run
+    from gearstudy import kernel
 
     pair = GearPair(backlash_m=2e-5, mesh_damping=mesh_damping)  # all four |μ| > 0.05: FD resolves them
     res = simulate(pair)
-    tab = build_tables(pair, res.samples_per_period)
+    tab = kernel.build_tables(pair, res.samples_per_period)
     x0 = res.final_state
+    c = model.contact_vector(pair)
+    region = model.region_of(c @ x0 - pair.em - pair.er * np.sin(pair.phi), pair.backlash_m)
 
     def strobe(x):
         x = x.copy()
-        c = model.contact_vector(pair)
-        region = model.region_of(c @ x - pair.em - pair.er * np.sin(pair.phi), pair.backlash_m)
-        run(tab, x, 0, region, tab.N, np.zeros((0, 0)), np.zeros(4), 0, False, np.zeros((0, 4)),
-            np.zeros((1, 4)), np.zeros((1, 4)), np.zeros(7))
+        r = model.region_of(c @ x - pair.em - pair.er * np.sin(pair.phi), pair.backlash_m)
+        kernel.propagate(tab, x, 0, r, 1)
         return x
 
     step = np.array([1e-9, 1e-10, 1e-6, 1e-7])
     J = np.column_stack([(strobe(x0 + d) - strobe(x0 - d)) / (2 * d[i]) for i, d in enumerate(np.diag(step))])
-    M = np.eye(4)  # the kernel's monodromy over one period from the same state
-    c = model.contact_vector(pair)
-    region = model.region_of(c @ x0 - pair.em - pair.er * np.sin(pair.phi), pair.backlash_m)
-    run(tab, x0.copy(), 0, region, tab.N, M, np.zeros(4), 0, False, np.zeros((0, 4)),
-        np.zeros((1, 4)), np.zeros((1, 4)), np.zeros(7))
+    M = kernel.monodromy(tab, x0.copy(), 0, region, 1).jacobian  # over one period from the same state
     # the whole matrix, not only its eigenvalues: these turn out the same with and without the
     # saltation matrix, the entries do not
     assert np.max(np.abs(J - M)) < 1e-5 * np.max(np.abs(M))
@@ -85,8 +80,9 @@ def test_floquet_multipliers_against_finite_differences(mesh_damping):
     assert res.lle_per_s == pytest.approx(np.log(mu_fd[0]) * pair.mesh_hz, rel=0.01)
 
 
-def test_nolds_cross_check_units_and_determinism(results):
-    _, res = results["single-sided"]
+def test_nolds_cross_check_units_and_determinism():
+    # an integrated record: a repeated orbit has exact neighbours at distance 0
+    res = simulate(GearPair(**CASES["single-sided"]), repeat_orbit=False)
     dt = res.t_s[1] - res.t_s[0]
     a = nolds_lle(res.dte_m, dt, max_samples=1500)
     b = nolds_lle(res.dte_m, dt, max_samples=1500)

@@ -50,7 +50,7 @@ def test_step_size_changes_nothing_but_rounding():
     """No truncation error: 32 and 64 samples per period give the same δ at common instants."""
     pair = GearPair(backlash_m=2e-5)
     coarse, fine = simulate(pair, samples_per_period=32), simulate(pair, samples_per_period=64)
-    assert coarse.transient_s == fine.transient_s
+    assert coarse.transient_s == pytest.approx(fine.transient_s, rel=1e-9)
     span = coarse.dte_max_m - coarse.dte_min_m
     assert np.max(np.abs(fine.dte_m[::2][:len(coarse.dte_m)] - coarse.dte_m)) < 1e-10 * span
     assert fine.dte_min_m == pytest.approx(coarse.dte_min_m, abs=1e-10 * span)
@@ -75,9 +75,20 @@ def test_forced_divergence_is_reported_failed():
 
 
 def test_too_short_a_transient_is_not_converged_not_classified():
-    res = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05)
-    assert res.status == "not converged" and res.regime == "unclassified"
+    res = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05, shooting=False)
+    assert res.status == "not converged" and res.regime == "unclassified" and res.method == ""
     assert "did not repeat" in res.message
+
+
+def test_shooting_needs_no_long_transient():
+    """The brute-force transient needs ~1.7 s here; shooting finds the same orbit in 0.05 s."""
+    brute = simulate(GearPair(backlash_m=2e-5), shooting=False)
+    shot = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05)
+    assert brute.method == "integration" and shot.method == "shooting"
+    span = brute.dte_max_m - brute.dte_min_m
+    assert abs(shot.dte_min_m - brute.dte_min_m) < 1e-7 * span
+    assert abs(shot.dte_max_m - brute.dte_max_m) < 1e-7 * span
+    assert shot.transient_s == pytest.approx(brute.transient_s, rel=0.15)  # predicted vs integrated
 
 
 def test_solver_options_are_validated():
