@@ -1,7 +1,7 @@
 """Matplotlib figures for gearstudy: one function per figure type, each returning a Figure.
 
 Every function reads tidy tables (pandas DataFrames with the column names of
-shared/CONTRACT.md) and never runs the solver. Figures are built with
+``gearstudy.tables.CASE_COLUMNS`` and the sweep/figure-case tables) and never runs the solver. Figures are built with
 :class:`matplotlib.figure.Figure` directly (Agg rendering, no pyplot state, nothing to close).
 
 Save with :func:`save` to get byte-reproducible files: fixed SVG hash salt, text as paths
@@ -82,7 +82,7 @@ _STYLE = {
 
 _WIDTH_IN = 7.5  # A4 text width with ~2 cm margins
 
-#: The four contact regimes, in legend order (contract spelling).
+#: The four contact regimes, in legend order (the solver's spelling).
 REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
 #: Fixed regime colours (Okabe-Ito palette, colour-blind safe).
 REGIME_COLORS = {

@@ -1,6 +1,6 @@
 """Tests for gearstudy.report on a small but realistic *fake* results directory.
 
-:func:`write_fake_results` writes every file of the contract's "Results layout" (tables, figure-case
+:func:`write_fake_results` writes every file of the pipeline's results layout (tables, figure-case
 arrays, sweeps, claims, provenance, resolved config, figures). The numbers are invented to look like
 the real ones (mesh 625 Hz, δ ~ 10-70 µm, λ ~ -8 1/s) and include the awkward cases the report must
 handle: cases whose status is not ok (NaN metrics), a chaotic figure case without Floquet exponent,
@@ -128,7 +128,7 @@ def _placeholder_figure(path_base, name, panels):
 
 
 def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=True):
-    """Write a complete fake results directory (contract "Results layout") under ``root``.
+    """Write a complete fake results directory (the pipeline's results layout) under ``root``.
 
     ``omit_figures``: names (without extension, e.g. ``"lle_map"`` or ``"lle_map.svg"``) of figure
     files to leave out, to exercise the PNG fallback and the missing-figure note.
