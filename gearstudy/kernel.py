@@ -109,23 +109,6 @@ class Window(NamedTuple):
     visited: np.ndarray    # (3,) bool: BACK, FREE, DRIVE visited
 
 
-def _modes(lam: np.ndarray):
-    """Representative eigenvalue indices (real: weight 1; conjugate pair: the +imag one, weight 2)."""
-    n = len(lam)
-    idx, w = [], []
-    for j, value in enumerate(lam):
-        if abs(value.imag) <= 1e-12 * abs(value):
-            idx.append(j)
-            w.append(1.0)
-        elif value.imag > 0:
-            partner = int(np.argmin(np.abs(lam - value.conjugate())))
-            if partner == j or abs(lam[partner] - value.conjugate()) > 1e-9 * abs(value):
-                raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
-            idx.append(j)
-            w.append(2.0)
-    return idx + [0] * (n - len(idx)), w + [0.0] * (n - len(w)), len(idx)
-
-
 def expm(A: np.ndarray, balance: np.ndarray | None = None) -> np.ndarray:
     """exp(A) of a small matrix or a stack of them: balanced by the diagonal similarity
     `balance` (angles and rates differ in scale by ~ω), Taylor series of degree 20 on B/2^s
@@ -159,32 +142,111 @@ def samples_per_period_for(pair, requested: int) -> int:
 
 def build_tables(pair, samples_per_period: int) -> Tables:
     N = samples_per_period
-    h = pair.mesh_period_s / N
     w = pair.omega_rad_s
     cd = model.contact_vector(pair)
     cv = np.roll(cd, len(cd) // 2)
-    phases = 2 * np.pi * np.arange(N + 1) / N
     A, g, gh = model.region_systems(pair)
-    xc, xh = model.particular_solution(A, g, gh, w)
-    lam, V = np.linalg.eig(A)
-    lam = np.where(np.abs(lam.imag) <= 1e-12 * np.abs(lam), lam.real, lam).astype(complex)
-    V = V.astype(complex)
-    modes = [_modes(lam[r]) for r in model.REGIONS]
-    e, edot = model.mesh_error(pair, phases / w)
-    xp = xc[:, None, :] + np.real(np.exp(1j * phases)[None, :, None] * xh[:, None, :])
+    # similarity that balances angles against rates (rates scaled by the fastest frequency)
+    w_ref = math.sqrt(max(float(np.max(np.abs(A[:, len(cd) // 2:, : len(cd) // 2]))), 1.0))
+    balance = np.concatenate([np.ones(len(cd) // 2), np.full(len(cd) - len(cd) // 2, w_ref)])
+    (Phi, lam, V, Vinv, xc, xh, xp, e, edot, n_modes, mode, weight) = _tables_core(
+        A, g, gh.astype(np.complex128), w, pair.mesh_period_s / N, N, pair.em, pair.er, pair.phi, balance)
     return Tables(
-        N=N, h=h, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
+        N=N, h=pair.mesh_period_s / N, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
         contact_damping=int(pair.mesh_damping == "contact"), cd=cd, cv=cv,
-        A=A, g=g, gh_re=gh.real.copy(), gh_im=gh.imag.copy(), Phi=expm(A * h), lam=lam, V=V,
-        Vinv=np.linalg.inv(V), xc=xc, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp,
-        e=np.ascontiguousarray(e), edot=np.ascontiguousarray(edot),
+        A=A, g=g, gh_re=gh.real.copy(), gh_im=gh.imag.copy(), Phi=Phi, lam=lam, V=V,
+        Vinv=Vinv, xc=xc, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp, e=e, edot=edot,
         dc=xc @ cd, dh_re=(xh @ cd).real.copy(), dh_im=(xh @ cd).imag.copy(),
         vh_re=(xh @ cv).real.copy(), vh_im=(xh @ cv).imag.copy(),
         cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, V)),
         cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, V)),
-        n_modes=np.array([m[2] for m in modes], dtype=np.int64),
-        mode=np.array([m[0] for m in modes], dtype=np.int64),
-        weight=np.array([m[1] for m in modes], dtype=float))
+        n_modes=n_modes, mode=mode, weight=weight)
+
+
+@njit(cache=True)
+def _expm_balanced(A, balance):
+    """exp(A) (see :func:`expm`), compiled for one matrix."""
+    n = A.shape[0]
+    B = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            B[i, j] = A[i, j] * balance[j] / balance[i]
+    norm = 0.0
+    for j in range(n):
+        col = 0.0
+        for i in range(n):
+            col += abs(B[i, j])
+        norm = max(norm, col)
+    s = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
+    B /= 2.0**s
+    term = np.eye(n)
+    result = np.eye(n)
+    for j in range(1, 21):
+        term = term @ B / j
+        result += term
+    for _ in range(s):
+        result = result @ result
+    for i in range(n):
+        for j in range(n):
+            result[i, j] *= balance[i] / balance[j]
+    return result
+
+
+@njit(cache=True)
+def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
+    """Eigen-decompositions, exp(A h), particular solutions and sample tables of the three
+    contact states (compiled: this setup would otherwise cost more than a case's propagation)."""
+    R, n = A.shape[0], A.shape[1]
+    Phi = np.empty((R, n, n))
+    lam = np.empty((R, n), dtype=np.complex128)
+    V = np.empty((R, n, n), dtype=np.complex128)
+    Vinv = np.empty((R, n, n), dtype=np.complex128)
+    xc = np.empty((R, n))
+    xh = np.empty((R, n), dtype=np.complex128)
+    xp = np.empty((R, N + 1, n))
+    n_modes = np.zeros(R, dtype=np.int64)
+    mode = np.zeros((R, n), dtype=np.int64)
+    weight = np.zeros((R, n))
+    for r in range(R):
+        Phi[r] = _expm_balanced(A[r] * h, balance)
+        Ac = A[r].astype(np.complex128)
+        w, v = np.linalg.eig(Ac)
+        for j in range(n):
+            if abs(w[j].imag) <= 1e-12 * abs(w[j]):
+                w[j] = w[j].real
+        lam[r] = w
+        V[r] = v
+        Vinv[r] = np.linalg.inv(v)
+        xc[r] = -np.linalg.solve(A[r], g[r])
+        xh[r] = np.linalg.solve(1j * omega * np.eye(n) - Ac, gh[r])
+        # one representative per real eigenvalue (weight 1) or conjugate pair (weight 2)
+        m = 0
+        for j in range(n):
+            if w[j].imag == 0.0:
+                mode[r, m], weight[r, m] = j, 1.0
+                m += 1
+            elif w[j].imag > 0.0:
+                best = -1
+                for q in range(n):
+                    if q != j and abs(w[q] - np.conj(w[j])) <= 1e-9 * abs(w[j]):
+                        best = q
+                if best < 0:
+                    raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
+                mode[r, m], weight[r, m] = j, 2.0
+                m += 1
+        n_modes[r] = m
+        for k in range(N + 1):
+            ph = 2.0 * math.pi * k / N
+            c, sn = math.cos(ph), math.sin(ph)
+            for i in range(n):
+                xp[r, k, i] = xc[r, i] + xh[r, i].real * c - xh[r, i].imag * sn
+    e = np.empty(N + 1)
+    edot = np.empty(N + 1)
+    for k in range(N + 1):
+        ph = 2.0 * math.pi * k / N + phi
+        e[k] = em + er * math.sin(ph)
+        edot[k] = er * omega * math.cos(ph)
+    return Phi, lam, V, Vinv, xc, xh, xp, e, edot, n_modes, mode, weight
 
 
 # ---------------------------------------------------------------- Python API

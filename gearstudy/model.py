@@ -91,11 +91,13 @@ def region_of(delta_m: float, backlash_m: float) -> int:
     return FREE
 
 
-def static_equilibrium(pair: GearPair) -> np.ndarray:
-    """Rest state under the mean load (e = e_m): the unique region-consistent fixed point."""
+def static_equilibrium(pair: GearPair, rest: np.ndarray | None = None) -> np.ndarray:
+    """Rest state under the mean load (e = e_m): the unique region-consistent fixed point.
+    rest: the fixed points −A_r⁻¹ g_r of the three contact states, if already computed."""
     c = contact_vector(pair)
-    A, g, _ = region_systems(pair)
-    rest = -np.linalg.solve(A, g[..., None])[..., 0]
+    if rest is None:
+        A, g, _ = region_systems(pair)
+        rest = -np.linalg.solve(A, g[..., None])[..., 0]
     for region in (DRIVE, FREE, BACK):
         if region_of(c @ rest[region] - pair.em, pair.backlash_m) == region:
             return rest[region]

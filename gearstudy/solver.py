@@ -194,7 +194,7 @@ class _Case:
         self.T = pair.mesh_period_s
         self.scale = model.state_scale_m(pair)
         self.tol = opts.rtol * max(pair.er, pair.backlash_m, 1e-6)
-        self.rates = np.concatenate([np.abs(np.linalg.eigvals(self.tab.A[r]).real) for r in model.REGIONS])
+        self.rates = np.abs(self.tab.lam.real).ravel()  # decay rates of every contact state (1/s)
 
     def region_at_section(self, x) -> int:
         return model.region_of(float(self.tab.cd @ x - self.tab.e[0]), self.pair.backlash_m)
@@ -389,7 +389,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         opts = SolverOptions.from_mapping({**dict(options or {}), **option_values})
     case = _Case(pair, opts)
     nx = case.tab.A.shape[1]
-    x = (model.static_equilibrium(pair) if x0 is None else np.array(x0, dtype=float)).copy()
+    x = (model.static_equilibrium(pair, case.tab.xc) if x0 is None else np.array(x0, dtype=float)).copy()
     if x.shape != (nx,) or not np.all(np.isfinite(x)):
         raise ValueError(f"x0 must be {nx} finite numbers {model.STATE_NAMES}")
     region = model.region_of(float(case.tab.cd @ x - pair.em - pair.er * math.sin(pair.phi)), pair.backlash_m)
