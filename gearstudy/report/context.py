@@ -395,7 +395,7 @@ def _trend_sentence(cases, axis, config) -> str | None:
     n = {d: int((directions == d).sum()) for d in TREND_WORDS}
     tally = f"rises at {n['increases']}, falls at {n['decreases']}, no trend at {n['none']}"
     return (f"At {AXIS_TEXT[ref_key]} = {fmt_axis(axis, level)} the DTE amplitude {TREND_WORDS[trend_of(rho[level])]} "
-            f"(Spearman ρ{NBSP}={NBSP}{fmt_num(rho[level], 2)}; a trend needs |ρ|{NBSP}>{NBSP}{fmt_num(TREND, 2, exact=True)}): "
+            f"(Spearman ρ{NBSP}={NBSP}{fmt_num(rho[level], 2)}; trend threshold ±{fmt_num(TREND, 2, exact=True)}): "
             f"{fmt_num(a[0], 3, 'µm', 1e6)} at b = {fmt_axis('backlash_m', line['backlash_m'].iloc[0])}, "
             f"{fmt_num(a[-1], 3, 'µm', 1e6)} at b = {fmt_axis('backlash_m', line['backlash_m'].iloc[-1])} "
             f"(peak {fmt_num(a.max(), 3, 'µm', 1e6)}). Over all {len(rho)} damping levels: {tally}.")
