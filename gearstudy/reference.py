@@ -1,4 +1,5 @@
-"""Independent high-accuracy reference integrator for eq. (6) of the paper.
+"""Independent high-accuracy reference integrator for eq. (6) of the paper (and its
+model extensions: free shafts, a rectangular mesh-stiffness wave, the SDOF gear pair).
 
 This module deliberately imports nothing else from ``gearstudy``: it is used to verify
 the package (tests, regression goldens, the report's cross-check), so it re-derives the
@@ -9,30 +10,54 @@ Model (SI units), state x = [theta1, theta2, dtheta1, dtheta2]::
     delta = rb1*theta1 - rb2*theta2 - e(t),   e(t) = em + er*sin(w t + phi),
     w = 2*pi*speed_rpm*z1/60
     f(delta) = delta - b (delta > b), 0 (|delta| <= b), delta + b (delta < -b)
-    I1 th1'' + ct1 th1' + rb1 cm delta' + kt1 th1 + rb1 km f(delta) =  T1
-    I2 th2'' + ct2 th2' - rb2 cm delta' + kt2 th2 - rb2 km f(delta) = -T2
+    I1 th1'' + ct1 th1' + rb1 cm delta' + kt1 th1 + rb1 k(t) f(delta) =  T1
+    I2 th2'' + ct2 th2' - rb2 cm delta' + kt2 th2 - rb2 k(t) f(delta) = -T2
 
 (``delta' = rb1 th1' - rb2 th2' - e'``).  ``mesh_damping="contact"`` switches the
 ``cm`` term off inside the dead zone.
+
+Extensions (keys of EXTENSIONS, not in the paper; the defaults give eq. (6) bit for
+bit): k(t) = km (1 + km_var (2 - eps)) for s in [0, eps - 1) (two tooth pairs) and
+km (1 - km_var (eps - 1)) for s in [eps - 1, 1) (one pair), s = (w t mod 2 pi)/2 pi
+(from w t, not w t + phi), eps = contact_ratio in (1, 2); km_var = 0 is the paper's
+constant km.  Free shafts kt1 = kt2 = 0: the rigid-body angle never feeds back; the
+state is integrated as z = [y, theta2, y', theta2'], y = rb1 theta1 - rb2 theta2, and
+reported in the frame theta2 = 0; Floquet multipliers and Lyapunov exponents are those
+of the reduced state [y, y', theta2'] ([y, y'] if ct1 = ct2 = 0).  With ct1 = ct2 = 0
+delta obeys the SDOF gear pair m_e delta'' + c_m delta' + k_m f(delta) = F_m - m_e e'',
+1/m_e = rb1^2/I1 + rb2^2/I2, F_m = m_e (rb1 T1/I1 + rb2 T2/I2), or dimensionless
+x'' + 2 zeta x' + f(x) = F + (e_r/b) Omega^2 sin(Omega tau + phi) (sdof_parameters),
+integrated independently by reference_sdof.
 
 Method
 ------
 Region by region: the state space is split by the surfaces delta = +b and
 delta = -b into region +1 (drive-side contact, delta > b), 0 (dead zone) and -1
-(back-side contact, delta < -b).  Inside a region eq. (6) is a linear ODE
-``x' = A_r x + c0_r + cs_r sin(psi) + cc_r cos(psi)``, psi = w t + phi, whose right-hand
-side is selected by the *region index* (never by a sign test on delta), so nothing
-chatters at the switching surface.  Each region is integrated with
-``scipy.integrate.solve_ivp(method="DOP853", rtol=1e-12)`` and a terminal event on
-the surface(s) bounding it; the run restarts at the event with the neighbour
-region's right-hand side.  Non-terminal events on d(delta)/dt = 0 give the exact
-DTE extremes and guard against grazing crossings that a step might have skipped
-(a segment whose extremum lies on the wrong side of its surface is re-integrated
-with a smaller maximum step).
+(back-side contact, delta < -b).  Inside a region (and a stiffness stage) the model is
+a linear ODE ``x' = A x + c0 + cs sin(psi) + cc cos(psi)``, psi = w t + phi, whose
+right-hand side is selected by the *region index* (never by a sign test on delta), so
+nothing chatters at the switching surface.  Each piece is integrated with
+``scipy.integrate.solve_ivp(method="DOP853", rtol=1e-12)`` and a terminal event on the
+surface(s) bounding it; the run restarts at the event with the neighbour region's
+right-hand side.  The stiffness-stage switches are known instants: the solver stops
+there and restarts with the same (continuous) state; no saltation, also for the
+variational equations.  Non-terminal events on d(delta)/dt = 0 give the exact DTE
+extremes and catch grazing crossings that a step skipped: when an extremum lies
+beyond the region's surface by more than rounding (1e-13 of the DTE scale), delta
+is monotone between consecutive extrema, so the first crossing is the brentq root,
+on the dense output of a re-integration of that piece, in the last node interval
+(segment start, extrema before it) that starts on the region's side; the run
+restarts there in the neighbour region.  An extremum beyond the surface within
+rounding is a tangency, not a crossing.  Every restart advances time (a stall
+raises), so the integration terminates also at grazing.
 
-Public API: PAPER, static_equilibrium, reference_run, reference_floquet,
-reference_lle, reference_period, reference_flow, poincare_drift, region_matrices,
-natural_frequencies_hz, classify_regime, dte_margin, mesh_period_s.
+Public API: PAPER, EXTENSIONS, RTOL, ATOL, STATE_SCALE; static_equilibrium,
+static_state, sdof_parameters, km_factors, is_free; reference_run, reference_flow,
+reference_sdof; reference_floquet, reference_lle, reference_sdof_lle,
+reference_lle_two_trajectories; reference_orbit (Newton shooting),
+linear_orbit_state, grazing_backlash; reference_period, poincare_drift;
+region_matrices, natural_frequencies_hz, classify_regime, dte_margin, mesh_period_s,
+crosscheck.
 """
 
 from __future__ import annotations
@@ -46,9 +71,22 @@ from scipy.optimize import brentq
 
 __all__ = [
     "PAPER",
+    "EXTENSIONS",
     "RTOL",
     "ATOL",
+    "STATE_SCALE",
     "static_equilibrium",
+    "static_state",
+    "sdof_parameters",
+    "km_factors",
+    "is_free",
+    "reference_sdof",
+    "reference_sdof_lle",
+    "reference_lle_two_trajectories",
+    "reference_orbit",
+    "linear_orbit_state",
+    "grazing_backlash",
+    "crosscheck",
     "reference_run",
     "reference_floquet",
     "reference_lle",
