@@ -14,21 +14,8 @@ import time
 
 import numpy as np
 
-from gearstudy.params import GearPair
+from gearstudy.params import sample_physical_box
 from gearstudy.solver import simulate
-
-
-def box_cases(count: int, seed: int) -> list[GearPair]:
-    rng = np.random.default_rng(seed)
-    base = GearPair()
-    pairs = []
-    for _ in range(count):
-        scale = float(np.exp(rng.uniform(np.log(0.05), np.log(2.0))))
-        pairs.append(base.replace(
-            ct1=base.ct1 * scale, ct2=base.ct2 * scale, cm=base.cm * scale,
-            speed_rpm=float(rng.uniform(60.0, 3000.0)), backlash_m=float(rng.uniform(0.0, 120e-6)),
-            er=float(rng.uniform(10e-6, 80e-6)), km=float(rng.uniform(3e6, 9e6))))
-    return pairs
 
 
 def main() -> None:
@@ -36,7 +23,7 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=300)
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
-    pairs = box_cases(args.cases, args.seed)
+    pairs = sample_physical_box(args.cases, args.seed)
     simulate(pairs[0])  # compile / load the kernel
     counts, methods, times = collections.Counter(), collections.Counter(), []
     for i, pair in enumerate(pairs):

@@ -4,34 +4,37 @@ Run:  /work/venv/bin/python benchmarks/solver.py [--quick] [--backlash 2e-5] [--
 
 What is measured
 ----------------
-1. gearstudy: ``simulate(GearPair(backlash_m=b, speed_rpm=n))`` (default options: transient,
-   64-period steady window, full Lyapunov spectrum, Floquet multipliers), single core
-   (NUMBA_NUM_THREADS=1), numba cache warmed by one call first.  Also timed: the same call
-   with the Lyapunov averaging cut to the steady window (``lyapunov_window_s`` and
-   ``lyapunov_max_s`` tiny), which simulates exactly the span scipy integrates.
-2. scipy: one ``solve_ivp`` call per run with the plain (non-smooth) right-hand side of
-   eq. (6) written the obvious scalar way, from the static equilibrium at t = 0 to
-   ``res.t_s[-1]``, ``max_step = T/4`` (T mesh period), ``t_eval = res.t_s`` and a
-   non-terminal event on d(delta)/dt = 0 so the DTE extremes are located (not just
-   sampled).  atol = rtol * [1e-5, 1e-5, 1e-2, 1e-2] (the reference's state scale).
+1. gearstudy: ``simulate(GearPair(backlash_m=b, speed_rpm=n))`` with default options: the
+   time to the answer (short transient, Newton shooting, steady window, regime, Floquet
+   multipliers and the Lyapunov spectrum), single core (NUMBA_NUM_THREADS=1), numba cache
+   warmed by one call first.
+2. The answer's accuracy: gearstudy's window is the periodic orbit itself.  A response
+   integrated from rest is within e^{-λt} of it, so the reference and scipy integrate
+   from the static equilibrium for ``t_settle`` = the time at which that residue is below
+   1e-14 of the DTE range (from gearstudy's transient_s and LLE), then over the same
+   window: that is the time scipy needs to reach the same steady state.
+3. scipy: one ``solve_ivp`` call per run with the plain (non-smooth) right-hand side of
+   eq. (6) written the obvious scalar way, ``max_step = T/4`` (T mesh period),
+   ``t_eval`` = the window samples and a non-terminal event on d(delta)/dt = 0 so the DTE
+   extremes are located (not just sampled).  atol = rtol * [1e-5, 1e-5, 1e-2, 1e-2].
    For each method rtol is scanned from 1e-4 downwards; the loosest rtol whose
    DTE-extreme error is <= gearstudy's is selected, otherwise the most accurate run.
-3. Errors are relative to the reference DTE range (max - min over the window):
+4. Errors are relative to the reference DTE range (max - min over the window):
    "ext" = max(|min - min_ref|, |max - max_ref|), "samp" = max |dte - dte_ref| over the
    window samples.  Reference: gearstudy/reference.py ``reference_run`` (independent,
-   region-by-region DOP853 with located switching events), run at rtol = 3e-14 by
-   default because at its default 1e-12 its own sample error (~2e-11) is larger than
-   gearstudy's.  In the full run the reference is also run at 1e-13 and the difference
-   is printed as the reference's resolution.
-4. Lyapunov: time of ``simulate`` per figure case and |LLE - Floquet exponent| / |Floquet|.
-5. Continuation sweep over backlash_m (200 values x 2 directions in the full run).
+   region-by-region DOP853 with located switching events), at rtol = 3e-14 by default;
+   in the full run also at 1e-13, the difference printed as the reference's resolution.
+5. Lyapunov: time of ``simulate`` per figure case and |LLE - Floquet exponent| / |Floquet|.
+6. Continuation sweep over backlash_m (200 values x 2 directions in the full run).
+7. Per case: the median wall time of ``simulate`` (config solver options, all outputs)
+   over a fixed sample of 100 cases of the default study's grid and speed sweep.
 
 The machine may be shared: timings are best (and median) of several repeats, and the
 gearstudy / scipy runs are interleaved so that ratios are measured side by side.
 The last printed line is machine-readable:
-``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err>``
-(ratio = selected scipy run time / time of the same-span steady-state simulate, i.e. the
-same trajectory without the Lyapunov spectrum, which scipy does not compute; errors = "ext").
+``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err> per_case_ms_median=<ms>``
+(ratio = selected scipy run time / time of simulate, both reaching the same steady state at
+the stated accuracy; errors = "ext").
 """
 from __future__ import annotations
 
@@ -54,7 +57,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from gearstudy import model  # noqa: E402
-from gearstudy.bifurcation import sweep  # noqa: E402
+from gearstudy.bifurcation import apply_param, sweep  # noqa: E402
 from gearstudy.params import GearPair  # noqa: E402
 from gearstudy.solver import simulate  # noqa: E402
 
@@ -114,6 +117,7 @@ def dte_of(pair, t, X):
 
 
 def scipy_run(pair, method, rtol, t_eval, t_window0, max_step):
+    """Integrate from rest; t_eval: the window samples (from t_window0 on)."""
     rhs, ddelta = make_rhs(pair)
     x0 = model.static_equilibrium(pair)
     with warnings.catch_warnings():
@@ -133,19 +137,21 @@ def scipy_run(pair, method, rtol, t_eval, t_window0, max_step):
 class Reference:
     """Reference DTE at gearstudy's window sample times, and the exact window extremes."""
 
-    def __init__(self, R, pair, res, rtol):
+    def __init__(self, R, pair, res, rtol, t_settle):
         q = {k: getattr(pair, k) for k in R.PAPER}
         N = res.samples_per_period
         W = len(res.t_s) // N
         t0 = time.perf_counter()
-        ref = R.reference_run(q, res.transient_s, W, N, mesh_damping=pair.mesh_damping,
+        ref = R.reference_run(q, t_settle, W, N, mesh_damping=pair.mesh_damping,
                               rtol=rtol, atol=rtol * R.STATE_SCALE)
         self.seconds = time.perf_counter() - t0
         self.nfev, self.rtol = ref.nfev, rtol
-        # both sample the window at t_tr + k h, k = 0 .. W N − 1
+        self.t_s = ref.t_s
+        # both windows start at a whole number of mesh periods: same phases
         h = pair.mesh_period_s / N
-        if len(ref.t_s) != len(res.t_s) or np.max(np.abs(ref.t_s - res.t_s)) > 1e-6 * h:
-            raise RuntimeError("reference and gearstudy sample times do not line up")
+        if len(ref.t_s) != len(res.t_s) or np.max(np.abs(np.mod(ref.t_s - res.t_s + 0.5 * h, pair.mesh_period_s)
+                                                          - 0.5 * h)) > 1e-6 * h:
+            raise RuntimeError("reference and gearstudy sample phases do not line up")
         self.dte = ref.dte_m
         self.dmin, self.dmax = ref.dte_min_m, ref.dte_max_m
         self.range = ref.dte_max_m - ref.dte_min_m
@@ -188,32 +194,34 @@ def main(argv=None):
 
     # --- gearstudy (warm the numba cache first)
     simulate(pair)
-    steady_kw = dict(lyapunov=False)  # steady state only: no tangent dynamics, no LLE window
     res = simulate(pair)
-    res_s = simulate(pair, **steady_kw)
     if res.status != "ok":
         print(f"WARNING: simulate status {res.status!r}: {res.message}")
     N = res.samples_per_period
     W = len(res.t_s) // N
-    t_end = float(res.t_s[-1])
-    same = np.array_equal(res.dte_m, res_s.dte_m)
-    print(f"gearstudy: status={res.status} regime={res.regime} motion={res.motion} "
-          f"transient={res.transient_s:.6g} s, window {W} periods x {N} samples, "
-          f"t_s[0]={res.t_s[0]:.6g} s, t_s[-1]={t_end:.6g} s "
-          f"(= {t_end / T:.1f} mesh periods simulated for the trajectory)")
-    print(f"  steady-only variant gives the same window: {same}")
+    span_m = res.dte_max_m - res.dte_min_m
+    tol_m = 1e-8 * max(pair.er, pair.backlash_m, 1e-6)  # the settling criterion of transient_s
+    # from rest, the residue is tol at transient_s and decays at the LLE: below 1e-14 of the range at
+    t_settle = res.transient_s + math.log(tol_m / (1e-14 * span_m)) / abs(res.lle_per_s)
+    n_settle = int(math.ceil(t_settle / T))
+    t_eval = n_settle * T + (res.t_s - res.t_s[0])
+    t_end = float(t_eval[-1])
+    print(f"gearstudy: status={res.status} method={res.method} regime={res.regime} motion={res.motion} "
+          f"transient={res.transient_s:.6g} s (predicted), window {W} periods x {N} samples")
+    print(f"from rest, the response is within 1e-14 of the DTE range after {n_settle * T:.4g} s: the "
+          f"reference and scipy integrate [0, {t_end:.6g}] s ({t_end / T:.0f} mesh periods)")
 
     # --- reference
     R = load_reference()
     if R is None:
         raise SystemExit("gearstudy/reference.py with reference_run is required")
-    ref = Reference(R, pair, res, a.ref_rtol)
+    ref = Reference(R, pair, res, a.ref_rtol, n_settle * T)
     print(f"reference: gearstudy/reference.py reference_run rtol={ref.rtol:g}, {ref.seconds:.1f} s, "
           f"nfev={ref.nfev}, regime={ref.regime}, DTE [{ref.dmin:.6e}, {ref.dmax:.6e}] m, "
           f"range {ref.range:.4e} m")
     r_ext = r_samp = None
     if not quick:
-        ref2 = Reference(R, pair, res, 1e-13)
+        ref2 = Reference(R, pair, res, 1e-13, n_settle * T)
         r_ext, r_samp = ref.errors(ref2.dte, ref2.dmin, ref2.dmax)
         print(f"  reference resolution |ref(1e-13) - ref({ref.rtol:g})|: ext={r_ext:.2e} "
               f"samp={r_samp:.2e} (errors below this are not resolved)")
@@ -226,13 +234,13 @@ def main(argv=None):
     # --- scipy scan
     max_step = T / a.max_step_frac
     print(f"\nscipy solve_ivp scan: t in [0, {t_end:.6g}] s, max_step=T/{a.max_step_frac:g}, "
-          f"atol=rtol*{STATE_SCALE.tolist()}, t_eval=res.t_s, event d(delta)/dt=0 (1 run each)")
+          f"atol=rtol*{STATE_SCALE.tolist()}, t_eval=window samples, event d(delta)/dt=0 (1 run each)")
     rows = {}
     chosen = {}
     for method in ("LSODA", "DOP853"):
         for rtol in rtols:
             t0 = time.perf_counter()
-            dte, dmin, dmax, nfev = scipy_run(pair, method, rtol, res.t_s, res.transient_s, max_step)
+            dte, dmin, dmax, nfev = scipy_run(pair, method, rtol, t_eval, t_eval[0], max_step)
             el = time.perf_counter() - t0
             ext, samp = ref.errors(dte, dmin, dmax)
             rows[(method, rtol)] = dict(t=el, n=1, ext=ext, samp=samp, nfev=nfev, med=el)
@@ -250,7 +258,7 @@ def main(argv=None):
             chosen[method] = (best[1], False)
 
     # --- side-by-side timing: gearstudy default, gearstudy steady-only, selected scipy runs
-    times = {"gs": [], "gs_steady": []}
+    times = {"gs": []}
     for m in chosen:
         times[m] = []
     for _ in range(reps):
@@ -259,10 +267,8 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 if key == "gs":
                     simulate(pair)
-                elif key == "gs_steady":
-                    simulate(pair, **steady_kw)
                 else:
-                    scipy_run(pair, key, chosen[key][0], res.t_s, res.transient_s, max_step)
+                    scipy_run(pair, key, chosen[key][0], t_eval, t_eval[0], max_step)
                 times[key].append(time.perf_counter() - t0)
     # add the single scan run of each selected row to its repeats
     for m, (rtol, _) in chosen.items():
@@ -270,15 +276,12 @@ def main(argv=None):
         allt = times[m] + [row["t"]]
         row.update(t=min(allt), med=statistics.median(allt), n=len(allt))
     gs_t, gs_med = min(times["gs"]), statistics.median(times["gs"])
-    gss_t, gss_med = min(times["gs_steady"]), statistics.median(times["gs_steady"])
 
     # --- table
     print(f"\n{'method':28s} {'rtol':>7s} {'time[s]':>9s} {'median':>9s} {'n':>3s} "
           f"{'ext err':>9s} {'samp err':>9s} {'nfev':>8s} {'ratio':>8s}")
     print(f"{'gearstudy simulate':28s} {'-':>7s} {gs_t:9.4f} {gs_med:9.4f} {len(times['gs']):3d} "
           f"{gs_ext:9.2e} {gs_samp:9.2e} {'-':>8s} {1.0:8.1f}")
-    print(f"{'gearstudy simulate, no LLE':28s} {'-':>7s} {gss_t:9.4f} {gss_med:9.4f} {len(times['gs_steady']):3d} "
-          f"{gs_ext:9.2e} {gs_samp:9.2e} {'-':>8s} {gss_t / gs_t:8.2f}")
     for (m, rtol), row in rows.items():
         mark = ""
         if chosen[m][0] == rtol:
@@ -296,13 +299,11 @@ def main(argv=None):
         sel = min(chosen, key=lambda m: rows[(m, chosen[m][0])]["ext"])
         why = "no scipy run reached gearstudy's ext error: most accurate scipy run"
     srow = rows[(sel, chosen[sel][0])]
-    # like for like: the same trajectory over the same span (scipy computes no exponents)
-    speedup = srow["t"] / gss_t
+    # time to the answer: scipy computes no exponents, gearstudy's time includes them
+    speedup = srow["t"] / gs_t
     print(f"\nselected baseline: scipy {sel} rtol={chosen[sel][0]:g} ({why})")
-    print(f"  speedup vs same-span steady-state simulate(lyapunov=False): {speedup:.1f}x; "
-          f"target 500x: {'MET' if speedup >= 500 else 'NOT met'}")
-    print(f"  vs simulate with the Lyapunov spectrum + Floquet multipliers on top (default): "
-          f"{srow['t'] / gs_t:.1f}x best, {srow['med'] / gs_med:.1f}x median")
+    print(f"  speedup, time to the steady state (gearstudy incl. Floquet/Lyapunov): {speedup:.1f}x best, "
+          f"{srow['med'] / gs_med:.1f}x median; target 5000x: {'MET' if speedup >= 5000 else 'NOT met'}")
     if srow["samp"] > gs_samp:
         print(f"  note: its sampled-DTE error {srow['samp']:.2e} is worse than gearstudy's {gs_samp:.2e}")
     # rhs cost: gearstudy.model.rhs instead of the scalar rhs above
@@ -346,9 +347,41 @@ def main(argv=None):
     if npts != 400:
         print(f"  (quick: a 400-point sweep would take ~{el / npts * 400:.1f} s)")
 
+    # --- per case over the default study
+    per_case = per_case_times(100 if not quick else 40)
+    print(f"\nper case, {len(per_case)} cases of the default grid and speed sweep (config solver options, "
+          f"all outputs): median {np.median(per_case) * 1e3:.2f} ms, p90 {np.percentile(per_case, 90) * 1e3:.2f} ms, "
+          f"max {np.max(per_case) * 1e3:.1f} ms; target <= 1 ms")
+
     print(f"\ntotal benchmark wall time {time.perf_counter() - t_start:.1f} s")
     print(f"speedup_vs_scipy={speedup:.4g} dte_error_gearstudy={gs_ext:.3e} "
-          f"dte_error_scipy={srow['ext']:.3e}")
+          f"dte_error_scipy={srow['ext']:.3e} per_case_ms_median={np.median(per_case) * 1e3:.3g}")
+
+
+def per_case_times(count):
+    """Wall time of simulate for a fixed sample of the default study's grid and speed cases."""
+    import yaml
+
+    from gearstudy.config import axis, base_pair, speed_axis
+
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    pair0 = base_pair(config)
+    g = config["grid"]
+    grid = [(b, d) for d in axis(g["damping"]) for b in axis(g["backlash_m"])]
+    speeds = [(f["backlash_m"], n) for f in config["figures"] for n in speed_axis(config, config["speed"])]
+    rng = np.random.default_rng(0)
+    pick_g = rng.choice(len(grid), count // 2, replace=False)
+    pick_s = rng.choice(len(speeds), count - count // 2, replace=False)
+    pairs = [apply_param(pair0, g["damping_axis"], float(grid[i][1])).replace(backlash_m=float(grid[i][0]))
+             for i in pick_g]
+    pairs += [pair0.replace(backlash_m=float(speeds[i][0]), speed_rpm=float(speeds[i][1])) for i in pick_s]
+    opts = config.get("solver") or {}
+    times = []
+    for p in pairs:
+        t0 = time.perf_counter()
+        simulate(p, **opts)
+        times.append(time.perf_counter() - t0)
+    return np.array(times)
 
 
 if __name__ == "__main__":

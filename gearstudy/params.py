@@ -132,3 +132,24 @@ def parse_override(text: str) -> tuple[str, float | str]:
     except ValueError:
         raise ValueError(f"parameter {key!r} must be a number, got {value!r}") from None
     return key, (int(number) if key in INTEGER_KEYS and number.is_integer() else number)
+
+
+# The physical box of the robustness checks (issue 11): damping factor on ct1, ct2 and cm
+# together (log-uniform), speed, backlash, TE amplitude, mesh stiffness (uniform).
+PHYSICAL_BOX = {"damping_scale": (0.05, 2.0), "speed_rpm": (60.0, 3000.0), "backlash_m": (0.0, 120e-6),
+                "er": (10e-6, 80e-6), "km": (3e6, 9e6)}
+
+
+def sample_physical_box(count: int, seed: int, base: GearPair | None = None) -> list[GearPair]:
+    """`count` gear pairs drawn from PHYSICAL_BOX around `base` (default: the paper's), seeded."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    base = base or GearPair()
+    lo, hi = PHYSICAL_BOX["damping_scale"]
+    pairs = []
+    for _ in range(count):
+        scale = float(np.exp(rng.uniform(np.log(lo), np.log(hi))))
+        values = {key: float(rng.uniform(*PHYSICAL_BOX[key])) for key in ("speed_rpm", "backlash_m", "er", "km")}
+        pairs.append(base.replace(ct1=base.ct1 * scale, ct2=base.ct2 * scale, cm=base.cm * scale, **values))
+    return pairs

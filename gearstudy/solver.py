@@ -40,7 +40,7 @@ GROWTH = 4
 CHUNK_S, MIN_CHUNK_PERIODS = 0.1, 32  # brute force: test for a period every 0.1 s (≥ 32 periods)
 CHUNK_HISTORY = 3 * MIN_CHUNK_PERIODS
 NEWTON_MAX_ITER = 25
-NEWTON_TOL = 1e-3          # Newton stops at NEWTON_TOL·tol: the orbit is far better than the section test
+NEWTON_TOL = 1e-6          # Newton runs to NEWTON_TOL·tol (or until rounding stalls it): the orbit to ~1e-14 of its range
 CANDIDATES_PER_STAGE = 3   # periods tried by Newton per stage (k = 1 and the best recurrences)
 LINEAR_CHECK_RTOL = 0.1    # the trajectory follows the linearised approach to within 10 %
 QR_CONTRACTION = 4.0       # re-orthonormalise before the fastest mode contracts by e^-4
