@@ -49,7 +49,9 @@ def test_lle_two_independent_methods_agree(on_attractor):
     b = R.reference_lle_two_trajectories(None, r.x_end, r.t_end, 300, nondim=CHAOS, rtol=5e-11)
     q = R.reference_sdof_lle(None, r.x_end, r.t_end, 300, nondim=CHAOS)
     assert 0.05 < a.lle < 0.12 and 0.05 < b.lle < 0.12
-    assert abs(a.lle - b.lle) < 0.1 * a.lle
-    assert abs(q.lle_per_s - a.lle) < 0.2 * a.lle
+    # finite-time estimates over 300 periods scatter by ~10 % (1 sigma, from the spread
+    # of the per-period logs): the bounds are ~2-3 sigma
+    assert abs(a.lle - b.lle) < 0.3 * a.lle
+    assert abs(q.lle_per_s - a.lle) < 0.3 * a.lle
     # the QR spectrum sums to the trace, -2 zeta
     assert q.spectrum_per_s.sum() == pytest.approx(-2 * CHAOS["zeta"], rel=1e-6)

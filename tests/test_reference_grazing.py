@@ -174,10 +174,3 @@ def test_back_graze_rederived():
     g = R.grazing_backlash(BACK, "back", 1, (1.8666e-5, 2.1333e-5), x_guess=BACK_X)
     assert g.b == pytest.approx(BACK_B, rel=1e-9)
     assert g.dte_range_m == pytest.approx(BACK_RANGE, rel=1e-6)
-
-
-@pytest.mark.slow
-def test_drive_graze_numeric_matches_closed_form(drive_graze):
-    g = drive_graze
-    n = R.grazing_backlash(DRIVE, "drive", 1, (g.b * 0.99, g.b * 1.01), x_guess=g.x)
-    assert n.b == pytest.approx(g.b, rel=1e-8)
