@@ -46,8 +46,9 @@ STATUS_MESSAGES = {
 
 
 class Tables(NamedTuple):
-    """Precomputed data of one gear pair for the compiled loop. r indexes the contact state
-    (BACK, FREE, DRIVE), k the sample instant t = k·h within the mesh period (k = 0..N)."""
+    """Precomputed data of one gear pair for the compiled loop. The first index is the
+    linear system, stage·3 + contact state (BACK, FREE, DRIVE; stage: of the mesh-stiffness
+    wave, 0 only without it); k indexes the sample instant t = k·h in the mesh period."""
 
     N: int                 # samples (steps) per mesh period
     h: float               # step length (s)
@@ -59,6 +60,9 @@ class Tables(NamedTuple):
     contact_damping: int   # 1: c_m acts only in contact, so crossings need a saltation matrix
     cd: np.ndarray         # (nx,) δ = cd·x − e
     cv: np.ndarray         # (nx,) δ̇ = cv·x − ė
+    stage_of_step: np.ndarray  # (N,) stiffness stage at the start of step k
+    switch_k: int          # step within which the stage changes (two pairs → one), −1: none
+    switch_s: float        # offset of that change within the step (s)
     A: np.ndarray          # (3, nx, nx) system matrix per contact state
     g: np.ndarray          # (3, nx) constant forcing
     gh_re: np.ndarray      # (3, nx) harmonic forcing: Re(ĝ e^{iωt}) = gh_re cos − gh_im sin
@@ -67,13 +71,18 @@ class Tables(NamedTuple):
     lam: np.ndarray        # (3, nx) eigenvalues of A (complex)
     V: np.ndarray          # (3, nx, nx) eigenvectors (columns)
     Vinv: np.ndarray       # (3, nx, nx) their inverse
-    xc: np.ndarray         # (3, nx) particular solution x_p = xc + Re(x̂ e^{iωt}) ...
+    xc: np.ndarray         # (3, nx) particular solution x_p = xc + xv·s + Re(x̂ e^{iωt}) ...
+    xv: np.ndarray         # (3, nx) ... xv ≠ 0 only for a free flight without restoring force
+                           #     (free shafts in the dead zone): the secular drift, s from the piece start
     xh_re: np.ndarray      # (3, nx) ... x̂ = xh_re + i xh_im
     xh_im: np.ndarray
     xp: np.ndarray         # (3, N+1, nx) x_p at the sample instants
     e: np.ndarray          # (N+1,) e(t) at the sample instants
     edot: np.ndarray       # (N+1,) ė(t)
     dc: np.ndarray         # (3,) cd·xc
+    dv: np.ndarray         # (3,) cd·xv
+    vc: np.ndarray         # (3,) cv·xc
+    vv: np.ndarray         # (3,) cv·xv
     dh_re: np.ndarray      # (3,) cd·x̂ (real, imaginary part)
     dh_im: np.ndarray
     vh_re: np.ndarray      # (3,) cv·x̂
@@ -142,21 +151,37 @@ def samples_per_period_for(pair, requested: int) -> int:
 
 def build_tables(pair, samples_per_period: int) -> Tables:
     N = samples_per_period
+    h = pair.mesh_period_s / N
     w = pair.omega_rad_s
-    cd = model.contact_vector(pair)
-    cv = np.roll(cd, len(cd) // 2)
+    cd, cv = model.contact_vector(pair), model.rate_vector(pair)
+    nq = len(cd) // 2
     A, g, gh = model.region_systems(pair)
     # similarity that balances angles against rates (rates scaled by the fastest frequency)
-    w_ref = math.sqrt(max(float(np.max(np.abs(A[:, len(cd) // 2:, : len(cd) // 2]))), 1.0))
-    balance = np.concatenate([np.ones(len(cd) // 2), np.full(len(cd) - len(cd) // 2, w_ref)])
-    (Phi, lam, V, Vinv, xc, xh, xp, e, edot, n_modes, mode, weight) = _tables_core(
-        A, g, gh.astype(np.complex128), w, pair.mesh_period_s / N, N, pair.em, pair.er, pair.phi, balance)
+    w_ref = math.sqrt(max(float(np.max(np.abs(A[:, -nq:, 0]))), 1.0))
+    balance = np.concatenate([np.ones(len(cd) - nq), np.full(nq, w_ref)])
+    try:
+        (Phi, lam, V, Vinv, xc, xv, xh, xp, e, edot, n_modes, mode, weight) = _tables_core(
+            A, g, gh.astype(np.complex128), w, h, N, pair.em, pair.er, pair.phi, balance)
+    except ArithmeticError as exc:
+        if "repeated zero" not in str(exc):
+            raise
+        raise ValueError("free shafts with an undamped free flight (a repeated zero eigenvalue) are not "
+                         "supported: set cm > 0 with mesh_damping 'always', or ct1 > 0 and ct2 > 0") from None
+    stage_of_step, switch_k, switch_s = np.zeros(N, dtype=np.int64), -1, 0.0
+    if len(model.stiffness_factors(pair)) > 1:
+        u = model.stage_switch_fraction(pair) * N  # the change in steps from the period start
+        k_sw = int(math.floor(u))
+        stage_of_step[k_sw + (0 if u == k_sw else 1):] = 1
+        if u != k_sw:
+            switch_k, switch_s = k_sw, (u - k_sw) * h
     return Tables(
-        N=N, h=pair.mesh_period_s / N, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
+        N=N, h=h, omega=w, em=pair.em, er=pair.er, phi=pair.phi, b=pair.backlash_m,
         contact_damping=int(pair.mesh_damping == "contact"), cd=cd, cv=cv,
+        stage_of_step=stage_of_step, switch_k=switch_k, switch_s=switch_s,
         A=A, g=g, gh_re=gh.real.copy(), gh_im=gh.imag.copy(), Phi=Phi, lam=lam, V=V,
-        Vinv=Vinv, xc=xc, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp, e=e, edot=edot,
-        dc=xc @ cd, dh_re=(xh @ cd).real.copy(), dh_im=(xh @ cd).imag.copy(),
+        Vinv=Vinv, xc=xc, xv=xv, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp, e=e, edot=edot,
+        dc=xc @ cd, dv=xv @ cd, vc=xc @ cv, vv=xv @ cv,
+        dh_re=(xh @ cd).real.copy(), dh_im=(xh @ cd).imag.copy(),
         vh_re=(xh @ cv).real.copy(), vh_im=(xh @ cv).imag.copy(),
         cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, V)),
         cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, V)),
@@ -202,6 +227,7 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
     V = np.empty((R, n, n), dtype=np.complex128)
     Vinv = np.empty((R, n, n), dtype=np.complex128)
     xc = np.empty((R, n))
+    xv = np.zeros((R, n))
     xh = np.empty((R, n), dtype=np.complex128)
     xp = np.empty((R, N + 1, n))
     n_modes = np.zeros(R, dtype=np.int64)
@@ -214,10 +240,34 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
         for j in range(n):
             if abs(w[j].imag) <= 1e-12 * abs(w[j]):
                 w[j] = w[j].real
-        lam[r] = w
         V[r] = v
         Vinv[r] = np.linalg.inv(v)
-        xc[r] = -np.linalg.solve(A[r], g[r])
+        scale = 0.0
+        for j in range(n):
+            scale = max(scale, abs(w[j]))
+        zero = -1
+        for j in range(n):
+            if abs(w[j]) <= 1e-10 * scale:
+                if zero >= 0:
+                    raise ArithmeticError("repeated zero eigenvalue: no modal form")
+                zero = j
+                w[j] = 0.0
+        lam[r] = w
+        if zero < 0:
+            xc[r] = -np.linalg.solve(A[r], g[r])
+        else:
+            # constant forcing along the null direction drives a drift x_c + xv·s:
+            # xv = w₀ (u₀·g), x_c = −Σ_{j≠0} V_j (Vinv_j·g) / λ_j
+            xc[r] = 0.0
+            for j in range(n):
+                coef = 0j
+                for i in range(n):
+                    coef += Vinv[r, j, i] * g[r, i]
+                for i in range(n):
+                    if j == zero:
+                        xv[r, i] += (V[r, i, j] * coef).real
+                    else:
+                        xc[r, i] -= (V[r, i, j] * coef / w[j]).real
         xh[r] = np.linalg.solve(1j * omega * np.eye(n) - Ac, gh[r])
         # one representative per real eigenvalue (weight 1) or conjugate pair (weight 2)
         m = 0
@@ -246,7 +296,7 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
         ph = 2.0 * math.pi * k / N + phi
         e[k] = em + er * math.sin(ph)
         edot[k] = er * omega * math.cos(ph)
-    return Phi, lam, V, Vinv, xc, xh, xp, e, edot, n_modes, mode, weight
+    return Phi, lam, V, Vinv, xc, xv, xh, xp, e, edot, n_modes, mode, weight
 
 
 # ---------------------------------------------------------------- Python API
@@ -331,8 +381,8 @@ def _delta_at(tab, r, z, phase0, s):
     """(δ, δ̇) at offset s from a start with modal coefficients z and phase0."""
     ph = phase0 + tab.omega * s
     c, sn = math.cos(ph), math.sin(ph)
-    d = tab.dc[r] + tab.dh_re[r] * c - tab.dh_im[r] * sn - tab.em - tab.er * math.sin(ph + tab.phi)
-    v = tab.vh_re[r] * c - tab.vh_im[r] * sn - tab.er * tab.omega * math.cos(ph + tab.phi)
+    d = tab.dc[r] + tab.dv[r] * s + tab.dh_re[r] * c - tab.dh_im[r] * sn - tab.em - tab.er * math.sin(ph + tab.phi)
+    v = tab.vc[r] + tab.vv[r] * s + tab.vh_re[r] * c - tab.vh_im[r] * sn - tab.er * tab.omega * math.cos(ph + tab.phi)
     for m in range(tab.n_modes[r]):
         j = tab.mode[r, m]
         ez = np.exp(tab.lam[r, j] * s) * z[m]
@@ -348,7 +398,7 @@ def _propagate_modal(tab, r, z, phase0, s, out, E, tangent):
     ph = phase0 + tab.omega * s
     c, sn = math.cos(ph), math.sin(ph)
     for i in range(nx):
-        out[i] = tab.xc[r, i] + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
+        out[i] = tab.xc[r, i] + tab.xv[r, i] * s + tab.xh_re[r, i] * c - tab.xh_im[r, i] * sn
     if tangent:
         E[:, :] = 0.0
     for m in range(tab.n_modes[r]):
@@ -440,9 +490,9 @@ def _graze_suspect(r, b, d0, v0, d1, v1, h):
 
 
 @njit(cache=True)
-def _first_crossing(tab, r, z, phase0, length, d0, v0, on_surface):
-    """Earliest s in [0, length] where δ leaves region r: (s, entered region, surface δ value),
-    or (-1, r, 0).
+def _first_crossing(tab, si, r, z, phase0, length, d0, v0, on_surface):
+    """Earliest s in [0, length] where δ leaves region r (linear system si): (s, entered
+    region, surface δ value), or (-1, r, 0).
 
     on_surface: the piece starts on the surface just crossed (+1: δ = +b, -1: δ = −b, 0: no).
     There g(0) = 0 exactly, whatever rounding says, so that crossing is never found again
@@ -456,7 +506,7 @@ def _first_crossing(tab, r, z, phase0, length, d0, v0, on_surface):
     if length <= 1e-13 * tab.h:
         return best_s, best_r, best_thr
     gtol = 1e-12 * (tab.er + tab.b + abs(tab.em))
-    d1, v1 = _delta_at(tab, r, z, phase0, length)
+    d1, v1 = _delta_at(tab, si, z, phase0, length)
     for k in range(2):
         thr, sign, nr = _thresholds(r, tab.b, k)
         if sign == 0.0:
@@ -472,20 +522,20 @@ def _first_crossing(tab, r, z, phase0, length, d0, v0, on_surface):
             s_hit = 0.0  # starts outside: only a zero-width dead zone (b = 0) gets here
         elif g1 < 0.0:
             if not on:
-                s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, length, d1 - thr)
+                s_hit = _root(tab, si, z, phase0, thr, 0.0, d0 - thr, length, d1 - thr)
             elif gv0 <= 0.0:
                 s_hit = 0.0  # on the surface, moving out: leaves at once
             elif gv1 < 0.0:  # in and out again: the way out lies beyond the extremum
-                se = _rate_root(tab, r, z, phase0, 0.0, v0, length)
-                fe = _delta_at(tab, r, z, phase0, se)[0] - thr
-                s_hit = _root(tab, r, z, phase0, thr, se, fe, length, d1 - thr) if sign * fe > 0.0 else se
+                se = _rate_root(tab, si, z, phase0, 0.0, v0, length)
+                fe = _delta_at(tab, si, z, phase0, se)[0] - thr
+                s_hit = _root(tab, si, z, phase0, thr, se, fe, length, d1 - thr) if sign * fe > 0.0 else se
             else:
-                s_hit = _root(tab, r, z, phase0, thr, 0.0, inside, length, d1 - thr)
+                s_hit = _root(tab, si, z, phase0, thr, 0.0, inside, length, d1 - thr)
         elif gv0 < 0.0 < gv1 and not on:  # a dip inside the step: is its bottom outside?
-            se = _rate_root(tab, r, z, phase0, 0.0, v0, length)
-            fe = _delta_at(tab, r, z, phase0, se)[0] - thr
+            se = _rate_root(tab, si, z, phase0, 0.0, v0, length)
+            fe = _delta_at(tab, si, z, phase0, se)[0] - thr
             if sign * fe < 0.0:
-                s_hit = _root(tab, r, z, phase0, thr, 0.0, d0 - thr, se, fe)
+                s_hit = _root(tab, si, z, phase0, thr, 0.0, d0 - thr, se, fe)
         if s_hit >= 0.0 and (best_s < 0.0 or s_hit < best_s):
             best_s, best_r, best_thr = s_hit, nr, thr
     return best_s, best_r, best_thr
@@ -569,13 +619,15 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
         k = n % N
         phase0 = 2.0 * math.pi * k / N
         r = region
+        stage = tab.stage_of_step[k]
+        si = 3 * stage + r
         for a in range(nx):
             x_start[a] = x[a]
-        # fast path: the whole step inside region r
+        # fast path: the whole step inside one linear system
         for a in range(nx):
-            acc = tab.xp[r, k + 1, a]
+            acc = tab.xp[si, k + 1, a] + tab.xv[si, a] * h
             for bb in range(nx):
-                acc += tab.Phi[r, a, bb] * (x[bb] - tab.xp[r, k, bb])
+                acc += tab.Phi[si, a, bb] * (x[bb] - tab.xp[si, k, bb])
             xn[a] = acc
         d0, v0, d1, v1 = -tab.e[k], -tab.edot[k], -tab.e[k + 1], -tab.edot[k + 1]
         for a in range(nx):
@@ -583,13 +635,12 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
             v0 += tab.cv[a] * x[a]
             d1 += tab.cd[a] * xn[a]
             v1 += tab.cv[a] * xn[a]
-        suspect = _region(d1, tab.b) != r or _graze_suspect(
-            r, tab.b, d0, v0, d1, v1, h)
+        suspect = k == tab.switch_k or _region(d1, tab.b) != r or _graze_suspect(r, tab.b, d0, v0, d1, v1, h)
         if not suspect:
             for a in range(nx):
                 x[a] = xn[a]
             if tangent:
-                _matmul_into(tab.Phi[r], Y, Ytmp)
+                _matmul_into(tab.Phi[si], Y, Ytmp)
         else:
             s = 0.0
             for a in range(nx):
@@ -598,19 +649,33 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
             on_surface = 0
             crossings = 0
             while True:
+                end = tab.switch_s if (k == tab.switch_k and stage == 0) else h
                 ph = phase0 + tab.omega * s
-                _modal_coeffs(tab, r, xs, ph, z)
-                sc, nr, thr = _first_crossing(tab, r, z, ph, h - s, dd, vv, on_surface)
+                _modal_coeffs(tab, si, xs, ph, z)
+                sc, nr, thr = _first_crossing(tab, si, r, z, ph, end - s, dd, vv, on_surface)
                 if record:  # an extremum inside this piece of the step
-                    piece = h - s if sc < 0.0 else sc
-                    if piece > 0.0 and vv * _delta_at(tab, r, z, ph, piece)[1] < 0.0:
-                        _extremum(tab, r, z, ph, piece, vv, stats)
+                    piece = end - s if sc < 0.0 else sc
+                    if piece > 0.0 and vv * _delta_at(tab, si, z, ph, piece)[1] < 0.0:
+                        _extremum(tab, si, z, ph, piece, vv, stats)
                 if sc < 0.0:
-                    _propagate_modal(tab, r, z, ph, h - s, xs, E, tangent)
+                    _propagate_modal(tab, si, z, ph, end - s, xs, E, tangent)
                     if tangent:
                         _matmul_into(E, Y, Ytmp)
-                    break
-                _propagate_modal(tab, r, z, ph, sc, xs, E, tangent)
+                    if end == h:
+                        break
+                    # the stiffness changes at a fixed instant: the state is continuous, no saltation
+                    s = end
+                    stage = 1
+                    si = 3 + r
+                    ph = phase0 + tab.omega * s
+                    dd = -tab.em - tab.er * math.sin(ph + tab.phi)
+                    vv = -tab.er * tab.omega * math.cos(ph + tab.phi)
+                    for a in range(nx):
+                        dd += tab.cd[a] * xs[a]
+                        vv += tab.cv[a] * xs[a]
+                    on_surface = 0
+                    continue
+                _propagate_modal(tab, si, z, ph, sc, xs, E, tangent)
                 if tangent:
                     _matmul_into(E, Y, Ytmp)
                 s += sc
@@ -621,7 +686,7 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
                 for a in range(nx):
                     vv += tab.cv[a] * xs[a]
                 if tangent and tab.contact_damping and vv != 0.0:
-                    _saltation(tab, r, nr, xs, ph, vv, Y)
+                    _saltation(tab, si, 3 * stage + nr, xs, ph, vv, Y)
                 if record:
                     if nr == DRIVE:
                         stats[0] += 1.0
@@ -629,6 +694,7 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
                         stats[1] += 1.0
                     stats[4 + nr] = 1.0
                 r = nr
+                si = 3 * stage + r
                 crossings += 1
                 if crossings > MAX_CROSSINGS_PER_STEP:
                     return region, TOO_MANY_SWITCHES
@@ -647,10 +713,10 @@ def _run(tab, x, n0, region, nsteps, Y, log_r, qr_every, record, samples, poinca
             stats[4 + region] = 1.0
             stats[2] = min(stats[2], d1)
             stats[3] = max(stats[3], d1)
-            # exact interior extremum: δ̇ changes sign within a single-region step
+            # exact interior extremum: δ̇ changes sign within a single-system step
             if v0 * v1 < 0.0 and not suspect:
-                _modal_coeffs(tab, region, x_start, phase0, z)
-                _extremum(tab, region, z, phase0, h, v0, stats)
+                _modal_coeffs(tab, si, x_start, phase0, z)
+                _extremum(tab, si, z, phase0, h, v0, stats)
         if tangent and qr_every > 0 and ((n + 1) % qr_every == 0 or (k + 1) == N):
             qr_reorthonormalize(Y, log_r)
         if k + 1 == N:

@@ -1,14 +1,29 @@
 """Eq. (6) of the paper as a piecewise-linear system with harmonic forcing.
 
-With x = [θ1, θ2, θ̇1, θ̇2] and δ = rb1·θ1 − rb2·θ2 − e(t), each contact state
-("region": back flank δ < −b, free δ in [−b, b], drive flank δ > b) is linear:
+With q = [θ1, θ2] and δ = rb1·θ1 − rb2·θ2 − e(t), each contact state ("region": back
+flank δ < −b, free δ in [−b, b], drive flank δ > b) and each stage of the mesh-stiffness
+wave is linear:
 
-    ẋ = A_r x + g_r + Re(ĝ_r e^{iωt}),
+    ẋ = A x + g + Re(ĝ e^{iωt}),
 
-so the exact solution is a particular harmonic part plus a matrix exponential.  This
-module builds A_r, g_r, ĝ_r and the particular solution; the solver propagates them.
+so the exact solution is a particular part plus a matrix exponential.  This module
+builds A, g, ĝ per system (system index = stage·3 + region) and the state's geometry.
+
+State, by shaft support (``state_kind``):
+
+* ``grounded`` (kt1 or kt2 > 0): x = [θ1, θ2, θ̇1, θ̇2], as in eq. (6);
+* ``free`` (kt1 = kt2 = 0): x = [y, θ̇1, θ̇2] with y = rb1·θ1 − rb2·θ2: the rigid-body
+  angle never feeds back, so it is dropped (the rigid-body *rate* is damped by ct1, ct2);
+* ``free-sdof`` (also ct1 = ct2 = 0): x = [y, ẏ], the classic single-degree-of-freedom
+  gear pair m_e δ̈ + c_m δ̇ + k_m f(δ) = F_m − m_e ë, 1/m_e = rb1²/I1 + rb2²/I2.
+
+The mesh-stiffness wave (``km_var`` > 0): with mesh phase s = (ωt mod 2π)/2π the stiffness
+is k_m(1 + km_var·(2 − ε)) for s < ε − 1 (two tooth pairs) and k_m(1 − km_var·(ε − 1))
+after (one pair); its mean is k_m.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -16,7 +31,13 @@ from .params import GearPair
 
 BACK, FREE, DRIVE = 0, 1, 2
 REGIONS = (BACK, FREE, DRIVE)
-STATE_NAMES = ("θ1", "θ2", "θ̇1", "θ̇2")
+STATE_NAMES = {"grounded": ("θ1", "θ2", "θ̇1", "θ̇2"), "free": ("y", "θ̇1", "θ̇2"), "free-sdof": ("y", "ẏ")}
+
+
+def state_kind(pair: GearPair) -> str:
+    if not pair.free_shafts:
+        return "grounded"
+    return "free-sdof" if pair.ct1 == 0.0 and pair.ct2 == 0.0 else "free"
 
 
 def dead_zone(delta_m, backlash_m):
@@ -32,55 +53,108 @@ def mesh_error(pair: GearPair, t_s):
     return pair.em + pair.er * np.sin(phase), pair.er * pair.omega_rad_s * np.cos(phase)
 
 
+def stiffness_factors(pair: GearPair) -> np.ndarray:
+    """k_m multipliers of the stages of the mesh-stiffness wave ([1] without the wave)."""
+    if pair.km_var == 0.0:
+        return np.array([1.0])
+    eps = pair.contact_ratio
+    return np.array([1.0 + pair.km_var * (2.0 - eps), 1.0 - pair.km_var * (eps - 1.0)])
+
+
+def stage_switch_fraction(pair: GearPair) -> float:
+    """Mesh-period fraction at which two tooth pairs hand over to one (ε − 1)."""
+    return pair.contact_ratio - 1.0
+
+
+def mesh_stiffness_N_m(pair: GearPair, t_s) -> np.ndarray:
+    """k_m(t) (N/m): constant, or the rectangular wave phase-locked to the mesh."""
+    t_s = np.asarray(t_s, dtype=float)
+    factors = stiffness_factors(pair)
+    if len(factors) == 1:
+        return np.full(t_s.shape, pair.km)
+    s = np.mod(pair.mesh_hz * t_s, 1.0)
+    return pair.km * np.where(s < stage_switch_fraction(pair), factors[0], factors[1])
+
+
 def contact_vector(pair: GearPair) -> np.ndarray:
-    """c with δ = c·x − e for x = [θ1, θ2, θ̇1, θ̇2]; c shifted by two gives δ̇."""
-    return np.array([pair.rb1, -pair.rb2, 0.0, 0.0])
+    """cd with δ = cd·x − e; the rate vector cv (δ̇ = cv·x − ė) is cd rolled by half the state."""
+    kind = state_kind(pair)
+    if kind == "grounded":
+        return np.array([pair.rb1, -pair.rb2, 0.0, 0.0])
+    return np.array([1.0, 0.0, 0.0]) if kind == "free" else np.array([1.0, 0.0])
+
+
+def rate_vector(pair: GearPair) -> np.ndarray:
+    kind = state_kind(pair)
+    if kind == "grounded":
+        return np.array([0.0, 0.0, pair.rb1, -pair.rb2])
+    return np.array([0.0, pair.rb1, -pair.rb2]) if kind == "free" else np.array([0.0, 1.0])
 
 
 def mesh_damping_in(pair: GearPair, region: int) -> float:
     return pair.cm if (pair.mesh_damping == "always" or region != FREE) else 0.0
 
 
-def _mass_stiffness_damping(pair: GearPair):
+def effective_mass_kg(pair: GearPair) -> float:
+    """m_e with 1/m_e = rb1²/I1 + rb2²/I2 (the mass of the relative motion on the line of action)."""
+    return 1.0 / (pair.rb1**2 / pair.I1 + pair.rb2**2 / pair.I2)
+
+
+def _mass_stiffness_damping(pair: GearPair, factor: float = 1.0):
     """M (diagonal), K_r and C_r of the three contact states, stacked (BACK, FREE, DRIVE)."""
     M = np.array([pair.I1, pair.I2])
     c = np.array([pair.rb1, -pair.rb2])
     cc = np.outer(c, c)
-    stiff = np.array([pair.km, 0.0, pair.km])
+    stiff = pair.km * factor * np.array([1.0, 0.0, 1.0])
     damp = np.array([pair.cm, pair.cm if pair.mesh_damping == "always" else 0.0, pair.cm])
     K = np.diag([pair.kt1, pair.kt2])[None] + stiff[:, None, None] * cc[None]
     C = np.diag([pair.ct1, pair.ct2])[None] + damp[:, None, None] * cc[None]
     return M, c, stiff, damp, K, C
 
 
-def region_systems(pair: GearPair):
-    """(A, g, ĝ) of the linear systems of the three contact states, stacked (BACK, FREE, DRIVE)."""
-    M, c, stiff, damp, K, C = _mass_stiffness_damping(pair)
-    A = np.zeros((3, 4, 4))
-    A[:, :2, 2:] = np.eye(2)
-    A[:, 2:, :2] = -K / M[None, :, None]
-    A[:, 2:, 2:] = -C / M[None, :, None]
+def _stage_systems(pair: GearPair, factor: float):
+    M, c, stiff, damp, K, C = _mass_stiffness_damping(pair, factor)
     sign_b = np.array([-1.0, 0.0, 1.0])
-    force_const = np.array([pair.T1, -pair.T2])[None] + c[None] * (stiff * (pair.em + sign_b * pair.backlash_m))[:, None]
-    # e − e_m = Re(−i·er·e^{i(ωt+φ)}),  ė = Re(ω·er·e^{i(ωt+φ)})
-    force_hat = c[None] * (pair.er * np.exp(1j * pair.phi) * (damp * pair.omega_rad_s - 1j * stiff))[:, None]
-    g = np.concatenate([np.zeros((3, 2)), force_const / M], axis=1)
-    g_hat = np.concatenate([np.zeros((3, 2), complex), force_hat / M], axis=1)
+    # q-space forcing: [T1, −T2] + c·(k (e_m ± b) + k ẽ + c_m ė); e − e_m = Re(−i·er·e^{i(ωt+φ)}),
+    # ė = Re(ω·er·e^{i(ωt+φ)})
+    f_const = np.array([pair.T1, -pair.T2])[None] + c[None] * (stiff * (pair.em + sign_b * pair.backlash_m))[:, None]
+    f_hat = c[None] * (pair.er * np.exp(1j * pair.phi) * (damp * pair.omega_rad_s - 1j * stiff))[:, None]
+    kind = state_kind(pair)
+    if kind == "grounded":
+        A = np.zeros((3, 4, 4))
+        A[:, :2, 2:] = np.eye(2)
+        A[:, 2:, :2] = -K / M[None, :, None]
+        A[:, 2:, 2:] = -C / M[None, :, None]
+        g = np.concatenate([np.zeros((3, 2)), f_const / M], axis=1)
+        g_hat = np.concatenate([np.zeros((3, 2), complex), f_hat / M], axis=1)
+    elif kind == "free":  # x = [y, p1, p2]: ẏ = c·p, ṗ = M⁻¹(f − C p − k c y)
+        A = np.zeros((3, 3, 3))
+        A[:, 0, 1:] = c
+        A[:, 1:, 0] = -stiff[:, None] * c[None] / M[None]
+        A[:, 1:, 1:] = -C / M[None, :, None]
+        g = np.concatenate([np.zeros((3, 1)), f_const / M], axis=1)
+        g_hat = np.concatenate([np.zeros((3, 1), complex), f_hat / M], axis=1)
+    else:  # x = [y, ẏ]: ÿ = c·M⁻¹ f − (c_m ẏ + k y)/m_e
+        me = effective_mass_kg(pair)
+        A = np.zeros((3, 2, 2))
+        A[:, 0, 1] = 1.0
+        A[:, 1, 0] = -stiff / me
+        A[:, 1, 1] = -damp / me
+        g = np.stack([np.zeros(3), f_const @ (c / M)], axis=1)
+        g_hat = np.stack([np.zeros(3, complex), f_hat @ (c / M)], axis=1)
     return A, g, g_hat
 
 
-def region_system(pair: GearPair, region: int):
-    """(A, g, ĝ) of the linear system valid in one contact state."""
+def region_systems(pair: GearPair):
+    """(A, g, ĝ) of every linear system, stacked: index stage·3 + region (BACK, FREE, DRIVE)."""
+    parts = [_stage_systems(pair, f) for f in stiffness_factors(pair)]
+    return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
+
+
+def region_system(pair: GearPair, region: int, stage: int = 0):
+    """(A, g, ĝ) of the linear system valid in one contact state (and stiffness stage)."""
     A, g, g_hat = region_systems(pair)
-    return A[region], g[region], g_hat[region]
-
-
-def particular_solution(A, g, g_hat, omega_rad_s):
-    """x_p(t) = x_c + Re(x̂ e^{iωt}) solving ẋ = A x + g + Re(ĝ e^{iωt}) (A may be a stack)."""
-    x_const = -np.linalg.solve(A, g[..., None])[..., 0]
-    eye = np.eye(A.shape[-1])
-    x_hat = np.linalg.solve(1j * omega_rad_s * eye - A, g_hat[..., None])[..., 0]
-    return x_const, x_hat
+    return A[3 * stage + region], g[3 * stage + region], g_hat[3 * stage + region]
 
 
 def region_of(delta_m: float, backlash_m: float) -> int:
@@ -91,34 +165,43 @@ def region_of(delta_m: float, backlash_m: float) -> int:
     return FREE
 
 
-def static_equilibrium(pair: GearPair, rest: np.ndarray | None = None) -> np.ndarray:
-    """Rest state under the mean load (e = e_m): the unique region-consistent fixed point.
-    rest: the fixed points −A_r⁻¹ g_r of the three contact states, if already computed."""
-    c = contact_vector(pair)
+def static_equilibrium(pair: GearPair, rest: np.ndarray | None = None, drift: np.ndarray | None = None) -> np.ndarray:
+    """Rest state under the mean load (e = e_m): the unique region-consistent fixed point
+    of the first stiffness stage (free shafts: steady rigid rotation, the mesh deflected by
+    the mean load).  rest, drift: constant particular solutions x_c and their secular
+    rates of the systems (from the kernel's tables), if already computed."""
     if rest is None:
         A, g, _ = region_systems(pair)
-        rest = -np.linalg.solve(A, g[..., None])[..., 0]
+        rest, drift = np.zeros_like(g), np.zeros_like(g)
+        for i, (a, b) in enumerate(zip(A, g)):
+            try:
+                rest[i] = -np.linalg.solve(a, b)
+            except np.linalg.LinAlgError:  # free flight of free shafts: no rest state there
+                rest[i], drift[i] = -np.linalg.lstsq(a, b, rcond=None)[0], 1.0
+    c = contact_vector(pair)
     for region in (DRIVE, FREE, BACK):
-        if region_of(c @ rest[region] - pair.em, pair.backlash_m) == region:
-            return rest[region]
+        if (drift is None or not np.any(drift[region])) and region_of(c @ rest[region] - pair.em,
+                                                                     pair.backlash_m) == region:
+            return rest[region].copy()
     # Only reachable exactly on a boundary; the free solution is then consistent.
-    return rest[FREE]
+    return rest[FREE].copy()
 
 
 def rhs(pair: GearPair, t_s: float, x: np.ndarray) -> np.ndarray:
-    """Plain right-hand side of eq. (6), for checks and plotting (the solver does not use it)."""
+    """Plain right-hand side of eq. (6) on [θ1, θ2, θ̇1, θ̇2], for checks (the solver does not use it)."""
     e, e_dot = mesh_error(pair, t_s)
     delta = pair.rb1 * x[0] - pair.rb2 * x[1] - e
     region = region_of(delta, pair.backlash_m)
-    force = pair.km * float(dead_zone(delta, pair.backlash_m)) + mesh_damping_in(pair, region) * (
-        pair.rb1 * x[2] - pair.rb2 * x[3] - e_dot)
+    force = float(mesh_stiffness_N_m(pair, t_s)) * float(dead_zone(delta, pair.backlash_m)) + mesh_damping_in(
+        pair, region) * (pair.rb1 * x[2] - pair.rb2 * x[3] - e_dot)
     return np.array([x[2], x[3],
                      (pair.T1 - pair.ct1 * x[2] - pair.kt1 * x[0] - pair.rb1 * force) / pair.I1,
                      (-pair.T2 - pair.ct2 * x[3] - pair.kt2 * x[1] + pair.rb2 * force) / pair.I2])
 
 
 def natural_frequencies_hz(pair: GearPair, region: int = DRIVE) -> np.ndarray:
-    """Undamped natural frequencies of one contact state (Hz, ascending)."""
+    """Undamped natural frequencies of one contact state at the mean stiffness (Hz, ascending);
+    free shafts: 0 (the rigid-body rotation) and the mesh mode."""
     M, _, _, _, K, _ = _mass_stiffness_damping(pair)
     s = 1.0 / np.sqrt(M)
     w2 = np.linalg.eigvalsh(K[region] * s[:, None] * s[None, :])
@@ -127,28 +210,54 @@ def natural_frequencies_hz(pair: GearPair, region: int = DRIVE) -> np.ndarray:
 
 def state_scale_m(pair: GearPair) -> np.ndarray:
     """Per-component factors that turn a state difference into metres on the line of action
-    (velocities over ω), so one tolerance in metres applies to the whole state."""
-    return np.array([pair.rb1, pair.rb2, pair.rb1 / pair.omega_rad_s, pair.rb2 / pair.omega_rad_s])
+    (rates over ω), so one tolerance in metres applies to the whole state."""
+    w = pair.omega_rad_s
+    kind = state_kind(pair)
+    if kind == "grounded":
+        return np.array([pair.rb1, pair.rb2, pair.rb1 / w, pair.rb2 / w])
+    return np.array([1.0, pair.rb1 / w, pair.rb2 / w]) if kind == "free" else np.array([1.0, 1.0 / w])
 
 
 def angles_of(pair: GearPair, states: np.ndarray) -> dict:
-    """Named angle and rate columns of a state array (rows: samples)."""
-    return {"theta1_rad": states[:, 0].copy(), "theta2_rad": states[:, 1].copy(),
-            "dtheta1_rad_s": states[:, 2].copy(), "dtheta2_rad_s": states[:, 3].copy()}
+    """Named angle and rate columns of a state array (rows: samples).  Free shafts: in the
+    frame that turns with the gear (θ2 = 0, so θ1 = y/rb1); with ct1 = ct2 = 0 also the
+    rates are relative (θ̇2 = 0, θ̇1 = ẏ/rb1): the pair as a whole may accelerate."""
+    states = np.asarray(states, dtype=float)
+    kind = state_kind(pair)
+    zero = np.zeros(len(states))
+    if kind == "grounded":
+        cols = states[:, 0], states[:, 1], states[:, 2], states[:, 3]
+    elif kind == "free":
+        cols = states[:, 0] / pair.rb1, zero, states[:, 1], states[:, 2]
+    else:
+        cols = states[:, 0] / pair.rb1, zero, states[:, 1] / pair.rb1, zero
+    return {name: np.array(col) for name, col in zip(("theta1_rad", "theta2_rad", "dtheta1_rad_s", "dtheta2_rad_s"), cols)}
 
 
-def mesh_force_N(pair: GearPair, dte_m, dte_rate_m_s) -> np.ndarray:
-    """Total mesh force k_m f(δ) + c δ̇ along the line of action (N); c = c_m always, or only
-    in contact with ``mesh_damping: contact``."""
+def mesh_force_N(pair: GearPair, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
+    """Total mesh force k_m(t) f(δ) + c δ̇ along the line of action (N); c = c_m always, or
+    only in contact with ``mesh_damping: contact``."""
     dte_m = np.asarray(dte_m, dtype=float)
-    spring = pair.km * dead_zone(dte_m, pair.backlash_m)
+    spring = mesh_stiffness_N_m(pair, t_s) * dead_zone(dte_m, pair.backlash_m)
     damping = pair.cm if pair.mesh_damping == "always" else pair.cm * (np.abs(dte_m) > pair.backlash_m)
     return spring + damping * np.asarray(dte_rate_m_s, dtype=float)
 
 
 def stroboscopic_dte(pair: GearPair, poincare: np.ndarray):
     """(δ, δ̇) at the stroboscopic instants t = j·T from the section states (rows)."""
-    P = np.asarray(poincare, dtype=float).reshape(-1, 4)
-    delta = P[:, 0] * pair.rb1 - P[:, 1] * pair.rb2 - pair.em - pair.er * np.sin(pair.phi)
-    rate = P[:, 2] * pair.rb1 - P[:, 3] * pair.rb2 - pair.er * pair.omega_rad_s * np.cos(pair.phi)
+    P = np.asarray(poincare, dtype=float).reshape(-1, len(contact_vector(pair)))
+    delta = P @ contact_vector(pair) - pair.em - pair.er * np.sin(pair.phi)
+    rate = P @ rate_vector(pair) - pair.er * pair.omega_rad_s * np.cos(pair.phi)
     return delta, rate
+
+
+def trace_per_s(pair: GearPair, region: int = DRIVE) -> float:
+    """Trace of A in one contact state of the state actually integrated (reduced for free shafts)."""
+    A, _, _ = region_system(pair, region)
+    return float(np.trace(A))
+
+
+def static_mesh_deflection_m(pair: GearPair) -> float:
+    """Free shafts: δ of the static mesh load F_m = m_e (rb1 T1/I1 + rb2 T2/I2), k_m f(δ) = F_m."""
+    F = effective_mass_kg(pair) * (pair.rb1 * pair.T1 / pair.I1 + pair.rb2 * pair.T2 / pair.I2)
+    return F / pair.km + math.copysign(pair.backlash_m, F) if F != 0.0 else 0.0

@@ -1,7 +1,8 @@
 """Gear-pair parameters of the paper (SI units), with validation.
 
-Every field carries its source: ``paper`` (the text of the paper) or ``assumption``
-(the paper is silent: input speed, mesh-damping law, backlash meaning).  The paper's
+Every field carries its source: ``paper`` (the text of the paper), ``assumption``
+(the paper is silent: input speed, mesh-damping law, backlash meaning) or ``extension``
+(a model term the paper does not have: the mesh-stiffness wave; its default is off).  The paper's
 unit typos -- torque "N/m" and torsional damping "N/rad/s" -- are read as N·m and
 N·m·s/rad.
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-# symbol: (default, unit, description, source, lower, lower_inclusive)
+# symbol: (default, unit, description, source, lower, lower_inclusive[, upper, upper_inclusive])
 SPEC = {
     "z1": (25, "-", "pinion teeth", "paper", 1, True),
     "z2": (98, "-", "gear teeth", "paper", 1, True),
@@ -32,16 +33,25 @@ SPEC = {
     "phi": (0.0, "rad", "transmission-error phase", "paper", -math.inf, True),
     "backlash_m": (2.0e-5, "m", "backlash b, half-width of the dead zone of eq. (5)", "paper", 0.0, True),
     "speed_rpm": (1500.0, "rpm", "input speed n1 (50 Hz 4-pole generator shaft)", "assumption", 0.0, False),
+    "contact_ratio": (1.6, "-", "contact ratio ε of the mesh-stiffness wave", "extension", 1.0, False, 2.0, False),
+    "km_var": (0.0, "-", "mesh-stiffness variation, peak-to-peak over the mean k_m (0: constant, eq. (6))",
+               "extension", 0.0, True),
 }
 SYMBOLS = tuple(SPEC)
 MESH_DAMPING = ("always", "contact")
 INTEGER_KEYS = ("z1", "z2")
 
 
-def _range_text(lower: float, inclusive: bool) -> str:
-    if lower == -math.inf:
+def _range_text(lower: float, inclusive: bool, upper: float = math.inf, upper_inclusive: bool = True) -> str:
+    if lower == -math.inf and upper == math.inf:
         return "any finite number"
-    return f"{'>=' if inclusive else '>'} {lower:g}"
+    low = f"{'>=' if inclusive else '>'} {lower:g}"
+    return low if upper == math.inf else f"{low} and {'<=' if upper_inclusive else '<'} {upper:g}"
+
+
+def km_var_max(contact_ratio: float) -> float:
+    """km_var below which the one-pair stiffness k_m(1 − km_var·(ε − 1)) stays positive."""
+    return 1.0 / (contact_ratio - 1.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,21 +78,28 @@ class GearPair:
     phi: float = SPEC["phi"][0]
     backlash_m: float = SPEC["backlash_m"][0]
     speed_rpm: float = SPEC["speed_rpm"][0]
+    contact_ratio: float = SPEC["contact_ratio"][0]
+    km_var: float = SPEC["km_var"][0]
     mesh_damping: str = "always"
 
     def __post_init__(self):
         for key in SYMBOLS:
             value = getattr(self, key)
-            _, unit, _, _, lower, inclusive = SPEC[key]
-            allowed = _range_text(lower, inclusive)
+            _, unit, _, _, lower, inclusive, *upper = SPEC[key]
+            high, high_inclusive = upper or (math.inf, True)
+            if key == "km_var":
+                high, high_inclusive = km_var_max(self.contact_ratio), False
+            allowed = _range_text(lower, inclusive, high, high_inclusive) + ('' if unit == '-' else f' {unit}')
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"parameter {key!r} must be a number ({allowed} {unit}), got {value!r}")
+                raise ValueError(f"parameter {key!r} must be a number ({allowed}), got {value!r}")
             if not math.isfinite(value):
-                raise ValueError(f"parameter {key!r} must be finite ({allowed} {unit}), got {value!r}")
+                raise ValueError(f"parameter {key!r} must be finite ({allowed}), got {value!r}")
             if key in INTEGER_KEYS and value != int(value):
                 raise ValueError(f"parameter {key!r} must be a whole number ({allowed}), got {value!r}")
-            if value < lower or (value == lower and not inclusive):
-                raise ValueError(f"parameter {key!r} = {value!r} is out of range: allowed {allowed} {unit}")
+            if value < lower or (value == lower and not inclusive) or value > high or (
+                    value == high and not high_inclusive):
+                extra = f" (with contact_ratio = {self.contact_ratio:g})" if key == "km_var" else ""
+                raise ValueError(f"parameter {key!r} = {value!r} is out of range: allowed {allowed}{extra}")
         if self.mesh_damping not in MESH_DAMPING:
             raise ValueError(f"parameter 'mesh_damping' = {self.mesh_damping!r}: allowed one of {MESH_DAMPING}")
 
@@ -110,6 +127,11 @@ class GearPair:
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
+
+    @property
+    def free_shafts(self) -> bool:
+        """Both shaft springs removed: the pair has a rigid-body rotation (semi-definite)."""
+        return self.kt1 == 0.0 and self.kt2 == 0.0
 
     def trace_per_s(self) -> float:
         """Trace of the Jacobian (the same in every contact state): the Lyapunov-spectrum sum."""

@@ -1132,7 +1132,8 @@ def reference_lle(p, x0, t0, n_periods, mesh_damping="always"):
     half = logs[n // 2:].sum(axis=0) / ((n - n // 2) * sys.T)
     order = np.argsort(-spec)
     return SimpleNamespace(spectrum_per_s=spec[order], lle_per_s=float(spec[order][0]),
-                           lle_half_per_s=float(half[order][0]), x_end=x, t_end=t)
+                           lle_half_per_s=float(half[order][0]), x_end=x, t_end=t,
+                           log_r_per_period=logs[:, order])
 
 
 def _lle_qr(sys, z, t, n):

@@ -194,7 +194,8 @@ class _Case:
         self.T = pair.mesh_period_s
         self.scale = model.state_scale_m(pair)
         self.tol = opts.rtol * max(pair.er, pair.backlash_m, 1e-6)
-        self.rates = np.abs(self.tab.lam.real).ravel()  # decay rates of every contact state (1/s)
+        rates = np.abs(self.tab.lam.real).ravel()
+        self.rates = rates[rates > 0.0]  # decay rates of every linear system (1/s); 0: free flight
 
     def region_at_section(self, x) -> int:
         return model.region_of(float(self.tab.cd @ x - self.tab.e[0]), self.pair.backlash_m)
@@ -389,9 +390,11 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         opts = SolverOptions.from_mapping({**dict(options or {}), **option_values})
     case = _Case(pair, opts)
     nx = case.tab.A.shape[1]
-    x = (model.static_equilibrium(pair, case.tab.xc) if x0 is None else np.array(x0, dtype=float)).copy()
+    x = (model.static_equilibrium(pair, case.tab.xc, case.tab.xv) if x0 is None
+         else np.array(x0, dtype=float)).copy()
     if x.shape != (nx,) or not np.all(np.isfinite(x)):
-        raise ValueError(f"x0 must be {nx} finite numbers {model.STATE_NAMES}")
+        names = ", ".join(model.STATE_NAMES[model.state_kind(pair)])
+        raise ValueError(f"x0 must be {nx} finite numbers [{names}]")
     region = model.region_of(float(case.tab.cd @ x - pair.em - pair.er * math.sin(pair.phi)), pair.backlash_m)
 
     s = _settle(case, x, 0, region)
@@ -450,7 +453,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
     S = np.tile(win.samples, (repeats, 1))
     dte = S @ case.tab.cd - np.tile(case.tab.e[:-1], W)
     rate = S @ case.tab.cv - np.tile(case.tab.edot[:-1], W)
-    force = model.mesh_force_N(pair, dte, rate)
+    force = model.mesh_force_N(pair, dte, rate, t)
     regime = classify_regime(win.visited) if status == "ok" else "unclassified"
     angles = model.angles_of(pair, S)
     return CaseResult(
@@ -471,7 +474,8 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
 
 def _failed_result(pair: GearPair, N: int, transient_s: float, message: str) -> CaseResult:
     empty = np.zeros(0)
-    nan4 = np.full(4, math.nan)
+    nx = len(model.contact_vector(pair))
+    nan4 = np.full(nx, math.nan)
     return CaseResult(
         status="failed", regime="unclassified", motion="unclassified", period=None,
         mesh_hz=pair.mesh_hz, samples_per_period=N, transient_s=transient_s, method="",
@@ -482,4 +486,4 @@ def _failed_result(pair: GearPair, N: int, transient_s: float, message: str) -> 
         floquet_multipliers=None, benettin_lle_per_s=math.nan, benettin_error_per_s=math.nan,
         message=message, t_s=empty, theta1_rad=empty, theta2_rad=empty,
         dtheta1_rad_s=empty, dtheta2_rad_s=empty, dte_m=empty, dte_rate_m_s=empty,
-        poincare=np.zeros((0, 4)), final_state=nan4, convergence_m=np.zeros(0))
+        poincare=np.zeros((0, nx)), final_state=nan4, convergence_m=np.zeros(0))
