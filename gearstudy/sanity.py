@@ -1,0 +1,221 @@
+"""Sanity panel of a gear pair: what a reader should know before trusting a result.
+
+``sanity_panel(pair)`` returns a JSON-ready dict:
+
+* ``natural_frequencies_hz``: undamped natural frequencies (Hz, ascending) in contact (both
+  flanks alike: k_m acts) and without contact (|δ| ≤ b: only the shaft springs act), at the
+  mean mesh stiffness; free shafts include the rigid-body 0.
+* ``modes``: per state, the modes from the eigenvalues λ of the *damped* system
+  ẋ = A x (x = [θ1, θ2, θ̇1, θ̇2], mean stiffness): an underdamped mode is a conjugate pair,
+  ω_n = |λ|, ζ = −Re λ / |λ|, damped frequency Im λ / 2π; an overdamped mode is a pair of
+  real eigenvalues λa, λb with ω_n = √(λa λb), ζ = −(λa + λb) / (2 ω_n) ≥ 1 (real
+  eigenvalues are paired to match the undamped frequencies).  Real eigenvalues of a
+  rigid-body motion (λ = 0 and its damped rate) are listed under ``rigid_body_rates_per_s``.
+* ``static_load``: the static load path.  At the static equilibrium of the mean load
+  (e = e_m, in the contact state it lands in) the torque balance of the pinion is
+  T1 = kt1·θ1 + rb1·F and of the gear T2 = rb2·F − kt2·θ2 (F the mesh force,
+  k_m f(δ)).  Solving K q = [T1, −T2] + k_m (e_m + b) c with c = [rb1, −rb2] in drive
+  contact gives θ1, so the share of T1 taken to ground by the pinion shaft is kt1·θ1 / T1
+  and the rest, rb1·F / T1, goes through the mesh.  Because the two shafts are grounded the
+  system is statically indeterminate: the split depends on the stiffnesses *and* on the
+  offsets e_m, b (for the paper's pair 88.1 % to ground; 71.9 % with e_m = b = 0).  The
+  *incremental* split of a change of T1 is stiffness-only:
+  kt1 / (kt1 + rb1² k_s), k_s = (1/k_m + rb2²/kt2)⁻¹ (84.0 % for the paper's pair).
+  Free shafts: nothing goes to ground, the mesh carries F_m = m_e (rb1 T1/I1 + rb2 T2/I2).
+* ``geometry``: base radii against the standard involute r_b = z·m/2·cos α at the stated
+  pressure angle α = 20°, and rb2/rb1 against z2/z1; a warning beyond 5 % (the paper's
+  rb1 = 0.1 m with z1 = 25, m = 6.5 mm is 31 % off: the model uses rb for the kinematics
+  and z1 only for the mesh frequency).
+* ``warnings`` (text: geometry, heavy damping) and ``notes`` (text: mesh damping across
+  the gap under ``mesh_damping: always``; free shafts).
+
+``result`` (a CaseResult, optional) adds the case-specific note: a no-contact case under
+``mesh_damping: always`` still transmits the damping force c_m δ̇ across the gap.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from . import model
+from .params import GearPair
+
+PRESSURE_ANGLE_DEG = 20.0
+GEOMETRY_TOLERANCE = 0.05     # relative difference beyond which the geometry check warns
+ZERO = 1e-6                   # |λ| (and ω) below this fraction of the largest: a rigid-body zero
+HEAVY_DAMPING_RATIO = 0.5     # ζ at or above which a mode shows no resonance peak worth the name
+
+
+def _matrices(pair: GearPair, contact: bool):
+    """M (diagonal), K, C of eq. (6) in q = [θ1, θ2] at the mean mesh stiffness."""
+    M = np.array([pair.I1, pair.I2])
+    c = np.array([pair.rb1, -pair.rb2])
+    cc = np.outer(c, c)
+    km = pair.km if contact else 0.0
+    cm = pair.cm if (contact or pair.mesh_damping == "always") else 0.0
+    K = np.diag([pair.kt1, pair.kt2]) + km * cc
+    C = np.diag([pair.ct1, pair.ct2]) + cm * cc
+    return M, K, C
+
+
+def modes(pair: GearPair, contact: bool) -> dict:
+    """Modes of the damped linear system in contact (True) or without contact (False)."""
+    M, K, C = _matrices(pair, contact)
+    s = 1.0 / np.sqrt(M)
+    w2 = np.linalg.eigvalsh(K * s[:, None] * s[None, :])
+    scale = math.sqrt(max(float(np.max(np.abs(w2))), 1e-300))
+    omega = np.sqrt(np.clip(w2, 0.0, None))
+    oscillators = [float(w) for w in omega if w > ZERO * scale]   # the rigid-body rotation has ω = 0
+    A = np.zeros((4, 4))
+    A[:2, 2:] = np.eye(2)
+    A[2:, :2] = -K / M[:, None]
+    A[2:, 2:] = -C / M[:, None]
+    lam = np.linalg.eigvals(A)
+    tiny = ZERO * max(float(np.max(np.abs(lam))), 1e-300)
+    lam = np.where(np.abs(lam) <= tiny, 0.0, lam)   # the rigid-body double zero splits by rounding
+    found = []
+    remaining = list(oscillators)
+    for v in lam:
+        if v.imag > 0.0:
+            wn = abs(v)
+            found.append({"undamped_hz": wn / (2 * math.pi), "damped_hz": v.imag / (2 * math.pi),
+                          "damping_ratio": -v.real / wn})
+            if remaining:  # the undamped mode this one belongs to (nearest in frequency)
+                remaining.pop(int(np.argmin([abs(math.log(w / wn)) for w in remaining])))
+    reals = sorted(float(v.real) for v in lam if v.imag == 0.0)
+    n_over = min(len(remaining), len(reals) // 2)
+    rigid = list(reals)
+    if n_over:
+        best = None
+        for chosen in itertools.permutations(range(len(reals)), 2 * n_over):
+            pairs = [(reals[chosen[2 * i]], reals[chosen[2 * i + 1]]) for i in range(n_over)]
+            if any(a * b <= 0.0 for a, b in pairs):
+                continue
+            wns = sorted(math.sqrt(a * b) for a, b in pairs)
+            cost = sum(abs(math.log(w / r)) for w, r in zip(wns, sorted(remaining)[:n_over]))
+            if best is None or cost < best[0]:
+                best = (cost, pairs, chosen)
+        if best is not None:
+            for a, b in best[1]:
+                wn = math.sqrt(a * b)
+                found.append({"undamped_hz": wn / (2 * math.pi), "damped_hz": 0.0,
+                              "damping_ratio": -(a + b) / (2 * wn)})
+            rigid = [reals[i] for i in range(len(reals)) if i not in best[2]]
+    found.sort(key=lambda m: m["undamped_hz"])
+    return {"modes": found, "rigid_body_rates_per_s": [abs(r) for r in sorted(rigid, reverse=True)]}
+
+
+def static_load(pair: GearPair) -> dict:
+    """The static load path (see the module docstring)."""
+    if pair.free_shafts:
+        from .nondim import mean_mesh_force_N
+
+        F = mean_mesh_force_N(pair)
+        return {"state": "free shafts", "T1_to_ground_share": 0.0,
+                "T1_through_mesh_share": rb_share(pair, F), "mesh_force_N": F,
+                "dte_m": model.static_mesh_deflection_m(pair), "T1_increment_to_ground_share": 0.0}
+    x = model.static_equilibrium(pair)
+    theta1, theta2 = float(x[0]), float(x[1])
+    delta = pair.rb1 * theta1 - pair.rb2 * theta2 - pair.em
+    F = pair.km * float(model.dead_zone(delta, pair.backlash_m))
+    region = model.region_of(delta, pair.backlash_m)
+    ks = 1.0 / (1.0 / pair.km + (pair.rb2**2 / pair.kt2 if pair.kt2 > 0 else math.inf))
+    return {
+        "state": {model.DRIVE: "drive contact", model.FREE: "no contact", model.BACK: "back contact"}[region],
+        "T1_to_ground_share": pair.kt1 * theta1 / pair.T1 if pair.T1 != 0 else math.nan,
+        "T1_through_mesh_share": rb_share(pair, F),
+        "mesh_force_N": F, "dte_m": delta, "theta1_rad": theta1, "theta2_rad": theta2,
+        "T1_increment_to_ground_share": pair.kt1 / (pair.kt1 + pair.rb1**2 * ks),
+    }
+
+
+def rb_share(pair: GearPair, F: float) -> float:
+    return pair.rb1 * F / pair.T1 if pair.T1 != 0 else math.nan
+
+
+def geometry(pair: GearPair) -> dict:
+    cos_a = math.cos(math.radians(PRESSURE_ANGLE_DEG))
+    out = {"pressure_angle_deg": PRESSURE_ANGLE_DEG}
+    for i, (z, rb) in enumerate(((pair.z1, pair.rb1), (pair.z2, pair.rb2)), start=1):
+        expected = z * pair.m / 2.0 * cos_a
+        out[f"rb{i}_m"] = rb
+        out[f"rb{i}_standard_m"] = expected
+        out[f"rb{i}_rel_diff"] = rb / expected - 1.0
+    out["ratio_rb"] = pair.rb2 / pair.rb1
+    out["ratio_z"] = pair.z2 / pair.z1
+    out["ratio_rel_diff"] = out["ratio_rb"] / out["ratio_z"] - 1.0
+    out["ok"] = all(abs(out[k]) <= GEOMETRY_TOLERANCE for k in ("rb1_rel_diff", "rb2_rel_diff", "ratio_rel_diff"))
+    return out
+
+
+def _clean(freqs) -> list:
+    top = max(float(np.max(freqs)), 1e-300)
+    return [float(f) if f > ZERO * top else 0.0 for f in freqs]
+
+
+def sanity_panel(pair: GearPair, result=None) -> dict:
+    """Natural frequencies, modal damping, static load path, geometry check, warnings, notes."""
+    contact, free = modes(pair, True), modes(pair, False)
+    geo = geometry(pair)
+    load = static_load(pair)
+    warnings, notes = [], []
+    for i, name in ((1, "pinion"), (2, "gear")):
+        rel = geo[f"rb{i}_rel_diff"]
+        if abs(rel) > GEOMETRY_TOLERANCE:
+            z = pair.z1 if i == 1 else pair.z2
+            warnings.append(
+                f"geometry: {name} base radius rb{i} = {geo[f'rb{i}_m']:.4g} m differs by {100 * rel:+.0f} % from "
+                f"z{i}·m/2·cos {PRESSURE_ANGLE_DEG:g}° = {z}·{pair.m:g}/2·cos {PRESSURE_ANGLE_DEG:g}° = "
+                f"{geo[f'rb{i}_standard_m']:.4g} m (the model uses rb{i} for the kinematics, z1 only for "
+                f"the mesh frequency)")
+    if abs(geo["ratio_rel_diff"]) > GEOMETRY_TOLERANCE:
+        warnings.append(f"geometry: rb2/rb1 = {geo['ratio_rb']:.4g} differs by {100 * geo['ratio_rel_diff']:+.0f} % "
+                        f"from z2/z1 = {geo['ratio_z']:.4g}")
+    for m in contact["modes"]:
+        if m["damping_ratio"] >= HEAVY_DAMPING_RATIO:
+            warnings.append(
+                f"damping: the {m['undamped_hz']:.4g} Hz mode in contact has damping ratio "
+                f"{m['damping_ratio']:.2f}: heavily damped, it shows no resonance peak (check ct1, ct2, cm "
+                f"against the inertias)")
+    if pair.mesh_damping == "always":
+        notes.append("mesh_damping = always (eq. (6)): the mesh damping force c_m·δ̇ acts also when the teeth are "
+                     "apart (|δ| ≤ b), so a no-contact response still transmits a damping force across the gap")
+        if result is not None and getattr(result, "regime", None) == "no-contact":
+            rms = getattr(result, "force_rms_N", math.nan)
+            notes.append(f"this case is no-contact, yet the mesh force (all of it c_m·δ̇ across the gap) has RMS "
+                         f"{rms:.4g} N; use mesh_damping = contact for teeth that transmit nothing when apart")
+    if pair.free_shafts:
+        notes.append("free shafts (kt1 = kt2 = 0): no torque goes to ground; the pair has a rigid-body rotation and "
+                     "the mesh carries the mean load F_m = m_e (rb1 T1/I1 + rb2 T2/I2)")
+    return {
+        "natural_frequencies_hz": {
+            "contact": _clean(model.natural_frequencies_hz(pair, model.DRIVE)),
+            "no_contact": _clean(model.natural_frequencies_hz(pair, model.FREE)),
+        },
+        "damping_ratios": {"contact": [m["damping_ratio"] for m in contact["modes"]],
+                           "no_contact": [m["damping_ratio"] for m in free["modes"]]},
+        "modes": {"contact": contact, "no_contact": free},
+        "static_load": load,
+        "geometry": geo,
+        "warnings": warnings,
+        "notes": notes,
+    }
+
+
+def format_panel(panel: dict) -> str:
+    """The panel as a few lines of text (``gearstudy case`` without ``--json``)."""
+    nf = panel["natural_frequencies_hz"]
+    dr = panel["damping_ratios"]
+    load = panel["static_load"]
+    fmt = lambda vals: ", ".join(f"{v:.4g}" for v in vals) or "none"
+    lines = [
+        f"natural frequencies (Hz): contact {fmt(nf['contact'])}; no contact {fmt(nf['no_contact'])}",
+        f"modal damping ratios: contact {fmt(dr['contact'])}; no contact {fmt(dr['no_contact'])}",
+        f"static load ({load['state']}): {100 * load['T1_to_ground_share']:.1f} % of T1 to ground through kt1, "
+        f"{100 * load['T1_through_mesh_share']:.1f} % through the mesh (F = {load['mesh_force_N']:.4g} N)",
+    ]
+    lines += [f"warning: {w}" for w in panel["warnings"]]
+    lines += [f"note: {n}" for n in panel["notes"]]
+    return "\n".join(lines)
