@@ -1,0 +1,154 @@
+"""Periodic-orbit continuation against brute force, closed forms and finite differences.
+
+The classic free-shaft gear pair (ζ = 0.05, F = 0.1, ε = 0.1) has a softening primary
+resonance: the no-impact branch loses contact (grazing), folds, and coexists with the
+impacting branch; further up a period doubling.  Every number the tests compare with is
+computed here independently of the continuation: brute-force simulation, the linear
+closed form, a finite-difference monodromy.
+"""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from gearstudy import continuation as C
+from gearstudy import kernel, model
+from gearstudy.bifurcation import sweep
+from gearstudy.nondim import from_dimensionless
+from gearstudy.solver import simulate
+
+BASE = from_dimensionless(0.05, 0.1, 0.1, 1.0)
+
+
+def rpm(omega_ratio):
+    return from_dimensionless(0.05, 0.1, 0.1, omega_ratio).speed_rpm
+
+
+LO, HI = rpm(0.5), rpm(1.3)
+
+
+@pytest.fixture(scope="module")
+def structure():
+    seeds = C.seeds_from_simulation(BASE, "speed_rpm", np.linspace(LO, HI, 8))
+    return C.find_branches(BASE, "speed_rpm", LO, HI, seeds)
+
+
+def _events(structure, kind):
+    return [e for e in structure[1] if e.type == kind]
+
+
+def test_branch_structure_of_the_softening_pair(structure):
+    branches, events = structure
+    kinds = [e.type for e in events]
+    assert kinds.count("fold") == 2  # the jump up and the jump down
+    assert "period-doubling" in kinds and "grazing" in kinds
+    assert any(br.period == 2 for br in branches)
+    # coexisting stable orbits at one speed: the hysteresis loop
+    folds = sorted(e.param for e in _events(structure, "fold"))
+    mid = 0.5 * (folds[0] + folds[1])
+    stable_at_mid = [p for br in branches if br.period == 1 for p in _nearest(br, mid) if p.stable]
+    assert len(stable_at_mid) >= 2
+
+
+def _nearest(branch, value):
+    """The points of `branch` at which it passes `value` (one per crossing)."""
+    out = []
+    for a, b in zip(branch.points[:-1], branch.points[1:]):
+        if (a.param - value) * (b.param - value) <= 0:
+            out.append(a if abs(a.param - value) < abs(b.param - value) else b)
+    return out
+
+
+def test_stable_points_agree_with_brute_force(structure):
+    branches, _ = structure
+    checked = 0
+    for br in branches:
+        for pt in br.points[:: max(1, len(br.points) // 10)]:
+            if not pt.stable or not (LO <= pt.param <= HI):
+                continue
+            pair = BASE.replace(speed_rpm=pt.param)
+            res = simulate(pair, x0=pt.x)  # started on the orbit: the same attractor
+            span = pt.dte_max_m - pt.dte_min_m
+            assert res.period is not None and br.period % res.period == 0
+            assert abs(res.dte_min_m - pt.dte_min_m) < 1e-6 * span
+            assert abs(res.dte_max_m - pt.dte_max_m) < 1e-6 * span
+            assert res.regime == pt.regime
+            checked += 1
+    assert checked >= 6
+
+
+def test_unstable_points_are_left_by_a_trajectory(structure):
+    branches, _ = structure
+    unstable = [p for br in branches if br.period == 1 for p in br.points if not p.stable and LO <= p.param <= HI]
+    assert unstable
+    pt = unstable[len(unstable) // 2]
+    assert np.max(np.abs(pt.multipliers)) > 1.0
+    pair = BASE.replace(speed_rpm=pt.param)
+    tab = kernel.build_tables(pair, kernel.samples_per_period_for(pair, 32))
+    scale = model.state_scale_m(pair)
+    x = pt.x + 1e-9 * pair.backlash_m / scale  # a tiny push off the orbit
+    region = model.region_of(float(tab.cd @ x - tab.e[0]), pair.backlash_m)
+    flow = kernel.propagate(tab, x, 0, region, 60)
+    distance = np.max(np.abs((flow.poincare - pt.x) * scale), axis=1)
+    assert distance[-1] > 1e3 * distance[0]
+
+
+def test_folds_are_the_jumps_of_fine_brute_force_sweeps(structure):
+    folds = sorted(e.param for e in _events(structure, "fold"))
+    # each sweep starts where only one branch exists, and is 0.05 rpm fine around the fold
+    outside = {"down": folds[1] + 5.0, "up": folds[0] - 5.0}
+    for fold, direction in zip(folds, ("down", "up")):
+        values = np.union1d(np.linspace(fold - 1.0, fold + 1.0, 41), np.linspace(fold, outside[direction], 12))
+        df = sweep(BASE, "speed_rpm", values, direction)
+        amp = df["dte_max_m"].to_numpy() - df["dte_min_m"].to_numpy()
+        v = df["value"].to_numpy()
+        jump = int(np.argmax(np.abs(np.diff(amp))))
+        assert min(v[jump], v[jump + 1]) <= fold <= max(v[jump], v[jump + 1]), (fold, v[jump], v[jump + 1])
+
+
+def test_grazing_of_the_linear_branch_is_the_closed_form(structure):
+    """No impact: m_e δ̈ + c_m δ̇ + k_m (δ − b) = F_m + m_e e_r ω² sin ωt; contact is lost when
+    the amplitude reaches the static mesh deflection F_m/k_m."""
+    me = model.effective_mass_kg(BASE)
+    Fm = me * (BASE.rb1 * BASE.T1 / BASE.I1 + BASE.rb2 * BASE.T2 / BASE.I2)
+
+    def excess(speed):
+        w = BASE.replace(speed_rpm=speed).omega_rad_s
+        amp = me * BASE.er * w**2 / math.hypot(BASE.km - me * w**2, BASE.cm * w)
+        return amp - Fm / BASE.km
+
+    grazes = [e for e in _events(structure, "grazing") if e.point.regime in ("no-impact", "single-sided")
+              and abs(e.point.dte_min_m - BASE.backlash_m) < 1e-8 * (e.point.dte_max_m - e.point.dte_min_m)]
+    assert grazes
+    first = min(grazes, key=lambda e: e.param)
+    exact = brentq(excess, LO, first.param + 5.0)
+    assert first.param == pytest.approx(exact, abs=max(first.tolerance, 1e-6 * exact))
+
+
+def test_period_doubling_has_a_multiplier_minus_one_by_finite_differences(structure):
+    ev = _events(structure, "period-doubling")[0]
+    pair = BASE.replace(speed_rpm=ev.param)
+    tab = kernel.build_tables(pair, kernel.samples_per_period_for(pair, 32))
+    x0 = ev.point.x
+
+    def strobe(x):
+        x = x.copy()
+        region = model.region_of(float(tab.cd @ x - tab.e[0]), pair.backlash_m)
+        kernel.propagate(tab, x, 0, region, 1)
+        return x
+
+    step = 1e-7 * np.abs(x0).clip(1e-6)
+    J = np.column_stack([(strobe(x0 + d) - strobe(x0 - d)) / (2 * d[i]) for i, d in enumerate(np.diag(step))])
+    mu = np.linalg.eigvals(J)
+    assert np.min(np.abs(mu + 1.0)) < 1e-4
+
+
+def test_period_doubled_branch_is_born_at_the_doubling(structure):
+    branches, events = structure
+    ev = _events(structure, "period-doubling")[0]
+    doubled = [br for br in branches if br.period == 2]
+    assert doubled
+    # the period-2 branch reaches back to the doubling point
+    closest = min(abs(p.param - ev.param) for br in doubled for p in br.points)
+    assert closest < 0.01 * (HI - LO)
