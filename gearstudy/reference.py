@@ -259,7 +259,7 @@ class _Base:
 
         Stage 0: two tooth pairs (s in [0, eps-1)), stage 1: one pair; s = frac(t/T),
         measured from w t (not w t + phi).  With km_var = 0 there is one stage and no
-        stop.
+        stop.  A switch within 1e-12 T of t_end is taken as t_end.
         """
         if len(self.factors) == 1:
             return 0, t_end
@@ -271,6 +271,11 @@ class _Base:
             if ts > t + 1e-12 * T:
                 t_stop = min(ts, t_end)
                 break
+        if t_end - t_stop <= 1e-12 * T:
+            # a switch within rounding of t_end (e.g. t_end = n*h from a sample grid, the
+            # switch at (k+1)*T): stopping there would leave an unintegrated sliver that the
+            # main loop skips, and drop the sample at t_end
+            t_stop = t_end
         mid = 0.5 * (t + t_stop)
         s = mid / T - math.floor(mid / T)
         return (0 if s < e1 else 1), t_stop
