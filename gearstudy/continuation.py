@@ -422,6 +422,22 @@ def _section_state(res):
     return np.asarray(res.final_state, float)
 
 
+def continue_study(pair: GearPair, param: str, p_from: float, p_to: float, *, seed_points: int = 6,
+                   max_period: int = 4, ds_max: float = DS_MAX, **solver_options):
+    """Seeds from brute-force up and down sweeps at `seed_points` values, every seed continued,
+    duplicates merged, period doublings switched: (branches, bifurcations)."""
+    if param == "backlash":
+        param = "backlash_m"
+    if param not in CONTINUATION_PARAMS:
+        raise ValueError(f"continuation parameter {param!r}: allowed {', '.join(CONTINUATION_PARAMS)}")
+    if not p_from < p_to:
+        raise ValueError(f"--from {p_from:g} must be smaller than --to {p_to:g}")
+    apply_param(pair, param, p_from)  # validates the range early, naming the key
+    apply_param(pair, param, p_to)
+    seeds = seeds_from_simulation(pair, param, np.linspace(p_from, p_to, seed_points), **solver_options)
+    return find_branches(pair, param, p_from, p_to, seeds, max_period=max_period, ds_max=ds_max)
+
+
 def to_json(param: str, branches, events) -> dict:
     """The `gearstudy continue --json` object."""
     def point(pt):

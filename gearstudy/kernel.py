@@ -346,6 +346,51 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
                   float(stats[3]), stats[4:7] > 0)
 
 
+def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop: float, tol_accept: float,
+          max_iter: int):
+    """Newton on P^k(x) = x on the section t ≡ 0 (mod T), from x_guess: (x*, monodromy at x*)
+    or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept."""
+    x = np.ascontiguousarray(x_guess, dtype=float).copy()
+    M = np.eye(len(x))
+    ok = _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M)
+    return (x, M) if ok else None
+
+
+@njit(cache=True)
+def _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M):
+    nx = x.shape[0]
+    x_end = np.empty(nx)
+    no = np.zeros((0, nx))
+    poincare = np.zeros((k, nx))
+    cum = np.zeros((k, nx))
+    log_r = np.zeros(nx)
+    stats = np.zeros(7)
+    last = np.inf
+    for _ in range(max_iter):
+        for a in range(nx):
+            x_end[a] = x[a]
+        M[:, :] = np.eye(nx)
+        d0 = -tab.e[0]
+        for a in range(nx):
+            d0 += tab.cd[a] * x[a]
+        _, status = _run(tab, x_end, 0, _region(d0, tab.b), k * tab.N, M, log_r, 0, False, no, poincare, cum, stats)
+        if status != OK:
+            return False
+        res = 0.0
+        for a in range(nx):
+            res = max(res, abs((x_end[a] - x[a]) * scale[a]))
+        if res <= tol_stop or (res <= tol_accept and res >= 0.5 * last):
+            return True
+        J = M - np.eye(nx)
+        dx = np.linalg.solve(J, x - x_end)
+        for a in range(nx):
+            if not math.isfinite(dx[a]):
+                return False
+            x[a] += dx[a]
+        last = res
+    return False
+
+
 # ---------------------------------------------------------------- compiled loop
 
 @njit(cache=True, inline="always")

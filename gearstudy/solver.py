@@ -127,10 +127,71 @@ class CaseResult:
     final_state: np.ndarray
     convergence_m: np.ndarray  # transient: max |P_j − P_{j−k}| per mesh period (metres)
 
-    def summary(self) -> dict:
-        """JSON-ready scalars (the `gearstudy case --json` object)."""
+    # ---- derived statistics (honest names; the fields above are kept as they were) ----
+    # dte_rms_m / force_rms_N are RMS of the *total* signal (mean included); the *_osc
+    # values are the RMS of the oscillating part (the standard deviation over the window).
+    # force_max_N is the peak of |total mesh force|, not of its dynamic part.
+
+    @property
+    def dte_mean_m(self) -> float:
+        """Mean of δ over the steady window (m)."""
+        return float(np.mean(self.dte_m)) if len(self.dte_m) else math.nan
+
+    @property
+    def dte_rms_osc_m(self) -> float:
+        """RMS of the oscillating part of δ, √(mean((δ − mean δ)²)) (m); dte_rms_m includes the mean."""
+        return float(np.std(self.dte_m)) if len(self.dte_m) else math.nan
+
+    def mesh_force(self, pair: GearPair) -> np.ndarray:
+        """Total mesh force k_m(t) f(δ) + c δ̇ over the window (N), as force_rms_N / force_max_N use it."""
+        return model.mesh_force_N(pair, self.dte_m, self.dte_rate_m_s, self.t_s)
+
+    def force_stats(self, pair: GearPair) -> dict:
+        """Mean, min, RMS of the oscillating part and peak of the dynamic part of the mesh force (N)."""
+        if not len(self.dte_m):
+            return {"force_mean_N": math.nan, "force_min_N": math.nan, "force_rms_osc_N": math.nan,
+                    "force_dyn_peak_N": math.nan}
+        force = self.mesh_force(pair)
+        mean = float(np.mean(force))
+        return {"force_mean_N": mean, "force_min_N": float(np.min(force)),
+                "force_rms_osc_N": float(np.std(force)), "force_dyn_peak_N": float(np.max(np.abs(force - mean)))}
+
+    def contact_state(self, pair: GearPair) -> np.ndarray:
+        """Per sample: "drive" (δ > b), "none" (|δ| ≤ b: teeth apart) or "back" (δ < −b)."""
+        b = pair.backlash_m
+        return np.where(self.dte_m > b, "drive", np.where(self.dte_m < -b, "back", "none"))
+
+    def section_dte(self, pair: GearPair, phase: float = 0.0):
+        """(δ, δ̇) on the Poincaré section t = t0 + (j + phase)·T of the window (``poincare``
+        is the raw state; this is δ).  phase 0: the stroboscopic points of the solver; other
+        phases: on the sample grid, so phase·samples_per_period must be a whole number."""
+        if phase == 0.0:
+            return model.stroboscopic_dte(pair, self.poincare)
+        N = self.samples_per_period
+        m = phase * N
+        if not (0.0 <= phase < 1.0) or abs(m - round(m)) > 1e-9 * N:
+            raise ValueError(f"Poincaré phase {phase!r}: allowed k/{N} for k = 0..{N - 1} "
+                             f"(the sample grid; raise samples_per_period for a finer one)")
+        m = int(round(m))
+        return self.dte_m[m::N].copy(), self.dte_rate_m_s[m::N].copy()
+
+    def timeseries(self, pair: GearPair):
+        """The steady window as a table, one row per sample, units in the column names."""
+        import pandas as pd
+
+        return pd.DataFrame({
+            "t_s": self.t_s, "theta1_rad": self.theta1_rad, "theta2_rad": self.theta2_rad,
+            "dtheta1_rad_s": self.dtheta1_rad_s, "dtheta2_rad_s": self.dtheta2_rad_s,
+            "dte_m": self.dte_m, "dte_rate_m_s": self.dte_rate_m_s,
+            "mesh_force_N": self.mesh_force(pair) if len(self.dte_m) else np.zeros(0),
+            "contact_state": self.contact_state(pair),
+        })
+
+    def summary(self, pair: GearPair | None = None) -> dict:
+        """JSON-ready scalars (the `gearstudy case --json` object); with ``pair`` also the
+        mesh-force statistics that need it."""
         fm = self.floquet_multipliers
-        return {
+        out = {
             "status": self.status, "regime": self.regime, "motion": self.motion,
             "period": self.period, "mesh_hz": self.mesh_hz, "transient_s": self.transient_s,
             "method": self.method,
@@ -142,7 +203,12 @@ class CaseResult:
             "floquet_multipliers": None if fm is None else [
                 {"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))} for m in fm],
             "samples_per_period": self.samples_per_period, "message": self.message,
+            "dte_mean": self.dte_mean_m, "dte_rms_osc": self.dte_rms_osc_m,
         }
+        if pair is not None:
+            stats = self.force_stats(pair)
+            out.update(force_mean=stats["force_mean_N"], force_rms_osc=stats["force_rms_osc_N"])
+        return out
 
 
 def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | None:
@@ -165,14 +231,16 @@ def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | 
     return None
 
 
-def candidate_periods(poincare: np.ndarray, scale: np.ndarray) -> list[int]:
-    """Periods to try by Newton: 1, then the k whose recent recurrence |P_j − P_{j−k}| is smallest."""
+def candidate_periods(poincare: np.ndarray, scale: np.ndarray):
+    """Periods to try by Newton, lazily: 1, then the k whose recent recurrence |P_j − P_{j−k}|
+    is smallest (computed only if k = 1 is refused)."""
+    yield 1
     P = poincare * scale
     scores = []
     for k in range(2, MAX_PERIOD + 1):
         if len(P) >= 2 * k:
             scores.append((float(np.max(np.abs(P[-k:] - P[-2 * k:-k]))), k))
-    return [1] + [k for _, k in sorted(scores)[:CANDIDATES_PER_STAGE - 1]]
+    yield from (k for _, k in sorted(scores)[:CANDIDATES_PER_STAGE - 1])
 
 
 def classify_regime(visited: np.ndarray) -> str:
@@ -206,26 +274,14 @@ class _Case:
     def shoot(self, x_guess, n, k):
         """Newton on P^k(x) = x from x_guess at global step n (a period boundary):
         (x*, monodromy) of a converged orbit, or None."""
-        x = x_guess.copy()
-        last = math.inf
-        for _ in range(NEWTON_MAX_ITER):
-            x_end = x.copy()
-            flow = kernel.monodromy(self.tab, x_end, n, self.region_at_section(x), k)
-            if flow.status:
+        if n % self.N:
+            raise ValueError("shooting starts on the section: n must be a whole number of periods")
+        try:
+            return kernel.shoot(self.tab, x_guess, k, self.scale, NEWTON_TOL * self.tol, self.tol, NEWTON_MAX_ITER)
+        except Exception as exc:  # a singular M − I inside the compiled Newton (a multiplier at +1)
+            if "singular" in str(exc).lower():
                 return None
-            F = x_end - x
-            res = self.distance_m(F, 0.0)
-            if res <= NEWTON_TOL * self.tol or (res <= self.tol and res >= 0.5 * last):
-                return x, flow
-            try:
-                dx = np.linalg.solve(flow.jacobian - np.eye(len(x)), -F)
-            except np.linalg.LinAlgError:
-                return None
-            if not np.all(np.isfinite(dx)):
-                return None
-            last = res
-            x = x + dx
-        return None
+            raise
 
     def minimal_period(self, x_star, flow, k) -> int:
         """Smallest divisor d of k with P^d(x*) = x* (to tol)."""
@@ -280,13 +336,17 @@ def _accept_orbit(case: _Case, x_traj, n, region, k):
     shot = case.shoot(x_traj, n, k)
     if shot is None:
         return None
-    x_star, flow = shot
-    d = case.minimal_period(x_star, flow, k)
-    if d != k:
-        flow = kernel.monodromy(case.tab, x_star.copy(), n, case.region_at_section(x_star), d)
-        if flow.status:
-            return None
-    M = flow.jacobian
+    x_star, M = shot
+    if k > 1:
+        orbit = kernel.propagate(case.tab, x_star.copy(), n, case.region_at_section(x_star), k)
+        d = case.minimal_period(x_star, orbit, k)
+        if d != k:
+            flow = kernel.monodromy(case.tab, x_star.copy(), n, case.region_at_section(x_star), d)
+            if flow.status:
+                return None
+            M = flow.jacobian
+    else:
+        d = 1
     mu = np.linalg.eigvals(M)
     mu_max = float(np.max(np.abs(mu)))
     if not mu_max < 1.0:
@@ -450,10 +510,12 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
                    f"{opts.max_transient_s:g} s and LLE {lle:.3g} ± {lle_err:.3g} 1/s is neither > 0 nor ≈ 0")
 
     t = (n_window + np.arange(W * case.N)) * case.tab.h
+    # statistics over the recorded periods (exact for an orbit), arrays over the window
+    dte_rec = win.samples @ case.tab.cd - np.tile(case.tab.e[:-1], recorded)
+    rate_rec = win.samples @ case.tab.cv - np.tile(case.tab.edot[:-1], recorded)
+    force = model.mesh_force_N(pair, dte_rec, rate_rec, t[:len(dte_rec)])
     S = np.tile(win.samples, (repeats, 1))
-    dte = S @ case.tab.cd - np.tile(case.tab.e[:-1], W)
-    rate = S @ case.tab.cv - np.tile(case.tab.edot[:-1], W)
-    force = model.mesh_force_N(pair, dte, rate, t)
+    dte, rate = np.tile(dte_rec, repeats), np.tile(rate_rec, repeats)
     regime = classify_regime(win.visited) if status == "ok" else "unclassified"
     angles = model.angles_of(pair, S)
     return CaseResult(
@@ -461,7 +523,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         samples_per_period=case.N, transient_s=float(s["transient_s"]),
         method=s["method"] if status == "ok" else "",
         dte_min_m=win.dte_min_m, dte_max_m=win.dte_max_m,
-        dte_rms_m=float(np.sqrt(np.mean(dte**2))), dte_amp_m=float(0.5 * (win.dte_max_m - win.dte_min_m)),
+        dte_rms_m=float(np.sqrt(np.mean(dte_rec**2))), dte_amp_m=float(0.5 * (win.dte_max_m - win.dte_min_m)),
         force_rms_N=float(np.sqrt(np.mean(force**2))), force_max_N=float(np.max(np.abs(force))),
         impacts_per_period={"drive": win.onsets_drive / recorded, "back": win.onsets_back / recorded},
         lle_per_s=lle, lle_error_per_s=lle_err, lyapunov_spectrum_per_s=exponents,
