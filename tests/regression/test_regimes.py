@@ -16,6 +16,8 @@ from gearstudy.solver import simulate
 
 HERE = Path(__file__).resolve().parent
 ROWS = list(csv.DictReader(open(HERE / "regimes.csv", newline="")))
+DTE_RTOL = 1e-6   # DTE extremes, of the DTE range (the goldens' own accuracy is ~1e-9)
+LLE_RTOL = 0.005  # largest Lyapunov exponent, relative
 
 
 def pair_of(row) -> GearPair:
@@ -34,11 +36,11 @@ def mismatches(row, res) -> list[str]:
             out.append(f"{key}: golden {row[key]}, gearstudy {res.impacts_per_period[flank]:g}")
     span = float(row["dte_max_m"]) - float(row["dte_min_m"])
     for key, got in (("dte_min_m", res.dte_min_m), ("dte_max_m", res.dte_max_m)):
-        if not abs(got - float(row[key])) <= 5e-3 * span:
-            out.append(f"{key}: golden {row[key]}, gearstudy {got:.10g} (tolerance 0.5 % of the DTE range)")
+        if not abs(got - float(row[key])) <= DTE_RTOL * span:
+            out.append(f"{key}: golden {row[key]}, gearstudy {got:.10g} (tolerance {DTE_RTOL:g} of the DTE range)")
     lle = float(row["lle_per_s"])
-    if not abs(res.lle_per_s - lle) <= max(res.lle_error_per_s, 0.02 * abs(lle)):
-        out.append(f"lle_per_s: golden {lle}, gearstudy {res.lle_per_s:.6g} ± {res.lle_error_per_s:.2g}")
+    if not abs(res.lle_per_s - lle) <= LLE_RTOL * abs(lle):  # no floor from the code's own error estimate
+        out.append(f"lle_per_s: golden {lle}, gearstudy {res.lle_per_s:.6g} (tolerance {LLE_RTOL:.1%})")
     return out
 
 
