@@ -48,3 +48,17 @@ nolds:
 
 verification:
   crosscheck_periods: 20      # scipy DOP853 (event-located) vs the exact propagator, per figure case
+
+# ---- added with issues 12 and 14 (the default study's numbers above are unchanged)
+output:                       # per-study output directories (another study: give it its own)
+  results: results
+  report: report/output
+  logs: logs
+
+report:
+  claims: auto                # the paper's claims table: auto (only for the paper's pair), always, never
+
+km_var:                       # mesh-stiffness wave (model extension): each value at each figure backlash
+  values: [0.2, 0.4]
+
+literature: null              # the dimensionless free-shaft pair: see config/literature.yaml

@@ -1,4 +1,6 @@
-"""The paper's claims, each tested against the computed tables (never assumed)."""
+"""The claims of the paper (:data:`gearstudy.config.PAPER`, cited by its title), each tested
+against the computed tables (never assumed). The report shows them for the paper's own gear pair,
+or, if the config asks (`report: {claims: always}`), as the paper's claims tested on another one."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -56,9 +58,11 @@ def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path) -> l
     cases = pd.read_parquet(cases)
     speed = pd.read_parquet(speed)
     figs = pd.read_parquet(figure_cases)
+    from .params import SPEC
+
     damping = config["grid"]["damping_axis"]
     n_rpm = config["speed_rpm"]
-    at = f"at {n_rpm:g} rpm (assumed speed)"
+    at = f"at {n_rpm:g} rpm" + (" (assumed speed)" if n_rpm == SPEC["speed_rpm"][0] else " (configured speed)")
     claims = []
 
     # 1. three different states for the three figure backlashes (the paper's "state of shock"

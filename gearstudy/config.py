@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import yaml
@@ -13,13 +14,104 @@ import yaml
 from .params import GearPair
 
 
+# The paper this package reproduces: cited by this title wherever the report means it.
+PAPER = {
+    "title": "Dynamic characteristics of a spur gear transmission system for a wind turbine",
+    "figures": "Figs. 2–4",
+    # the backlash values of the paper's Figs. 2, 3 and 4 (m)
+    "backlash_m": (2.0e-5, 3.2e-5, 8.8e-5),
+}
+
+# Sections a study may switch off with `null` (e.g. `speed: null`, `bifurcation: {cm: null}`).
+OPTIONAL_SECTIONS = ("grid", "speed", "bifurcation", "km_var", "literature")
+DEFAULT_OUTPUT = {"results": "results", "report": "report/output", "logs": "logs"}
+CLAIMS_MODES = ("auto", "always", "never")
+# keys whose values are free text: never converted to numbers
+TEXT_KEYS = frozenset({"title", "label", "name", "mesh_damping", "damping_axis", "direction", "claims",
+                       "results", "report", "logs"})
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+
+
+def normalize_numbers(obj, key=None):
+    """The config with numbers written as strings by YAML 1.1 (``1e5``, ``1.0e5``: YAML 1.1 needs
+    a dot *and* a signed exponent, ``1.0e+5``, to read a float) turned into numbers, recursively;
+    free-text keys (:data:`TEXT_KEYS`) are left alone. Any other string stays a string, so the
+    schema then names the key that is wrong."""
+    if isinstance(obj, dict):
+        return {k: normalize_numbers(v, k) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [normalize_numbers(v, key) for v in obj]
+    if isinstance(obj, str) and key not in TEXT_KEYS and _NUMBER.fullmatch(obj.strip()):
+        value = float(obj)
+        return int(value) if value.is_integer() and not re.search(r"[.eE]", obj) else value
+    return obj
+
+
 def load_config(source) -> dict:
-    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule)."""
+    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule);
+    numbers written as ``1e5`` are read as numbers (:func:`normalize_numbers`)."""
     text = str(source)
     if text.lstrip().startswith("{"):
-        return json.loads(text)
+        return normalize_numbers(json.loads(text))
     with open(text, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
+        return normalize_numbers(yaml.safe_load(fh))
+
+
+def section(config: dict, name: str):
+    """An optional section, or None if it is absent or switched off (``name: null``)."""
+    value = config.get(name)
+    return value if value else None
+
+
+def sweeps(config: dict) -> dict:
+    """The bifurcation sweeps that are switched on (a sweep set to null is off)."""
+    return {k: v for k, v in (section(config, "bifurcation") or {}).items() if v}
+
+
+def output_dirs(config: dict) -> dict:
+    """Per-study output directories: {"results", "report", "logs"} (config key `output`)."""
+    out = dict(DEFAULT_OUTPUT)
+    out.update({k: v for k, v in (config.get("output") or {}).items() if v})
+    return {k: str(v).rstrip("/") for k, v in out.items()}
+
+
+def claims_mode(config: dict) -> str:
+    return ((config.get("report") or {}).get("claims")) or "auto"
+
+
+def paper_study(config: dict) -> dict:
+    """Is this study the paper's gear pair? Decided by computing: every parameter the paper gives
+    (source "paper" in params.SPEC) has the paper's value, the model extensions are off, the
+    mesh-damping law is eq. (6)'s, and the figure backlash values are the paper's three.
+    Returns {"is_paper": bool, "differences": [text, ...]} (the speed is an assumption: any)."""
+    from .params import SPEC
+
+    pair = base_pair(config)
+    diffs = []
+    for key, (default, _unit, _desc, source, *_rest) in SPEC.items():
+        if key in ("backlash_m", "speed_rpm"):
+            continue
+        if source in ("paper", "extension") and not math.isclose(float(getattr(pair, key)), float(default),
+                                                               rel_tol=1e-12, abs_tol=0.0):
+            diffs.append(f"{key} = {getattr(pair, key):g} (paper: {default:g})" if source == "paper"
+                         else f"model extension {key} = {getattr(pair, key):g} (paper: {default:g})")
+    if pair.mesh_damping != "always":
+        diffs.append(f"mesh damping law {pair.mesh_damping!r} (eq. (6): always)")
+    figs = sorted(float(f["backlash_m"]) for f in config.get("figures") or [])
+    paper_b = sorted(PAPER["backlash_m"])
+    if len(figs) != len(paper_b) or not all(math.isclose(a, b, rel_tol=1e-9) for a, b in zip(figs, paper_b)):
+        diffs.append("figure backlash values " + ", ".join(f"{b * 1e6:g}" for b in figs)
+                     + " µm (paper: " + ", ".join(f"{b * 1e6:g}" for b in paper_b) + " µm)")
+    return {"is_paper": not diffs, "differences": diffs}
+
+
+def claims_wanted(config: dict) -> bool:
+    """Whether the paper's claims are tested: `report.claims` always / never, or auto (only for
+    the paper's pair). They need the grid and the speed tables."""
+    mode = claims_mode(config)
+    if not (section(config, "grid") and section(config, "speed")):
+        return False
+    return mode == "always" or (mode == "auto" and paper_study(config)["is_paper"])
 
 
 def check_config(config: dict) -> None:
@@ -28,11 +120,28 @@ def check_config(config: dict) -> None:
     for f in config["figures"]:
         base_pair(config).replace(backlash_m=f["backlash_m"])
     for key in ("grid.backlash_m", "grid.damping", "speed"):
-        section, _, sub = key.partition(".")
-        spec = config[section][sub] if sub else config[section]
-        if spec["from"] >= spec["to"]:
+        name, _, sub = key.partition(".")
+        if not section(config, name):
+            continue
+        spec = config[name][sub] if sub else config[name]
+        if "from" in spec and spec["from"] >= spec["to"]:
             raise ValueError(f"{key}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
-    for name, spec in config["bifurcation"].items():
+    for value in (section(config, "km_var") or {}).get("values", []):
+        base_pair(config).replace(km_var=float(value))
+    lit = section(config, "literature")
+    if lit:
+        literature_pair(config, lit["Omega"]["from"])
+        literature_pair(config, lit["Omega"]["to"])
+        kv = lit.get("km_var") or {}
+        for value in kv.get("values", []):
+            base_pair(config).replace(km_var=float(value))
+        if kv and kv["speed_rpm"]["from"] >= kv["speed_rpm"]["to"]:
+            raise ValueError("literature.km_var.speed_rpm: 'from' must be smaller than 'to'")
+        if not lit["Omega"]["from"] < lit["Omega"]["to"]:
+            raise ValueError("literature.Omega: 'from' must be smaller than 'to'")
+    if claims_mode(config) not in CLAIMS_MODES:
+        raise ValueError(f"report.claims = {claims_mode(config)!r}: allowed one of {', '.join(CLAIMS_MODES)}")
+    for name, spec in sweeps(config).items():
         if spec["from"] >= spec["to"]:
             raise ValueError(f"bifurcation.{name}: 'from' ({spec['from']}) must be smaller than 'to' ({spec['to']})")
         if name == "speed_rpm" and spec["from"] <= 0:
@@ -53,7 +162,20 @@ def figure_registry(config: dict) -> dict[str, dict]:
     each of :data:`STUDY_FIGURES`."""
     reg = {f["name"]: {"kind": "case", "subject": f["name"]} for f in config["figures"]}
     reg.update({name: {"kind": name, "subject": None} for name in STUDY_FIGURES})
-    reg.update({f"bifurcation_{name}": {"kind": "bifurcation", "subject": name} for name in config["bifurcation"]})
+    reg.update({f"bifurcation_{name}": {"kind": "bifurcation", "subject": name} for name in sweeps(config)})
+    if not section(config, "grid"):
+        for name in ("regime_map", "lle_map", "motion_map", "amplitude_vs_backlash"):
+            reg.pop(name)
+    if not section(config, "speed"):
+        reg.pop("speed_regimes")
+    if section(config, "km_var"):
+        reg["km_var_cases"] = {"kind": "km_var_cases", "subject": None}
+    lit = section(config, "literature")
+    if lit:
+        reg["literature_omega"] = {"kind": "literature_omega", "subject": None}
+        reg["literature_portrait"] = {"kind": "literature_portrait", "subject": None}
+        if lit.get("km_var"):
+            reg["literature_km_var"] = {"kind": "literature_km_var", "subject": None}
     return reg
 
 
@@ -106,12 +228,28 @@ def axis(spec: dict) -> np.ndarray:
 
 
 def grid_chunks(config) -> int:
-    g = config["grid"]
-    return math.ceil(len(axis(g["damping"])) / g["chunk_rows"])
+    g = section(config, "grid")
+    return math.ceil(len(axis(g["damping"])) / g["chunk_rows"]) if g else 0
 
 
 def speed_chunks(config) -> int:
-    return math.ceil(len(speed_axis(config, config["speed"])) / config["speed"]["chunk"])
+    s = section(config, "speed")
+    return math.ceil(len(speed_axis(config, s)) / s["chunk"]) if s else 0
+
+
+def literature_pair(config: dict, Omega: float) -> GearPair:
+    """The free-shaft pair of the literature study at frequency ratio Ω: the dimensionless
+    (ζ, F, ε) of ``literature.nondim`` mapped through :func:`gearstudy.nondim.from_dimensionless`
+    onto the study's pair (its inertias, radii, k_m and torques)."""
+    from .nondim import from_dimensionless
+
+    nd = config["literature"]["nondim"]
+    return from_dimensionless(float(nd["zeta"]), float(nd["load_F"]), float(nd["er_over_b"]), float(Omega),
+                              base_pair(config))
+
+
+def literature_omega_axis(config: dict) -> np.ndarray:
+    return axis(config["literature"]["Omega"])
 
 
 def speed_axis(config: dict, spec: dict) -> np.ndarray:

@@ -868,3 +868,163 @@ def convergence(histories: dict) -> Figure:
     ax.legend(frameon=False, fontsize="small")
     fig.tight_layout()
     return fig
+
+
+# --------------------------------------------------------------------------------------------
+# model extensions and the literature study (issue 12)
+# --------------------------------------------------------------------------------------------
+
+_KMVAR_COLORS = ["#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"]
+
+
+def _regime_strip(ax, x, regimes, ok):
+    """A thin band coloured by the contact regime along x (cells between midpoints)."""
+    x = np.asarray(x, dtype=float)
+    edges = np.r_[x[0] - (x[1] - x[0]) / 2, (x[1:] + x[:-1]) / 2, x[-1] + (x[-1] - x[-2]) / 2] if len(x) > 1 \
+        else np.array([x[0] - 0.5, x[0] + 0.5])
+    for i, (r, good) in enumerate(zip(regimes, ok)):
+        color = REGIME_COLORS.get(r, NOT_OK_COLOR) if good else NOT_OK_COLOR
+        ax.axvspan(edges[i], edges[i + 1], color=color, lw=0)
+    ax.set_yticks([])
+    ax.set_xlim(edges[0], edges[-1])
+
+
+def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """The dimensionless free-shaft gear pair over the frequency ratio Ω: contact regime along the
+    upward sweep (band), stroboscopic x = δ/b of both sweeps (the route to chaos), and the largest
+    Lyapunov exponent per unit dimensionless time, λ₁/ω_n."""
+    _require(sweep, ["Omega", "direction", "poincare_x", "lle_per_s", "mesh_hz", "regime"], "literature_omega")
+    ok = _ok_mask(sweep)
+    om = sweep["Omega"].to_numpy(dtype=float)
+    wn = 2 * np.pi * sweep["mesh_hz"].to_numpy(dtype=float) / om
+    lle = sweep["lle_per_s"].to_numpy(dtype=float) / wn
+    dirn = sweep["direction"].astype(object).to_numpy()
+    sty = {"up": dict(marker="o", ms=1.2, mfc=_UP_COLOR, mec="none", label="sweep up"),
+           "down": dict(marker="o", ms=2.6, mfc="none", mec=_DOWN_COLOR, mew=0.4, label="sweep down")}
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 5.2), layout="constrained")
+        ax0, ax1, ax2 = fig.subplots(3, 1, sharex=True, gridspec_kw={"height_ratios": [0.18, 2.4, 1.0]})
+        main = "up" if (dirn == "up").any() else str(dirn[0])
+        m = dirn == main
+        srt = np.argsort(om[m], kind="mergesort")
+        _regime_strip(ax0, om[m][srt], sweep["regime"].to_numpy(dtype=object)[m][srt], ok[m][srt])
+        ax0.set_ylabel("regime", rotation=0, ha="right", va="center")
+        ally = []
+        for d in ("down", "up"):
+            m = (dirn == d) & ok
+            if not m.any():
+                continue
+            xs, ys = [], []
+            for xv, pv in zip(om[m], sweep["poincare_x"].to_numpy(dtype=object)[m]):
+                p = np.unique(np.round(_as_list(pv), 4))
+                xs.append(np.full(p.size, xv))
+                ys.append(p)
+            yp = np.concatenate(ys)
+            ally.append(yp)
+            ax1.plot(np.concatenate(xs), yp, ls="none", **sty[d])
+            s = np.argsort(om[m], kind="mergesort")
+            ax2.plot(om[m][s], lle[m][s], color=_UP_COLOR if d == "up" else _DOWN_COLOR, lw=0.7,
+                     ls="-" if d == "up" else "--", label=sty[d]["label"])
+        for sgn in (1, -1):
+            ax1.axhline(sgn, color="0.4", ls="--", lw=0.7, zorder=0)
+        if ally:
+            _pad_ylim(ax1, np.concatenate(ally), frac=0.05)
+        ax2.axhline(0.0, color="0.3", lw=0.7, zorder=0)
+        ax1.set_ylabel("stroboscopic δ/b (–)")
+        ax2.set_ylabel("λ₁/ω$_n$ (–)")
+        ax2.set_xlabel("frequency ratio Ω = ω/ω$_n$ (–)")
+        handles = [Line2D([], [], ls="none", **{**sty[d], "ms": 4.0}) for d in ("up", "down")]
+        handles.append(Line2D([], [], color="0.4", ls="--", lw=0.7, label="δ = ±b"))
+        handles += [Patch(color=REGIME_COLORS[r], label=REGIME_LABELS[r]) for r in REGIMES]
+        fig.legend(handles=handles, loc="outside upper center", ncol=4, handlelength=1.4)
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: float, title: str | None = None,
+                        max_phase_points: int = 40000) -> Figure:
+    """Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
+    (Poincaré) section, left, and the section alone, right."""
+    _require(ts, ["x", "x_rate"], "literature_portrait")
+    _require(poincare, ["x", "x_rate"], "literature_portrait")
+    x, v = ts["x"].to_numpy(dtype=float), ts["x_rate"].to_numpy(dtype=float)
+    if len(x) > max_phase_points:
+        x, v = x[:max_phase_points], v[:max_phase_points]
+    px, pv = poincare["x"].to_numpy(dtype=float), poincare["x_rate"].to_numpy(dtype=float)
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 3.3), layout="constrained")
+        a, b = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1.0]})
+        a.plot(x, v, color="0.55", lw=0.25, label="trajectory")
+        a.plot(px, pv, ls="none", marker="o", ms=1.2, mfc="k", mec="none", label="Poincaré points")
+        b.plot(px, pv, ls="none", marker="o", ms=1.0, mfc="k", mec="none")
+        for ax in (a, b):
+            ax.axvline(1.0, color="0.4", ls="--", lw=0.6, zorder=0)
+            ax.axvline(-1.0, color="0.4", ls="--", lw=0.6, zorder=0)
+            ax.set_xlabel("x = δ/b (–)")
+        a.set_ylabel("dx/dτ (–)")
+        b.set_ylabel("dx/dτ (–)")
+        a.set_title(f"(a) phase portrait, Ω = {Omega:g}", loc="left")
+        b.set_title(f"(b) Poincaré section ({len(px)} points)", loc="left")
+        a.legend(loc="upper left", markerscale=3)
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+def km_var_cases(df: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """The mesh-stiffness wave at the figure cases: DTE min…max (µm, bar) against km_var, one
+    panel per figure case, markers coloured by the contact regime; ±b dashed."""
+    _require(df, ["figure", "backlash_m", "km_var", "dte_min_m", "dte_max_m", "regime"], "km_var_cases")
+    figs = list(pd.unique(df["figure"].astype(object)))
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 2.5), layout="constrained")
+        axes = np.atleast_1d(fig.subplots(1, len(figs), sharey=False))
+        for ax, name in zip(axes, figs):
+            g = df[df["figure"] == name].sort_values("km_var")
+            ok = _ok_mask(g)
+            k = g["km_var"].to_numpy(dtype=float)
+            lo, hi = g["dte_min_m"].to_numpy(dtype=float) * 1e6, g["dte_max_m"].to_numpy(dtype=float) * 1e6
+            b = float(g["backlash_m"].iloc[0]) * 1e6
+            ax.vlines(k[ok], lo[ok], hi[ok], color="0.3", lw=1.2)
+            for kk, l, h, r, good in zip(k, lo, hi, g["regime"], ok):
+                c = REGIME_COLORS.get(r, NOT_OK_COLOR) if good else NOT_OK_COLOR
+                ax.plot([kk, kk], [l, h], ls="none", marker="o", ms=4, mfc=c, mec="0.2", mew=0.5)
+            for sgn in (1, -1):
+                ax.axhline(sgn * b, color="0.4", ls="--", lw=0.6, zorder=0)
+            ax.set_title(f"{name}: b = {b:g} µm", loc="left")
+            ax.set_xlabel("km_var (–)")
+            ax.set_xticks(k)
+            ax.margins(x=0.2)
+        axes[0].set_ylabel("DTE δ, min … max (µm)")
+        handles = [Patch(color=REGIME_COLORS[r], label=REGIME_LABELS[r]) for r in REGIMES]
+        handles.append(Line2D([], [], color="0.4", ls="--", lw=0.6, label="±b"))
+        fig.legend(handles=handles, loc="outside upper center", ncol=len(handles))
+        if title:
+            fig.suptitle(title)
+    return fig
+
+
+def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """The paper's pair over input speed for several km_var: DTE amplitude (µm, log) and λ₁ (1/s)."""
+    _require(df, ["speed_rpm", "km_var", "dte_amp_m", "lle_per_s"], "literature_km_var")
+    with _style():
+        fig = Figure(figsize=(_WIDTH_IN, 4.2), layout="constrained")
+        a, b = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [1.6, 1.0]})
+        for i, (kv, g) in enumerate(sorted(df.groupby("km_var"), key=lambda t: t[0])):
+            g = g.sort_values("speed_rpm")
+            ok = _ok_mask(g)
+            c = _KMVAR_COLORS[i % len(_KMVAR_COLORS)]
+            ls = "-" if i == 0 else ("--" if i % 2 else "-.")
+            a.semilogy(g["speed_rpm"][ok], g["dte_amp_m"][ok] * 1e6, color=c, ls=ls, lw=0.9,
+                       label=f"km_var = {kv:g}")
+            b.plot(g["speed_rpm"][ok], g["lle_per_s"][ok], color=c, ls=ls, lw=0.9)
+        b.axhline(0.0, color="0.3", lw=0.6, zorder=0)
+        a.set_ylabel("DTE amplitude (µm)")
+        b.set_ylabel("λ₁ (1/s)")
+        b.set_xlabel("input speed $n_1$ (rpm)")
+        a.grid(True, which="major", lw=0.3, alpha=0.5)
+        fig.legend(loc="outside upper center", ncol=min(6, df["km_var"].nunique()))
+        if title:
+            fig.suptitle(title)
+    return fig

@@ -18,7 +18,8 @@ import yaml
 
 from . import spectra
 from .bifurcation import apply_param, sweep
-from .config import axis, base_pair, figure_registry, load_config, solver_options, speed_axis
+from .config import (axis, base_pair, figure_registry, literature_omega_axis, literature_pair, load_config,
+                     section, solver_options, speed_axis, sweeps)
 from .params import GearPair
 from .solver import simulate
 from .tables import CASE_COLUMNS, case_row, write_table, write_text
@@ -39,6 +40,39 @@ def harmonic_ratio(res, pair: GearPair) -> float:
                                       window="rectangular" if res.period else "hann")
     amps = spectra.harmonic_amplitudes(spec, orders=(1, 2, 3, 4, 5, 6))["amp_m"].to_numpy()
     return float(np.sqrt(np.sum(amps[1:] ** 2)) / amps[0]) if amps[0] > 0 else math.nan
+
+
+def contact_fraction(dte_m, backlash_m: float) -> float:
+    """Fraction of the (uniformly sampled) steady window with the teeth in contact, |δ| > b, the
+    crossing instants interpolated linearly between samples."""
+    d = np.abs(np.asarray(dte_m, dtype=float)) - backlash_m
+    if len(d) < 2:
+        return float(np.mean(d > 0)) if len(d) else math.nan
+    a, c = d[:-1], d[1:]
+    inside = np.where((a > 0) & (c > 0), 1.0, 0.0)
+    mixed = (a > 0) != (c > 0)
+    # the positive part of a linear segment through a and c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(a > 0, a / (a - c), c / (c - a))
+    inside = np.where(mixed, frac, inside)
+    return float(np.mean(inside))
+
+
+def mean_trace_per_s(pair: GearPair, contact: float) -> float:
+    """The trace of the Jacobian averaged over the orbit: the Lyapunov-spectrum sum it must equal.
+    With eq. (6)'s mesh damping ("always") the trace is the same in every contact state
+    (GearPair.trace_per_s()); with ``mesh_damping: contact`` it is −(ct1/I1 + ct2/I2) −
+    c(t)(rb1²/I1 + rb2²/I2) with c = c_m in contact and 0 in the gap, so its mean weights the two
+    by the fraction of time in contact. Free shafts: the trace of the reduced state's system."""
+    from . import model
+
+    if pair.mesh_damping == "always" and not pair.free_shafts:
+        return pair.trace_per_s()
+    contact_tr = model.trace_per_s(pair, model.DRIVE)
+    if pair.mesh_damping == "always":
+        return contact_tr
+    gap_tr = model.trace_per_s(pair, model.FREE)
+    return float(contact * contact_tr + (1.0 - contact) * gap_tr) if math.isfinite(contact) else math.nan
 
 
 def _row(pair, res, **labels):
@@ -85,7 +119,7 @@ def stage_speed(config, out, chunk):
 
 
 def stage_bifurcation(config, out, name):
-    spec = config["bifurcation"][name]
+    spec = sweeps(config)[name]
     pair = base_pair(config)
     if "backlash_m" in spec and name != "backlash_m":
         pair = pair.replace(backlash_m=spec["backlash_m"])
@@ -120,8 +154,10 @@ def stage_figure_case(config, out, name):
     floquet = (floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
                if res.floquet_multipliers is not None else math.nan)
     xerr = crosscheck(pair, res, periods=config["verification"]["crosscheck_periods"])
+    contact = contact_fraction(res.dte_m, pair.backlash_m)
     row.update(nolds_lle_per_s=nolds_rate, nolds_samples=nolds_n, floquet_lle_per_s=floquet,
-               lyapunov_sum_per_s=float(res.lyapunov_spectrum_per_s.sum()), trace_per_s=pair.trace_per_s(),
+               lyapunov_sum_per_s=float(res.lyapunov_spectrum_per_s.sum()),
+               trace_per_s=mean_trace_per_s(pair, contact), contact_fraction=contact,
                xcheck_dte_error=xerr, samples_per_period=res.samples_per_period,
                lyapunov_spectrum_per_s=[float(v) for v in res.lyapunov_spectrum_per_s])
     ts_out, spec_out, poincare_out, conv_out, row_out = out
@@ -179,12 +215,15 @@ def stage_figures(config, out, inputs):
     if set(by_name) != set(registry):
         raise ValueError(f"figures: outputs {sorted(by_name)} do not match the registry {sorted(registry)}")
 
-    cases = pd.read_parquet(_file(inputs, "cases"))
-    speed = pd.read_parquet(_file(inputs, "speed"))
+    def table(key):
+        return pd.read_parquet(_file(inputs, key)) if key in inputs else None
+
+    cases, speed = table("cases"), table("speed")
     arrays = {kind: _per_figure_case(config, inputs, kind)
               for kind in ("timeseries", "spectrum", "poincare", "convergence")}
-    sweeps = dict(zip(config["bifurcation"], _files(inputs, "sweeps", len(config["bifurcation"]))))
-    damping = config["grid"]["damping_axis"]
+    on = sweeps(config)
+    sweep_files = dict(zip(on, _files(inputs, "sweeps", len(on)))) if on else {}
+    damping = (section(config, "grid") or {}).get("damping_axis", "cm")
     figures = {f["name"]: f for f in config["figures"]}
 
     def case_figure(name):
@@ -198,6 +237,15 @@ def stage_figures(config, out, inputs):
                                  title=f"{f.get('label', name)}: b = {f['backlash_m'] * 1e6:g} µm",
                                  max_phase_points=64 * per_period)
 
+    def literature(kind):
+        files = {Path(p).stem: Path(p) for p in _files(inputs, "literature")}
+        return pd.read_parquet(files[kind])
+
+    def portrait(_):
+        lit = config["literature"]
+        return plots.literature_portrait(literature("portrait_timeseries"), literature("portrait_poincare"),
+                                         Omega=float(lit["portrait_Omega"]))
+
     draw = {
         "case": case_figure,
         "regime_map": lambda _: plots.regime_map(cases, x="backlash_m", y=damping),
@@ -205,13 +253,102 @@ def stage_figures(config, out, inputs):
         "motion_map": lambda _: plots.motion_map(cases, x="backlash_m", y=damping),
         "amplitude_vs_backlash": lambda _: plots.amplitude_vs_backlash(cases, by=damping),
         "speed_regimes": lambda _: plots.speed_regimes(speed),
-        "bifurcation": lambda name: plots.bifurcation(pd.read_parquet(sweeps[name])),
+        "bifurcation": lambda name: plots.bifurcation(pd.read_parquet(sweep_files[name])),
         "convergence": lambda _: plots.convergence({n: pd.read_parquet(p) for n, p in arrays["convergence"].items()}),
+        "km_var_cases": lambda _: plots.km_var_cases(table("km_var")),
+        "literature_omega": lambda _: plots.literature_omega(literature("omega")),
+        "literature_portrait": portrait,
+        "literature_km_var": lambda _: plots.literature_km_var(table("literature_km_var")),
     }
     made = []
     for name, spec in registry.items():
         made.extend(plots.save(draw[spec["kind"]](spec["subject"]), by_name[name], formats=targets[by_name[name]]))
     return made
+
+
+# ---------------------------------------------------------------- model extensions, literature
+
+def stage_km_var(config, out):
+    """The mesh-stiffness wave at each figure case: km_var = 0 (eq. (6)) and each configured value."""
+    pair0 = base_pair(config)
+    values = [0.0] + [float(v) for v in config["km_var"]["values"] if float(v) != 0.0]
+    rows = []
+    report = _progress("km_var cases")
+    for fig in config["figures"]:
+        for kv in values:
+            pair = pair0.replace(backlash_m=fig["backlash_m"], km_var=kv)
+            res = simulate(pair, **solver_options(config))
+            row = _row(pair, res, case_id=f"kmvar-{fig['name']}-{kv:g}", figure=fig.get("label", fig["name"]),
+                       figure_name=fig["name"])
+            row.update(km_var=kv, contact_ratio=pair.contact_ratio, dte_range_m=res.dte_max_m - res.dte_min_m)
+            rows.append(row)
+            report(len(rows), len(values) * len(config["figures"]))
+    write_table(_ordered(pd.DataFrame(rows)), out[0])
+
+
+def stage_literature_omega(config, out):
+    """The free-shaft pair of ``literature.nondim`` over the frequency ratio Ω: continuation
+    up and down (each point from the previous state), stroboscopic δ, regime, LLE."""
+    lit = config["literature"]
+    omegas = literature_omega_axis(config)
+    pair0 = literature_pair(config, float(omegas[0]))
+    speeds = np.array([literature_pair(config, float(w)).speed_rpm for w in omegas])
+    df = sweep(pair0, "speed_rpm", speeds, lit["Omega"].get("direction", "both"),
+               progress=_progress("literature Omega"), **solver_options(config))
+    df["Omega"] = np.interp(df["value"], speeds, omegas)
+    # nondimensional δ/b so the diagram reads like the literature's
+    df["poincare_x"] = [list(np.asarray(v) / pair0.backlash_m) for v in df["poincare_dte_m"]]
+    for key, value in lit["nondim"].items():
+        df[key] = float(value)
+    df["case_id"] = [f"lit-omega-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
+    write_table(df, out[0])
+
+
+def stage_literature_portrait(config, out):
+    """One long steady window of the literature pair at ``literature.portrait_Omega``: the phase
+    portrait (δ/b, δ'/(b ω_n)) and its stroboscopic (Poincaré) section."""
+    from . import model
+    from .nondim import dimensionless
+
+    lit = config["literature"]
+    pair = literature_pair(config, float(lit["portrait_Omega"]))
+    periods = int(lit.get("portrait_periods", 2000))
+    opts = {**solver_options(config), "window_periods": periods}
+    res = simulate(pair, **opts)
+    nd = dimensionless(pair)
+    b, wn = pair.backlash_m, nd["omega_n_rad_s"]
+    delta, rate = model.stroboscopic_dte(pair, res.poincare)
+    ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s,
+                       "x": res.dte_m / b, "x_rate": res.dte_rate_m_s / (b * wn)})
+    ts.attrs = {}
+    pp = pd.DataFrame({"dte_m": delta, "dte_rate_m_s": rate, "x": delta / b, "x_rate": rate / (b * wn)})
+    summary = {"Omega": float(lit["portrait_Omega"]), "regime": res.regime, "motion": res.motion,
+               "status": res.status, "lle_per_s": res.lle_per_s, "lle_error_per_s": res.lle_error_per_s,
+               "lle_per_tau": res.lle_per_s / wn, "omega_n_rad_s": wn, "backlash_m": b,
+               "speed_rpm": pair.speed_rpm, "periods": len(delta)}
+    for key, value in summary.items():
+        ts[f"case_{key}"] = value  # one value per column: the summary travels with the table
+    write_table(ts, out[0])
+    write_table(pp, out[1])
+
+
+def stage_literature_km_var(config, out):
+    """The paper's pair over speed for each km_var of ``literature.km_var`` (independent cases)."""
+    spec = config["literature"]["km_var"]
+    pair0 = base_pair(config).replace(backlash_m=float(spec["backlash_m"]))
+    speeds = axis(spec["speed_rpm"])
+    values = [float(v) for v in spec["values"]]
+    rows = []
+    report = _progress("literature km_var")
+    for kv in values:
+        for i, n in enumerate(speeds):
+            pair = pair0.replace(km_var=kv, speed_rpm=float(n))
+            res = simulate(pair, **solver_options(config))
+            row = _row(pair, res, case_id=f"lit-kmvar-{kv:g}-{i:04d}")
+            row.update(km_var=kv, dte_range_m=res.dte_max_m - res.dte_min_m)
+            rows.append(row)
+            report(len(rows), len(values) * len(speeds))
+    write_table(_ordered(pd.DataFrame(rows)), out[0])
 
 
 def stage_claims(config, out, inputs):
@@ -236,11 +373,15 @@ def stage_provenance(config, out, inputs):
 def stage_report(config, out, inputs, template=None, style=None):
     from .report import ReportInputs, build_report
 
+    def optional(key):
+        return _file(inputs, key) if key in inputs else None
+
     files = ReportInputs(
-        cases=_file(inputs, "cases"), speed=_file(inputs, "speed"), figure_cases=_file(inputs, "figure_cases"),
-        claims=_file(inputs, "claims"), provenance=_file(inputs, "provenance"), config=_file(inputs, "config"),
-        sweeps=tuple(_files(inputs, "sweeps")), arrays=tuple(_files(inputs, "arrays")),
-        figures=tuple(_files(inputs, "figures")))
+        cases=optional("cases"), speed=optional("speed"), figure_cases=_file(inputs, "figure_cases"),
+        claims=optional("claims"), provenance=_file(inputs, "provenance"), config=_file(inputs, "config"),
+        sweeps=tuple(inputs.get("sweeps", ())), arrays=tuple(_files(inputs, "arrays")),
+        figures=tuple(_files(inputs, "figures")), km_var=optional("km_var"),
+        literature=tuple(inputs.get("literature", ())), literature_km_var=optional("literature_km_var"))
     build_report(files, out[0], out[1], template=template, style=style)
 
 
@@ -257,6 +398,14 @@ def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None, 
         stage_bifurcation(config, out, name)
     elif stage == "figure-case":
         stage_figure_case(config, out, name)
+    elif stage == "km-var":
+        stage_km_var(config, out)
+    elif stage == "literature-omega":
+        stage_literature_omega(config, out)
+    elif stage == "literature-portrait":
+        stage_literature_portrait(config, out)
+    elif stage == "literature-km-var":
+        stage_literature_km_var(config, out)
     elif stage == "tables":
         stage_tables(config, out, inputs)
     elif stage == "figures":

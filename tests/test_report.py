@@ -127,7 +127,7 @@ def _placeholder_figure(path_base, name, panels):
         fig.savefig(f"{path_base}.png", dpi=60, metadata={"Software": None})
 
 
-def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=True):
+def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=True, params=None, extra_config=None):
     """Write a complete fake results directory (the pipeline's results layout) under ``root``.
 
     ``omit_figures``: names (without extension, e.g. ``"lle_map"`` or ``"lle_map.svg"``) of figure
@@ -244,13 +244,14 @@ def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=Tru
     (res / "provenance.json").write_text(json.dumps(prov, indent=2, sort_keys=True), encoding="utf-8")
 
     config = dict(
-        title=title, params={"phi": 0.1}, speed_rpm=1500, mesh_damping="always",
+        title=title, params=dict(params or {}), speed_rpm=1500, mesh_damping="always",
         solver=dict(samples_per_period=32, rtol=1e-8, window_periods=64),
         figures=[{"name": slug, "label": label, "backlash_m": b} for label, slug, b in FIG_CASES],
         grid=dict(damping_axis="cm", backlash_m={"from": 0.0, "to": 1e-4, "points": 26},
                   damping={"values": cms.tolist()}, chunk_rows=5),
         speed={"from": 300.0, "to": 3000.0, "points": len(speeds), "chunk": 10},
         bifurcation={k: {"from": float(v[0]), "to": float(v[-1]), "points": len(v)} for k, v in sweeps.items()},
+        **(extra_config or {}),
     )
     (res / "config.resolved.yaml").write_text(yaml.safe_dump(config, allow_unicode=True, sort_keys=True),
                                               encoding="utf-8")
@@ -534,10 +535,57 @@ def test_missing_figure_and_cli(built, tmp_path, capsys, monkeypatch):
 
 def test_missing_required_file(tmp_path):
     res = write_fake_results(tmp_path / "results", figures=False)
-    (res / "claims.json").unlink()
-    with pytest.raises(FileNotFoundError, match="claims.json"):
+    (res / "provenance.json").unlink()
+    with pytest.raises(FileNotFoundError, match="provenance.json"):
         report.build_report(res, tmp_path / "r.html", None)
     assert not (tmp_path / "r.html").exists()
+
+
+def _text(html: str) -> str:
+    import html as _html
+
+    return _html.unescape(re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", html))).replace("𝑏", "b")
+
+
+def test_paper_pair_is_a_reproduction_and_cites_the_title(built):
+    from gearstudy.config import PAPER
+
+    html = built["html"]
+    text = _text(html)
+    assert 'id="reproduction"' in html and 'id="figure-cases"' not in html
+    assert f"Reproduction of the paper's {PAPER['figures']}" in text
+    assert text.count(PAPER["title"]) >= 3  # subtitle, model, claims
+    assert "Sanity panel" in text and "to ground through kt1" in text
+    assert "Warning — geometry: pinion base radius" in text
+
+
+def test_other_pair_is_not_called_a_reproduction(tmp_path):
+    """A changed parameter makes it another gear pair: no reproduction, the parameter tagged override,
+    the claims (still given here) shown as the paper's claims tested on this configuration."""
+    res = write_fake_results(tmp_path / "results", title="My own pair", params={"phi": 0.1}, figures=False)
+    out, _ = report.build_report(res, tmp_path / "r.html", None)
+    html = out.read_text(encoding="utf-8")
+    text = _text(html)
+    assert 'id="reproduction"' not in html and "reproduction" not in text.lower()
+    assert "Figure cases of this configuration: My own pair" in text
+    assert "The paper's claims, tested on this configuration" in text
+    assert "This is not the paper's gear pair (phi = 0.1 (paper: 0))" in text
+    m = re.search(r'<td class="sym"><var>φ</var></td>.*?<span class="src src-(\w+)">', html, re.S)
+    assert m and m.group(1) == "override"
+
+
+def test_sections_switched_off_are_left_out(tmp_path):
+    """No grid, speed, sweeps or claims: the report has none of their sections and still renders."""
+    res = write_fake_results(tmp_path / "results", title="Figure cases only", figures=False)
+    for name in ("cases.parquet", "cases.csv", "speed.parquet", "speed.csv", "claims.json"):
+        (res / name).unlink()
+    shutil.rmtree(res / "bifurcation")
+    out, _ = report.build_report(res, tmp_path / "r.html", None)
+    html = out.read_text(encoding="utf-8")
+    for sid in ("claims", "maps", "bifurcation", "influence"):
+        assert f'id="{sid}"' not in html, sid
+    for sid in ("summary", "model", "reproduction", "verification", "provenance"):
+        assert f'id="{sid}"' in html, sid
 
 
 if __name__ == "__main__":  # python tests/test_report.py OUTDIR  -> fake results + report

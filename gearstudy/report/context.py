@@ -17,6 +17,7 @@ import pandas as pd
 from markupsafe import Markup
 
 from ..claims import TREND, backlash_trend, trend_of
+from ..config import PAPER, claims_mode, paper_study
 from ..params import SPEC
 from .format import (AXES, AXIS_TEXT, DASH, HOLDS_CLASS, HOLDS_LABELS, NBSP, REGIME_ABBR, REGIME_LABELS,
                      REGIMES, SYMBOL_HTML, as_text, finite, fmt_axis, fmt_count, fmt_duration, fmt_int,
@@ -28,6 +29,8 @@ def _damping_axis(cases: pd.DataFrame, config: dict) -> str:
     axis = ((config.get("grid") or {}).get("damping_axis")) if isinstance(config.get("grid"), dict) else None
     if axis in ("cm", "damping_scale"):
         return axis
+    if cases is None:
+        return "cm"
     return "cm" if cases["cm"].nunique() > 1 or cases["damping_scale"].nunique() <= 1 else "damping_scale"
 
 
@@ -51,25 +54,36 @@ def _same(a, b) -> bool:
         return a == b
 
 
-def _param_rows(config, cases, figure_cases, axis) -> list[dict]:
+def _param_rows(config, cases, figure_cases, axis, is_paper_backlash: bool) -> list[dict]:
+    """One row per parameter; its source computed: the SPEC source (paper / assumption /
+    extension) when the value is the default, "override" when the config sets another."""
     rows = []
     for key, (default, unit, desc, src, *_rest) in SPEC.items():
         value, source = _param_value(config, key)
         if source is None:
             source = src if _same(value, default) else "override"
         note = ""
+        if src == "extension":
+            note = "model extension, not in the paper"
+        if key == "speed_rpm" and source == "override":
+            desc = "input speed n1"  # the default's reason (a generator shaft) is not the user's
         if key == "backlash_m":
             shown = ", ".join(fmt_axis("backlash_m", b, unit=False) for b in figure_cases["backlash_m"]) + " µm"
             value_txt = shown
             unit_txt = ""
-            note = f"figure cases; grid {fmt_range('backlash_m', cases['backlash_m'].unique())}"
+            source = "paper" if is_paper_backlash else "override"
+            note = "figure cases" + (f"; grid {fmt_range('backlash_m', cases['backlash_m'].unique())}"
+                                     if cases is not None else "")
         else:
             value_txt = fmt_num(value, 6, None, exact=True) if finite(value) else as_text(value)
             unit_txt = "" if unit == "-" else unit
-            if key == axis or (axis == "damping_scale" and key in ("ct1", "ct2", "cm")):
+            if cases is not None and (key == axis or (axis == "damping_scale" and key in ("ct1", "ct2", "cm"))):
                 note = "swept in the grid" if axis == key else "scaled in the grid"
         if key == "speed_rpm":
             note = f"mesh frequency {fmt_num(_mesh_hz(config), 4, 'Hz')}"
+        if key == "km_var" and (config.get("km_var") or {}).get("values"):
+            note += "; also " + ", ".join(fmt_num(v, 3, exact=True) for v in config["km_var"]["values"]) + \
+                " at the figure cases"
         rows.append({"key": key, "symbol": Markup(SYMBOL_HTML.get(key, key)), "description": desc,
                      "value": value_txt, "unit": unit_txt, "source": source, "note": note})
     md, md_src = _param_value(config, "mesh_damping")
@@ -94,7 +108,9 @@ def _subset(values, limit):
     return values[::k], k
 
 
-def _pivot_tables(cases: pd.DataFrame, axis: str, max_rows=26, max_cols=11) -> dict:
+def _pivot_tables(cases: pd.DataFrame, axis: str, max_rows=26, max_cols=11) -> dict | None:
+    if cases is None:
+        return None
     ok = ok_mask(cases)
     bs_all = sorted(cases["backlash_m"].unique())
     ds_all = sorted(cases[axis].unique())
@@ -200,7 +216,13 @@ def _dominant_orders(spec: pd.DataFrame | None, n=3) -> str:
                      for o, v in zip(top["order"], top["amp_m"]))
 
 
-def _figure_case_items(data) -> list[dict]:
+def _case_heading(label: str, b: str) -> str:
+    """'Fig. 2: b = 20 µm', or the label alone when it already says the backlash."""
+    norm = lambda t: re.sub(r"[\s\u00a0]+", "", t)
+    return label if norm(f"b = {b}") in norm(label) else f"{label}: b = {b}"
+
+
+def _figure_case_items(data, is_paper=True, config=None) -> list[dict]:
     fc = data["figure_cases"].copy()
     fc["_n"] = [figure_number(f) for f in fc["figure"]]
     items = []
@@ -229,15 +251,22 @@ def _figure_case_items(data) -> list[dict]:
         ]
         if ts is None:
             notes.append(f"figure_cases/{slug}_timeseries.parquet is missing.")
+        md = (config or {}).get("mesh_damping", "always")
+        if ok and r.regime == "no-contact" and md == "always":
+            notes.append("No contact, yet under mesh_damping: always (eq. (6)) the mesh damping force c_m·dδ/dt "
+                         f"acts across the gap: the mesh force shown (RMS {fmt_num(r.force_rms_N, 3, 'N')}) is all "
+                         "damping force; the teeth never touch.")
         items.append({
             "slug": slug, "label": as_text(r.figure), "case_id": as_text(r.case_id), "status": as_text(r.status),
+            "heading": _case_heading(as_text(r.figure), fmt_axis("backlash_m", r.backlash_m)),
             "b": fmt_axis("backlash_m", r.backlash_m),
             "regime": regime_label(r.regime) if ok else DASH,
             "impacts_drive": fmt_count(r.impacts_drive) if ok else DASH,
             "impacts_back": fmt_count(r.impacts_back) if ok else DASH,
             "motion": as_text(r.motion) if ok else DASH,
             "lle": lle_txt, "lle_err": err_txt, "stats": stats, "notes": notes,
-            "figure": embed_figure(data["figures"], slug, f"{as_text(r.figure)} reproduction: time history, spectrum, phase diagram"),
+            "figure": embed_figure(data["figures"], slug, f"{as_text(r.figure)}"
+                                   + (" (reproduction)" if is_paper else "") + ": time history, spectrum, phase diagram"),
             "conv_final": fmt_num(conv["residual_m"].iloc[-1], 2, "µm", 1e6) if conv is not None and len(conv) else DASH,
         })
     return items
@@ -251,7 +280,8 @@ VERIFICATION_ROWS = (
     ("floquet", Markup(f"{_L1}, Floquet (1/s)"), False),
     ("floquet_rel", Markup("relative difference"), False),
     ("sum", Markup("sum of the Lyapunov spectrum (1/s)"), True),
-    ("trace", Markup("trace of the Jacobian (1/s)"), False),
+    ("trace", Markup("trace of the Jacobian, mean over the orbit (1/s)"), False),
+    ("contact", Markup("time in contact, |<var>δ</var>| &gt; <var>b</var>"), False),
     ("sum_rel", Markup("relative difference"), False),
     ("nolds", Markup(f"{_L1}, nolds time-series estimate (1/s)"), True),
     ("nolds_n", Markup("nolds samples"), False),
@@ -261,7 +291,7 @@ VERIFICATION_ROWS = (
 )
 
 
-def _verification(data) -> dict:
+def _verification(data, mesh_damping="always") -> dict:
     """Checks × figure cases (transposed so that it fits a page and a phone)."""
     fc = data["figure_cases"].copy()
     fc["_n"] = [figure_number(f) for f in fc["figure"]]
@@ -285,6 +315,7 @@ def _verification(data) -> dict:
             "floquet_rel": fmt_num(rel_diff(r.lle_per_s, r.floquet_lle_per_s), 2),
             "sum": fmt_num(r.lyapunov_sum_per_s, 5),
             "trace": fmt_num(r.trace_per_s, 5),
+            "contact": fmt_pct(getattr(r, "contact_fraction", math.nan), 4),
             "sum_rel": fmt_num(rel_diff(r.lyapunov_sum_per_s, r.trace_per_s), 2),
             "nolds": fmt_num(r.nolds_lle_per_s, 3),
             "nolds_n": fmt_int(r.nolds_samples),
@@ -301,7 +332,7 @@ def _verification(data) -> dict:
                 if finite(a) and finite(b)), default=math.nan)
     return {"cases": [as_text(f) for f in fc["figure"]], "rows": rows, "notes": notes,
             "agree_n": agree_n, "judged": judged, "xcheck_max": fmt_num(xmax, 2),
-            "sum_rel_max": fmt_num(smax, 2),
+            "sum_rel_max": fmt_num(smax, 2), "trace_constant": mesh_damping == "always",
             "figure": embed_figure(data["figures"], "convergence", "transient convergence of the figure cases")}
 
 
@@ -339,8 +370,13 @@ def _sweep_items(data) -> list[dict]:
     return items
 
 
-def _map_context(data, axis) -> dict:
+def _map_context(data, axis) -> dict | None:
     cases = data["cases"]
+    speed = data["speed"]
+    if cases is None and speed is None:
+        return None
+    if cases is None:  # speed grid only
+        cases = pd.DataFrame(columns=["status", "regime", "motion", "lle_per_s"])
     ok = ok_mask(cases)
     okc = cases[ok]
     lle = okc["lle_per_s"].dropna()
@@ -356,6 +392,7 @@ def _map_context(data, axis) -> dict:
     for mc in motion_counts:
         mc["label"] = mc["key"]
     return {
+        "has_grid": data["cases"] is not None,
         "regime_counts": _counts(okc["regime"], list(REGIMES)),
         "motion_counts": motion_counts,
         "n_ok": int(ok.sum()), "n_cases": len(cases), "n_not_ok": int((~ok).sum()),
@@ -414,15 +451,16 @@ def _claims(data) -> tuple[list[dict], dict]:
     return rows, tally
 
 
-def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> dict:
+def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows, claims_title="",
+             km_var=None, literature=None) -> dict:
     cases, cfg, prov = data["cases"], data["config"], data["provenance"]
-    nb, nd = cases["backlash_m"].nunique(), cases[axis].nunique()
-    run = [
-        ("backlash × damping grid",
-         f"{nb} × {nd} = {len(cases)} cases: b = {fmt_range('backlash_m', cases['backlash_m'].unique())}, "
-         f"{AXIS_TEXT[axis]} = {fmt_range(axis, cases[axis].unique())}, at n1 = "
-         f"{fmt_range('speed_rpm', cases['speed_rpm'].unique())}"),
-    ]
+    run = []
+    if cases is not None:
+        nb, nd = cases["backlash_m"].nunique(), cases[axis].nunique()
+        run.append(("backlash × damping grid",
+                    f"{nb} × {nd} = {len(cases)} cases: b = {fmt_range('backlash_m', cases['backlash_m'].unique())}, "
+                    f"{AXIS_TEXT[axis]} = {fmt_range(axis, cases[axis].unique())}, at n1 = "
+                    f"{fmt_range('speed_rpm', cases['speed_rpm'].unique())}"))
     sp = data["speed"]
     if sp is not None:
         run.append(("speed grid", f"{sp['speed_rpm'].nunique()} speeds ({fmt_range('speed_rpm', sp['speed_rpm'].unique())}) "
@@ -431,6 +469,11 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
         run.append((f"bifurcation sweep over {AXIS_TEXT.get(s['name'], s['name'])}",
                     f"{s['n_points']} points ({s['range']}), {s['directions']}"))
     run.append(("figure cases", f"{len(fig_items)} ({', '.join(i['label'] + ': b = ' + i['b'] for i in fig_items)})"))
+    if km_var:
+        run.append(("mesh-stiffness wave at the figure cases", f"km_var = {km_var['values']} (and 0)"))
+    if literature:
+        sw = literature["sweep"]
+        run.append(("literature pair over Ω", f"{sw['n_points']} values of Ω ({sw['range']}), {sw['directions']}"))
     run.append(("wall time, first to last pipeline job", fmt_duration(prov.get("wall_time_s"))))
     run.append(("run date (UTC)", as_text(prov.get("run_date_utc"))))
 
@@ -442,15 +485,15 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
         imp = f"{i['impacts_drive']} drive-side and {i['impacts_back']} back-side impacts per mesh period"
         findings.append(f"{i['label']} (b = {i['b']}): {i['regime']}, {imp}, {i['motion']} motion, "
                         f"largest Lyapunov exponent {i['lle']} ± {i['lle_err']}{NBSP}1/s.")
-    rc = maps["regime_counts"]
+    rc = maps["regime_counts"] if maps else None
     if rc:
         parts = ", ".join(f"{c['label']} {c['share']}" for c in rc)
         extra = f"; {maps['n_not_ok']} cases not ok (not converged or failed)" if maps["n_not_ok"] else ""
         findings.append(f"Over the {maps['n_cases']}-case grid: {parts} of the {maps['n_ok']} ok cases{extra}.")
-    t = _trend_sentence(cases, axis, cfg)
+    t = _trend_sentence(cases, axis, cfg) if cases is not None else None
     if t:
         findings.append(t)
-    okc = cases[ok_mask(cases)]
+    okc = cases[ok_mask(cases)] if cases is not None else pd.DataFrame(columns=["motion"])
     chaotic = okc[okc["motion"] == "chaotic"]
     if len(chaotic):
         top = chaotic.loc[chaotic["lle_per_s"].idxmax()] if chaotic["lle_per_s"].notna().any() else chaotic.iloc[0]
@@ -465,9 +508,18 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows) -> d
         if s["n_diff"]:
             findings.append(f"The up and down {AXIS_TEXT.get(s['name'], s['name'])} sweeps disagree at "
                             f"{s['n_diff']} parameter values ({s['diff_range']}): coexisting attractors.")
+    if km_var:
+        findings.append(f"The mesh-stiffness wave (km_var = {km_var['values']}) changes the DTE range at the figure "
+                        f"cases by at most {km_var['max_change']}; regime or motion change at {km_var['n_changed']} "
+                        f"of {km_var['n_figures']} figure cases.")
+    if literature:
+        sw = literature["sweep"]
+        findings.append(f"Free-shaft pair of the literature over Ω = {sw['range']}: chaotic at {sw['n_chaotic']} of "
+                        f"{sw['n_up']} values of the upward sweep (Ω = {sw['chaotic_range']}), largest λ₁/ω_n "
+                        f"{sw['lle_tau_max']}.")
     n_claims = sum(claims_tally.values())
     if n_claims:
-        s = (f"Of {n_claims} claims of the paper checked against the tables, {claims_tally['yes']} hold, "
+        s = (f"{claims_title}: of {n_claims} claims checked against the tables, {claims_tally['yes']} hold, "
              f"{claims_tally['partly']} hold partly, {claims_tally['no']} do not hold"
              + (f" and {claims_tally['other']} cannot be decided from the tables" if claims_tally["other"] else ""))
         no = [c["claim"] for c in claim_rows if c["holds"] == "no"]
@@ -503,65 +555,110 @@ def _provenance(prov: dict, cfg: dict) -> dict:
     return {"rows": rows, "packages": packages, "dirty": bool(dirty), "commit_short": commit[:12]}
 
 
+def _toc(entries) -> list[dict]:
+    """Number the sections that this study has (a switched-off section has no number)."""
+    toc = []
+    for k, (sid, title, children) in enumerate(entries, start=1):
+        toc.append({"id": sid, "num": str(k), "title": title,
+                    "children": [{"id": cid, "num": f"{k}.{j + 1}", "title": ct} for j, (cid, ct) in enumerate(children)]})
+    return toc
+
+
 def build_context(data: dict) -> dict:
     """Everything the template shows, as formatted strings (and Markup for trusted snippets)."""
+    from .beyond import km_var_context, literature_context
+    from .sanity_view import sanity_context
+
     cfg, cases = data["config"], data["cases"]
     axis = _damping_axis(cases, cfg)
-    fig_items = _figure_case_items(data)
+    study = paper_study(cfg)
+    is_paper = study["is_paper"]
+    fig_items = _figure_case_items(data, is_paper, cfg)
     maps = _map_context(data, axis)
     sweeps = _sweep_items(data)
     claim_rows, tally = _claims(data)
-    summary = _summary(data, axis, fig_items, maps, sweeps, tally, claim_rows)
+    mode = claims_mode(cfg)
+    claims_title = ("Claims of the paper vs results" if is_paper else "The paper's claims, tested on this configuration")
+    km_var = km_var_context(data)
+    literature = literature_context(data, cfg)
+    summary = _summary(data, axis, fig_items, maps, sweeps, tally, claim_rows, claims_title, km_var, literature)
     influence = _pivot_tables(cases, axis)
     speed_val, speed_src = _param_value(cfg, "speed_rpm")
     md, _ = _param_value(cfg, "mesh_damping")
     md = md if md is not None else cfg.get("mesh_damping", "always")
     title = as_text(cfg.get("title")) if cfg.get("title") else "gearstudy report"
     fig_labels = [i["label"] for i in fig_items]
-    toc = [
-        {"id": "summary", "num": "1", "title": "Summary"},
-        {"id": "model", "num": "2", "title": "Model and parameters"},
-        {"id": "reproduction", "num": "3", "title": "Reproduction of " + _join_figs(fig_labels),
-         "children": [{"id": i["slug"], "num": f"3.{k + 1}", "title": f"{i['label']}: b = {i['b']}"}
-                      for k, i in enumerate(fig_items)]},
-        {"id": "claims", "num": "4", "title": "Claims of the paper vs results"},
-        {"id": "maps", "num": "5", "title": "Regime, Lyapunov-exponent and motion maps",
-         "children": [{"id": "map-regime", "num": "5.1", "title": "Contact regime"},
-                      {"id": "map-lle", "num": "5.2", "title": "Largest Lyapunov exponent"},
-                      {"id": "map-motion", "num": "5.3", "title": "Motion type"},
-                      {"id": "map-speed", "num": "5.4", "title": "Regimes over input speed"}]},
-        {"id": "bifurcation", "num": "6", "title": "Bifurcation diagrams",
-         "children": [{"id": s["id"], "num": f"6.{k + 1}", "title": f"Sweep over {AXIS_TEXT.get(s['name'], s['name'])}"}
-                      for k, s in enumerate(sweeps)]},
-        {"id": "influence", "num": "7", "title": "Influence of backlash and damping"},
-        {"id": "verification", "num": "8", "title": "Numerical verification"},
-        {"id": "provenance", "num": "9", "title": "Provenance"},
-    ]
-    for entry in toc:
-        entry.setdefault("children", [])
+    cases_title = (f"Reproduction of the paper's {PAPER['figures']}" if is_paper
+                   else f"Figure cases of this configuration: {title}")
+    entries = [("summary", "Summary", []),
+               ("model", "Model and parameters", [("sanity", "Sanity panel of this gear pair")]),
+               ("reproduction" if is_paper else "figure-cases", cases_title,
+                [(i["slug"], i["heading"]) for i in fig_items]
+                + ([("km-var", "Mesh-stiffness wave at the figure cases")] if km_var else []))]
+    if claim_rows:
+        entries.append(("claims", claims_title, []))
+    if maps:
+        entries.append(("maps", "Regime, Lyapunov-exponent and motion maps",
+                        [("map-regime", "Contact regime"), ("map-lle", "Largest Lyapunov exponent"),
+                         ("map-motion", "Motion type")] + ([("map-speed", "Regimes over input speed")]
+                                                           if data["speed"] is not None else [])))
+    elif data["speed"] is not None:
+        entries.append(("maps", "Regimes over input speed", [("map-speed", "Regimes over input speed")]))
+    if sweeps:
+        entries.append(("bifurcation", "Bifurcation diagrams",
+                        [(s["id"], f"Sweep over {AXIS_TEXT.get(s['name'], s['name'])}") for s in sweeps]))
+    if influence:
+        entries.append(("influence", "Influence of backlash and damping", []))
+    if literature:
+        entries.append(("beyond", "Beyond the paper",
+                        [("beyond-omega", "The free-shaft gear pair over the frequency ratio")]
+                        + ([("beyond-portrait", "A chaotic orbit: phase portrait and Poincaré section")]
+                           if literature["portrait"] else [])
+                        + ([("beyond-km-var", "Time-varying mesh stiffness on the paper's pair")]
+                           if literature["km_var"] else [])))
+    entries += [("verification", "Numerical verification", []), ("provenance", "Provenance", [])]
+    toc = _toc(entries)
+    sec = {e["id"]: e for e in toc}
+    for e in toc:
+        for c in e["children"]:
+            sec[c["id"]] = c
+    speed_source = speed_src or ("assumption" if _same(speed_val, SPEC["speed_rpm"][0]) else "override")
     return {
         "title": title,
-        "fig_labels": _join_figs(fig_labels),
-        "toc": toc,
+        "paper": {"title": PAPER["title"], "figures": PAPER["figures"], "is_paper": is_paper,
+                  "differences": study["differences"], "claims_mode": mode},
+        "fig_labels": _join_figs(fig_labels) if is_paper else ", ".join(fig_labels),
+        "toc": toc, "sec": sec,
         "summary": summary,
-        "params": _param_rows(cfg, cases, data["figure_cases"], axis),
+        "params": _param_rows(cfg, cases, data["figure_cases"], axis, _paper_backlash(data["figure_cases"])),
+        "sanity": sanity_context(cfg),
         "assume": {
-            "speed": fmt_num(speed_val, 4, "rpm"), "speed_source": speed_src or
-            ("assumption" if _same(speed_val, SPEC["speed_rpm"][0]) else "override"),
+            "speed": fmt_num(speed_val, 4, "rpm"), "speed_source": speed_source,
+            "speed_is_assumption": speed_source == "assumption",
             "mesh_hz": fmt_num(_mesh_hz(cfg), 4, "Hz"),
             "mesh_damping": as_text(md), "mesh_damping_is_eq6": md == "always",
         },
         "axis": axis, "axis_label": AXES[axis][0], "axis_text": AXIS_TEXT[axis],
         "fig_items": fig_items,
-        "claims": claim_rows, "claims_tally": tally,
-        "maps": maps,
+        "claims": claim_rows, "claims_tally": tally, "claims_title": claims_title,
+        "maps": maps, "has_speed": data["speed"] is not None,
         "sweeps": sweeps,
         "influence": influence,
-        "verification": _verification(data),
+        "km_var": km_var,
+        "literature": literature,
+        "verification": _verification(data, md),
         "provenance": _provenance(data["provenance"], cfg),
         "run_date": as_text(data["provenance"].get("run_date_utc")),
         "run_date_meta": _iso_meta(data["provenance"].get("run_date_utc")),
     }
+
+
+def _paper_backlash(figure_cases) -> bool:
+    from ..config import PAPER as P
+
+    b = sorted(float(v) for v in figure_cases["backlash_m"])
+    return len(b) == len(P["backlash_m"]) and all(math.isclose(x, y, rel_tol=1e-9)
+                                                  for x, y in zip(b, sorted(P["backlash_m"])))
 
 
 def _join_figs(labels) -> str:

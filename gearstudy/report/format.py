@@ -30,8 +30,11 @@ AXES = {
     "damping_scale": (Markup("damping scale (<var>c</var><sub>t1</sub>, <var>c</var><sub>t2</sub>, "
                              "<var>c</var><sub>m</sub> × factor)"), "", 1.0, 3),
     "speed_rpm": (Markup("input speed <var>n</var><sub>1</sub>"), "rpm", 1.0, 4),
+    "Omega": (Markup("frequency ratio <var>Ω</var>"), "", 1.0, 3),
+    "km_var": (Markup("stiffness variation <var>k</var><sub>var</sub>"), "", 1.0, 3),
 }
-AXIS_TEXT = {"backlash_m": "b", "cm": "cm", "damping_scale": "damping scale", "speed_rpm": "n1"}
+AXIS_TEXT = {"backlash_m": "b", "cm": "cm", "damping_scale": "damping scale", "speed_rpm": "n1", "Omega": "Ω",
+             "km_var": "km_var"}
 
 SYMBOL_HTML = {
     "z1": "<var>z</var><sub>1</sub>", "z2": "<var>z</var><sub>2</sub>", "m": "<var>m</var>",
@@ -43,6 +46,7 @@ SYMBOL_HTML = {
     "em": "<var>e</var><sub>m</sub>", "er": "<var>e</var><sub>r</sub>",
     "T1": "<var>T</var><sub>1</sub>", "T2": "<var>T</var><sub>2</sub>", "phi": "<var>φ</var>",
     "backlash_m": "<var>b</var>", "speed_rpm": "<var>n</var><sub>1</sub>",
+    "contact_ratio": "<var>ε</var>", "km_var": "<var>k</var><sub>var</sub>",
 }
 
 _SUPERSCRIPT = str.maketrans("0123456789-+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺")

@@ -40,27 +40,37 @@ class ReportInputs:
     """Every file the report reads. ``sweeps``: ``<name>.parquet`` per bifurcation sweep;
     ``arrays``: ``<slug>_<kind>.parquet`` per figure case; ``figures``: ``<name>.svg|png``."""
 
-    cases: Path
+    cases: Path | None
     figure_cases: Path
-    claims: Path
+    claims: Path | None
     provenance: Path
     config: Path
     speed: Path | None = None
     sweeps: tuple[Path, ...] = ()
     arrays: tuple[Path, ...] = ()
     figures: tuple[Path, ...] = field(default=())
+    km_var: Path | None = None
+    literature: tuple[Path, ...] = ()   # omega.parquet, portrait_timeseries.parquet, portrait_poincare.parquet
+    literature_km_var: Path | None = None
 
-    REQUIRED = ("cases", "figure_cases", "claims", "provenance", "config")
+    # a study may switch the grid, speed, sweeps, claims, km_var and literature sections off
+    REQUIRED = ("figure_cases", "provenance", "config")
 
     @classmethod
     def from_results_dir(cls, results_dir) -> "ReportInputs":
         """The files of a results directory in the pipeline's layout (optional ones if present)."""
         res = Path(results_dir)
-        speed = res / "speed.parquet"
+
+        def maybe(name):
+            return res / name if (res / name).is_file() else None
+
         return cls(
-            cases=res / "cases.parquet", figure_cases=res / "figure_cases.parquet",
-            claims=res / "claims.json", provenance=res / "provenance.json",
-            config=res / "config.resolved.yaml", speed=speed if speed.is_file() else None,
+            cases=maybe("cases.parquet"), figure_cases=res / "figure_cases.parquet",
+            claims=maybe("claims.json"), provenance=res / "provenance.json",
+            config=res / "config.resolved.yaml", speed=maybe("speed.parquet"),
+            km_var=maybe("km_var_cases.parquet"), literature_km_var=maybe("literature/km_var_speed.parquet"),
+            literature=tuple(p for p in (res / "literature" / f"{n}.parquet" for n in
+                                         ("omega", "portrait_timeseries", "portrait_poincare")) if p.is_file()),
             sweeps=tuple(sorted((res / "bifurcation").glob("*.parquet"))),
             arrays=tuple(sorted((res / "figure_cases").glob("*_*.parquet"))),
             figures=tuple(sorted(p for ext in ("svg", "png") for p in (res / "figures").glob(f"*.{ext}"))),
@@ -88,10 +98,15 @@ def load_results(inputs) -> dict:
         inputs = ReportInputs.from_results_dir(inputs)
     inputs.check()
     out = {
-        "cases": _read_table(Path(inputs.cases), CASE_COLUMNS, "the case grid"),
+        "cases": _read_table(Path(inputs.cases), CASE_COLUMNS, "the case grid") if inputs.cases else None,
         "figure_cases": _read_table(Path(inputs.figure_cases), FIGURE_CASE_COLUMNS, "the figure cases"),
         "speed": _read_table(Path(inputs.speed), CASE_COLUMNS, "the speed grid") if inputs.speed else None,
-        "claims": json.loads(Path(inputs.claims).read_text(encoding="utf-8")),
+        "claims": json.loads(Path(inputs.claims).read_text(encoding="utf-8")) if inputs.claims else [],
+        "km_var": _read_table(Path(inputs.km_var), CASE_COLUMNS + ("km_var", "figure"), "the km_var cases")
+        if inputs.km_var else None,
+        "literature": {Path(p).stem: pd.read_parquet(p) for p in inputs.literature},
+        "literature_km_var": _read_table(Path(inputs.literature_km_var), CASE_COLUMNS + ("km_var",),
+                                         "the km_var speed sweeps") if inputs.literature_km_var else None,
         "provenance": json.loads(Path(inputs.provenance).read_text(encoding="utf-8")),
         "config": yaml.safe_load(Path(inputs.config).read_text(encoding="utf-8")) or {},
         "sweeps": {},

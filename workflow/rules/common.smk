@@ -6,30 +6,55 @@ from snakemake.utils import validate
 
 from gearstudy import config as study_config
 
-
+# YAML 1.1 reads 1e5 and 1.0e5 as strings: numbers they are (free-text keys excepted)
+_normalized = study_config.normalize_numbers(dict(config))
+config.clear()
+config.update(_normalized)
 validate(config, schema="../schemas/config.schema.yaml")
 try:
     study_config.check_config(config)
 except ValueError as exc:
     raise WorkflowError(f"config error: {exc}")
 
-REPORT_HTML = "report/output/report.html"
-REPORT_PDF = "report/output/report.pdf"
+# per-study output directories (config key `output`): results, report and logs of one study
+# never mix with another's, so the provenance counts this study's jobs only
+OUT = study_config.output_dirs(config)
+R, L = OUT["results"], OUT["logs"]
+REPORT_HTML = f"{OUT['report']}/report.html"
+REPORT_PDF = f"{OUT['report']}/report.pdf"
 GRID_CHUNKS = range(study_config.grid_chunks(config))
 SPEED_CHUNKS = range(study_config.speed_chunks(config))
+HAS_GRID = bool(study_config.section(config, "grid"))
+HAS_SPEED = bool(study_config.section(config, "speed"))
+HAS_KM_VAR = bool(study_config.section(config, "km_var"))
+LITERATURE = study_config.section(config, "literature")
+HAS_LIT_KM_VAR = bool(LITERATURE and LITERATURE.get("km_var"))
+WANT_CLAIMS = study_config.claims_wanted(config)
 REPORT_FILES = study_config.report_files()  # template + stylesheet, package data of gearstudy
-GRID_CHUNK_FILES = expand("results/chunks/grid_{chunk}.parquet", chunk=GRID_CHUNKS)
-SPEED_CHUNK_FILES = expand("results/chunks/speed_{chunk}.parquet", chunk=SPEED_CHUNKS)
+GRID_CHUNK_FILES = expand(R + "/chunks/grid_{chunk}.parquet", chunk=GRID_CHUNKS)
+SPEED_CHUNK_FILES = expand(R + "/chunks/speed_{chunk}.parquet", chunk=SPEED_CHUNKS)
 FIGURES = [f["name"] for f in config["figures"]]
-SWEEPS = list(config["bifurcation"])
-SWEEP_FILES = expand("results/bifurcation/{sweep}.parquet", sweep=SWEEPS)
+SWEEPS = list(study_config.sweeps(config))
+SWEEP_FILES = expand(R + "/bifurcation/{sweep}.parquet", sweep=SWEEPS)
 FIGURE_FILES = study_config.figure_names(config)  # the one figure registry (gearstudy.config)
 ARRAY_KINDS = ["timeseries", "spectrum", "poincare", "convergence"]
+CASES = [R + "/cases.parquet"] if HAS_GRID else []
+SPEED = [R + "/speed.parquet"] if HAS_SPEED else []
+CLAIMS = [R + "/claims.json"] if WANT_CLAIMS else []
+KM_VAR = [R + "/km_var_cases.parquet"] if HAS_KM_VAR else []
+LIT_FILES = ([R + "/literature/omega.parquet", R + "/literature/portrait_timeseries.parquet",
+              R + "/literature/portrait_poincare.parquet"] if LITERATURE else [])
+LIT_KM_VAR = [R + "/literature/km_var_speed.parquet"] if HAS_LIT_KM_VAR else []
 
 
 def figure_case_files(kind):
     """One file of `kind` per figure case, in config order."""
-    return expand("results/figure_cases/{fig}_{kind}.parquet", fig=FIGURES, kind=kind)
+    return expand(R + "/figure_cases/{fig}_{kind}.parquet", fig=FIGURES, kind=kind)
+
+
+def inputs_arg(key, files):
+    """`--input KEY FILE...`, or nothing when the section is switched off."""
+    return f"--input {key} {' '.join(files)}" if files else ""
 
 
 def stage_config(*sections, **only):

@@ -2,23 +2,37 @@
 # file and an A4 PDF.
 
 
+def _benchmarks():
+    """The benchmark files of every job upstream of the report, in this study's logs directory."""
+    files = (expand(L + "/benchmarks/simulate_grid_{chunk}.tsv", chunk=GRID_CHUNKS)
+             + expand(L + "/benchmarks/speed_sweep_{chunk}.tsv", chunk=SPEED_CHUNKS)
+             + expand(L + "/benchmarks/figure_case_{fig}.tsv", fig=FIGURES)
+             + expand(L + "/benchmarks/bifurcation_{sweep}.tsv", sweep=SWEEPS)
+             + [L + "/benchmarks/tables.tsv", L + "/benchmarks/figures.tsv"])
+    if WANT_CLAIMS:
+        files.append(L + "/benchmarks/claims.tsv")
+    if HAS_KM_VAR:
+        files.append(L + "/benchmarks/km_var_cases.tsv")
+    if LITERATURE:
+        files += [L + "/benchmarks/literature_omega.tsv", L + "/benchmarks/literature_portrait.tsv"]
+    if HAS_LIT_KM_VAR:
+        files.append(L + "/benchmarks/literature_km_var.tsv")
+    return files
+
+
 rule provenance:
     input:
-        # timing comes from this run's benchmark files only: every job upstream of the report
-        benchmarks=expand("logs/benchmarks/simulate_grid_{chunk}.tsv", chunk=GRID_CHUNKS)
-        + expand("logs/benchmarks/speed_sweep_{chunk}.tsv", chunk=SPEED_CHUNKS)
-        + expand("logs/benchmarks/figure_case_{fig}.tsv", fig=FIGURES)
-        + expand("logs/benchmarks/bifurcation_{sweep}.tsv", sweep=SWEEPS)
-        + ["logs/benchmarks/tables.tsv", "logs/benchmarks/claims.tsv", "logs/benchmarks/figures.tsv"],
+        # timing comes from this study's benchmark files only: every job upstream of the report
+        benchmarks=_benchmarks(),
     output:
-        config="results/config.resolved.yaml",
-        provenance="results/provenance.json",
+        config=R + "/config.resolved.yaml",
+        provenance=R + "/provenance.json",
     params:
         cfg=json.dumps(config, sort_keys=True),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/provenance.log",
+        L + "/provenance.log",
     shell:
         "gearstudy stage provenance --config {params.cfg:q} --input benchmarks {input.benchmarks} "
         "--out {output.config} {output.provenance} 2> {log}"
@@ -26,30 +40,39 @@ rule provenance:
 
 rule report:
     input:
-        cases="results/cases.parquet",
-        speed="results/speed.parquet",
-        figure_cases="results/figure_cases.parquet",
-        claims="results/claims.json",
-        config="results/config.resolved.yaml",
-        provenance="results/provenance.json",
+        cases=CASES,
+        speed=SPEED,
+        figure_cases=R + "/figure_cases.parquet",
+        claims=CLAIMS,
+        config=R + "/config.resolved.yaml",
+        provenance=R + "/provenance.json",
         sweeps=SWEEP_FILES,
+        km_var=KM_VAR,
+        literature=LIT_FILES,
+        literature_km_var=LIT_KM_VAR,
         arrays=[figure_case_files(kind) for kind in ARRAY_KINDS],
-        figures=expand("results/figures/{name}.svg", name=FIGURE_FILES),
+        figures=expand(R + "/figures/{name}.svg", name=FIGURE_FILES),
         template=REPORT_FILES["template"],
         style=REPORT_FILES["style"],
     output:
         html=REPORT_HTML,
         pdf=REPORT_PDF,
+    params:
+        optional=lambda wc, input: " ".join(a for a in (
+            inputs_arg("cases", input.cases), inputs_arg("speed", input.speed),
+            inputs_arg("claims", input.claims), inputs_arg("sweeps", input.sweeps),
+            inputs_arg("km_var", input.km_var), inputs_arg("literature", input.literature),
+            inputs_arg("literature_km_var", input.literature_km_var)) if a),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/report.log",
+        L + "/report.log",
     benchmark:
-        "logs/benchmarks/report.tsv"
+        L + "/benchmarks/report.tsv"
     shell:
-        "gearstudy stage report --config {input.config} --input cases {input.cases} --input speed {input.speed} "
-        "--input figure_cases {input.figure_cases} --input claims {input.claims} "
-        "--input config {input.config} --input provenance {input.provenance} --input sweeps {input.sweeps} "
+        "gearstudy stage report --config {input.config} {params.optional} "
+        "--input figure_cases {input.figure_cases} "
+        "--input config {input.config} --input provenance {input.provenance} "
         "--input arrays {input.arrays} --input figures {input.figures} "
         "--template {input.template} --style {input.style} --out {output.html} {output.pdf} 2> {log} "
         "&& echo 'report: {output.html}' && echo 'report: {output.pdf}'"

@@ -1,18 +1,20 @@
-# Simulation stages: every case of the grid, speed sweep, figure cases and bifurcation sweeps.
-# Each job gets only the config it reads: editing one sweep or one figure case reruns only that job.
+# Simulation stages: every case of the grid, speed sweep, figure cases and bifurcation sweeps, the
+# mesh-stiffness wave at the figure cases and the literature study. Each job gets only the config
+# it reads: editing one sweep or one figure case reruns only that job. A section switched off
+# (`grid: null`, `speed: null`, `bifurcation: {cm: null}`, ...) has no jobs.
 
 
 rule simulate_grid:
     output:
-        "results/chunks/grid_{chunk}.parquet",
+        R + "/chunks/grid_{chunk}.parquet",
     params:
         cfg=stage_config("grid"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/simulate_grid_{chunk}.log",
+        L + "/simulate_grid_{chunk}.log",
     benchmark:
-        "logs/benchmarks/simulate_grid_{chunk}.tsv"
+        L + "/benchmarks/simulate_grid_{chunk}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage grid --config {params.cfg:q} --chunk {wildcards.chunk} "
@@ -21,15 +23,15 @@ rule simulate_grid:
 
 rule speed_sweep:
     output:
-        "results/chunks/speed_{chunk}.parquet",
+        R + "/chunks/speed_{chunk}.parquet",
     params:
         cfg=stage_config("speed", "figures"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/speed_sweep_{chunk}.log",
+        L + "/speed_sweep_{chunk}.log",
     benchmark:
-        "logs/benchmarks/speed_sweep_{chunk}.tsv"
+        L + "/benchmarks/speed_sweep_{chunk}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage speed --config {params.cfg:q} --chunk {wildcards.chunk} "
@@ -38,19 +40,19 @@ rule speed_sweep:
 
 rule figure_case:
     output:
-        timeseries="results/figure_cases/{fig}_timeseries.parquet",
-        spectrum="results/figure_cases/{fig}_spectrum.parquet",
-        poincare="results/figure_cases/{fig}_poincare.parquet",
-        convergence="results/figure_cases/{fig}_convergence.parquet",
-        row="results/figure_cases/{fig}_row.parquet",
+        timeseries=R + "/figure_cases/{fig}_timeseries.parquet",
+        spectrum=R + "/figure_cases/{fig}_spectrum.parquet",
+        poincare=R + "/figure_cases/{fig}_poincare.parquet",
+        convergence=R + "/figure_cases/{fig}_convergence.parquet",
+        row=R + "/figure_cases/{fig}_row.parquet",
     params:
         cfg=lambda wc: stage_config("nolds", "verification", figures=wc.fig),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/figure_case_{fig}.log",
+        L + "/figure_case_{fig}.log",
     benchmark:
-        "logs/benchmarks/figure_case_{fig}.tsv"
+        L + "/benchmarks/figure_case_{fig}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage figure-case --config {params.cfg:q} --name {wildcards.fig} "
@@ -59,16 +61,82 @@ rule figure_case:
 
 rule bifurcation:
     output:
-        "results/bifurcation/{sweep}.parquet",
+        R + "/bifurcation/{sweep}.parquet",
     params:
         cfg=lambda wc: stage_config(bifurcation=wc.sweep),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        "logs/bifurcation_{sweep}.log",
+        L + "/bifurcation_{sweep}.log",
     benchmark:
-        "logs/benchmarks/bifurcation_{sweep}.tsv"
+        L + "/benchmarks/bifurcation_{sweep}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage bifurcation --config {params.cfg:q} --name {wildcards.sweep} "
         "--out {output} 2> {log}"
+
+
+rule km_var_cases:
+    output:
+        R + "/km_var_cases.parquet",
+    params:
+        cfg=stage_config("km_var", "figures"),
+    conda:
+        "../envs/gearstudy.yaml"
+    log:
+        L + "/km_var_cases.log",
+    benchmark:
+        L + "/benchmarks/km_var_cases.tsv"
+    threads: 1
+    shell:
+        "NUMBA_NUM_THREADS={threads} gearstudy stage km-var --config {params.cfg:q} --out {output} 2> {log}"
+
+
+rule literature_omega:
+    output:
+        R + "/literature/omega.parquet",
+    params:
+        cfg=stage_config("literature"),
+    conda:
+        "../envs/gearstudy.yaml"
+    log:
+        L + "/literature_omega.log",
+    benchmark:
+        L + "/benchmarks/literature_omega.tsv"
+    threads: 1
+    shell:
+        "NUMBA_NUM_THREADS={threads} gearstudy stage literature-omega --config {params.cfg:q} --out {output} 2> {log}"
+
+
+rule literature_portrait:
+    output:
+        timeseries=R + "/literature/portrait_timeseries.parquet",
+        poincare=R + "/literature/portrait_poincare.parquet",
+    params:
+        cfg=stage_config("literature"),
+    conda:
+        "../envs/gearstudy.yaml"
+    log:
+        L + "/literature_portrait.log",
+    benchmark:
+        L + "/benchmarks/literature_portrait.tsv"
+    threads: 1
+    shell:
+        "NUMBA_NUM_THREADS={threads} gearstudy stage literature-portrait --config {params.cfg:q} "
+        "--out {output.timeseries} {output.poincare} 2> {log}"
+
+
+rule literature_km_var:
+    output:
+        R + "/literature/km_var_speed.parquet",
+    params:
+        cfg=stage_config("literature"),
+    conda:
+        "../envs/gearstudy.yaml"
+    log:
+        L + "/literature_km_var.log",
+    benchmark:
+        L + "/benchmarks/literature_km_var.tsv"
+    threads: 1
+    shell:
+        "NUMBA_NUM_THREADS={threads} gearstudy stage literature-km-var --config {params.cfg:q} --out {output} 2> {log}"

@@ -72,7 +72,7 @@ properties:
         label: {type: string}
         backlash_m: {type: number, minimum: 0, maximum: 0.01}
   grid:
-    type: object
+    type: [object, "null"]     # null: no backlash x damping grid (maps, influence tables, claims)
     additionalProperties: false
     required: [damping_axis, backlash_m, damping, chunk_rows]
     properties:
@@ -81,7 +81,7 @@ properties:
       damping: {$ref: "#/$defs/axis"}
       chunk_rows: {type: integer, minimum: 1}
   speed:
-    type: object
+    type: [object, "null"]     # null: no speed grid
     additionalProperties: false
     required: [from, to, points, chunk]
     properties:
@@ -92,13 +92,70 @@ properties:
       resonance_points: {type: integer, minimum: 0, maximum: 1000}
       resonance_band: {type: number, exclusiveMinimum: 0, maximum: 0.5}
   bifurcation:
+    type: [object, "null"]     # null: no sweeps; a sweep set to null is off
+    additionalProperties: false
+    properties:
+      backlash_m: {anyOf: [{$ref: "#/$defs/sweep"}, {type: "null"}]}
+      cm: {anyOf: [{$ref: "#/$defs/sweep"}, {type: "null"}]}
+      speed_rpm: {anyOf: [{$ref: "#/$defs/sweep"}, {type: "null"}]}
+      damping_scale: {anyOf: [{$ref: "#/$defs/sweep"}, {type: "null"}]}
+  output:                      # per-study output directories (relative to the working directory)
     type: object
     additionalProperties: false
     properties:
-      backlash_m: {$ref: "#/$defs/sweep"}
-      cm: {$ref: "#/$defs/sweep"}
-      speed_rpm: {$ref: "#/$defs/sweep"}
-      damping_scale: {$ref: "#/$defs/sweep"}
+      results: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"}
+      report: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"}
+      logs: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_./-]*$"}
+  report:
+    type: object
+    additionalProperties: false
+    properties:
+      claims: {enum: [auto, always, never]}
+  km_var:                      # mesh-stiffness wave at the figure cases (model extension)
+    type: [object, "null"]
+    additionalProperties: false
+    required: [values]
+    properties:
+      values: {type: array, minItems: 1, maxItems: 20, items: {type: number, minimum: 0}}
+  literature:                  # the free-shaft gear pair of the literature, in dimensionless form
+    type: [object, "null"]
+    additionalProperties: false
+    required: [nondim, Omega, portrait_Omega]
+    properties:
+      nondim:
+        type: object
+        additionalProperties: false
+        required: [zeta, load_F, er_over_b]
+        properties:
+          zeta: {type: number, exclusiveMinimum: 0}
+          load_F: {type: number, exclusiveMinimum: 0}
+          er_over_b: {type: number, exclusiveMinimum: 0}
+      Omega:
+        type: object
+        additionalProperties: false
+        required: [from, to, points]
+        properties:
+          from: {type: number, exclusiveMinimum: 0}
+          to: {type: number, exclusiveMinimum: 0}
+          points: {type: integer, minimum: 2, maximum: 5000}
+          direction: {enum: [up, down, both]}
+      portrait_Omega: {type: number, exclusiveMinimum: 0}
+      portrait_periods: {type: integer, minimum: 16, maximum: 100000}
+      km_var:
+        type: [object, "null"]
+        additionalProperties: false
+        required: [values, backlash_m, speed_rpm]
+        properties:
+          values: {type: array, minItems: 1, maxItems: 10, items: {type: number, minimum: 0}}
+          backlash_m: {type: number, minimum: 0, maximum: 0.01}
+          speed_rpm:
+            type: object
+            additionalProperties: false
+            required: [from, to, points]
+            properties:
+              from: {type: number, exclusiveMinimum: 0}
+              to: {type: number, exclusiveMinimum: 0}
+              points: {type: integer, minimum: 2, maximum: 5000}
   nolds:
     type: object
     additionalProperties: false

@@ -1,0 +1,36 @@
+# Beyond the paper (issue 12): the classic free-shaft gear pair of the literature over the frequency
+# ratio, and the time-varying mesh stiffness on the paper's pair.
+# Run: snakemake --cores 2 --configfile config/literature.yaml
+# A --configfile is merged over config/config.yaml key by key: everything this study does not want
+# is switched off explicitly below (null), and it writes to its own directories.
+title: "Beyond the paper: the free-shaft gear pair of the literature and a time-varying mesh stiffness"
+
+output:
+  results: results/literature
+  report: report/output/literature
+  logs: logs/literature
+
+report:
+  claims: never               # not a test of the paper's claims
+
+grid: null                    # no backlash x damping grid ...
+speed: null                   # ... no speed grid ...
+bifurcation: null             # ... and no continuation sweeps of the paper's pair
+
+solver:
+  window_periods: 128         # more stroboscopic points per Omega in the bifurcation diagram
+
+km_var:                       # mesh-stiffness wave at the paper's figure cases
+  values: [0.2, 0.4]
+
+literature:
+  # the dimensionless pair x'' + 2 zeta x' + f(x) = F + (e_r/b) Omega^2 sin(Omega tau), mapped onto the
+  # paper's inertias, base radii, k_m and torques by gearstudy.nondim.from_dimensionless (free shafts)
+  nondim: {zeta: 0.05, load_F: 0.1, er_over_b: 0.3}
+  Omega: {from: 0.5, to: 2.0, points: 151, direction: both}
+  portrait_Omega: 1.0         # a chaotic case of the sweep: phase portrait and Poincare section
+  portrait_periods: 2000
+  km_var:                     # the paper's pair over speed for each peak-to-peak stiffness variation
+    values: [0.0, 0.2, 0.4]
+    backlash_m: 2.0e-5
+    speed_rpm: {from: 100.0, to: 3000.0, points: 146}
