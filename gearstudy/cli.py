@@ -1,16 +1,100 @@
-"""`gearstudy …` command line: thin wrappers over the package (one line of error on bad input)."""
+"""`gearstudy …` command line: thin wrappers over the package (one line of error on bad input).
+
+Exit status: 0 ok, 2 bad input (one line ``gearstudy: error: …`` on stderr naming the key and
+its allowed range), 3 numerical failure.
+"""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
+import re
 import sys
+from pathlib import Path
 
 import numpy as np
 
+TABLE_SUFFIXES = (".parquet", ".csv")
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+# options that take a list of numbers (space- or comma-separated, negatives allowed)
+LIST_OPTIONS = ("--x0", "--dimensionless")
+DIMENSIONLESS_KEYS = ("zeta", "load_F", "er_over_b", "Omega")
+# parameters --dimensionless sets itself (nondim.from_dimensionless)
+DIMENSIONLESS_SETS = ("cm", "backlash_m", "er", "speed_rpm", "kt1", "kt2", "ct1", "ct2", "mesh_damping")
+SOLVER_HELP = {
+    "samples_per_period": "sample steps per mesh period (raised automatically for slow meshes)",
+    "rtol": "steady when the Poincaré points repeat to rtol·max(e_r, b)",
+    "max_transient_s": "give up (not converged) after this much simulated time (s)",
+    "window_periods": "recorded steady window in mesh periods (rounded up to whole orbit periods; "
+                      "default 64, 256 with --plot)",
+    "lyapunov_window_s": "first Benettin averaging window (s), doubled until converged",
+    "lyapunov_max_s": "longest Benettin averaging (s)",
+    "lyapunov_rtol": "Benettin: the two halves agree to this fraction of |LLE|",
+    "lyapunov": "Lyapunov exponents and Floquet multipliers (--no-lyapunov: skip them)",
+    "shooting": "Newton shooting for periodic orbits (--no-shooting: brute-force integration only)",
+    "benettin_check": "also run Benettin on periodic orbits (cross-check of the Floquet exponents)",
+    "repeat_orbit": "periodic: record one orbit period and repeat it over the window",
+}
 
-def _pair(args):
-    from .params import GearPair, parse_override
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:inf|infinity|nan)"
+_NEGATIVE = re.compile(rf"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-(?:inf|infinity|nan)$", re.IGNORECASE)
+_NUMBER_LIST = re.compile(rf"^(?:{_NUM})(?:,(?:{_NUM}))*,?$", re.IGNORECASE)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (``gearstudy: error: …``), exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"gearstudy: error: {message} (see `{self.prog} --help`)\n")
+
+
+def _join_values(argv: list[str]) -> list[str]:
+    """Let option values be negative numbers: ``--backlash -1e-5`` becomes ``--backlash=-1e-5``
+    (argparse would take '-1e-5' for an option), ``--x0 1e-4 -2e-5 0 0`` becomes ``--x0=1e-4,-2e-5,0,0``."""
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok.startswith("--") and "=" not in tok:
+            if tok in LIST_OPTIONS:
+                j = i + 1
+                while j < len(argv) and _NUMBER_LIST.match(argv[j]):
+                    j += 1
+                if j > i + 1:
+                    out.append(f"{tok}=" + ",".join(v.strip(",") for v in argv[i + 1:j]))
+                    i = j
+                    continue
+            elif i + 1 < len(argv) and _NEGATIVE.match(argv[i + 1]):
+                out.append(f"{tok}={argv[i + 1]}")
+                i += 2
+                continue
+        out.append(tok)
+        i += 1
+    return out
+
+
+def _numbers(text: str, what: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"{what} must be numbers separated by commas or spaces, got {text!r}") from None
+
+
+def _output_path(text: str | None, option: str, suffixes) -> Path | None:
+    """An output file: allowed suffix, existing directory (nothing is created silently)."""
+    if text is None:
+        return None
+    path = Path(text)
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"{option} {text!r}: allowed suffixes {', '.join(suffixes)}")
+    parent = path.parent
+    if not parent.is_dir():
+        raise ValueError(f"{option} {text!r}: directory '{parent}' does not exist (create it first)")
+    return path
+
+
+def _overrides(args) -> dict:
+    from .params import parse_override
 
     values = dict(parse_override(text) for text in args.set)
     if args.backlash is not None:
@@ -19,7 +103,41 @@ def _pair(args):
         values["speed_rpm"] = args.speed_rpm
     if getattr(args, "mesh_damping", None):
         values["mesh_damping"] = args.mesh_damping
-    return GearPair().replace(**values)
+    return values
+
+
+def _pair(args):
+    from .params import GearPair
+
+    return GearPair().replace(**_overrides(args))
+
+
+def _dimensionless_pair(args):
+    """(pair, the given (ζ, F, ε, Ω)) for --dimensionless, or (None, None)."""
+    from .nondim import from_dimensionless
+    from .params import GearPair
+
+    if getattr(args, "dimensionless", None) is None:
+        return None, None
+    values = _numbers(args.dimensionless, "--dimensionless")
+    if len(values) != 4:
+        raise ValueError(f"--dimensionless needs 4 numbers ZETA,F,EPS,OMEGA (ζ, F_m/(k_m b), e_r/b, ω/ω_n), "
+                         f"got {len(values)}")
+    overrides = _overrides(args)
+    clash = sorted(set(overrides) & set(DIMENSIONLESS_SETS))
+    if clash:
+        raise ValueError(f"--dimensionless sets {', '.join(DIMENSIONLESS_SETS)} itself: do not also give "
+                         f"{', '.join(clash)}")
+    given = dict(zip(DIMENSIONLESS_KEYS, values))
+    return from_dimensionless(*values, base=GearPair().replace(**overrides)), given
+
+
+def _solver_options(args):
+    from .solver import SolverOptions
+
+    values = {f.name: getattr(args, f.name) for f in dataclasses.fields(SolverOptions)
+              if getattr(args, f.name, None) is not None}
+    return values
 
 
 def _finite_or_none(value):
@@ -31,21 +149,101 @@ def _finite_or_none(value):
 def _jsonable(obj):
     if isinstance(obj, dict):
         return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
     if isinstance(obj, (list, tuple)):
         return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.bool_):
+        return bool(obj)
     if isinstance(obj, (np.floating, np.integer)):
         return _finite_or_none(obj.item())
     return _finite_or_none(obj)
 
 
-def cmd_case(args) -> int:
-    from .solver import simulate
+def _check_phase(phase: float, pair, samples_per_period: int | None) -> None:
+    """The Poincaré phase lies on the sample grid (checked before the simulation)."""
+    from . import kernel
+    from .solver import SolverOptions
 
-    pair = _pair(args)
-    res = simulate(pair)
-    out = res.summary()
-    out.update(backlash_m=pair.backlash_m, speed_rpm=pair.speed_rpm,
-               speed_rpm_source="option" if args.speed_rpm is not None else "assumption (default)")
+    requested = samples_per_period or SolverOptions().samples_per_period
+    N = kernel.samples_per_period_for(pair, requested)
+    m = phase * N
+    if not (math.isfinite(phase) and 0.0 <= phase < 1.0) or abs(m - round(m)) > 1e-9 * N:
+        raise ValueError(f"--poincare-phase = {phase!r} is out of range: allowed k/{N} for k = 0..{N - 1} "
+                         f"(the sample grid of {N} samples per mesh period; --samples-per-period sets it)")
+
+
+def _case_figure(pair, res, phase, path: Path) -> None:
+    """The paper's three-panel case figure (Figs. 2–4) of this case, as the figure-case stage draws it."""
+    import pandas as pd
+
+    from . import plots, spectra
+
+    ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s})
+    dt = res.t_s[1] - res.t_s[0]
+    spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz, window="rectangular" if res.period else "hann")
+    delta, rate = res.section_dte(pair, phase)
+    poincare = pd.DataFrame({"dte_m": delta, "dte_rate_m_s": rate})
+    title = (f"b = {pair.backlash_m * 1e6:g} µm, n1 = {pair.speed_rpm:g} rpm: {res.regime}, {res.motion}"
+             + (f" (Poincaré phase {phase:g} T)" if phase else ""))
+    fig = plots.figure_case(ts, spec, poincare, pair.backlash_m, pair.mesh_hz, title=title,
+                            max_phase_points=64 * res.samples_per_period)
+    plots.save(fig, path.with_suffix(""), formats=(path.suffix.lstrip(".").lower(),))
+
+
+def cmd_case(args) -> int:
+    from . import model
+    from .nondim import dimensionless
+    from .sanity import format_panel, sanity_panel
+    from .solver import SolverOptions, simulate
+    from .tables import case_row, write_table
+
+    timeseries = _output_path(args.timeseries, "--timeseries", TABLE_SUFFIXES)
+    plot = _output_path(args.plot, "--plot", PLOT_SUFFIXES)
+    pair, given = _dimensionless_pair(args)
+    if pair is None:
+        pair = _pair(args)
+    options = _solver_options(args)
+    if plot is not None and "window_periods" not in options:
+        options["window_periods"] = 256  # as the figure-case stage: a finer spectrum
+    opts = SolverOptions.from_mapping(options)
+    phase = 0.0 if args.poincare_phase is None else args.poincare_phase
+    _check_phase(phase, pair, opts.samples_per_period)
+    x0 = None if args.x0 is None else np.array(_numbers(args.x0, "--x0"))
+    res = simulate(pair, opts, x0=x0)
+
+    out = res.summary(pair)
+    overrides = _overrides(args)
+    source = ("dimensionless" if given else "option" if "speed_rpm" in overrides else "assumption (default)")
+    out.update(backlash_m=pair.backlash_m, speed_rpm=pair.speed_rpm, speed_rpm_source=source)
+    for key, value in case_row(pair, res).items():
+        out.setdefault(key, value)
+    kind = model.state_kind(pair)
+    start = x0 if x0 is not None else model.static_equilibrium(pair)
+    out.update(state_kind=kind, state_names=list(model.STATE_NAMES[kind]), start_state=start,
+               final_state=res.final_state, poincare_phase=phase)
+    if res.status != "failed":
+        delta, rate = res.section_dte(pair, phase)
+        if res.period:
+            delta, rate = delta[:res.period], rate[:res.period]
+        out.update(poincare_dte_m=delta, poincare_dte_rate_m_s=rate)
+    else:
+        out.update(poincare_dte_m=[], poincare_dte_rate_m_s=[])
+    out["options"] = dataclasses.asdict(opts)
+    out["dimensionless"] = dimensionless(pair)
+    if given:
+        out["dimensionless_input"] = given
+    panel = sanity_panel(pair, res)
+    out["sanity"] = panel
+
+    if res.status == "failed":
+        print(json.dumps(_jsonable(out), allow_nan=False) if args.json else f"failed: {res.message}")
+        print(f"gearstudy: error: numerical failure: {res.message}", file=sys.stderr)
+        return 3
+    if timeseries is not None:
+        write_table(res.timeseries(pair), timeseries)
+    if plot is not None:
+        _case_figure(pair, res, phase, plot)
     if args.json:
         print(json.dumps(_jsonable(out), allow_nan=False))
     else:
@@ -53,22 +251,76 @@ def cmd_case(args) -> int:
               f"impacts/period drive {out['impacts_per_period']['drive']:g} back "
               f"{out['impacts_per_period']['back']:g}, LLE {res.lle_per_s:.4g} ± {res.lle_error_per_s:.2g} 1/s, "
               f"transient {res.transient_s:.3g} s, mesh {res.mesh_hz:g} Hz")
-    return 0 if res.status != "failed" else 3
+        print(f"DTE mean {res.dte_mean_m:.4g} m, RMS {res.dte_rms_m:.4g} m (total), {res.dte_rms_osc_m:.4g} m "
+              f"(oscillation); mesh force mean {out['force_mean_N']:.4g} N, RMS of the oscillation "
+              f"{out['force_rms_osc_N']:.4g} N, peak total {res.force_max_N:.4g} N")
+        print(format_panel(panel))
+        for label, path in (("timeseries", timeseries), ("plot", plot)):
+            if path is not None:
+                print(f"{label}: {path}")
+    return 0
 
 
 def cmd_sweep(args) -> int:
     from .bifurcation import sweep
     from .tables import write_table
 
+    out = _output_path(args.out, "--out", TABLE_SUFFIXES)
     if not (args.points >= 2):
         raise ValueError(f"--points = {args.points}: allowed >= 2")
     if not args.start < args.stop:
         raise ValueError(f"--from {args.start:g} must be smaller than --to {args.stop:g}")
     values = np.linspace(args.start, args.stop, args.points)
     progress = lambda done, total: print(f"sweep {args.param}: {done}/{total}", file=sys.stderr)
-    df = sweep(_pair(args), args.param, values, args.direction, progress=progress)
-    write_table(df, args.out)
+    df = sweep(_pair(args), args.param, values, args.direction, progress=progress, **_solver_options(args))
+    write_table(df, out)
     print(args.out)
+    return 0
+
+
+def cmd_nondim(args) -> int:
+    from .nondim import DESCRIPTIONS, dimensionless
+
+    pair, given = _dimensionless_pair(args)
+    if pair is None:
+        pair = _pair(args)
+    out = dimensionless(pair)
+    out["free_shafts"] = pair.free_shafts
+    notes = []
+    if not pair.free_shafts:
+        notes.append("grounded shafts: these numbers describe the mesh alone (kt1, kt2 > 0 add modes); "
+                     "the equation x'' + 2ζx' + f(x) = F + εΩ² sin(Ωτ + φ) holds for kt1 = kt2 = ct1 = ct2 = 0")
+    if pair.backlash_m == 0:
+        notes.append("b = 0: F and ε (scaled by b) are infinite")
+    out["note"] = "; ".join(notes)
+    if given:
+        out["parameters"] = {k: getattr(pair, k) for k in ("cm", "backlash_m", "er", "speed_rpm", "kt1", "kt2",
+                                                           "ct1", "ct2")}
+        out["parameters"]["mesh_hz"] = pair.mesh_hz
+    if args.json:
+        print(json.dumps(_jsonable(out), allow_nan=False))
+        return 0
+    labels = {**DESCRIPTIONS, "omega_n_rad_s": "mesh natural frequency ω_n = √(k_m/m_e) (rad/s)",
+              "effective_mass_kg": "effective mass m_e, 1/m_e = rb1²/I1 + rb2²/I2 (kg)",
+              "mean_mesh_force_N": "mean mesh force F_m = m_e (rb1 T1/I1 + rb2 T2/I2) (N)"}
+    for key, label in labels.items():
+        print(f"{key:<18} {out[key]:<12.6g} {label}")
+    for key, value in out.get("parameters", {}).items():
+        print(f"{key:<18} {value:<12.6g} (physical)")
+    if out["note"]:
+        print(f"note: {out['note']}")
+    return 0
+
+
+def cmd_dictionary(args) -> int:
+    from .tables import data_dictionary_markdown, write_text
+
+    text = data_dictionary_markdown()
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        write_text(text, _output_path(args.out, "--out", (".md",)))
+        print(args.out)
     return 0
 
 
@@ -83,24 +335,75 @@ def cmd_stage(args) -> int:
     return 0
 
 
+def _parameter_help() -> str:
+    """Every parameter key with unit, default, allowed range and source (from params.SPEC)."""
+    from .params import MESH_DAMPING, SPEC, _range_text
+
+    lines = ["parameters (--set KEY=VALUE; SI units):",
+             f"  {'KEY':<14}{'unit':<11}{'default':<10}{'allowed':<22}description (source)"]
+    for key, (default, unit, text, source, lower, inclusive, *upper) in SPEC.items():
+        allowed = _range_text(lower, inclusive, *upper) if key != "km_var" else ">= 0 and < 1/(ε − 1)"
+        lines.append(f"  {key:<14}{unit:<11}{default:<10g}{allowed:<22}{text} ({source})")
+    lines.append(f"  {'mesh_damping':<14}{'-':<11}{'always':<10}{' | '.join(MESH_DAMPING):<22}"
+                 "mesh damping law: always (eq. (6)) or only in contact (assumption)")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="gearstudy", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="gearstudy", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    epilog = _parameter_help()
 
     def pair_options(p):
         p.add_argument("--backlash", type=float, help="backlash b (m), half-width of the dead zone")
         p.add_argument("--speed-rpm", type=float, help="input speed n1 (rpm); default 1500 (assumption)")
         p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                       help="override a parameter by the paper's symbol (I1 I2 rb1 rb2 kt1 kt2 ct1 ct2 "
-                            "cm km em er T1 T2 z1 phi)")
+                       help="override a parameter by the paper's symbol (the keys are listed below)")
         p.add_argument("--mesh-damping", choices=("always", "contact"))
 
-    p = sub.add_parser("case", help="simulate one case and print its steady state")
+    def solver_options(p):
+        from .solver import SolverOptions
+
+        g = p.add_argument_group("solver options (default: SolverOptions)")
+        for f in dataclasses.fields(SolverOptions):
+            flag = "--" + f.name.replace("_", "-")
+            if f.type in (bool, "bool"):
+                g.add_argument(flag, dest=f.name, action=argparse.BooleanOptionalAction, default=None,
+                               help=f"{SOLVER_HELP[f.name]} (default {'on' if f.default else 'off'})")
+            else:
+                kind = int if f.type in (int, "int") else float
+                g.add_argument(flag, dest=f.name, type=kind, default=None, metavar=kind.__name__.upper(),
+                               help=f"{SOLVER_HELP[f.name]} (default {f.default:g})")
+
+    def dimensionless_option(p, what):
+        p.add_argument("--dimensionless", metavar="ZETA,F,EPS,OMEGA",
+                       help=f"{what}: the free-shaft pair (kt = ct = 0) with mesh damping ratio ζ, mean load "
+                            "F = F_m/(k_m b), excitation ε = e_r/b and frequency ratio Ω = ω/ω_n "
+                            "(gearstudy.nondim.from_dimensionless; sets cm, backlash, er, speed; inertias, radii, "
+                            "k_m, torques from the other options)")
+
+    p = sub.add_parser("case", help="simulate one case and print its steady state", epilog=epilog,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     pair_options(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    dimensionless_option(p, "set up a published case")
+    p.add_argument("--x0", metavar="X", help="start state at t = 0, as many numbers as the model's state "
+                   "(grounded: θ1 θ2 θ̇1 θ̇2 in rad, rad/s; free shafts: y θ̇1 θ̇2; also ct1 = ct2 = 0: y ẏ, "
+                   "y = rb1 θ1 − rb2 θ2 in m); default the static equilibrium of the mean load")
+    p.add_argument("--poincare-phase", type=float, metavar="PHASE",
+                   help="Poincaré section t = (j + PHASE)·T, PHASE in [0, 1) on the sample grid (k/samples per "
+                        "period); default 0 (the stroboscopic points)")
+    p.add_argument("--json", action="store_true", help="print one JSON object (docs/data_dictionary.md)")
+    p.add_argument("--timeseries", metavar="FILE.csv",
+                   help="write the steady window, one row per sample: t_s, theta1_rad, theta2_rad, dtheta1_rad_s, "
+                        "dtheta2_rad_s, dte_m, dte_rate_m_s, mesh_force_N, contact_state (.csv or .parquet)")
+    p.add_argument("--plot", metavar="FILE.png|FILE.svg",
+                   help="write the three-panel case figure (time history, spectrum, phase diagram with the "
+                        "Poincaré points) as in the paper's Figs. 2–4 (.png, .svg or .pdf)")
+    solver_options(p)
     p.set_defaults(func=cmd_case)
 
-    p = sub.add_parser("sweep", help="bifurcation sweep with continuation")
+    p = sub.add_parser("sweep", help="bifurcation sweep with continuation", epilog=epilog,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     pair_options(p)
     p.add_argument("--param", required=True, choices=("backlash", "backlash_m", "cm", "speed_rpm",
                                                       "damping_scale"))
@@ -108,8 +411,21 @@ def main(argv=None) -> int:
     p.add_argument("--to", dest="stop", type=float, required=True)
     p.add_argument("--points", type=int, required=True)
     p.add_argument("--direction", default="both", choices=("up", "down", "both"))
-    p.add_argument("--out", required=True, help="output table (.parquet or .csv)")
+    p.add_argument("--out", required=True, help="output table (.parquet or .csv; lists as JSON arrays in CSV)")
+    solver_options(p)
     p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("nondim", help="the pair's dimensionless form (ζ, F, ε, Ω, ω_n, m_e, F_m), or with "
+                       "--dimensionless the physical parameters of a dimensionless case", epilog=epilog,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    pair_options(p)
+    dimensionless_option(p, "the other way round")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_nondim)
+
+    p = sub.add_parser("dictionary", help="the data dictionary (every output column and JSON key) as Markdown")
+    p.add_argument("--out", default=None, help="write it here (e.g. docs/data_dictionary.md) instead of stdout")
+    p.set_defaults(func=cmd_dictionary)
 
     p = sub.add_parser("stage", help="one workflow stage driven by a config file (used by Snakemake)")
     p.add_argument("stage")
@@ -123,7 +439,7 @@ def main(argv=None) -> int:
     p.add_argument("--style", default=None, help="report stylesheet (report stage)")
     p.set_defaults(func=cmd_stage)
 
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
     if getattr(args, "param", None) == "backlash":
         args.param = "backlash_m"
     try:
@@ -131,6 +447,12 @@ def main(argv=None) -> int:
     except (ValueError, FileNotFoundError, KeyError) as exc:
         print(f"gearstudy: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        print(f"gearstudy: error: {exc}", file=sys.stderr)
+        return 2
+    except (np.linalg.LinAlgError, FloatingPointError, OverflowError, ZeroDivisionError) as exc:
+        print(f"gearstudy: error: numerical failure: {exc}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

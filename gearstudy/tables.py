@@ -1,11 +1,14 @@
 """Tidy rows and atomic file output (one row per case, stable column order)."""
 from __future__ import annotations
 
+import json
+import math
 import os
 import secrets
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
 import pandas as pd
 
 if TYPE_CHECKING:  # the report and the figures write files too; they need not import the solver
@@ -18,8 +21,20 @@ CASE_COLUMNS = [
     "dte_amp_m", "force_rms_N", "force_max_N", "lle_per_s", "lle_error_per_s", "transient_s",
 ]
 
+# Gear parameters recorded in every case row (added after the columns above; backlash_m,
+# speed_rpm and cm are there already): parameter symbol -> column name (units in the name).
+PARAM_COLUMNS = {
+    "z1": "z1", "z2": "z2", "m": "module_m", "I1": "I1_kg_m2", "I2": "I2_kg_m2",
+    "rb1": "rb1_m", "rb2": "rb2_m", "kt1": "kt1_N_m_per_rad", "kt2": "kt2_N_m_per_rad",
+    "ct1": "ct1_N_m_s_per_rad", "ct2": "ct2_N_m_s_per_rad", "cm": "cm_N_s_per_m", "km": "km_N_per_m",
+    "em": "em_m", "er": "er_m", "T1": "T1_N_m", "T2": "T2_N_m", "phi": "phi_rad",
+    "contact_ratio": "contact_ratio", "km_var": "km_var", "mesh_damping": "mesh_damping",
+}
+
 
 def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
+    """One tidy row: the original columns (CASE_COLUMNS, unchanged), then the honest
+    statistics (oscillating RMS, mean, dynamic peak), then the gear parameters."""
     row = {
         "backlash_m": pair.backlash_m, "cm": pair.cm, "damping_scale": 1.0,
         "speed_rpm": pair.speed_rpm, "mesh_hz": pair.mesh_hz, "status": res.status,
@@ -29,9 +44,351 @@ def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
         "dte_amp_m": res.dte_amp_m, "force_rms_N": res.force_rms_N, "force_max_N": res.force_max_N,
         "lle_per_s": res.lle_per_s, "lle_error_per_s": res.lle_error_per_s,
         "transient_s": res.transient_s,
+        "dte_mean_m": res.dte_mean_m, "dte_rms_osc_m": res.dte_rms_osc_m,
+        **res.force_stats(pair),
+        "method": res.method, "samples_per_period": res.samples_per_period,
     }
+    for key, column in PARAM_COLUMNS.items():
+        row[column] = getattr(pair, key)
     row.update(labels)
     return row
+
+
+# ------------------------------------------------------------------ the data dictionary
+#
+# One table for every output column (and every `gearstudy case --json` / `gearstudy nondim
+# --json` key): (name, unit, meaning, outputs).  docs/data_dictionary.md is generated from it
+# (`gearstudy dictionary --out docs/data_dictionary.md`); tests/test_tables.py checks that the
+# file is current and that every column the stages write and every JSON key is listed here.
+
+OUTPUTS = {
+    "cases": "`results/cases.parquet` / `.csv`: the backlash × damping grid, one row per case "
+             "(stage `grid`, merged by `tables`)",
+    "speed": "`results/speed.parquet` / `.csv`: independent cases over the input speed, per figure backlash "
+             "(stage `speed`)",
+    "bifurcation": "`results/bifurcation/<param>.parquet` (stage `bifurcation`) and `gearstudy sweep --out`: "
+                   "continuation sweeps, one row per point per direction",
+    "figure_cases": "`results/figure_cases.parquet` / `.csv`: one row per figure case, with the verification "
+                    "columns (stage `figure-case`)",
+    "km_var": "`results/km_var_cases.parquet` and `results/literature/km_var_speed.parquet`: the mesh-stiffness "
+              "wave (stages `km-var`, `literature-km-var`)",
+    "literature_omega": "`results/literature/omega.parquet`: the free-shaft pair of the literature over the "
+                        "frequency ratio Ω (stage `literature-omega`; also every `bifurcation` column)",
+    "fc_timeseries": "`results/figure_cases/<fig>_timeseries.parquet`: the steady window of a figure case",
+    "fc_spectrum": "`results/figure_cases/<fig>_spectrum.parquet`: one-sided amplitude spectrum of δ",
+    "fc_poincare": "`results/figure_cases/<fig>_poincare.parquet`: stroboscopic (Poincaré) points, t = j·T",
+    "fc_convergence": "`results/figure_cases/<fig>_convergence.parquet`: the transient's convergence",
+    "case_timeseries": "`gearstudy case --timeseries FILE.csv`: the steady window, one row per sample",
+    "case_json": "`gearstudy case --json`: one JSON object (`a.b`: key b of object a; `a[]`: items of list a)",
+    "nondim_json": "`gearstudy nondim --json`: the dimensionless gear pair",
+}
+
+_ROW = ("cases", "speed", "bifurcation", "figure_cases", "km_var", "literature_omega")
+_ROW_JSON = _ROW + ("case_json",)
+
+COLUMNS: list[tuple[str, str, str, tuple[str, ...]]] = [
+    # ---- labels
+    ("case_id", "-", "case identifier: `grid-b000-d000`, `speed-fig2-0000`, `bif-cm-up-0000`, the figure name, ...",
+     _ROW),
+    ("figure", "-", "figure label of the config (figures[].label)", ("figure_cases", "km_var")),
+    ("figure_name", "-", "figure name of the config (figures[].name)", ("km_var",)),
+    ("sweep", "-", "swept parameter (backlash_m, cm, speed_rpm, damping_scale)", ("bifurcation", "literature_omega")),
+    ("value", "unit of the swept parameter", "value of the swept parameter at this point",
+     ("bifurcation", "literature_omega")),
+    ("direction", "-", "sweep direction: up (increasing value) or down; each point starts from the previous "
+     "point's final state", ("bifurcation", "literature_omega")),
+    ("point", "-", "index of the point along its direction (0 first)", ("bifurcation", "literature_omega")),
+    # ---- the case's parameters
+    ("backlash_m", "m", "backlash b: half-width of the dead zone of eq. (5)", _ROW_JSON),
+    ("cm", "N·s/m", "mesh damping c_m (kept under its old name; same value as cm_N_s_per_m)", _ROW_JSON),
+    ("damping_scale", "-", "factor applied to ct1, ct2 and cm of the base pair (1 unless swept)", _ROW_JSON),
+    ("speed_rpm", "rpm", "input (pinion) speed n1; the paper does not give it (default 1500 rpm: assumption)",
+     _ROW_JSON),
+    ("speed_rpm_source", "-", "where speed_rpm came from: option (--speed-rpm), dimensionless (--dimensionless) "
+     "or assumption (default)", ("case_json",)),
+    ("mesh_hz", "Hz", "mesh frequency n1·z1/60", _ROW_JSON),
+    ("z1", "-", "pinion teeth", _ROW_JSON),
+    ("z2", "-", "gear teeth", _ROW_JSON),
+    ("module_m", "m", "module m", _ROW_JSON),
+    ("I1_kg_m2", "kg·m²", "pinion rotational inertia I1", _ROW_JSON),
+    ("I2_kg_m2", "kg·m²", "gear rotational inertia I2", _ROW_JSON),
+    ("rb1_m", "m", "pinion base radius rb1", _ROW_JSON),
+    ("rb2_m", "m", "gear base radius rb2", _ROW_JSON),
+    ("kt1_N_m_per_rad", "N·m/rad", "pinion shaft torsional stiffness kt1 (0: free shaft)", _ROW_JSON),
+    ("kt2_N_m_per_rad", "N·m/rad", "gear shaft torsional stiffness kt2 (0: free shaft)", _ROW_JSON),
+    ("ct1_N_m_s_per_rad", "N·m·s/rad", "pinion shaft torsional damping ct1", _ROW_JSON),
+    ("ct2_N_m_s_per_rad", "N·m·s/rad", "gear shaft torsional damping ct2", _ROW_JSON),
+    ("cm_N_s_per_m", "N·s/m", "mesh damping c_m", _ROW_JSON),
+    ("km_N_per_m", "N/m", "mean mesh stiffness k_m", _ROW_JSON),
+    ("em_m", "m", "mean transmission error e_m", _ROW_JSON),
+    ("er_m", "m", "transmission-error amplitude e_r", _ROW_JSON),
+    ("T1_N_m", "N·m", "input torque T1", _ROW_JSON),
+    ("T2_N_m", "N·m", "output (load) torque T2", _ROW_JSON),
+    ("phi_rad", "rad", "transmission-error phase φ", _ROW_JSON),
+    ("contact_ratio", "-", "contact ratio ε of the mesh-stiffness wave (extension)", _ROW_JSON),
+    ("km_var", "-", "peak-to-peak mesh-stiffness variation over k_m (0: constant k_m, eq. (6))", _ROW_JSON),
+    ("mesh_damping", "-", "mesh-damping law: always (eq. (6): c_m δ̇ also across the gap) or contact", _ROW_JSON),
+    # ---- response
+    ("status", "-", "ok, not converged or failed", _ROW_JSON),
+    ("regime", "-", "contact regime of the steady state: no-contact (|δ| ≤ b always), no-impact (δ > b always), "
+     "single-sided (δ enters [−b, b], never below −b), double-sided (δ < −b at some time); unclassified if not ok",
+     _ROW_JSON),
+    ("motion", "-", "period-k, quasi-periodic, chaotic or unclassified", _ROW_JSON),
+    ("period", "mesh periods", "period k of a periodic orbit (tables: 0 if not periodic; JSON: null)", _ROW_JSON),
+    ("method", "-", "how the steady state was found: shooting (Newton on P^k(x) = x), integration, or empty",
+     _ROW_JSON),
+    ("samples_per_period", "-", "sample steps per mesh period of the window (raised for slow meshes)", _ROW_JSON),
+    ("impacts_drive", "1/mesh period", "contact onsets on the drive flank (δ rising through +b) per mesh period",
+     _ROW_JSON),
+    ("impacts_back", "1/mesh period", "contact onsets on the back flank (δ falling through −b) per mesh period",
+     _ROW_JSON),
+    ("dte_min_m", "m", "minimum of the dynamic transmission error δ over the steady window", _ROW_JSON),
+    ("dte_max_m", "m", "maximum of δ over the steady window", _ROW_JSON),
+    ("dte_rms_m", "m", "RMS of δ, √mean(δ²), INCLUDING its mean (not the oscillation: see dte_rms_osc_m)", _ROW_JSON),
+    ("dte_amp_m", "m", "DTE amplitude (dte_max_m − dte_min_m)/2", _ROW_JSON),
+    ("dte_mean_m", "m", "mean of δ over the steady window", _ROW_JSON),
+    ("dte_rms_osc_m", "m", "RMS of the oscillating part of δ, √mean((δ − mean δ)²)", _ROW_JSON),
+    ("force_rms_N", "N", "RMS of the total mesh force k_m(t) f(δ) + c_m δ̇, INCLUDING its mean "
+     "(see force_rms_osc_N)", _ROW_JSON),
+    ("force_max_N", "N", "peak of |total mesh force| (mean load included: the peak TOTAL force, not the peak "
+     "dynamic force; see force_dyn_peak_N)", _ROW_JSON),
+    ("force_mean_N", "N", "mean of the total mesh force over the steady window", _ROW_JSON),
+    ("force_min_N", "N", "minimum of the total mesh force (negative: back-flank contact or damping across the gap)",
+     _ROW_JSON),
+    ("force_rms_osc_N", "N", "RMS of the oscillating part of the mesh force, √mean((F − mean F)²)", _ROW_JSON),
+    ("force_dyn_peak_N", "N", "peak dynamic mesh force max|F − mean F|", _ROW_JSON),
+    ("lle_per_s", "1/s", "largest Lyapunov exponent (periodic: from the Floquet multipliers; else Benettin)",
+     _ROW_JSON),
+    ("lle_error_per_s", "1/s", "error estimate of lle_per_s (0 for the exact Floquet value)", _ROW_JSON),
+    ("transient_s", "s", "simulated time until the response is within rtol of its steady state", _ROW_JSON),
+    ("harmonic_ratio", "-", "√(Σ A_k², k = 2..6) / A_1 of the δ spectrum: distance from a sinusoid",
+     ("cases", "speed", "figure_cases", "km_var")),
+    ("poincare_dte_m", "m", "stroboscopic δ at t = j·T over the steady window (a list; CSV: a JSON array)",
+     ("bifurcation", "literature_omega")),
+    # ---- figure-case verification
+    ("nolds_lle_per_s", "1/s", "largest Lyapunov exponent of the δ series by nolds (Rosenstein), a cross-check",
+     ("figure_cases",)),
+    ("nolds_samples", "-", "samples of δ given to nolds", ("figure_cases",)),
+    ("floquet_lle_per_s", "1/s", "largest Floquet exponent log|μ_1|/(kT) (periodic orbits; else NaN)",
+     ("figure_cases",)),
+    ("lyapunov_sum_per_s", "1/s", "sum of the Lyapunov spectrum (compare trace_per_s)", ("figure_cases",)),
+    ("trace_per_s", "1/s", "trace of the Jacobian, the phase-volume contraction rate (mesh_damping = contact: "
+     "time-averaged with contact_fraction)", ("figure_cases",)),
+    ("contact_fraction", "-", "fraction of the steady window with the teeth in contact, |δ| > b", ("figure_cases",)),
+    ("xcheck_dte_error", "-", "largest δ difference against the independent reference integrator, relative to "
+     "the δ range", ("figure_cases",)),
+    ("lyapunov_spectrum_per_s", "1/s", "full Lyapunov spectrum, descending (a list; CSV: a JSON array)",
+     ("figure_cases",)),
+    # ---- km_var, literature
+    ("dte_range_m", "m", "dte_max_m − dte_min_m", ("km_var",)),
+    ("Omega", "-", "frequency ratio Ω = ω/ω_n of the point", ("literature_omega",)),
+    ("poincare_x", "-", "stroboscopic x = δ/b (a list; CSV: a JSON array)", ("literature_omega",)),
+    ("zeta", "-", "mesh damping ratio ζ = c_m / (2√(k_m m_e))", ("literature_omega", "nondim_json")),
+    ("load_F", "-", "mean load F = F_m / (k_m b)", ("literature_omega", "nondim_json")),
+    ("er_over_b", "-", "excitation ε = e_r / b", ("literature_omega", "nondim_json")),
+    # ---- arrays of a figure case
+    ("t_s", "s", "time (absolute simulated time; the window starts at a mesh-period multiple)",
+     ("fc_timeseries", "case_timeseries")),
+    ("dte_m", "m", "dynamic transmission error δ = rb1 θ1 − rb2 θ2 − e(t)", ("fc_timeseries", "case_timeseries")),
+    ("dte_rate_m_s", "m/s", "dδ/dt", ("fc_timeseries", "case_timeseries")),
+    ("theta1_rad", "rad", "pinion angle θ1 (free shafts: in the frame turning with the gear, θ2 = 0)",
+     ("case_timeseries",)),
+    ("theta2_rad", "rad", "gear angle θ2", ("case_timeseries",)),
+    ("dtheta1_rad_s", "rad/s", "pinion angular velocity dθ1/dt (free shafts without shaft damping: relative)",
+     ("case_timeseries",)),
+    ("dtheta2_rad_s", "rad/s", "gear angular velocity dθ2/dt", ("case_timeseries",)),
+    ("mesh_force_N", "N", "total mesh force k_m(t) f(δ) + c δ̇ (c = c_m always, or only in contact)",
+     ("case_timeseries",)),
+    ("contact_state", "-", "drive (δ > b), none (|δ| ≤ b: teeth apart) or back (δ < −b)", ("case_timeseries",)),
+    ("freq_hz", "Hz", "frequency line k/(N Δt)", ("fc_spectrum",)),
+    ("order", "-", "frequency over the mesh frequency", ("fc_spectrum",)),
+    ("amp_m", "m", "one-sided amplitude of δ (the 0 Hz line: |mean δ|)", ("fc_spectrum",)),
+    ("dte_m", "m", "δ at the stroboscopic instants t = j·T", ("fc_poincare",)),
+    ("dte_rate_m_s", "m/s", "dδ/dt at the stroboscopic instants", ("fc_poincare",)),
+    ("t_s", "s", "time at the end of each mesh period of the transient", ("fc_convergence",)),
+    ("residual_m", "m", "max |P_j − P_{j−k}| of the Poincaré points (state in metres on the line of action)",
+     ("fc_convergence",)),
+    # ---- case --json, old keys (names without units kept: scripts depend on them)
+    ("dte_min", "m", "= dte_min_m", ("case_json",)),
+    ("dte_max", "m", "= dte_max_m", ("case_json",)),
+    ("dte_rms", "m", "= dte_rms_m: RMS of δ INCLUDING the mean (see dte_rms_osc)", ("case_json",)),
+    ("dte_amp", "m", "= dte_amp_m", ("case_json",)),
+    ("dte_mean", "m", "= dte_mean_m", ("case_json",)),
+    ("dte_rms_osc", "m", "= dte_rms_osc_m: RMS of the oscillating part of δ", ("case_json",)),
+    ("force_rms", "N", "= force_rms_N: RMS of the total mesh force INCLUDING the mean", ("case_json",)),
+    ("force_rms_osc", "N", "= force_rms_osc_N: RMS of the oscillating part of the mesh force", ("case_json",)),
+    ("force_max", "N", "= force_max_N: peak |total mesh force|", ("case_json",)),
+    ("force_mean", "N", "= force_mean_N", ("case_json",)),
+    ("impacts_per_period", "-", "object {drive, back}", ("case_json",)),
+    ("impacts_per_period.drive", "1/mesh period", "= impacts_drive", ("case_json",)),
+    ("impacts_per_period.back", "1/mesh period", "= impacts_back", ("case_json",)),
+    ("lle", "1/s", "= lle_per_s", ("case_json",)),
+    ("lle_error", "1/s", "= lle_error_per_s", ("case_json",)),
+    ("lyapunov_spectrum", "1/s", "Lyapunov spectrum, descending (one exponent per state component)",
+     ("case_json",)),
+    ("floquet_multipliers", "-", "Floquet multipliers of a periodic orbit (by modulus, descending), else null",
+     ("case_json",)),
+    ("floquet_multipliers[].re", "-", "real part", ("case_json",)),
+    ("floquet_multipliers[].im", "-", "imaginary part", ("case_json",)),
+    ("floquet_multipliers[].abs", "-", "modulus (< 1: stable)", ("case_json",)),
+    ("message", "-", "why a case did not converge or failed (empty if ok)", ("case_json",)),
+    ("state_kind", "-", "integrated state: grounded [θ1, θ2, θ̇1, θ̇2], free [y, θ̇1, θ̇2] (kt1 = kt2 = 0) or "
+     "free-sdof [y, ẏ] (also ct1 = ct2 = 0); y = rb1 θ1 − rb2 θ2", ("case_json",)),
+    ("state_names", "-", "names of the state components (the order --x0 takes)", ("case_json",)),
+    ("start_state", "rad, rad/s or m, m/s", "state at t = 0 (--x0, or the static equilibrium of the mean load)",
+     ("case_json",)),
+    ("final_state", "rad, rad/s or m, m/s", "state at the end of the steady window, at a mesh-period multiple "
+     "(feed it to --x0 to continue on this attractor)", ("case_json",)),
+    ("poincare_phase", "mesh periods", "phase of the Poincaré section in the mesh period, t = (j + phase)·T",
+     ("case_json",)),
+    ("poincare_dte_m", "m", "δ on the Poincaré section over the window (periodic: one orbit period of points)",
+     ("case_json",)),
+    ("poincare_dte_rate_m_s", "m/s", "dδ/dt on the Poincaré section (as poincare_dte_m)", ("case_json",)),
+    ("options", "-", "the solver options used (SolverOptions; see gearstudy case --help)", ("case_json",)),
+    ("dimensionless", "-", "the pair's dimensionless form (keys as gearstudy nondim --json; grounded shafts: "
+     "of the mesh alone, a description, not the dynamics)", ("case_json",)),
+    ("dimensionless_input", "-", "the (zeta, load_F, er_over_b, Omega) given to --dimensionless, if any",
+     ("case_json",)),
+    ("sanity", "-", "the sanity panel of gearstudy.sanity.sanity_panel (below)", ("case_json",)),
+    # ---- nondim
+    ("Omega", "-", "frequency ratio Ω = ω/ω_n, ω = 2π·mesh_hz", ("nondim_json",)),
+    ("omega_n_rad_s", "rad/s", "mesh natural frequency ω_n = √(k_m/m_e)", ("nondim_json",)),
+    ("effective_mass_kg", "kg", "m_e with 1/m_e = rb1²/I1 + rb2²/I2", ("nondim_json",)),
+    ("mean_mesh_force_N", "N", "F_m = m_e (rb1 T1/I1 + rb2 T2/I2)", ("nondim_json",)),
+    ("free_shafts", "-", "true if kt1 = kt2 = 0 (the dimensionless equation is then the pair's dynamics)",
+     ("nondim_json",)),
+    ("note", "-", "what the numbers mean for this pair (grounded shafts; b = 0)", ("nondim_json",)),
+    ("parameters", "-", "with --dimensionless: the physical parameters realising it (cm, backlash_m, er, "
+     "speed_rpm, kt1, kt2, ct1, ct2; SI units)", ("nondim_json",)),
+]
+
+
+def _sanity_entries():
+    out = [
+        ("natural_frequencies_hz.contact", "Hz", "undamped natural frequencies with the teeth in contact (k_m acts; "
+         "mean stiffness), ascending; free shafts: 0 is the rigid-body rotation"),
+        ("natural_frequencies_hz.no_contact", "Hz", "undamped natural frequencies without contact (|δ| ≤ b)"),
+        ("damping_ratios.contact", "-", "modal damping ratios ζ in contact, by frequency (from the damped "
+         "eigenvalues; ≥ 1: overdamped)"),
+        ("damping_ratios.no_contact", "-", "modal damping ratios without contact"),
+    ]
+    for state in ("contact", "no_contact"):
+        out += [
+            (f"modes.{state}.modes[].undamped_hz", "Hz", f"ω_n/2π of a mode ({state}): |λ|, or √(λa λb) overdamped"),
+            (f"modes.{state}.modes[].damped_hz", "Hz", "damped frequency Im λ / 2π (0: overdamped)"),
+            (f"modes.{state}.modes[].damping_ratio", "-", "ζ = −Re λ/|λ| (overdamped: −(λa + λb)/(2 ω_n))"),
+            (f"modes.{state}.rigid_body_rates_per_s", "1/s", "decay rates of non-oscillatory (rigid-body) motions "
+             "(0: free rotation)"),
+        ]
+    out += [
+        ("static_load.state", "-", "contact state of the static equilibrium of the mean load (or free shafts)"),
+        ("static_load.T1_to_ground_share", "-", "share of T1 taken to ground by the pinion shaft, kt1 θ1 / T1, at "
+         "the static equilibrium (e = e_m)"),
+        ("static_load.T1_through_mesh_share", "-", "share of T1 through the mesh, rb1 F / T1 (sum with the above: 1)"),
+        ("static_load.mesh_force_N", "N", "static mesh force F = k_m f(δ)"),
+        ("static_load.dte_m", "m", "static δ"),
+        ("static_load.theta1_rad", "rad", "static pinion angle (grounded shafts)"),
+        ("static_load.theta2_rad", "rad", "static gear angle (grounded shafts)"),
+        ("static_load.T1_increment_to_ground_share", "-", "share of a change of T1 that goes to ground through kt1: "
+         "kt1 / (kt1 + rb1² (1/k_m + rb2²/kt2)⁻¹), stiffnesses only"),
+        ("geometry.pressure_angle_deg", "deg", "pressure angle α assumed for the check (20°)"),
+        ("geometry.rb1_m", "m", "pinion base radius rb1"),
+        ("geometry.rb1_standard_m", "m", "z1·m/2·cos α"),
+        ("geometry.rb1_rel_diff", "-", "rb1 / (z1·m/2·cos α) − 1"),
+        ("geometry.rb2_m", "m", "gear base radius rb2"),
+        ("geometry.rb2_standard_m", "m", "z2·m/2·cos α"),
+        ("geometry.rb2_rel_diff", "-", "rb2 / (z2·m/2·cos α) − 1"),
+        ("geometry.ratio_rb", "-", "rb2 / rb1"),
+        ("geometry.ratio_z", "-", "z2 / z1"),
+        ("geometry.ratio_rel_diff", "-", "(rb2/rb1) / (z2/z1) − 1"),
+        ("geometry.ok", "-", "all three relative differences within 5 %"),
+        ("warnings", "-", "warning texts (geometry off by > 5 %, heavily damped modes)"),
+        ("notes", "-", "notes (mesh damping across the gap under mesh_damping = always; free shafts)"),
+    ]
+    return [(f"sanity.{name}", unit, meaning, ("case_json",)) for name, unit, meaning in out]
+
+
+def _dimensionless_entries():
+    return [(f"dimensionless.{name}", unit, meaning, ("case_json",))
+            for name, unit, meaning, where in COLUMNS if "nondim_json" in where
+            and name in ("zeta", "load_F", "er_over_b", "Omega", "omega_n_rad_s", "effective_mass_kg",
+                         "mean_mesh_force_N")]
+
+
+def _options_entries():
+    from .solver import SolverOptions  # noqa: WPS433 (the options' own field list)
+    import dataclasses
+
+    units = {"samples_per_period": "-", "rtol": "-", "max_transient_s": "s", "window_periods": "mesh periods",
+             "lyapunov_window_s": "s", "lyapunov_max_s": "s", "lyapunov_rtol": "-"}
+    return [(f"options.{f.name}", units.get(f.name, "-"), f"solver option {f.name} (flag --{f.name.replace('_', '-')})",
+             ("case_json",)) for f in dataclasses.fields(SolverOptions)]
+
+
+def dictionary() -> list[tuple[str, str, str, tuple[str, ...]]]:
+    """Every documented (name, unit, meaning, outputs), COLUMNS plus the nested JSON keys."""
+    entries = list(COLUMNS) + _sanity_entries() + _dimensionless_entries() + _options_entries()
+    extra = [("dimensionless_input.zeta", "-", "ζ given", ("case_json",)),
+             ("dimensionless_input.load_F", "-", "F given", ("case_json",)),
+             ("dimensionless_input.er_over_b", "-", "ε given", ("case_json",)),
+             ("dimensionless_input.Omega", "-", "Ω given", ("case_json",))]
+    extra += [(f"parameters.{k}", unit, f"physical parameter {k}", ("nondim_json",)) for k, unit in (
+        ("cm", "N·s/m"), ("backlash_m", "m"), ("er", "m"), ("speed_rpm", "rpm"), ("kt1", "N·m/rad"),
+        ("kt2", "N·m/rad"), ("ct1", "N·m·s/rad"), ("ct2", "N·m·s/rad"), ("mesh_hz", "Hz"))]
+    return entries + extra
+
+
+def documented(output: str) -> set[str]:
+    """The names documented for one output (a key of OUTPUTS)."""
+    if output not in OUTPUTS:
+        raise ValueError(f"unknown output {output!r}: allowed {', '.join(OUTPUTS)}")
+    names = set()
+    for name, _, _, where in dictionary():
+        if output in where:
+            parts = name.split(".")
+            names |= {".".join(parts[:i]) for i in range(1, len(parts) + 1)}  # a.b documents a
+    return names | {n[:-2] for n in names if n.endswith("[]")}
+
+
+def json_paths(obj, prefix: str = "") -> set[str]:
+    """Dotted key paths of a JSON object (``a.b``; list items of objects as ``a[].b``)."""
+    paths = set()
+    if isinstance(obj, dict):
+        for key, value in obj.items():
+            path = f"{prefix}.{key}" if prefix else str(key)
+            paths.add(path)
+            paths |= json_paths(value, path)
+    elif isinstance(obj, (list, tuple)):
+        for item in obj:
+            if isinstance(item, dict):
+                paths |= json_paths(item, prefix + "[]")
+    return paths
+
+
+def data_dictionary_markdown() -> str:
+    """docs/data_dictionary.md: one table per output."""
+    lines = [
+        "# Data dictionary",
+        "",
+        "Generated from `gearstudy.tables.COLUMNS` by `gearstudy dictionary --out docs/data_dictionary.md`;",
+        "do not edit by hand (`tests/test_tables.py` checks that this file is current).",
+        "",
+        "SI units; names carry their unit (`_m` metres, `_N` newtons, `_s` seconds, `_per_s` 1/s, `_hz`,",
+        "`_rpm`, `_rad`, `_kg_m2`...). Two kinds of RMS: `*_rms_*` of the **total** signal (mean included,",
+        "as in the first versions of the tables and `case --json`) and `*_rms_osc_*` of the **oscillating",
+        "part** only. `force_max_N` is the peak of the total mesh force; the peak of its dynamic part is",
+        "`force_dyn_peak_N`. NaN (tables) or null (JSON) where a value does not exist (failed case,",
+        "non-periodic orbit). CSV files hold list columns as JSON arrays.",
+        "",
+    ]
+    entries = dictionary()
+    for output, description in OUTPUTS.items():
+        lines += [f"## {output}", "", description, "", "| name | unit | meaning |", "|---|---|---|"]
+        for name, unit, meaning, where in entries:
+            if output in where:
+                lines.append(f"| `{name}` | {unit} | {meaning.replace('|', '∣')} |")
+        lines.append("")
+    return "\n".join(lines)
 
 
 def atomic_write(path, data) -> Path:
@@ -67,10 +424,26 @@ def write_table(df: pd.DataFrame, path) -> None:
     """Parquet (or CSV by suffix), written to a temp file and renamed: never half-written."""
     path = Path(path)
     if path.suffix == ".csv":
-        flat = df.drop(columns=[c for c in df.columns if df[c].map(type).eq(list).any()])
-        atomic_write(path, lambda tmp: flat.to_csv(tmp, index=False, float_format="%.10g"))
+        atomic_write(path, lambda tmp: csv_ready(df).to_csv(tmp, index=False, float_format="%.10g"))
     else:
         atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False))
+
+
+def csv_ready(df: pd.DataFrame) -> pd.DataFrame:
+    """List (and array) columns as JSON arrays (``plots.bifurcation`` and ``json.loads`` read them back)."""
+    flat = df.copy()
+    for column in df.columns:
+        kinds = df[column].map(type)
+        if (kinds.eq(list) | kinds.eq(tuple) | kinds.map(lambda t: issubclass(t, np.ndarray))).any():
+            flat[column] = df[column].map(_json_list)
+    return flat
+
+
+def _json_list(value) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "[]"
+    values = np.asarray(value, dtype=float).ravel().tolist()
+    return json.dumps([v if math.isfinite(v) else None for v in values], allow_nan=False)
 
 
 def write_text(text: str, path) -> None:

@@ -41,3 +41,138 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
     with pytest.raises(RuntimeError):
         atomic_write(path, fail)
     assert path.read_text() == "old\n" and sorted(p.name for p in tmp_path.iterdir()) == ["t.txt"]
+
+
+# ---------------------------------------------------------------- issue 14: the data dictionary
+
+import json  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+from gearstudy import tables  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# a tiny study: one grid case, one speed case, 2-point sweeps, one figure case
+TINY = {
+    "title": "tiny", "params": {}, "speed_rpm": 1500.0, "mesh_damping": "always",
+    "solver": {"window_periods": 16, "lyapunov_window_s": 0.2, "lyapunov_max_s": 1.0},
+    "figures": [{"name": "fig2", "label": "Fig. 2", "backlash_m": 2.0e-5}],
+    "grid": {"damping_axis": "cm", "backlash_m": {"values": [2.0e-5]}, "damping": {"values": [800.0]},
+             "chunk_rows": 1},
+    "speed": {"values": [1500.0], "chunk": 1},
+    "bifurcation": {"backlash_m": {"values": [0.0, 5.0e-5]},
+                    "cm": {"values": [400.0, 800.0], "backlash_m": 2.0e-5},
+                    "speed_rpm": {"values": [1000.0, 1500.0], "from": 1000.0, "to": 1500.0, "backlash_m": 2.0e-5}},
+    "nolds": {"max_samples": 600},
+    "verification": {"crosscheck_periods": 2},
+}
+
+
+@pytest.fixture(scope="module")
+def stage_outputs(tmp_path_factory):
+    """{output: DataFrame} as the stages write them, for the tiny study."""
+    from gearstudy import study
+
+    d = tmp_path_factory.mktemp("stages")
+    cfg = d / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    study.run_stage("grid", cfg, [d / "grid.parquet"], chunk=0)
+    study.run_stage("speed", cfg, [d / "speed.parquet"], chunk=0)
+    for name in TINY["bifurcation"]:
+        study.run_stage("bifurcation", cfg, [d / f"bif_{name}.parquet"], name=name)
+    kinds = ("timeseries", "spectrum", "poincare", "convergence", "row")
+    study.run_stage("figure-case", cfg, [d / f"fc_{k}.parquet" for k in kinds], name="fig2")
+    read = pd.read_parquet
+    return {
+        "cases": read(d / "grid.parquet"), "speed": read(d / "speed.parquet"),
+        "bifurcation": pd.concat([read(d / f"bif_{n}.parquet") for n in TINY["bifurcation"]]),
+        "figure_cases": read(d / "fc_row.parquet"),
+        **{f"fc_{k}": read(d / f"fc_{k}.parquet") for k in kinds[:-1]},
+    }
+
+
+def test_docs_data_dictionary_is_current():
+    path = ROOT / "docs" / "data_dictionary.md"
+    assert path.read_text(encoding="utf-8") == tables.data_dictionary_markdown(), (
+        "regenerate: gearstudy dictionary --out docs/data_dictionary.md")
+
+
+def test_every_column_the_stages_write_is_documented(stage_outputs):
+    for output, df in stage_outputs.items():
+        missing = sorted(set(df.columns) - tables.documented(output))
+        assert not missing, f"{output}: undocumented columns {missing} (add them to gearstudy.tables.COLUMNS)"
+
+
+def test_every_case_json_key_is_documented(capsys):
+    from gearstudy import cli
+
+    for args in (["case", "--json", "--window-periods", "8"],
+                 ["case", "--json", "--dimensionless", "0.05,0.1,0.3,1.0", "--window-periods", "8",
+                  "--lyapunov-max-s", "1"]):
+        assert cli.main(args) == 0
+        out = json.loads(capsys.readouterr().out)
+        missing = sorted(tables.json_paths(out) - tables.documented("case_json"))
+        assert not missing, f"undocumented case --json keys {missing}"
+    assert cli.main(["nondim", "--json", "--dimensionless", "0.05,0.1,0.3,1.0"]) == 0
+    missing = sorted(tables.json_paths(json.loads(capsys.readouterr().out)) - tables.documented("nondim_json"))
+    assert not missing, f"undocumented nondim --json keys {missing}"
+
+
+def test_case_timeseries_columns_are_documented():
+    from gearstudy.params import GearPair
+    from gearstudy.solver import simulate
+
+    pair = GearPair()
+    res = simulate(pair, window_periods=2, lyapunov=False)
+    assert set(res.timeseries(pair).columns) <= tables.documented("case_timeseries")
+
+
+def test_documented_names_carry_units():
+    unitless_ok = {"-", "mesh periods", "1/mesh period", "unit of the swept parameter"}
+    suffixes = {"m": "_m", "N": "_N", "s": "_s", "1/s": "_per_s", "Hz": "_hz", "rpm": "_rpm", "rad": "_rad",
+                "m/s": "_m_s", "rad/s": "_rad_s", "kg": "_kg", "kg·m²": "_kg_m2", "N·m": "_N_m",
+                "N/m": "_N_per_m", "N·m/rad": "_N_m_per_rad", "N·m·s/rad": "_N_m_s_per_rad", "N·s/m": "_N_s_per_m",
+                "deg": "_deg"}
+    # old names kept for compatibility: scripts and the report read them
+    legacy = {"cm", "dte_min", "dte_max", "dte_rms", "dte_amp", "dte_mean", "dte_rms_osc", "force_rms",
+              "force_rms_osc", "force_max", "force_mean", "lle", "lle_error", "lyapunov_spectrum",
+              "impacts_per_period.drive", "impacts_per_period.back", "start_state", "final_state",
+              "poincare_dte_rate_m_s", "sanity.natural_frequencies_hz.contact",
+              "sanity.natural_frequencies_hz.no_contact"}
+    for name, unit, meaning, where in tables.dictionary():
+        assert meaning and where and set(where) <= set(tables.OUTPUTS), name
+        leaf = name.split(".")[-1].replace("[]", "")
+        if unit in unitless_ok or name in legacy or unit not in suffixes:
+            continue
+        assert leaf.endswith(suffixes[unit]) or name.startswith(("options.", "parameters.", "dimensionless_input.")), (
+            f"{name} ({unit}) does not carry its unit")
+
+
+def test_case_row_adds_columns_and_keeps_the_old_ones_first():
+    from gearstudy.params import GearPair
+    from gearstudy.solver import simulate
+
+    pair = GearPair().replace(km_var=0.2)
+    res = simulate(pair, window_periods=4, lyapunov=False)
+    row = tables.case_row(pair, res, case_id="x")
+    assert [c for c in row if c in tables.CASE_COLUMNS and c != "case_id"] == tables.CASE_COLUMNS[1:]
+    assert row["km_var"] == 0.2 and row["I1_kg_m2"] == pair.I1 and row["cm_N_s_per_m"] == row["cm"]
+    assert row["dte_rms_osc_m"] == pytest.approx(np.std(res.dte_m)) and row["dte_rms_osc_m"] < row["dte_rms_m"]
+    force = res.mesh_force(pair)
+    assert row["force_rms_osc_N"] == pytest.approx(np.std(force))
+    assert row["force_rms_N"] == pytest.approx(np.sqrt(np.mean(force**2)))  # unchanged meaning: mean included
+    assert row["force_max_N"] == pytest.approx(np.max(np.abs(force)))
+
+
+def test_csv_keeps_list_columns_as_json_arrays(tmp_path):
+    from gearstudy.plots import _as_list
+
+    df = pd.DataFrame({"a": [1.0, 2.0], "p": [[1e-5, 2.5e-5], []], "q": [np.array([1.0, np.nan]), None]})
+    write_table(df, tmp_path / "t.csv")
+    back = pd.read_csv(tmp_path / "t.csv")
+    assert back["p"].map(json.loads).tolist() == [[1e-5, 2.5e-5], []]
+    assert back["q"].tolist() == ["[1.0, null]", "[]"]
+    assert np.allclose(_as_list(back["p"][0]), [1e-5, 2.5e-5])
