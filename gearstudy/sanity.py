@@ -21,7 +21,10 @@
   offsets e_m, b (for the paper's pair 88.1 % to ground; 71.9 % with e_m = b = 0).  The
   *incremental* split of a change of T1 is stiffness-only:
   kt1 / (kt1 + rb1² k_s), k_s = (1/k_m + rb2²/kt2)⁻¹ (84.0 % for the paper's pair).
-  Free shafts: nothing goes to ground, the mesh carries F_m = m_e (rb1 T1/I1 + rb2 T2/I2).
+  Free shafts: no shaft spring takes torque to ground.  With shaft damping the pair turns
+  steadily at ω = (T1/rb1 − T2/rb2) / (ct1/rb1 + ct2 rb1/rb2²) (pinion rate), the dampers take
+  ct1 ω and ct2 ω rb1/rb2, and the mesh force is F = (T1 − ct1 ω)/rb1; without it the pair
+  accelerates as a whole and the mesh carries F_m = m_e (rb1 T1/I1 + rb2 T2/I2).
 * ``geometry``: base radii against the standard involute r_b = z·m/2·cos α at the stated
   pressure angle α = 20°, and rb2/rb1 against z2/z1; a warning beyond 5 % (the paper's
   rb1 = 0.1 m with z1 = 25, m = 6.5 mm is 31 % off: the model uses rb for the kinematics
@@ -112,10 +115,20 @@ def static_load(pair: GearPair) -> dict:
     if pair.free_shafts:
         from .nondim import mean_mesh_force_N
 
-        F = mean_mesh_force_N(pair)
-        return {"state": "free shafts", "T1_to_ground_share": 0.0,
+        damp = pair.ct1 / pair.rb1 + pair.ct2 * pair.rb1 / pair.rb2**2
+        if damp > 0.0:
+            # steady rigid rotation ω (rb1 ω = rb2 ω2): T1 − ct1 ω = rb1 F, rb2 F = T2 + ct2 ω2
+            omega = (pair.T1 / pair.rb1 - pair.T2 / pair.rb2) / damp
+            F = (pair.T1 - pair.ct1 * omega) / pair.rb1
+            state = "free shafts, steady rotation"
+        else:  # no shaft damping: the pair accelerates as a whole, the mesh carries F_m
+            omega, F, state = math.nan, mean_mesh_force_N(pair), "free shafts, accelerating"
+        return {"state": state, "T1_to_ground_share": 0.0,
                 "T1_through_mesh_share": rb_share(pair, F), "mesh_force_N": F,
-                "dte_m": model.static_mesh_deflection_m(pair), "T1_increment_to_ground_share": 0.0}
+                "dte_m": F / pair.km + math.copysign(pair.backlash_m, F) if F != 0.0 else 0.0,
+                "T1_increment_to_ground_share": 0.0,
+                "T1_to_ground_damping_share": pair.ct1 * omega / pair.T1 if damp > 0.0 and pair.T1 != 0 else 0.0,
+                "rotation_rad_s": omega}
     x = model.static_equilibrium(pair)
     theta1, theta2 = float(x[0]), float(x[1])
     delta = pair.rb1 * theta1 - pair.rb2 * theta2 - pair.em
@@ -128,6 +141,7 @@ def static_load(pair: GearPair) -> dict:
         "T1_through_mesh_share": rb_share(pair, F),
         "mesh_force_N": F, "dte_m": delta, "theta1_rad": theta1, "theta2_rad": theta2,
         "T1_increment_to_ground_share": pair.kt1 / (pair.kt1 + pair.rb1**2 * ks),
+        "T1_to_ground_damping_share": 0.0, "rotation_rad_s": 0.0,
     }
 
 
@@ -187,8 +201,14 @@ def sanity_panel(pair: GearPair, result=None) -> dict:
             notes.append(f"this case is no-contact, yet the mesh force (all of it c_m·δ̇ across the gap) has RMS "
                          f"{rms:.4g} N; use mesh_damping = contact for teeth that transmit nothing when apart")
     if pair.free_shafts:
-        notes.append("free shafts (kt1 = kt2 = 0): no torque goes to ground; the pair has a rigid-body rotation and "
-                     "the mesh carries the mean load F_m = m_e (rb1 T1/I1 + rb2 T2/I2)")
+        if pair.ct1 == 0.0 and pair.ct2 == 0.0:
+            notes.append("free shafts (kt1 = kt2 = 0, no shaft damping): nothing goes to ground; the pair accelerates "
+                         "as a whole and the mesh carries the mean load F_m = m_e (rb1 T1/I1 + rb2 T2/I2)")
+        else:
+            notes.append(f"free shafts (kt1 = kt2 = 0): the pair turns steadily at {load['rotation_rad_s']:.4g} rad/s "
+                         f"(pinion) on top of the vibration; the shaft dampers take "
+                         f"{100 * load['T1_to_ground_damping_share']:.1f} % of T1 to ground, the mesh "
+                         f"{100 * load['T1_through_mesh_share']:.1f} %")
     return {
         "natural_frequencies_hz": {
             "contact": _clean(model.natural_frequencies_hz(pair, model.DRIVE)),
@@ -210,11 +230,13 @@ def format_panel(panel: dict) -> str:
     dr = panel["damping_ratios"]
     load = panel["static_load"]
     fmt = lambda vals: ", ".join(f"{v:.4g}" for v in vals) or "none"
+    damping = (f", {100 * load['T1_to_ground_damping_share']:.1f} % through the shaft damper ct1"
+               if load.get("T1_to_ground_damping_share") else "")
     lines = [
         f"natural frequencies (Hz): contact {fmt(nf['contact'])}; no contact {fmt(nf['no_contact'])}",
         f"modal damping ratios: contact {fmt(dr['contact'])}; no contact {fmt(dr['no_contact'])}",
         f"static load ({load['state']}): {100 * load['T1_to_ground_share']:.1f} % of T1 to ground through kt1, "
-        f"{100 * load['T1_through_mesh_share']:.1f} % through the mesh (F = {load['mesh_force_N']:.4g} N)",
+        f"{100 * load['T1_through_mesh_share']:.1f} % through the mesh{damping} (F = {load['mesh_force_N']:.4g} N)",
     ]
     lines += [f"warning: {w}" for w in panel["warnings"]]
     lines += [f"note: {n}" for n in panel["notes"]]

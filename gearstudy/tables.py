@@ -281,7 +281,8 @@ def _sanity_entries():
              "(0: free rotation)"),
         ]
     out += [
-        ("static_load.state", "-", "contact state of the static equilibrium of the mean load (or free shafts)"),
+        ("static_load.state", "-", "contact state of the static equilibrium of the mean load (free shafts: "
+         "steady rotation or accelerating)"),
         ("static_load.T1_to_ground_share", "-", "share of T1 taken to ground by the pinion shaft, kt1 θ1 / T1, at "
          "the static equilibrium (e = e_m)"),
         ("static_load.T1_through_mesh_share", "-", "share of T1 through the mesh, rb1 F / T1 (sum with the above: 1)"),
@@ -291,6 +292,10 @@ def _sanity_entries():
         ("static_load.theta2_rad", "rad", "static gear angle (grounded shafts)"),
         ("static_load.T1_increment_to_ground_share", "-", "share of a change of T1 that goes to ground through kt1: "
          "kt1 / (kt1 + rb1² (1/k_m + rb2²/kt2)⁻¹), stiffnesses only"),
+        ("static_load.T1_to_ground_damping_share", "-", "free shafts with shaft damping: share of T1 taken to "
+         "ground by the pinion shaft damper at the steady rotation, ct1 ω / T1 (else 0)"),
+        ("static_load.rotation_rad_s", "rad/s", "free shafts: steady pinion rotation rate ω (no shaft damping: "
+         "null, the pair accelerates; grounded: 0)"),
         ("geometry.pressure_angle_deg", "deg", "pressure angle α assumed for the check (20°)"),
         ("geometry.rb1_m", "m", "pinion base radius rb1"),
         ("geometry.rb1_standard_m", "m", "z1·m/2·cos α"),

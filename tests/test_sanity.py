@@ -94,3 +94,15 @@ def test_no_contact_case_note_uses_the_result():
     notes = sanity_panel(GearPair(), Res())["notes"]
     assert any("12.5 N" in n for n in notes)
     assert not any("12.5 N" in n for n in sanity_panel(GearPair().replace(mesh_damping="contact"), Res())["notes"])
+
+
+def test_free_shafts_with_shaft_damping_turn_steadily():
+    """The mean mesh force of the simulated response equals the steady-rotation balance."""
+    from gearstudy.solver import simulate
+
+    pair = GearPair().replace(kt1=0.0, kt2=0.0, backlash_m=1e-4)
+    load = sanity_panel(pair)["static_load"]
+    res = simulate(pair, window_periods=8, lyapunov=False)
+    assert res.force_stats(pair)["force_mean_N"] == pytest.approx(load["mesh_force_N"], rel=1e-6)
+    assert load["T1_to_ground_damping_share"] + load["T1_through_mesh_share"] == pytest.approx(1.0)
+    assert np.mean(res.dtheta1_rad_s) == pytest.approx(load["rotation_rad_s"], rel=1e-6)
