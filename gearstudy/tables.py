@@ -74,6 +74,9 @@ OUTPUTS = {
               "wave (stages `km-var`, `literature-km-var`)",
     "literature_omega": "`results/literature/omega.parquet`: the free-shaft pair of the literature over the "
                         "frequency ratio Ω (stage `literature-omega`; also every `bifurcation` column)",
+    "lit_portrait_timeseries": "`results/literature/portrait_timeseries.parquet`: the steady window of the "
+                               "literature pair at `literature.portrait_Omega` (stage `literature-portrait`)",
+    "lit_portrait_poincare": "`results/literature/portrait_poincare.parquet`: its stroboscopic points",
     "fc_timeseries": "`results/figure_cases/<fig>_timeseries.parquet`: the steady window of a figure case",
     "fc_spectrum": "`results/figure_cases/<fig>_spectrum.parquet`: one-sided amplitude spectrum of δ",
     "fc_poincare": "`results/figure_cases/<fig>_poincare.parquet`: stroboscopic (Poincaré) points, t = j·T",
@@ -188,9 +191,23 @@ COLUMNS: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("er_over_b", "-", "excitation ε = e_r / b", ("literature_omega", "nondim_json")),
     # ---- arrays of a figure case
     ("t_s", "s", "time (absolute simulated time; the window starts at a mesh-period multiple)",
-     ("fc_timeseries", "case_timeseries")),
-    ("dte_m", "m", "dynamic transmission error δ = rb1 θ1 − rb2 θ2 − e(t)", ("fc_timeseries", "case_timeseries")),
-    ("dte_rate_m_s", "m/s", "dδ/dt", ("fc_timeseries", "case_timeseries")),
+     ("fc_timeseries", "case_timeseries", "lit_portrait_timeseries")),
+    ("dte_m", "m", "dynamic transmission error δ = rb1 θ1 − rb2 θ2 − e(t)",
+     ("fc_timeseries", "case_timeseries", "lit_portrait_timeseries")),
+    ("dte_rate_m_s", "m/s", "dδ/dt", ("fc_timeseries", "case_timeseries", "lit_portrait_timeseries")),
+    ("x", "-", "x = δ/b", ("lit_portrait_timeseries",)),
+    ("x_rate", "-", "dx/dτ = (dδ/dt)/(b ω_n)", ("lit_portrait_timeseries",)),
+    ("dte_m", "m", "δ at the stroboscopic instants t = j·T", ("lit_portrait_poincare",)),
+    ("dte_rate_m_s", "m/s", "dδ/dt at the stroboscopic instants", ("lit_portrait_poincare",)),
+    ("x", "-", "δ/b at the stroboscopic instants", ("lit_portrait_poincare",)),
+    ("x_rate", "-", "(dδ/dt)/(b ω_n) at the stroboscopic instants", ("lit_portrait_poincare",)),
+    *[(f"case_{name}", unit, f"the case's {meaning} (the same in every row)", ("lit_portrait_timeseries",))
+      for name, unit, meaning in (
+          ("Omega", "-", "frequency ratio Ω"), ("regime", "-", "regime"), ("motion", "-", "motion"),
+          ("status", "-", "status"), ("lle_per_s", "1/s", "largest Lyapunov exponent"),
+          ("lle_error_per_s", "1/s", "LLE error"), ("lle_per_tau", "-", "LLE per unit of τ = ω_n t"),
+          ("omega_n_rad_s", "rad/s", "ω_n"), ("backlash_m", "m", "backlash b"), ("speed_rpm", "rpm", "input speed"),
+          ("periods", "mesh periods", "number of stroboscopic points"))],
     ("theta1_rad", "rad", "pinion angle θ1 (free shafts: in the frame turning with the gear, θ2 = 0)",
      ("case_timeseries",)),
     ("theta2_rad", "rad", "gear angle θ2", ("case_timeseries",)),
