@@ -31,6 +31,8 @@ literature:
   portrait_Omega: 1.0         # a chaotic case of the sweep: phase portrait and Poincare section
   portrait_periods: 2000
   km_var:                     # the paper's pair over speed for each peak-to-peak stiffness variation
-    values: [0.0, 0.2, 0.4]
+    values: [0.0, 0.3, 0.6]
     backlash_m: 2.0e-5
-    speed_rpm: {from: 100.0, to: 3000.0, points: 146}
+    # the contact modes (52 and 196 Hz) put the primary resonances at n1 = 60 f_n / z1 = 126 and 471 rpm
+    # and the first parametric ones (mesh = 2 f_n) at 251 and 942 rpm
+    speed_rpm: {from: 60.0, to: 1200.0, points: 191}

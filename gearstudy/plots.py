@@ -943,7 +943,7 @@ def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure
 
 
 def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: float, title: str | None = None,
-                        max_phase_points: int = 40000) -> Figure:
+                        max_phase_points: int = 6000) -> Figure:
     """Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
     (Poincaré) section, left, and the section alone, right."""
     _require(ts, ["x", "x_rate"], "literature_portrait")
@@ -955,7 +955,7 @@ def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: floa
     with _style():
         fig = Figure(figsize=(_WIDTH_IN, 3.3), layout="constrained")
         a, b = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1.0]})
-        a.plot(x, v, color="0.55", lw=0.25, label="trajectory")
+        a.plot(x, v, color="0.62", lw=0.3, label=f"trajectory (first {len(px) and round(len(x) * len(px) / len(ts))} periods)")
         a.plot(px, pv, ls="none", marker="o", ms=1.2, mfc="k", mec="none", label="Poincaré points")
         b.plot(px, pv, ls="none", marker="o", ms=1.0, mfc="k", mec="none")
         for ax in (a, b):
@@ -1006,7 +1006,7 @@ def km_var_cases(df: pd.DataFrame, *, title: str | None = None) -> Figure:
 
 
 def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """The paper's pair over input speed for several km_var: DTE amplitude (µm, log) and λ₁ (1/s)."""
+    """The paper's pair over input speed for several km_var: DTE amplitude (µm) and λ₁ (1/s)."""
     _require(df, ["speed_rpm", "km_var", "dte_amp_m", "lle_per_s"], "literature_km_var")
     with _style():
         fig = Figure(figsize=(_WIDTH_IN, 4.2), layout="constrained")
@@ -1016,7 +1016,7 @@ def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
             ok = _ok_mask(g)
             c = _KMVAR_COLORS[i % len(_KMVAR_COLORS)]
             ls = "-" if i == 0 else ("--" if i % 2 else "-.")
-            a.semilogy(g["speed_rpm"][ok], g["dte_amp_m"][ok] * 1e6, color=c, ls=ls, lw=0.9,
+            a.plot(g["speed_rpm"][ok], g["dte_amp_m"][ok] * 1e6, color=c, ls=ls, lw=0.9,
                        label=f"km_var = {kv:g}")
             b.plot(g["speed_rpm"][ok], g["lle_per_s"][ok], color=c, ls=ls, lw=0.9)
         b.axhline(0.0, color="0.3", lw=0.6, zorder=0)

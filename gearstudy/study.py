@@ -44,11 +44,12 @@ def harmonic_ratio(res, pair: GearPair) -> float:
 
 def contact_fraction(dte_m, backlash_m: float) -> float:
     """Fraction of the (uniformly sampled) steady window with the teeth in contact, |δ| > b, the
-    crossing instants interpolated linearly between samples."""
+    crossing instants interpolated linearly between samples. The window spans whole periods
+    (its end is its start), so the last sample closes the loop to the first."""
     d = np.abs(np.asarray(dte_m, dtype=float)) - backlash_m
     if len(d) < 2:
         return float(np.mean(d > 0)) if len(d) else math.nan
-    a, c = d[:-1], d[1:]
+    a, c = d, np.roll(d, -1)
     inside = np.where((a > 0) & (c > 0), 1.0, 0.0)
     mixed = (a > 0) != (c > 0)
     # the positive part of a linear segment through a and c
@@ -288,20 +289,33 @@ def stage_km_var(config, out):
 
 def stage_literature_omega(config, out):
     """The free-shaft pair of ``literature.nondim`` over the frequency ratio Ω: continuation
-    up and down (each point from the previous state), stroboscopic δ, regime, LLE."""
+    up and down (each point starts from the previous point's final state), stroboscopic δ
+    (from the section states of the reduced system, :func:`gearstudy.model.stroboscopic_dte`),
+    regime, LLE."""
+    from . import model
+
     lit = config["literature"]
     omegas = literature_omega_axis(config)
-    pair0 = literature_pair(config, float(omegas[0]))
-    speeds = np.array([literature_pair(config, float(w)).speed_rpm for w in omegas])
-    df = sweep(pair0, "speed_rpm", speeds, lit["Omega"].get("direction", "both"),
-               progress=_progress("literature Omega"), **solver_options(config))
-    df["Omega"] = np.interp(df["value"], speeds, omegas)
-    # nondimensional δ/b so the diagram reads like the literature's
-    df["poincare_x"] = [list(np.asarray(v) / pair0.backlash_m) for v in df["poincare_dte_m"]]
-    for key, value in lit["nondim"].items():
-        df[key] = float(value)
-    df["case_id"] = [f"lit-omega-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
-    write_table(df, out[0])
+    direction = lit["Omega"].get("direction", "both")
+    runs = {"up": omegas, "down": omegas[::-1]}
+    names = ("up", "down") if direction == "both" else (direction,)
+    report = _progress("literature Omega")
+    rows = []
+    for name in names:
+        state = None
+        for i, om in enumerate(runs[name]):
+            pair = literature_pair(config, float(om))
+            res = simulate(pair, x0=state, **solver_options(config))
+            if res.status != "failed":
+                state = res.final_state
+            delta, _ = model.stroboscopic_dte(pair, res.poincare)
+            row = case_row(pair, res, sweep="Omega", value=float(om), direction=name, point=i)
+            row.update(Omega=float(om), poincare_dte_m=delta.tolist(),
+                       poincare_x=(delta / pair.backlash_m).tolist(), **{k: float(v) for k, v in lit["nondim"].items()})
+            row["case_id"] = f"lit-omega-{name}-{i:04d}"
+            rows.append(row)
+            report(len(rows), len(omegas) * len(names))
+    write_table(pd.DataFrame(rows), out[0])
 
 
 def stage_literature_portrait(config, out):

@@ -17,7 +17,7 @@ rule figures:
     output:
         expand(R + "/figures/{name}.{ext}", name=FIGURE_FILES, ext=["svg", "png"]),
     params:
-        cfg=stage_config("figures", "grid", "bifurcation", "km_var", "literature"),
+        cfg=stage_config("figures", "grid", "speed", "bifurcation", "km_var", "literature"),
         optional=lambda wc, input: " ".join(a for a in (
             inputs_arg("cases", input.cases), inputs_arg("speed", input.speed),
             inputs_arg("sweeps", input.sweeps), inputs_arg("km_var", input.km_var),

@@ -1,0 +1,135 @@
+"""Study configuration (gearstudy.config) and the study-level checks of issue 14: numbers written with
+YAML 1.1 exponents, sections switched off, the paper's pair decided by computing, and the Lyapunov
+sum against the orbit-averaged trace under contact-only mesh damping."""
+import json
+import math
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+import yaml
+
+from gearstudy import config as cfgmod
+from gearstudy.study import contact_fraction, mean_trace_per_s
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+
+
+def _merged(*names):
+    """config/config.yaml with --configfile(s) merged over it key by key, as Snakemake does."""
+    def update(a, b):
+        for k, v in b.items():
+            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return a
+
+    out = cfgmod.load_config(ROOT / "config/config.yaml")
+    for name in names:
+        out = update(out, cfgmod.load_config(ROOT / "config" / name))
+    return cfgmod.normalize_numbers(out)
+
+
+@pytest.mark.parametrize("text, value", [("kt1: 1e5", 1e5), ("kt1: 1.0e5", 1e5), ("kt1: 2.5E-6", 2.5e-6),
+                                         ("kt1: -3e+2", -300.0), ("kt1: 1.0e+5", 1e5), ("kt1: 12", 12)])
+def test_yaml_exponent_forms_are_numbers(text, value):
+    raw = yaml.safe_load(text)
+    got = cfgmod.normalize_numbers(raw)["kt1"]
+    assert isinstance(got, (int, float)) and not isinstance(got, bool) and got == pytest.approx(value)
+
+
+def test_exponent_strings_only_where_numbers_belong():
+    raw = yaml.safe_load('title: "1e5"\nfigures: [{name: a, label: "1e5", backlash_m: 2e-5}]\nspeed_rpm: 1.5e3')
+    got = cfgmod.normalize_numbers(raw)
+    assert got["title"] == "1e5" and got["figures"][0]["label"] == "1e5"
+    assert got["figures"][0]["backlash_m"] == 2e-5 and got["speed_rpm"] == 1500.0
+    # anything else stays a string and the schema names the key
+    bad = cfgmod.normalize_numbers({**_merged(), "speed_rpm": "1e5 rpm"})
+    with pytest.raises(jsonschema.ValidationError, match="1e5 rpm"):
+        jsonschema.validate(bad, SCHEMA)
+
+
+def test_own_pair_config_is_valid_not_the_paper_and_has_sections_off():
+    config = _merged("own_pair_test.yaml")
+    jsonschema.validate(config, SCHEMA)
+    cfgmod.check_config(config)
+    assert config["params"]["kt1"] == 1e5 and config["params"]["km"] == 2e8
+    study = cfgmod.paper_study(config)
+    assert not study["is_paper"] and any(d.startswith("z1 = 20") for d in study["differences"])
+    assert not cfgmod.claims_wanted(config)            # auto, not the paper's pair
+    assert cfgmod.section(config, "speed") is None and cfgmod.speed_chunks(config) == 0
+    assert list(cfgmod.sweeps(config)) == ["cm"]        # backlash_m and speed_rpm: null
+    reg = cfgmod.figure_registry(config)
+    assert "speed_regimes" not in reg and "bifurcation_backlash_m" not in reg and "bifurcation_cm" in reg
+    assert cfgmod.output_dirs(config)["results"] == "results/own_pair"
+
+
+def test_default_config_is_the_paper_and_keeps_its_sections():
+    config = _merged()
+    jsonschema.validate(config, SCHEMA)
+    assert cfgmod.paper_study(config) == {"is_paper": True, "differences": []}
+    assert cfgmod.claims_wanted(config)
+    assert set(cfgmod.sweeps(config)) == {"backlash_m", "cm", "speed_rpm"}
+    assert cfgmod.output_dirs(config) == {"results": "results", "report": "report/output", "logs": "logs"}
+    # a changed speed is an assumption, not another pair; a changed parameter is another pair
+    assert cfgmod.paper_study({**config, "speed_rpm": 900})["is_paper"]
+    assert not cfgmod.paper_study({**config, "params": {"phi": 0.1}})["is_paper"]
+    assert not cfgmod.paper_study({**config, "mesh_damping": "contact"})["is_paper"]
+    assert not cfgmod.paper_study({**config, "figures": config["figures"][:2]})["is_paper"]
+
+
+@pytest.mark.parametrize("mode, expected", [("auto", False), ("always", True), ("never", False)])
+def test_claims_mode(mode, expected):
+    config = _merged("own_pair_test.yaml")
+    config["speed"] = _merged()["speed"]  # claims need the speed table
+    config["report"] = {"claims": mode}
+    assert cfgmod.claims_wanted(config) is expected
+
+
+def test_literature_config_switches_off_the_paper_sections_and_maps_nondim():
+    config = _merged("literature.yaml")
+    jsonschema.validate(config, SCHEMA)
+    cfgmod.check_config(config)
+    assert all(cfgmod.section(config, k) is None for k in ("grid", "speed", "bifurcation"))
+    assert cfgmod.grid_chunks(config) == 0 and not cfgmod.claims_wanted(config)
+    from gearstudy.nondim import dimensionless
+
+    for Om in (0.5, 1.0, 2.0):
+        nd = dimensionless(cfgmod.literature_pair(config, Om))
+        assert nd["zeta"] == pytest.approx(0.05) and nd["load_F"] == pytest.approx(0.1)
+        assert nd["er_over_b"] == pytest.approx(0.3) and nd["Omega"] == pytest.approx(Om)
+
+
+def test_sweep_switched_off_validates_and_null_elsewhere_is_rejected():
+    config = _merged()
+    config["bifurcation"]["backlash_m"] = None
+    jsonschema.validate(config, SCHEMA)
+    assert "backlash_m" not in cfgmod.sweeps(config)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({**config, "figures": None}, SCHEMA)
+
+
+def test_contact_fraction_interpolates_crossings():
+    t = np.linspace(0.0, 1.0, 4001)[:-1]
+    d = np.sin(2 * np.pi * t)                     # |sin| > 0.5 for 2/3 of the period
+    assert contact_fraction(d, 0.5) == pytest.approx(2.0 / 3.0, abs=1e-6)
+    assert contact_fraction(np.full(10, 2.0), 1.0) == 1.0 and contact_fraction(np.zeros(10), 1.0) == 0.0
+
+
+def test_lyapunov_sum_equals_the_orbit_averaged_trace_with_contact_only_damping():
+    """Issue 14: with mesh_damping: contact the trace differs between contact and gap; the spectrum sum
+    equals its time average over the orbit, not GearPair.trace_per_s() (the in-contact value)."""
+    from gearstudy.solver import simulate
+
+    config = _merged("own_pair_test.yaml")
+    pair = cfgmod.base_pair(config).replace(speed_rpm=4000.0, backlash_m=30e-6)
+    res = simulate(pair)
+    assert res.status == "ok" and res.regime == "single-sided"
+    frac = contact_fraction(res.dte_m, pair.backlash_m)
+    assert 0.2 < frac < 0.8
+    total = float(res.lyapunov_spectrum_per_s.sum())
+    assert total == pytest.approx(mean_trace_per_s(pair, frac), rel=2e-3)
+    assert abs(total / pair.trace_per_s() - 1.0) > 0.05   # the constant trace would fail the check
+    # eq. (6)'s law: the trace is the same everywhere, the old value, bit for bit
+    always = pair.replace(mesh_damping="always")
+    assert mean_trace_per_s(always, frac) == always.trace_per_s()
