@@ -203,3 +203,80 @@ def test_bad_config_fails_before_any_job_names_the_key(tmp_path, kind):
     assert proc.returncode != 0
     assert key in proc.stderr + proc.stdout
     assert not (workdir / "results").exists() and not (workdir / "logs").exists()
+
+
+# ---------------------------------------------------------------- a second, non-paper study (issue 14)
+
+@pytest.fixture(scope="module")
+def own_pair(study):
+    """config/own_pair_test.yaml (a researcher's own pair, contact-only mesh damping, exponents
+    written 1e5, speed grid and two sweeps off) run in the same directory after the test study."""
+    workdir, _ = study
+    proc = _run(workdir, "--configfile", "config/own_pair_test.yaml")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return workdir, proc
+
+
+def _report_text(path: Path) -> str:
+    import html as _html
+    import re
+
+    page = re.sub(r"<style>.*?</style>", "", path.read_text(encoding="utf-8"), flags=re.S)
+    page = re.sub(r'src="data:[^"]*"', "", page)
+    return _html.unescape(re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", page)))
+
+
+def test_own_pair_study_has_its_own_directories_and_provenance(own_pair):
+    workdir, proc = own_pair
+    res = workdir / "results" / "own_pair"
+    assert (workdir / "report/output/own_pair/report.html").stat().st_size > 50_000
+    assert (workdir / "report/output/own_pair/report.pdf").read_bytes().startswith(b"%PDF")
+    # sections switched off: no speed grid, no backlash/speed sweeps, no claims
+    assert not (res / "speed.parquet").exists() and not (res / "claims.json").exists()
+    assert sorted(p.name for p in (res / "bifurcation").glob("*.parquet")) == ["cm.parquet"]
+    assert sorted(p.stem for p in (res / "figures").glob("*.svg")) == sorted(
+        ["b30", "b50", "regime_map", "lle_map", "motion_map", "amplitude_vs_backlash", "convergence",
+         "bifurcation_cm", "km_var_cases"])
+    # the first study's results are untouched and not mixed in
+    assert (workdir / "results/figures/fig2.svg").is_file() and not (res / "figures/fig2.svg").exists()
+    # provenance counts this study's jobs only (every benchmarked job upstream of its report)
+    prov = json.loads((res / "provenance.json").read_text())
+    bench = [p for p in (workdir / "logs/own_pair/benchmarks").glob("*.tsv") if p.name != "report.tsv"]
+    assert prov["jobs"] == len(bench) == 7
+    first = json.loads((workdir / "results/provenance.json").read_text())
+    assert first["jobs"] > prov["jobs"]
+
+
+def test_own_pair_report_is_not_written_for_the_paper(own_pair):
+    from gearstudy.config import PAPER
+
+    workdir, _ = own_pair
+    text = _report_text(workdir / "report/output/own_pair/report.html")
+    assert "reproduction" not in text.lower()
+    assert "Figure cases of this configuration: Own pair z20/z40" in text
+    assert "claims" not in text.lower()          # no claims table, no claims finding
+    assert "50 Hz" not in text and "assumed speed" not in text and "Figs." not in text
+    assert PAPER["title"] in text                # the model is still the paper's eq. (6): cited by title
+    page = (workdir / "report/output/own_pair/report.html").read_text(encoding="utf-8")
+
+    import re
+
+    def source(sym_html):
+        m = re.search(re.escape(f'<td class="sym">{sym_html}</td>') + r'.*?<span class="src src-(\w+)">', page, re.S)
+        return m.group(1) if m else None
+
+    assert source("<var>z</var><sub>1</sub>") == "override"
+    assert source("<var>k</var><sub>t1</sub>") == "override"
+    assert source("<var>e</var><sub>m</sub>") == "paper"           # not set: the paper's value
+    assert source("<var>b</var>") == "override"                     # the user's backlash values
+    assert source("<var>n</var><sub>1</sub>") == "override"         # set in the config: not an assumption
+    assert source("<var>k</var><sub>var</sub>") == "extension"
+    assert "Sanity panel" in text and "natural frequencies, teeth in contact" in text
+
+
+def test_own_pair_contact_only_damping_passes_the_trace_check(own_pair):
+    workdir, _ = own_pair
+    figs = pd.read_parquet(workdir / "results/own_pair/figure_cases.parquet")
+    rel = (figs["lyapunov_sum_per_s"] / figs["trace_per_s"] - 1.0).abs()
+    assert (rel < 0.01).all(), rel
+    assert ((figs["contact_fraction"] > 0) & (figs["contact_fraction"] < 1)).all()
