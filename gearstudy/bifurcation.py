@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from . import model
 from .params import GearPair
 from .solver import simulate
 from .tables import case_row
@@ -45,8 +46,7 @@ def sweep(pair: GearPair, param: str, values, direction: str = "both", progress=
             res = simulate(p, x0=state, **simulate_kw)
             if res.status != "failed":
                 state = res.final_state
-            poincare = res.poincare
-            strobe = (poincare[:, 0] * p.rb1 - poincare[:, 1] * p.rb2 - p.em - p.er * np.sin(p.phi))
+            strobe = model.stroboscopic_dte(p, res.poincare)[0]
             row = case_row(p, res, sweep=param, value=float(value), direction=name, point=i)
             row["damping_scale"] = float(value) if param == "damping_scale" else 1.0
             row["poincare_dte_m"] = strobe.tolist()

@@ -498,8 +498,15 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
     else:
         floquet = None
     lle, lle_err = float(exponents[0]), float(errors[0])
+    # without contact switching (b = 0, or one contact state throughout) the system is linear:
+    # a growing response is a linear (parametric) instability, not chaos, and has no steady state
+    linear = pair.backlash_m == 0.0 or int(np.sum(win.visited)) == 1
     if period:
         motion, status, message = f"period-{period}", "ok", ""
+    elif linear and lle > 2 * lle_err:
+        return _failed_result(pair, case.N, n_window * case.tab.h,
+                              "diverging: a linearly unstable response (parametric instability), growing at "
+                              f"LLE {lle:.3g} ± {lle_err:.2g} 1/s: no steady state")
     elif lle > 2 * lle_err:
         motion, status, message = "chaotic", "ok", ""
     elif abs(lle) <= max(2 * lle_err, QUASI_PERIODIC_RTOL * case.rates.min()):

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from . import spectra
+from . import model, spectra
 from .bifurcation import apply_param, sweep
 from .config import (axis, base_pair, figure_registry, literature_omega_axis, literature_pair, load_config,
                      section, solver_options, speed_axis, sweeps)
@@ -120,6 +120,8 @@ def stage_speed(config, out, chunk):
 
 
 def stage_bifurcation(config, out, name):
+    if name not in sweeps(config):
+        raise ValueError(f"unknown bifurcation sweep {name!r}: allowed {', '.join(sweeps(config))}")
     spec = sweeps(config)[name]
     pair = base_pair(config)
     if "backlash_m" in spec and name != "backlash_m":
@@ -136,7 +138,10 @@ def stage_figure_case(config, out, name):
     from .lyapunov import floquet_exponents, nolds_lle
     from .reference import crosscheck
 
-    fig = next(f for f in config["figures"] if f["name"] == name)
+    names = [f["name"] for f in config["figures"]]
+    if name not in names:
+        raise ValueError(f"unknown figure case {name!r}: allowed {', '.join(names)}")
+    fig = config["figures"][names.index(name)]
     pair = base_pair(config).replace(backlash_m=fig["backlash_m"])
     opts = solver_options(config)
     res = simulate(pair, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256)})
@@ -146,8 +151,7 @@ def stage_figure_case(config, out, name):
     # and gives exact lines; anything else gets a Hann window
     spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz,
                                       window="rectangular" if res.period else "hann")
-    strobe = res.poincare[:, 0] * pair.rb1 - res.poincare[:, 1] * pair.rb2 - pair.em - pair.er * np.sin(pair.phi)
-    strobe_rate = res.poincare[:, 2] * pair.rb1 - res.poincare[:, 3] * pair.rb2 - pair.er * pair.omega_rad_s * np.cos(pair.phi)
+    strobe, strobe_rate = model.stroboscopic_dte(pair, res.poincare)
     conv = pd.DataFrame({"t_s": pair.mesh_period_s * np.arange(1, len(res.convergence_m) + 1),
                          "residual_m": res.convergence_m})
     row = _row(pair, res, case_id=name, figure=fig.get("label", name))

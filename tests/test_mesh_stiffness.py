@@ -160,12 +160,10 @@ def test_simulate_is_unstable_exactly_inside_the_tongue(tongue, side, edge, fact
         assert r.status == "failed" and "diverging" in r.message
 
 
-@pytest.mark.xfail(strict=True, reason="an exponentially growing response of a linear, parametrically "
-                   "unstable system (b = 0, max|mu| = 1 + 5e-4) is classified 'chaotic' with status ok "
-                   "(LLE = log|mu|/T > 0), instead of diverging/unstable")
 def test_slowly_growing_parametric_instability_is_not_called_chaotic(tongue):
     lo, _, _ = tongue
     rpm = lo * (1 + 1e-5)
     assert 1 < _mu_max(rpm) < 1.001
     r = simulate(BASE.replace(speed_rpm=rpm))
-    assert not (r.status == "ok" and r.motion in ("chaotic", "quasi-periodic"))
+    # a linear system that grows has no steady state: reported as diverging, never as chaos
+    assert r.status == "failed" and "diverging" in r.message and "parametric" in r.message
