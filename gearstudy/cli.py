@@ -278,6 +278,25 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_continue(args) -> int:
+    from .continuation import continue_study, to_json
+
+    pair = _pair(args)
+    branches, events = continue_study(pair, args.param, args.start, args.stop, seed_points=args.seeds,
+                                      max_period=args.max_period, **_solver_options(args))
+    out = to_json("backlash_m" if args.param == "backlash" else args.param, branches, events)
+    if args.json:
+        print(json.dumps(_jsonable(out), allow_nan=False))
+    else:
+        for br in out["branches"]:
+            stable = sum(p["stable"] for p in br["points"])
+            print(f"branch {br['id']}: period {br['period']}, {len(br['points'])} points ({stable} stable)")
+        for ev in out["bifurcations"]:
+            print(f"{ev['type']} on branch {ev['branch']} at {out['param']} = {ev[out['param']]:.10g} "
+                  f"(± {ev['tolerance']:.2g})")
+    return 0
+
+
 def cmd_nondim(args) -> int:
     from .nondim import DESCRIPTIONS, dimensionless
 
@@ -414,6 +433,20 @@ def main(argv=None) -> int:
     p.add_argument("--out", required=True, help="output table (.parquet or .csv; lists as JSON arrays in CSV)")
     solver_options(p)
     p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("continue", help="periodic-orbit continuation: stable and unstable branches, folds, "
+                       "period doublings, Neimark-Sacker points, grazing", epilog=epilog,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    pair_options(p)
+    from .continuation import CONTINUATION_PARAMS
+    p.add_argument("--param", required=True, choices=("backlash",) + CONTINUATION_PARAMS)
+    p.add_argument("--from", dest="start", type=float, required=True)
+    p.add_argument("--to", dest="stop", type=float, required=True)
+    p.add_argument("--seeds", type=int, default=6, help="parameter values seeded by brute-force sweeps (default 6)")
+    p.add_argument("--max-period", type=int, default=4, help="longest orbit period followed (default 4)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    solver_options(p)
+    p.set_defaults(func=cmd_continue)
 
     p = sub.add_parser("nondim", help="the pair's dimensionless form (ζ, F, ε, Ω, ω_n, m_e, F_m), or with "
                        "--dimensionless the physical parameters of a dimensionless case", epilog=epilog,

@@ -296,3 +296,35 @@ def test_dictionary_command(capsys, tmp_path):
     assert rc == 0 and text == data_dictionary_markdown()
     rc, text, _ = main(capsys, "dictionary", "--out", str(tmp_path / "dd.md"))
     assert rc == 0 and (tmp_path / "dd.md").read_text() == data_dictionary_markdown()
+
+
+def test_continue_json_contract():
+    """`gearstudy continue` on the softening free-shaft pair: branches with stable and unstable points,
+    the swept parameter under its own name, located folds."""
+    from gearstudy.nondim import from_dimensionless
+
+    pair = from_dimensionless(0.05, 0.1, 0.1, 1.0)
+    sets = [f"--set={k}={getattr(pair, k)!r}" for k in ("kt1", "kt2", "ct1", "ct2", "cm", "er")]
+    proc = run("continue", "--param", "speed_rpm", "--from", "110", "--to", "170", "--backlash",
+               repr(pair.backlash_m), *sets, "--seeds", "4", "--max-period", "1", "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["param"] == "speed_rpm" and out["branches"]
+    point = out["branches"][0]["points"][0]
+    assert {"speed_rpm", "stable", "dte_min", "dte_max", "regime", "multipliers"} <= set(point)
+    assert {"id", "period", "points"} <= set(out["branches"][0])
+    stabilities = {p["stable"] for br in out["branches"] for p in br["points"]}
+    assert stabilities == {True, False}
+    folds = [b for b in out["bifurcations"] if b["type"] == "fold"]
+    assert len(folds) == 2 and all({"speed_rpm", "branch"} <= set(b) for b in folds)
+    assert all(len(m) == 2 for m in point["multipliers"])
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--param", "speed_rpm", "--from", "600", "--to", "100"], "--from 600 must be smaller than --to 100"),
+    (["--param", "speed_rpm", "--from", "100", "--to", "600", "--backlash", "-1e-5"], "'backlash_m' = -1e-05"),
+    (["--param", "speed_rpm", "--from", "0", "--to", "600"], "'speed_rpm' = 0.0 is out of range"),
+])
+def test_continue_bad_input_is_one_line(args, fragment):
+    proc = run("continue", *args, "--json")
+    assert proc.returncode == 2 and fragment in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
