@@ -48,8 +48,14 @@ is monotone between consecutive extrema, so the first crossing is the brentq roo
 on the dense output of a re-integration of that piece, in the last node interval
 (segment start, extrema before it) that starts on the region's side; the run
 restarts there in the neighbour region.  An extremum beyond the surface within
-rounding is a tangency, not a crossing.  Every restart advances time (a stall
-raises), so the integration terminates also at grazing.
+rounding is a tangency, not a crossing.  After a switch delta moves away from the
+surface just crossed and is monotone up to its next extremum, so an event on that
+surface before an extremum is spurious: a step spanning a whole shallow dip and return
+makes the event function go 0 -> wrong sign -> right sign, and the root finder may
+return the root at the segment start.  Such a segment is redone with that surface
+disarmed up to the extremum (a terminal event there), then with every surface armed.
+Every restart advances time (a stall raises), so the integration terminates also at
+grazing.
 
 Public API: PAPER, EXTENSIONS, RTOL, ATOL, STATE_SCALE; static_equilibrium,
 static_state, sdof_parameters, km_factors, is_free; reference_run, reference_flow,
@@ -638,6 +644,7 @@ class _Integrator:
         self.h = None  # last step size, reused as first_step of the next segment
         self.n_segments = 0
         self.n_redo = 0      # grazing crossings located from a wrong-side extremum
+        self.n_spurious = 0  # rejected event roots on the surface just crossed
         self.nfev = 0
 
     def _tol(self):
@@ -733,10 +740,27 @@ class _Integrator:
         te = None if t_eval is None else np.asarray(t_eval, dtype=float)
         ie = 0
         stalls = 0
+        # Departure from a switching surface.  Right after a switch delta moves away from
+        # the surface just crossed and is monotone until its next extremum, so that
+        # surface cannot be re-crossed before one.  `dep` is the region behind it (None
+        # once an extremum has passed, or if delta' did not point away).  A step that
+        # straddles a whole dip and return (near grazing) shows the event function
+        # 0 -> (dip) -> wrong sign; the event's root finder may then return the root at
+        # the segment start, i.e. the surface just crossed: a spurious switch back, and
+        # the run would crawl on by ulps per switch.  Such an event (on the surface
+        # behind, before any extremum) is rejected and the segment redone with that
+        # surface disarmed and the extremum event terminal; the next segment starts at
+        # the extremum with all surfaces armed.  Nothing changes unless this happens.
+        dep = None
+        disarm = False
+        t_floor = None   # segment starts at a terminal extremum: drop its rounding twin
         while t_end - t > 1e-15 * max(1.0, abs(t_end)):
             stage, t_stop = s.stage_interval(t, t_end)
             rhs = rhs_table[(region, stage)]
             evs, e_ext = s.events_for(region)
+            if disarm:
+                evs = [ev for ev in evs if ev[1] != dep]
+                e_ext.terminal = True
             events = [e for e, _ in evs] + [e_ext]
             first = self.h
             if first is not None:
@@ -758,8 +782,21 @@ class _Integrator:
             sol = self._solve(rhs, t, t_stop, x, atol, first, events=events, **kw)
             ext_t = sol.t_events[-1]
             ext_y = sol.y_events[-1]
+            if t_floor is not None and len(ext_t):
+                keep = np.asarray(ext_t) - t_floor > 1e-10 * s.T
+                ext_t, ext_y = np.asarray(ext_t)[keep], np.asarray(ext_y)[keep]
+            t_floor = None
             bad = self._first_wrong(region, ext_t, ext_y)
             self.n_segments += 1
+            if (bad is None and sol.status == 1 and dep is not None and not disarm
+                    and len(ext_t) == 0):
+                fired = [i for i in range(len(evs)) if len(sol.t_events[i])]
+                i = min(fired, key=lambda k: sol.t_events[k][0])
+                if evs[i][1] == dep:
+                    # spurious root on the surface behind (see above): redo the segment
+                    self.n_spurious += 1
+                    disarm = True
+                    continue
             if "t_eval" not in kw and len(sol.t) >= 2:
                 self.h = float(sol.t[-1] - sol.t[-2])
             if bad is not None:
@@ -787,12 +824,21 @@ class _Integrator:
                     for tt, yy in zip(ext_t, ext_y):
                         on_extremum(tt, yy, region)
                 status = sol.status
+                fired = [i for i in range(len(evs)) if len(sol.t_events[i])]
+                if status == 1 and disarm and not fired:
+                    # the (terminal) extremum of a disarmed departure: delta turns
+                    # here; go on from it, same region, every surface armed
+                    t = float(ext_t[-1])
+                    x = np.array(ext_y[-1], dtype=float)
+                    dep, disarm, t_floor = None, False, t
+                    continue
                 if status == 1:
-                    fired = [i for i in range(len(evs)) if len(sol.t_events[i])]
                     i = min(fired, key=lambda k: sol.t_events[k][0])
                     t_new = float(sol.t_events[i][0])
                     x_new = np.array(sol.y_events[i][0], dtype=float)
                     new_region = evs[i][1]
+            if len(ext_t):
+                dep, disarm = None, False
             if status == 1:
                 if t_new <= t:
                     stalls += 1
@@ -806,6 +852,8 @@ class _Integrator:
                     if repl is not None:
                         x_new = repl
                 x_new[:n] = s.place_in_region(t_new, x_new[:n], new_region)
+                away = s.ddelta(t_new, x_new[:n]) * (new_region - region) > 0
+                dep, disarm = (region if away else None), False
                 x, t, region = x_new, t_new, new_region
             else:
                 x = np.array(sol.y[:, -1], dtype=float)
@@ -949,6 +997,7 @@ def _run(sys, z0, t_transient_s, n_window_periods, samples_per_period, rtol, ato
         region_end=region_end,
         n_segments=integ.n_segments,
         n_redo=integ.n_redo,
+        n_spurious=integ.n_spurious,
         nfev=integ.nfev,
     )
 
@@ -971,7 +1020,8 @@ def reference_run(p, t_transient_s, n_window_periods, samples_per_period=32,
     state_scale (max |x_c| over the window, for reference_period); regions_visited;
     margin (see dte_margin); extrema_t_s / extrema_m (every d(delta)/dt = 0 in the
     window: times and delta values); n_segments; n_redo (grazing crossings located from an
-    extremum beyond the surface); nfev; poincare_reduced / reduced_scale (the
+    extremum beyond the surface); n_spurious (event roots on the surface just crossed,
+    rejected: see _Integrator.advance); nfev; poincare_reduced / reduced_scale (the
     reduced state: x itself for grounded shafts; free shafts [y, y', theta2'] with
     y = rb1 theta1 - rb2 theta2, or [y, y'] if ct1 = ct2 = 0: use these with
     reference_period).

@@ -174,3 +174,102 @@ def test_back_graze_rederived():
     g = R.grazing_backlash(BACK, "back", 1, (1.8666e-5, 2.1333e-5), x_guess=BACK_X)
     assert g.b == pytest.approx(BACK_B, rel=1e-9)
     assert g.dte_range_m == pytest.approx(BACK_RANGE, rel=1e-6)
+
+
+# ------------------------------------------ from the package's orbit, hard time limit
+# Near-grazing cases started from the package's own period-1 orbit state (its first
+# window sample, t = 8 T: the same phase as t = 0).  The issue case (drive flank,
+# b = 4.465184769005853e-6, delta_min ~1e-5 of the DTE range below +b) ran forever:
+# after the located crossing into the dead zone the next step spanned the whole dip
+# and return, the event root finder returned the root at the segment start (the
+# surface just crossed), and the run crawled on by ulps per switch.  Each case runs
+# in a subprocess with a hard timeout, so a regression fails instead of hanging CI.
+# Drive graze: b_g, DTE range, d(delta_min - b)/db; back flank (600 rpm, er = 55 um):
+# b_g, range, d(delta_min + b)/db.
+PKG_DRIVE = (4.46429048514311e-06, 6.0632e-5, -0.678)
+PKG_BACK = (1.8836021144500837e-05, 1.10608e-4, 1.236)
+PKG_TIMEOUT_S = 30.0
+
+_PKG_SCRIPT = r"""
+import json, sys, time
+import numpy as np
+from gearstudy import reference
+from gearstudy.params import GearPair
+from gearstudy.solver import simulate
+spec = json.loads(sys.argv[1])
+pair = GearPair(backlash_m=spec["b"], **spec["pair"])
+r = simulate(pair)
+x0 = np.array([r.theta1_rad[0], r.theta2_rad[0], r.dtheta1_rad_s[0], r.dtheta2_rad_s[0]])
+p = {k: v for k, v in pair.as_dict().items() if k != "mesh_damping"}
+out = {"pkg": {"dte_min_m": r.dte_min_m, "dte_max_m": r.dte_max_m, "regime": r.regime,
+               "period": r.period, "impacts_per_period": r.impacts_per_period,
+               "t0_over_T": r.t_s[0] / reference.mesh_period_s(p)}, "ref": []}
+for kw in spec["runs"]:
+    t = time.perf_counter()
+    a = reference.reference_run(p, 0.0, x0=x0, **kw)
+    out["ref"].append({"kw": kw, "seconds": time.perf_counter() - t, "dte_min_m": a.dte_min_m,
+                       "dte_max_m": a.dte_max_m, "regime": a.regime,
+                       "impacts_per_period": a.impacts_per_period, "n_redo": a.n_redo,
+                       "n_spurious": a.n_spurious})
+print(json.dumps(out))
+"""
+
+
+def _pkg_case(b, pair, runs):
+    import json
+    import os
+    import subprocess
+    import sys
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ)
+    env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+    spec = json.dumps({"b": b, "pair": pair, "runs": runs})
+    try:
+        cp = subprocess.run([sys.executable, "-c", _PKG_SCRIPT, spec], cwd=root, env=env,
+                            capture_output=True, text=True, timeout=PKG_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"b={b!r} {pair}: did not finish within {PKG_TIMEOUT_S} s (hang near grazing)")
+    assert cp.returncode == 0, cp.stderr[-3000:]
+    return json.loads(cp.stdout.strip().splitlines()[-1])
+
+
+def _pkg_b(flank, margin):
+    bg, rng, slope = PKG_DRIVE if flank == "drive" else PKG_BACK
+    return bg + margin * rng / slope
+
+
+PKG_CASES = [
+    # (id, flank, b, runs): margin = (delta_min -+ b)/range < 0: past the graze (impacting)
+    ("drive-issue", "drive", 4.465184769005853e-06,
+     [{"n_window_periods": 2}, {"n_window_periods": 2, "rtol": 1e-11},
+      {"n_window_periods": 3}]),
+    ("drive-1e-5", "drive", _pkg_b("drive", -1e-5), [{"n_window_periods": 2}]),
+    ("drive-3e-5", "drive", _pkg_b("drive", -3e-5),
+     [{"n_window_periods": 2}, {"n_window_periods": 3, "rtol": 1e-11}]),
+    ("back-1e-5", "back", _pkg_b("back", -1e-5), [{"n_window_periods": 2}]),
+    ("back-3e-5", "back", _pkg_b("back", -3e-5),
+     [{"n_window_periods": 2}, {"n_window_periods": 3, "rtol": 1e-11}]),
+]
+
+
+@pytest.mark.parametrize("flank,b,runs", [c[1:] for c in PKG_CASES], ids=[c[0] for c in PKG_CASES])
+def test_near_grazing_from_package_orbit(flank, b, runs):
+    pair = {} if flank == "drive" else {"speed_rpm": 600.0, "er": 55e-6}
+    out = _pkg_case(b, pair, runs)
+    pkg = out["pkg"]
+    assert pkg["period"] == 1
+    assert pkg["t0_over_T"] == pytest.approx(round(pkg["t0_over_T"]), abs=1e-9)
+    want = {"drive": 1.0, "back": 0.0} if flank == "drive" else {"drive": 1.0, "back": 1.0}
+    assert pkg["impacts_per_period"] == want
+    rng = pkg["dte_max_m"] - pkg["dte_min_m"]
+    surf = b if flank == "drive" else -b
+    margin = (pkg["dte_min_m"] - surf) / rng
+    assert -4e-5 < margin < -5e-6          # just past the graze
+    for a in out["ref"]:
+        assert a["seconds"] < 20.0, a
+        assert abs(a["dte_min_m"] - pkg["dte_min_m"]) < 1e-8 * rng, a
+        assert abs(a["dte_max_m"] - pkg["dte_max_m"]) < 1e-8 * rng, a
+        assert a["impacts_per_period"] == pkg["impacts_per_period"], a
+        assert a["regime"] == pkg["regime"], a
+        assert a["n_redo"] > 0, a            # the dip lies inside one step
