@@ -11,6 +11,7 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/orbits.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
@@ -21,6 +22,8 @@ localrules:
     tables,
     claims,
     figures,
+    continuation_tables,
+    atlas,
     provenance,
     report,
 

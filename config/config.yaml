@@ -62,3 +62,16 @@ km_var:                       # mesh-stiffness wave (model extension): each valu
   values: [0.2, 0.4]
 
 literature: null              # the dimensionless free-shaft pair: see config/literature.yaml
+
+# ---- added with issue 13: periodic orbits (continuation) and the regime atlas
+continuation:                 # periodic-orbit continuation in speed (pseudo-arclength shooting)
+  speed_rpm: {band: 0.3}      # windows n_res (1 +- band) around each primary contact resonance,
+                              # n_res = 60 f_n / z1 from the contact natural frequencies (computed)
+  backlash_m: figures         # the figure cases' backlash values (or a list, m)
+  seed_points: 6              # brute-force seeds per window (up and down sweeps)
+  max_period: 4               # period-doubled branches followed up to this period
+
+atlas:                        # regime over speed x backlash, one shooting solve per point
+  speed_rpm: {from: 60.0, to: 3000.0, points: 200, spacing: log}   # log: resolves both resonances
+  backlash_m: {from: 0.0, to: 1.0e-4, points: 101}   # 1 µm steps: the figure values are grid rows
+  chunk_rows: 26              # backlash rows per job

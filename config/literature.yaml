@@ -15,7 +15,9 @@ report:
 
 grid: null                    # no backlash x damping grid ...
 speed: null                   # ... no speed grid ...
-bifurcation: null             # ... and no continuation sweeps of the paper's pair
+bifurcation: null             # ... and no continuation sweeps of the paper's pair ...
+continuation: null            # ... no periodic-orbit continuation of the paper's pair ...
+atlas: null                   # ... and no regime atlas
 
 solver:
   window_periods: 128         # more stroboscopic points per Omega in the bifurcation diagram
@@ -36,3 +38,14 @@ literature:
     # the contact modes (52 and 196 Hz) put the primary resonances at n1 = 60 f_n / z1 = 126 and 471 rpm
     # and the first parametric ones (mesh = 2 f_n) at 251 and 942 rpm
     speed_rpm: {from: 60.0, to: 1200.0, points: 191}
+  continuation:               # periodic orbits continued in Omega: the softening jump and its hysteresis loop
+    # a weaker excitation than above (e_r/b = 0.1): a clean softening primary resonance with two folds
+    nondim: {zeta: 0.05, load_F: 0.1, er_over_b: 0.1}
+    Omega: {from: 0.45, to: 1.3}
+    seed_points: 6
+    max_period: 2
+    basins:                   # basins of attraction of the coexisting orbits at one Omega in the loop
+      Omega: 0.66
+      points: 80              # starts per axis on the section (delta/b, delta'/(b omega_n))
+      x_range: 3.0
+      x_rate_range: 2.0

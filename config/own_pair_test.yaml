@@ -46,3 +46,5 @@ nolds:
   max_samples: 1500
 verification:
   crosscheck_periods: 5
+continuation: null            # config/config.yaml's continuation and atlas would be merged in otherwise
+atlas: null

@@ -33,3 +33,12 @@ nolds:
   max_samples: 1500
 verification:
   crosscheck_periods: 5
+continuation:
+  speed_rpm: {band: 0.05}
+  backlash_m: [2.0e-5]
+  seed_points: 2
+  max_period: 1
+atlas:
+  speed_rpm: {from: 100.0, to: 3000.0, points: 6}
+  backlash_m: {from: 0.0, to: 1.0e-4, points: 4}
+  chunk_rows: 2

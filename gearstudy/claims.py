@@ -52,9 +52,81 @@ def _speed_ranges(speeds: np.ndarray) -> str:
     return f"{len(speeds)} of the sampled speeds, {speeds[0]:.4g}–{speeds[-1]:.4g} rpm"
 
 
-def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path) -> list[dict]:
+COEXIST_TOL = 1e-2  # distinct orbits: DTE extremes differ by more than this fraction of the DTE scale
+
+
+def coexistence(branches: pd.DataFrame, tol: float = COEXIST_TOL) -> pd.DataFrame:
+    """Parameter values where two or more distinct stable orbits coexist, from a branch table
+    (one row per point: run, window, branch, point, value, stable, dte_min_m, dte_max_m). At every
+    stable point, the stable segments (both ends stable) of all branches of its run and window
+    spanning its parameter are interpolated; an orbit counts as distinct when its DTE maximum or
+    minimum differs by more than ``tol`` of the DTE scale. Returns one row per such point:
+    run, window, value, orbits (number of distinct stable orbits there)."""
+    cols = ["run", "window", "value", "orbits"]
+    if branches is None or not len(branches):
+        return pd.DataFrame(columns=cols)
+    scale = float(np.nanmax(np.abs(branches[["dte_min_m", "dte_max_m"]].to_numpy(float)))) or 1.0
+    rows = []
+    for (run, window), grp in branches.groupby(["run", "window"], sort=True):
+        segs = []
+        for _, br in grp.groupby("branch", sort=True):
+            br = br.sort_values("point")
+            v, st = br["value"].to_numpy(float), br["stable"].to_numpy(bool)
+            lo, hi = br["dte_min_m"].to_numpy(float), br["dte_max_m"].to_numpy(float)
+            segs += [(v[i], v[i + 1], lo[i], lo[i + 1], hi[i], hi[i + 1]) for i in range(len(v) - 1)
+                     if st[i] and st[i + 1]]
+        for p in np.unique(grp.loc[grp["stable"].astype(bool), "value"].to_numpy(float)):
+            found = []
+            for a, b, l0, l1, h0, h1 in segs:
+                if min(a, b) <= p <= max(a, b):
+                    w = 0.0 if a == b else (p - a) / (b - a)
+                    orbit = (l0 + w * (l1 - l0), h0 + w * (h1 - h0))
+                    if not any(abs(orbit[0] - o[0]) <= tol * scale and abs(orbit[1] - o[1]) <= tol * scale
+                               for o in found):
+                        found.append(orbit)
+            if len(found) > 1:
+                rows.append({"run": run, "window": window, "value": float(p), "orbits": len(found)})
+    return pd.DataFrame(rows, columns=cols)
+
+
+def _list(values, unit="rpm") -> str:
+    values = sorted(float(v) for v in values)
+    return ", ".join(f"{v:.4g}" for v in values) + f" {unit}" if values else "none"
+
+
+def continuation_claim(branches: pd.DataFrame, bifurcations: pd.DataFrame) -> dict:
+    """What continuation shows: is the steady state unique (no fold, hence no jump, and no two
+    stable orbits at one speed) over the continued windows? Verdict from the two tables."""
+    folds = bifurcations[bifurcations["type"] == "fold"]
+    pds = bifurcations[bifurcations["type"] == "period-doubling"]
+    ns = bifurcations[bifurcations["type"] == "neimark-sacker"]
+    graz = bifurcations[bifurcations["type"] == "grazing"]
+    co = coexistence(branches)
+    runs = []
+    for run, grp in branches.groupby("run", sort=False):
+        b = grp["backlash_m"].iloc[0]
+        rng = ", ".join(f"{g['value'].min():.4g}–{g['value'].max():.4g}" for _, g in grp.groupby("window"))
+        runs.append(f"b = {_um(b)}: {grp['branch'].nunique()} branch(es) over {rng} rpm")
+    unstable = int((~branches["stable"].astype(bool)).sum())
+    finding = (f"{'; '.join(runs)}. Folds: {len(folds)} ({_list(folds['value'])}); period doublings: {len(pds)} "
+               f"({_list(pds['value'])}); Neimark–Sacker: {len(ns)}; grazings: {len(graz)} ({_list(graz['value'])}). "
+               f"Unstable orbit points: {unstable} of {len(branches)}. Coexisting stable orbits: "
+               + (f"at {len(co)} points, {co['value'].min():.4g}–{co['value'].max():.4g} rpm" if len(co) else "none"))
+    holds = "yes" if not len(folds) and not len(co) else "no"
+    return dict(
+        claim="One steady state per backlash: no jump, no coexisting orbits",
+        paper_says=("Figs. 2–4 show one steady response per backlash value; the paper mentions no jump "
+                    "phenomenon or coexisting attractors (implicitly: the response is unique)"),
+        finding=finding, holds=holds,
+        conditions="periodic-orbit continuation in speed around both contact resonances (stable and unstable "
+                   "branches, bifurcations from the Floquet multipliers)")
+
+
+def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path, branches: Path | None = None,
+             bifurcations: Path | None = None) -> list[dict]:
     """Each claim as {claim, paper_says, finding, holds, conditions}, from the three tables
-    (paths); ``config`` gives the damping axis and the speed."""
+    (paths) and, when continuation ran, the branch and bifurcation tables; ``config`` gives the
+    damping axis and the speed."""
     cases = pd.read_parquet(cases)
     speed = pd.read_parquet(speed)
     figs = pd.read_parquet(figure_cases)
@@ -141,6 +213,10 @@ def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path) -> l
         finding=(f"{len(stable)} of {len(impact)} impacting grid cases have a negative largest Lyapunov exponent "
                  "(asymptotically stable periodic motion)"),
         holds=_verdict(1.0 - len(stable) / len(impact)) if len(impact) else "n/a", conditions=at))
+
+    # 8. what continuation shows: jumps (folds) and coexisting stable orbits
+    if branches is not None and bifurcations is not None:
+        claims.append(continuation_claim(pd.read_parquet(branches), pd.read_parquet(bifurcations)))
     return claims
 
 

@@ -23,7 +23,7 @@ PAPER = {
 }
 
 # Sections a study may switch off with `null` (e.g. `speed: null`, `bifurcation: {cm: null}`).
-OPTIONAL_SECTIONS = ("grid", "speed", "bifurcation", "km_var", "literature")
+OPTIONAL_SECTIONS = ("grid", "speed", "bifurcation", "km_var", "literature", "continuation", "atlas")
 DEFAULT_OUTPUT = {"results": "results", "report": "report/output", "logs": "logs"}
 CLAIMS_MODES = ("auto", "always", "never")
 # keys whose values are free text: never converted to numbers
@@ -139,6 +139,36 @@ def check_config(config: dict) -> None:
             raise ValueError("literature.km_var.speed_rpm: 'from' must be smaller than 'to'")
         if not lit["Omega"]["from"] < lit["Omega"]["to"]:
             raise ValueError("literature.Omega: 'from' must be smaller than 'to'")
+    cont = section(config, "continuation")
+    if cont:
+        values = continuation_backlash(config)
+        if not values:
+            raise ValueError("continuation.backlash_m: give at least one value (or 'figures')")
+        for b in values:
+            base_pair(config).replace(backlash_m=b)
+        for lo, hi in continuation_windows(config):
+            if not 0 < lo < hi:
+                raise ValueError(f"continuation.speed_rpm.band = {cont['speed_rpm']['band']}: the window "
+                                 f"{lo:g}–{hi:g} rpm must lie above 0 rpm")
+    atlas = section(config, "atlas")
+    if atlas:
+        for key in ("speed_rpm", "backlash_m"):
+            if atlas[key]["from"] >= atlas[key]["to"]:
+                raise ValueError(f"atlas.{key}: 'from' ({atlas[key]['from']}) must be smaller than 'to' "
+                                 f"({atlas[key]['to']})")
+        if atlas["speed_rpm"]["from"] <= 0:
+            raise ValueError(f"atlas.speed_rpm.from = {atlas['speed_rpm']['from']}: allowed > 0 rpm")
+        base_pair(config).replace(backlash_m=float(atlas["backlash_m"]["to"]))
+    lc = (lit or {}).get("continuation") if lit else None
+    if lc:
+        literature_continuation_pair(config, lc["Omega"]["from"])
+        literature_continuation_pair(config, lc["Omega"]["to"])
+        if not lc["Omega"]["from"] < lc["Omega"]["to"]:
+            raise ValueError("literature.continuation.Omega: 'from' must be smaller than 'to'")
+        bas = lc.get("basins")
+        if bas and not lc["Omega"]["from"] <= bas["Omega"] <= lc["Omega"]["to"]:
+            raise ValueError(f"literature.continuation.basins.Omega = {bas['Omega']}: must lie in the continued "
+                             f"range {lc['Omega']['from']}–{lc['Omega']['to']}")
     if claims_mode(config) not in CLAIMS_MODES:
         raise ValueError(f"report.claims = {claims_mode(config)!r}: allowed one of {', '.join(CLAIMS_MODES)}")
     for name, spec in sweeps(config).items():
@@ -176,7 +206,80 @@ def figure_registry(config: dict) -> dict[str, dict]:
         reg["literature_portrait"] = {"kind": "literature_portrait", "subject": None}
         if lit.get("km_var"):
             reg["literature_km_var"] = {"kind": "literature_km_var", "subject": None}
+        lc = section(lit, "continuation")
+        if lc:
+            reg["literature_continuation"] = {"kind": "literature_continuation", "subject": None}
+            if lc.get("basins"):
+                reg["literature_basins"] = {"kind": "literature_basins", "subject": None}
+    if section(config, "continuation"):
+        for i in range(len(resonance_speeds_rpm(config))):
+            reg[f"frequency_response_{i + 1}"] = {"kind": "frequency_response", "subject": i}
+    if section(config, "atlas"):
+        reg["regime_atlas"] = {"kind": "regime_atlas", "subject": None}
     return reg
+
+
+def continuation_backlash(config: dict) -> list[float]:
+    """The backlash values continued in speed: ``continuation.backlash_m`` ("figures": the figure
+    cases' values, in config order)."""
+    cont = section(config, "continuation")
+    if not cont:
+        return []
+    spec = cont.get("backlash_m", "figures")
+    if spec == "figures":
+        return [float(f["backlash_m"]) for f in config["figures"]]
+    return [float(v) for v in spec]
+
+
+def continuation_runs(config: dict) -> dict[str, float]:
+    """One continuation job per backlash value: run name -> backlash (figure names when the
+    values come from the figures, else b0, b1, ...)."""
+    cont = section(config, "continuation")
+    if not cont:
+        return {}
+    if cont.get("backlash_m", "figures") == "figures":
+        return {f["name"]: float(f["backlash_m"]) for f in config["figures"]}
+    return {f"b{i}": float(v) for i, v in enumerate(cont["backlash_m"])}
+
+
+def resonance_speeds_rpm(config: dict) -> list[float]:
+    """Input speeds (rpm) at which the mesh frequency equals a contact natural frequency (computed
+    from the parameters, as :func:`speed_axis` does): the primary contact resonances."""
+    from .model import natural_frequencies_hz
+
+    pair = base_pair(config)
+    return [60.0 * float(f) / pair.z1 for f in natural_frequencies_hz(pair) if f > 0]
+
+
+def continuation_windows(config: dict) -> list[tuple[float, float]]:
+    """The speed windows continued: n_res·(1 ± band) around each primary contact resonance."""
+    cont = section(config, "continuation")
+    if not cont:
+        return []
+    band = float(cont["speed_rpm"]["band"])
+    return [(n * (1.0 - band), n * (1.0 + band)) for n in resonance_speeds_rpm(config)]
+
+
+def atlas_chunks(config: dict) -> int:
+    a = section(config, "atlas")
+    return math.ceil(a["backlash_m"]["points"] / a["chunk_rows"]) if a else 0
+
+
+def literature_continuation(config: dict):
+    """The literature pair's continuation section (``literature.continuation``), or None."""
+    lit = section(config, "literature")
+    return section(lit, "continuation") if lit else None
+
+
+def literature_continuation_pair(config: dict, Omega: float) -> GearPair:
+    """The free-shaft pair continued in Ω: ``literature.continuation.nondim`` (default: the
+    literature study's ``nondim``) at frequency ratio Ω."""
+    from .nondim import from_dimensionless
+
+    lc = literature_continuation(config) or {}
+    nd = lc.get("nondim") or config["literature"]["nondim"]
+    return from_dimensionless(float(nd["zeta"]), float(nd["load_F"]), float(nd["er_over_b"]), float(Omega),
+                              base_pair(config))
 
 
 def figure_names(config: dict) -> list[str]:

@@ -18,8 +18,9 @@ import yaml
 
 from . import model, spectra
 from .bifurcation import apply_param, sweep
-from .config import (axis, base_pair, figure_registry, literature_omega_axis, literature_pair, load_config,
-                     section, solver_options, speed_axis, sweeps)
+from .config import (axis, base_pair, continuation_runs, continuation_windows, figure_registry,
+                     literature_continuation, literature_continuation_pair, literature_omega_axis, literature_pair,
+                     load_config, section, solver_options, speed_axis, sweeps)
 from .params import GearPair
 from .solver import simulate
 from .tables import CASE_COLUMNS, case_row, write_table, write_text
@@ -202,6 +203,15 @@ def _file(inputs: dict, key: str) -> Path:
     return _files(inputs, key, 1)[0]
 
 
+def _orbit_files(inputs: dict, key: str) -> dict[str, Path]:
+    """``--input KEY branches.parquet bifurcations.parquet`` as {"branches": …, "bifurcations": …}
+    (by file name), or {} when the section is off."""
+    files = {Path(p).stem: Path(p) for p in inputs.get(key, ())}
+    if files and set(files) != {"branches", "bifurcations"}:
+        raise ValueError(f"input {key!r}: expected branches.parquet and bifurcations.parquet, got {sorted(files)}")
+    return files
+
+
 def _per_figure_case(config, inputs, key) -> dict[str, Path]:
     """Files of one kind per figure case, given in config order (as the rule's expand() lists them)."""
     names = [f["name"] for f in config["figures"]]
@@ -242,6 +252,17 @@ def stage_figures(config, out, inputs):
                                  title=f"{f.get('label', name)}: b = {f['backlash_m'] * 1e6:g} µm",
                                  max_phase_points=64 * per_period)
 
+    orbits = {k: pd.read_parquet(p) for k, p in _orbit_files(inputs, "branches").items()}
+    lit_orbits = {k: pd.read_parquet(p) for k, p in _orbit_files(inputs, "literature_branches").items()}
+    lc = literature_continuation(config)
+
+    def frequency_response(window):
+        speed_sweep = pd.read_parquet(sweep_files["speed_rpm"]) if "speed_rpm" in sweep_files else None
+        lo, hi = continuation_windows(config)[window]
+        return plots.frequency_response(
+            orbits["branches"], orbits["bifurcations"], window=window, speed=speed, sweep=speed_sweep,
+            title=f"Periodic orbits around contact resonance {window + 1} ({lo:.4g}–{hi:.4g} rpm)")
+
     def literature(kind):
         files = {Path(p).stem: Path(p) for p in _files(inputs, "literature")}
         return pd.read_parquet(files[kind])
@@ -264,6 +285,14 @@ def stage_figures(config, out, inputs):
         "literature_omega": lambda _: plots.literature_omega(literature("omega")),
         "literature_portrait": portrait,
         "literature_km_var": lambda _: plots.literature_km_var(table("literature_km_var")),
+        "frequency_response": frequency_response,
+        "regime_atlas": lambda _: plots.regime_atlas(
+            table("atlas"), {f.get("label", f["name"]): float(f["backlash_m"]) for f in config["figures"]},
+            speed_rpm=float(config["speed_rpm"])),
+        "literature_continuation": lambda _: plots.literature_continuation(
+            lit_orbits["branches"], lit_orbits["bifurcations"],
+            basins_Omega=float(lc["basins"]["Omega"]) if (lc or {}).get("basins") else None),
+        "literature_basins": lambda _: plots.literature_basins(table("literature_basins")),
     }
     made = []
     for name, spec in registry.items():
@@ -369,11 +398,260 @@ def stage_literature_km_var(config, out):
     write_table(_ordered(pd.DataFrame(rows)), out[0])
 
 
+# ---------------------------------------------------------------- periodic orbits: continuation, atlas, basins
+
+def _same_branch(a, b, scale: float, p_range: float, tol: float = 5e-3) -> bool:
+    """Does branch ``b`` retrace branch ``a``? Same period, and ≥ 90 % of b's points lie within
+    ``tol`` of a's polyline in (parameter / range, δ_min / scale, δ_max / scale): the chords of a
+    continued branch stay within ~1e-3 of the curve, distinct orbits lie far apart."""
+    if a.period != b.period or len(a.points) < 2:
+        return False
+    A = np.array([[p.param / p_range, p.dte_min_m / scale, p.dte_max_m / scale] for p in a.points])
+    seg0, d = A[:-1], np.diff(A, axis=0)
+    dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    hits = 0
+    for q in b.points:
+        y = np.array([q.param / p_range, q.dte_min_m / scale, q.dte_max_m / scale])
+        w = np.clip(np.einsum("ij,ij->i", y - seg0, d) / dd, 0.0, 1.0)
+        dist = np.min(np.linalg.norm(seg0 + w[:, None] * d - y, axis=1))
+        hits += dist < tol
+    return hits >= 0.9 * len(b.points)
+
+
+def merge_branches(branches, events):
+    """Branches as :func:`gearstudy.continuation.continue_study` returns them, with a branch that
+    retraces an earlier one (the same orbit continued from another seed) dropped with its events,
+    and repeated events (same type, branch and parameter to 1e-9 of the range) kept once."""
+    if not branches:
+        return [], []
+    scale = max(max(abs(p.dte_max_m), abs(p.dte_min_m)) for br in branches for p in br.points) or 1.0
+    span = max(p.param for br in branches for p in br.points) - min(p.param for br in branches for p in br.points)
+    kept = []
+    for br in branches:
+        if not any(_same_branch(k, br, scale, span or 1.0) for k in kept):
+            kept.append(br)
+    ids = {br.id for br in kept}
+    seen, out = set(), []
+    for ev in events:
+        key = (ev.type, ev.branch, round(ev.param / (1e-9 * (span or 1.0))))
+        if ev.branch in ids and key not in seen:
+            seen.add(key)
+            out.append(ev)
+    return kept, out
+
+
+def _mu_abs(mu) -> float:
+    mu = np.asarray(mu)
+    return float(np.max(np.abs(mu))) if mu.size else math.nan
+
+
+def branch_rows(branches, events, param: str, value_of=lambda p: p, **labels):
+    """Tidy rows: one per branch point, one per bifurcation. ``value_of`` maps the continued
+    parameter to the value tabulated (e.g. speed → Ω); ``labels`` go into every row."""
+    period = {br.id: br.period for br in branches}
+    points, bifs = [], []
+    for br in branches:
+        for i, pt in enumerate(br.points):
+            points.append({**labels, "branch": br.id, "period": br.period, "point": i, "param": param,
+                           "value": float(value_of(pt.param)), "stable": bool(pt.stable),
+                           "dte_min_m": pt.dte_min_m, "dte_max_m": pt.dte_max_m, "regime": pt.regime,
+                           "mu_max_abs": _mu_abs(pt.multipliers),
+                           "unstable_multipliers": int(np.sum(np.abs(pt.multipliers) > 1.0)),
+                           "impacts_drive": float(pt.impacts["drive"]), "impacts_back": float(pt.impacts["back"]),
+                           "section_state": [float(v) for v in pt.x]})
+    for ev in events:
+        bifs.append({**labels, "branch": ev.branch, "period": period.get(ev.branch, 0), "type": ev.type,
+                     "param": param, "value": float(value_of(ev.param)),
+                     "tolerance": float(abs(value_of(ev.param + ev.tolerance) - value_of(ev.param))),
+                     "dte_min_m": ev.point.dte_min_m, "dte_max_m": ev.point.dte_max_m, "regime": ev.point.regime,
+                     "mu_max_abs": _mu_abs(ev.multipliers)})
+    return points, bifs
+
+
+BRANCH_KEYS = ["run", "window", "branch", "point"]
+BIFURCATION_KEYS = ["run", "window", "branch", "value"]
+
+
+def _frame(rows, keys, columns):
+    df = pd.DataFrame(rows, columns=None if rows else columns)
+    for c in columns:
+        if c not in df.columns:
+            df[c] = pd.Series(dtype=object)
+    return df.sort_values([k for k in keys if k in df.columns], kind="stable").reset_index(drop=True)
+
+
+BRANCH_COLUMNS = ["run", "window", "backlash_m", "branch", "period", "point", "param", "value", "stable",
+                  "dte_min_m", "dte_max_m", "regime", "mu_max_abs", "unstable_multipliers", "impacts_drive",
+                  "impacts_back", "section_state"]
+BIFURCATION_COLUMNS = ["run", "window", "backlash_m", "branch", "period", "type", "param", "value", "tolerance",
+                       "dte_min_m", "dte_max_m", "regime", "mu_max_abs"]
+
+
+def stage_continuation(config, out, name):
+    """Continuation in speed at one backlash (run ``name``) over each resonance window
+    n_res·(1 ± band): branches (one row per point) and bifurcations."""
+    from .continuation import continue_study
+
+    runs = continuation_runs(config)
+    if name not in runs:
+        raise ValueError(f"unknown continuation run {name!r}: allowed {', '.join(runs)}")
+    cont = config["continuation"]
+    pair = base_pair(config).replace(backlash_m=runs[name])
+    points, bifs = [], []
+    offset = 0
+    for w, (lo, hi) in enumerate(continuation_windows(config)):
+        branches, events = continue_study(pair, "speed_rpm", lo, hi, seed_points=int(cont.get("seed_points", 6)),
+                                          max_period=int(cont.get("max_period", 4)),
+                                          ds_max=float(cont.get("ds_max", 0.05)), **solver_options(config))
+        branches, events = merge_branches(branches, events)
+        for br in branches:  # ids unique within the run
+            br.id += offset
+        for ev in events:
+            ev.branch += offset
+        offset += max((br.id for br in branches), default=offset - 1) + 1 - offset
+        p, b = branch_rows(branches, events, "speed_rpm", run=name, window=w, backlash_m=runs[name])
+        points += p
+        bifs += b
+        print(f"continuation {name} window {w} ({lo:.4g}-{hi:.4g} rpm): {len(branches)} branches, "
+              f"{len(events)} bifurcations", file=sys.stderr, flush=True)
+    write_table(_frame(points, BRANCH_KEYS, BRANCH_COLUMNS)[BRANCH_COLUMNS], out[0])
+    write_table(_frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)[BIFURCATION_COLUMNS], out[1])
+
+
+def stage_continuation_tables(config, out, inputs):
+    """The runs' branch and bifurcation chunks as two tables (parquet + csv each)."""
+    for key, keys, paths in (("branches", BRANCH_KEYS, out[:2]), ("bifurcations", BIFURCATION_KEYS, out[2:])):
+        frames = [pd.read_parquet(p) for p in _files(inputs, key)]
+        df = pd.concat([f for f in frames if len(f)] or frames[:1], ignore_index=True)
+        df = df.sort_values(keys, kind="stable").reset_index(drop=True)
+        for path in paths:
+            write_table(df, path)
+
+
+def atlas_speeds(config) -> np.ndarray:
+    """The atlas speed axis: linear, or geometric with ``atlas.speed_rpm.spacing: log`` (the contact
+    resonances sit in the first decade of the default range)."""
+    spec = config["atlas"]["speed_rpm"]
+    if spec.get("spacing", "linear") == "log":
+        return np.geomspace(spec["from"], spec["to"], spec["points"])
+    return axis(spec)
+
+
+def stage_atlas(config, out, chunk):
+    """Regime atlas rows for backlash rows [chunk·rows, (chunk+1)·rows): one shooting solve per
+    (speed, backlash), margins δ_min − b, δ_min + b, δ_max − b (zero: grazing)."""
+    from .basins import regime_atlas
+
+    a = config["atlas"]
+    rows = a["chunk_rows"]
+    backlash = axis(a["backlash_m"])[chunk * rows:(chunk + 1) * rows]
+    speeds = atlas_speeds(config)
+    df = regime_atlas(base_pair(config), "speed_rpm", speeds, "backlash_m", backlash,
+                      progress=_progress(f"atlas chunk {chunk}"), **solver_options(config))
+    ib = np.repeat(np.arange(len(backlash)) + chunk * rows, len(speeds))
+    isp = np.tile(np.arange(len(speeds)), len(backlash))
+    df.insert(0, "case_id", [f"atlas-b{j:03d}-n{i:04d}" for j, i in zip(ib, isp)])
+    write_table(df, out[0])
+
+
+def _omega_of(pair0):
+    from .nondim import dimensionless
+
+    per_rpm = dimensionless(pair0)["Omega"] / pair0.speed_rpm
+    return lambda n: n * per_rpm, per_rpm
+
+
+def stage_literature_continuation(config, out):
+    """The literature pair (``literature.continuation.nondim``) continued in speed over the Ω range,
+    tabulated in Ω: branches (parquet + csv) and bifurcations (parquet + csv)."""
+    from .continuation import continue_study
+
+    lc = literature_continuation(config)
+    lo, hi = float(lc["Omega"]["from"]), float(lc["Omega"]["to"])
+    pair = literature_continuation_pair(config, 1.0)
+    to_omega, per_rpm = _omega_of(pair)
+    branches, events = continue_study(pair, "speed_rpm", lo / per_rpm, hi / per_rpm,
+                                      seed_points=int(lc.get("seed_points", 6)), max_period=int(lc.get("max_period", 2)),
+                                      **solver_options(config))
+    branches, events = merge_branches(branches, events)
+    nd = lc.get("nondim") or config["literature"]["nondim"]
+    labels = dict(run="literature", window=0, backlash_m=pair.backlash_m, **{k: float(v) for k, v in nd.items()})
+    points, bifs = branch_rows(branches, events, "Omega", to_omega, **labels)
+    bp = _frame(points, BRANCH_KEYS, BRANCH_COLUMNS)
+    bf = _frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)
+    for df, paths in ((bp, out[:2]), (bf, out[2:])):
+        df["Omega"] = df["value"].astype(float)
+        for path in paths:
+            write_table(df, path)
+
+
+def stage_literature_basins(config, out, inputs):
+    """Basins of attraction at ``literature.continuation.basins.Omega``: the stable orbits of the
+    continued branches there (each branch's stable segment spanning Ω, settled by the solver from
+    the interpolated section state) and a grid of starts on the section (δ/b, δ'/(b ω_n))."""
+    from . import model
+    from .basins import basins
+    from .nondim import dimensionless
+
+    lc = literature_continuation(config)
+    spec = lc["basins"]
+    om = float(spec["Omega"])
+    pair = literature_continuation_pair(config, om)
+    branches = pd.read_parquet(_file(inputs, "branches"))
+    attractors, info = [], []
+    for bid, br in branches.groupby("branch", sort=True):
+        br = br.sort_values("point")
+        v = br["value"].to_numpy(float)
+        st = br["stable"].to_numpy(bool)
+        for i in range(len(br) - 1):
+            if st[i] and st[i + 1] and (v[i] - om) * (v[i + 1] - om) <= 0:
+                w = 0.0 if v[i + 1] == v[i] else (om - v[i]) / (v[i + 1] - v[i])
+                xa, xb = (np.asarray(br["section_state"].iloc[j], float) for j in (i, i + 1))
+                res = simulate(pair, x0=xa + w * (xb - xa), **solver_options(config))
+                if res.status == "ok" and res.period:
+                    attractors.append(np.asarray(res.poincare[:res.period], float))
+                    d0, v0 = model.stroboscopic_dte(pair, res.poincare[:1])
+                    info.append({"branch": int(bid), "regime": res.regime, "period": res.period,
+                                 "x0": float(d0[0]), "v0": float(v0[0]),
+                                 "dte_max_m": res.dte_max_m, "dte_min_m": res.dte_min_m})
+    # the same orbit reached from two branches counts once
+    uniq, uinfo = [], []
+    for a, meta in zip(attractors, info):
+        if not any(abs(m["dte_max_m"] - meta["dte_max_m"]) < 1e-6 * max(abs(meta["dte_max_m"]), 1e-12)
+                   and m["regime"] == meta["regime"] for m in uinfo):
+            uniq.append(a)
+            uinfo.append(meta)
+    nd = dimensionless(pair)
+    b, wn = pair.backlash_m, nd["omega_n_rad_s"]
+    n = int(spec["points"])
+    xr, vr = float(spec.get("x_range", 3.0)), float(spec.get("x_rate_range", 3.0))
+    x = np.linspace(-xr, xr, n)
+    xv = np.linspace(-vr, vr, n)
+    res = basins(pair, uniq, x * b, xv * b * wn, model.static_equilibrium(pair),
+                 samples_per_period=int(solver_options(config).get("samples_per_period", 32)))
+    X, V = np.meshgrid(x, xv)
+    label = res.label.ravel()
+    df = pd.DataFrame({"Omega": om, "x": X.ravel(), "x_rate": V.ravel(), "dte_m": X.ravel() * b,
+                       "dte_rate_m_s": V.ravel() * b * wn, "label": label,
+                       "periods_needed": res.periods_needed.ravel()})
+    df["attractor_regime"] = [uinfo[k]["regime"] if k >= 0 else "none" for k in label]
+    df["attractor_period"] = [int(uinfo[k]["period"]) if k >= 0 else 0 for k in label]
+    df["attractor_dte_max_m"] = [uinfo[k]["dte_max_m"] if k >= 0 else math.nan for k in label]
+    df["attractor_x"] = [uinfo[k]["x0"] / b if k >= 0 else math.nan for k in label]
+    df["attractor_x_rate"] = [uinfo[k]["v0"] / (b * wn) if k >= 0 else math.nan for k in label]
+    df["fraction"] = df["label"].map({k: v for k, v in res.fractions.items()})
+    df["backlash_m"] = b
+    for path in out:
+        write_table(df, path)
+
+
 def stage_claims(config, out, inputs):
     from .claims import evaluate
 
+    orbits = _orbit_files(inputs, "branches")
     claims = evaluate(config, cases=_file(inputs, "cases"), speed=_file(inputs, "speed"),
-                      figure_cases=_file(inputs, "figure_cases"))
+                      figure_cases=_file(inputs, "figure_cases"), branches=orbits.get("branches"),
+                      bifurcations=orbits.get("bifurcations"))
     write_text(json.dumps(claims, indent=2, allow_nan=False) + "\n", out[0])
 
 
@@ -399,7 +677,10 @@ def stage_report(config, out, inputs, template=None, style=None):
         claims=optional("claims"), provenance=_file(inputs, "provenance"), config=_file(inputs, "config"),
         sweeps=tuple(inputs.get("sweeps", ())), arrays=tuple(_files(inputs, "arrays")),
         figures=tuple(_files(inputs, "figures")), km_var=optional("km_var"),
-        literature=tuple(inputs.get("literature", ())), literature_km_var=optional("literature_km_var"))
+        literature=tuple(inputs.get("literature", ())), literature_km_var=optional("literature_km_var"),
+        branches=tuple(inputs.get("branches", ())), atlas=optional("atlas"),
+        literature_branches=tuple(inputs.get("literature_branches", ())),
+        literature_basins=optional("literature_basins"))
     build_report(files, out[0], out[1], template=template, style=style)
 
 
@@ -424,6 +705,16 @@ def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None, 
         stage_literature_portrait(config, out)
     elif stage == "literature-km-var":
         stage_literature_km_var(config, out)
+    elif stage == "continuation":
+        stage_continuation(config, out, name)
+    elif stage == "continuation-tables":
+        stage_continuation_tables(config, out, inputs)
+    elif stage == "atlas":
+        stage_atlas(config, out, chunk)
+    elif stage == "literature-continuation":
+        stage_literature_continuation(config, out)
+    elif stage == "literature-basins":
+        stage_literature_basins(config, out, inputs)
     elif stage == "tables":
         stage_tables(config, out, inputs)
     elif stage == "figures":

@@ -567,6 +567,7 @@ def _toc(entries) -> list[dict]:
 def build_context(data: dict) -> dict:
     """Everything the template shows, as formatted strings (and Markup for trusted snippets)."""
     from .beyond import km_var_context, literature_context
+    from .orbits import orbits_context
     from .sanity_view import sanity_context
 
     cfg, cases = data["config"], data["cases"]
@@ -581,6 +582,7 @@ def build_context(data: dict) -> dict:
     claims_title = ("Claims of the paper vs results" if is_paper else "The paper's claims, tested on this configuration")
     km_var = km_var_context(data)
     literature = literature_context(data, cfg)
+    orbits = orbits_context(data, cfg)
     summary = _summary(data, axis, fig_items, maps, sweeps, tally, claim_rows, claims_title, km_var, literature)
     influence = _pivot_tables(cases, axis)
     speed_val, speed_src = _param_value(cfg, "speed_rpm")
@@ -607,6 +609,12 @@ def build_context(data: dict) -> dict:
     if sweeps:
         entries.append(("bifurcation", "Bifurcation diagrams",
                         [(s["id"], f"Sweep over {AXIS_TEXT.get(s['name'], s['name'])}") for s in sweeps]))
+    if orbits:
+        entries.append(("orbits", "Periodic orbits and bifurcations",
+                        ([("orbits-continuation", "Continuation around the contact resonances")] if orbits["paper"] else [])
+                        + ([("orbits-atlas", "Regime atlas over speed and backlash")] if orbits["atlas"] else [])
+                        + ([("orbits-literature", "The softening jump of the free-shaft pair and its basins")]
+                           if orbits["literature"] else [])))
     if influence:
         entries.append(("influence", "Influence of backlash and damping", []))
     if literature:
@@ -646,6 +654,7 @@ def build_context(data: dict) -> dict:
         "influence": influence,
         "km_var": km_var,
         "literature": literature,
+        "orbits": orbits,
         "verification": _verification(data, md),
         "provenance": _provenance(data["provenance"], cfg),
         "run_date": as_text(data["provenance"].get("run_date_utc")),

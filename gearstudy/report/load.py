@@ -52,6 +52,10 @@ class ReportInputs:
     km_var: Path | None = None
     literature: tuple[Path, ...] = ()   # omega.parquet, portrait_timeseries.parquet, portrait_poincare.parquet
     literature_km_var: Path | None = None
+    branches: tuple[Path, ...] = ()     # continuation/branches.parquet, continuation/bifurcations.parquet
+    atlas: Path | None = None
+    literature_branches: tuple[Path, ...] = ()   # literature/branches.parquet, literature/bifurcations.parquet
+    literature_basins: Path | None = None
 
     # a study may switch the grid, speed, sweeps, claims, km_var and literature sections off
     REQUIRED = ("figure_cases", "provenance", "config")
@@ -72,6 +76,12 @@ class ReportInputs:
             literature=tuple(p for p in (res / "literature" / f"{n}.parquet" for n in
                                          ("omega", "portrait_timeseries", "portrait_poincare")) if p.is_file()),
             sweeps=tuple(sorted((res / "bifurcation").glob("*.parquet"))),
+            branches=tuple(p for p in (res / "continuation" / f"{n}.parquet" for n in ("branches", "bifurcations"))
+                           if p.is_file()),
+            atlas=maybe("atlas.parquet"),
+            literature_branches=tuple(p for p in (res / "literature" / f"{n}.parquet"
+                                                  for n in ("branches", "bifurcations")) if p.is_file()),
+            literature_basins=maybe("literature/basins.parquet"),
             arrays=tuple(sorted((res / "figure_cases").glob("*_*.parquet"))),
             figures=tuple(sorted(p for ext in ("svg", "png") for p in (res / "figures").glob(f"*.{ext}"))),
         )
@@ -109,6 +119,10 @@ def load_results(inputs) -> dict:
                                          "the km_var speed sweeps") if inputs.literature_km_var else None,
         "provenance": json.loads(Path(inputs.provenance).read_text(encoding="utf-8")),
         "config": yaml.safe_load(Path(inputs.config).read_text(encoding="utf-8")) or {},
+        "orbits": _orbits(inputs.branches),
+        "atlas": pd.read_parquet(inputs.atlas) if inputs.atlas else None,
+        "lit_orbits": _orbits(inputs.literature_branches),
+        "lit_basins": pd.read_parquet(inputs.literature_basins) if inputs.literature_basins else None,
         "sweeps": {},
         "arrays": {},
         "figures": {},
@@ -127,6 +141,16 @@ def load_results(inputs) -> dict:
         p = Path(p)
         out["figures"].setdefault(p.stem, {})[p.suffix.lstrip(".")] = p
     return out
+
+
+def _orbits(paths) -> dict | None:
+    """{"branches": DataFrame, "bifurcations": DataFrame} from the two continuation tables, or None."""
+    files = {Path(p).stem: Path(p) for p in paths}
+    if not files:
+        return None
+    if set(files) != {"branches", "bifurcations"}:
+        raise ValueError(f"continuation tables: expected branches.parquet and bifurcations.parquet, got {sorted(files)}")
+    return {k: pd.read_parquet(v) for k, v in files.items()}
 
 
 def figure_number(label) -> int:

@@ -36,10 +36,12 @@ rule claims:
         cases=R + "/cases.parquet",
         speed=R + "/speed.parquet",
         figure_cases=R + "/figure_cases.parquet",
+        branches=BRANCHES,
     output:
         R + "/claims.json",
     params:
-        cfg=stage_config("grid", "figures"),
+        cfg=stage_config("grid", "figures", "continuation"),
+        optional=lambda wc, input: inputs_arg("branches", input.branches),
     conda:
         "../envs/gearstudy.yaml"
     log:
@@ -48,4 +50,4 @@ rule claims:
         L + "/benchmarks/claims.tsv"
     shell:
         "gearstudy stage claims --config {params.cfg:q} --input cases {input.cases} --input speed {input.speed} "
-        "--input figure_cases {input.figure_cases} --out {output} 2> {log}"
+        "--input figure_cases {input.figure_cases} {params.optional} --out {output} 2> {log}"

@@ -45,6 +45,17 @@ KM_VAR = [R + "/km_var_cases.parquet"] if HAS_KM_VAR else []
 LIT_FILES = ([R + "/literature/omega.parquet", R + "/literature/portrait_timeseries.parquet",
               R + "/literature/portrait_poincare.parquet"] if LITERATURE else [])
 LIT_KM_VAR = [R + "/literature/km_var_speed.parquet"] if HAS_LIT_KM_VAR else []
+# periodic orbits (issue 13): continuation runs (one per backlash), atlas chunks, literature orbits
+CONT_RUNS = list(study_config.continuation_runs(config))
+ATLAS_CHUNKS = range(study_config.atlas_chunks(config))
+ATLAS_CHUNK_FILES = expand(R + "/chunks/atlas_{chunk}.parquet", chunk=ATLAS_CHUNKS)
+LIT_CONT = study_config.literature_continuation(config)
+BRANCHES = ([R + "/continuation/branches.parquet", R + "/continuation/bifurcations.parquet"]
+            if CONT_RUNS else [])
+ATLAS = [R + "/atlas.parquet"] if ATLAS_CHUNK_FILES else []
+LIT_BRANCHES = ([R + "/literature/branches.parquet", R + "/literature/bifurcations.parquet"]
+                if LIT_CONT else [])
+LIT_BASINS = [R + "/literature/basins.parquet"] if LIT_CONT and LIT_CONT.get("basins") else []
 
 
 def figure_case_files(kind):

@@ -14,15 +14,21 @@ rule figures:
         km_var=KM_VAR,
         literature=LIT_FILES,
         literature_km_var=LIT_KM_VAR,
+        branches=BRANCHES,
+        atlas=ATLAS,
+        literature_branches=LIT_BRANCHES,
+        literature_basins=LIT_BASINS,
     output:
         expand(R + "/figures/{name}.{ext}", name=FIGURE_FILES, ext=["svg", "png"]),
     params:
-        cfg=stage_config("figures", "grid", "speed", "bifurcation", "km_var", "literature"),
+        cfg=stage_config("figures", "grid", "speed", "bifurcation", "km_var", "literature", "continuation", "atlas"),
         optional=lambda wc, input: " ".join(a for a in (
             inputs_arg("cases", input.cases), inputs_arg("speed", input.speed),
             inputs_arg("sweeps", input.sweeps), inputs_arg("km_var", input.km_var),
             inputs_arg("literature", input.literature),
-            inputs_arg("literature_km_var", input.literature_km_var)) if a),
+            inputs_arg("literature_km_var", input.literature_km_var), inputs_arg("branches", input.branches),
+            inputs_arg("atlas", input.atlas), inputs_arg("literature_branches", input.literature_branches),
+            inputs_arg("literature_basins", input.literature_basins)) if a),
     conda:
         "../envs/gearstudy.yaml"
     log:

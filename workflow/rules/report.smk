@@ -17,6 +17,15 @@ def _benchmarks():
         files += [L + "/benchmarks/literature_omega.tsv", L + "/benchmarks/literature_portrait.tsv"]
     if HAS_LIT_KM_VAR:
         files.append(L + "/benchmarks/literature_km_var.tsv")
+    if CONT_RUNS:
+        files += expand(L + "/benchmarks/continuation_{run}.tsv", run=CONT_RUNS)
+        files.append(L + "/benchmarks/continuation_tables.tsv")
+    if ATLAS:
+        files += expand(L + "/benchmarks/atlas_{chunk}.tsv", chunk=ATLAS_CHUNKS) + [L + "/benchmarks/atlas.tsv"]
+    if LIT_BRANCHES:
+        files.append(L + "/benchmarks/literature_continuation.tsv")
+    if LIT_BASINS:
+        files.append(L + "/benchmarks/literature_basins.tsv")
     return files
 
 
@@ -50,6 +59,10 @@ rule report:
         km_var=KM_VAR,
         literature=LIT_FILES,
         literature_km_var=LIT_KM_VAR,
+        branches=BRANCHES,
+        atlas=ATLAS,
+        literature_branches=LIT_BRANCHES,
+        literature_basins=LIT_BASINS,
         arrays=[figure_case_files(kind) for kind in ARRAY_KINDS],
         figures=expand(R + "/figures/{name}.svg", name=FIGURE_FILES),
         template=REPORT_FILES["template"],
@@ -62,7 +75,9 @@ rule report:
             inputs_arg("cases", input.cases), inputs_arg("speed", input.speed),
             inputs_arg("claims", input.claims), inputs_arg("sweeps", input.sweeps),
             inputs_arg("km_var", input.km_var), inputs_arg("literature", input.literature),
-            inputs_arg("literature_km_var", input.literature_km_var)) if a),
+            inputs_arg("literature_km_var", input.literature_km_var), inputs_arg("branches", input.branches),
+            inputs_arg("atlas", input.atlas), inputs_arg("literature_branches", input.literature_branches),
+            inputs_arg("literature_basins", input.literature_basins)) if a),
     conda:
         "../envs/gearstudy.yaml"
     log:

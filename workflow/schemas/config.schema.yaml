@@ -140,6 +140,37 @@ properties:
           points: {type: integer, minimum: 2, maximum: 5000}
           direction: {enum: [up, down, both]}
       portrait_Omega: {type: number, exclusiveMinimum: 0}
+      continuation:            # the pair continued in Omega (softening jump, coexisting orbits), basins
+        type: [object, "null"]
+        additionalProperties: false
+        required: [Omega]
+        properties:
+          nondim:              # default: the nondim above
+            type: object
+            additionalProperties: false
+            required: [zeta, load_F, er_over_b]
+            properties:
+              zeta: {type: number, exclusiveMinimum: 0}
+              load_F: {type: number, exclusiveMinimum: 0}
+              er_over_b: {type: number, exclusiveMinimum: 0}
+          Omega:
+            type: object
+            additionalProperties: false
+            required: [from, to]
+            properties:
+              from: {type: number, exclusiveMinimum: 0}
+              to: {type: number, exclusiveMinimum: 0}
+          seed_points: {type: integer, minimum: 2, maximum: 100}
+          max_period: {type: integer, minimum: 1, maximum: 16}
+          basins:
+            type: [object, "null"]
+            additionalProperties: false
+            required: [Omega, points]
+            properties:
+              Omega: {type: number, exclusiveMinimum: 0}
+              points: {type: integer, minimum: 4, maximum: 400}
+              x_range: {type: number, exclusiveMinimum: 0}        # delta/b in [-x_range, x_range]
+              x_rate_range: {type: number, exclusiveMinimum: 0}   # delta'/(b omega_n) in [-r, r]
       portrait_periods: {type: integer, minimum: 16, maximum: 100000}
       km_var:
         type: [object, "null"]
@@ -156,6 +187,40 @@ properties:
               from: {type: number, exclusiveMinimum: 0}
               to: {type: number, exclusiveMinimum: 0}
               points: {type: integer, minimum: 2, maximum: 5000}
+  continuation:                # periodic-orbit continuation in speed around both contact resonances
+    type: [object, "null"]
+    additionalProperties: false
+    required: [speed_rpm, backlash_m]
+    properties:
+      speed_rpm:
+        type: object
+        additionalProperties: false
+        required: [band]
+        properties:
+          band: {type: number, exclusiveMinimum: 0, maximum: 0.9}
+      backlash_m:
+        anyOf:
+          - {const: figures}
+          - {type: array, minItems: 1, maxItems: 20, items: {type: number, minimum: 0, maximum: 0.01}}
+      seed_points: {type: integer, minimum: 2, maximum: 100}
+      max_period: {type: integer, minimum: 1, maximum: 16}
+      ds_max: {type: number, exclusiveMinimum: 0, maximum: 1}
+  atlas:                       # regime atlas over speed x backlash (one shooting solve per point)
+    type: [object, "null"]
+    additionalProperties: false
+    required: [speed_rpm, backlash_m, chunk_rows]
+    properties:
+      speed_rpm:
+        type: object
+        additionalProperties: false
+        required: [from, to, points]
+        properties:
+          from: {type: number, exclusiveMinimum: 0}
+          to: {type: number, exclusiveMinimum: 0}
+          points: {type: integer, minimum: 2, maximum: 5000}
+          spacing: {enum: [linear, log]}
+      backlash_m: {$ref: "#/$defs/axis"}
+      chunk_rows: {type: integer, minimum: 1}
   nolds:
     type: object
     additionalProperties: false
