@@ -24,7 +24,7 @@ Contents
 ``qr_reorthonormalize(Y, log_r)``
     In-place QR step (modified Gram-Schmidt with one re-orthogonalisation
     pass, R_ii > 0) that adds ``log R_ii`` to ``log_r``.  Called from inside
-    other ``@njit`` kernels (e.g. the gear kernel in ``gearstudy.solver``).
+    other ``@njit`` kernels (the gear propagator in ``gearstudy.kernel``).
 ``lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1)``
     Generic fixed-step RK4 Benettin integrator for an autonomous ODE given by
     two ``@njit`` functions, returning a :class:`LyapunovResult`.

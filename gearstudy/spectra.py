@@ -2,7 +2,7 @@
 
 Pure array/DataFrame functions: nothing here runs the solver.
 
-Conventions (see shared/CONTRACT.md): the dynamic transmission error ``dte_m`` (δ, metres) is
+Conventions: the dynamic transmission error ``dte_m`` (δ, metres) is
 sampled uniformly with step ``dt_s``; spectra are returned as tidy tables with the columns
 ``freq_hz``, ``order`` (= freq_hz / mesh_hz) and ``amp_m``.
 """
