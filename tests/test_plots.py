@@ -277,3 +277,95 @@ def test_reproducible_across_processes(tmp_path):
         outs.append(d)
     for name in ("case.svg", "case.png", "map.svg", "map.png"):
         assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
+
+
+# ------------------------------------------------------------------------------------------
+# periodic orbits (issue 13): frequency response, regime atlas, softening jump, basins
+# ------------------------------------------------------------------------------------------
+
+
+def synthetic_orbits():
+    """An S-shaped response at one backlash (two folds, an unstable middle branch, a grazing) and
+    a plain one at another; a period-2 branch born at a doubling."""
+    rows = []
+
+    def branch(bid, b, values, dmax, dmin, stable, period=1, window=0):
+        for i, (v, hi, lo, s) in enumerate(zip(values, dmax, dmin, stable)):
+            rows.append(dict(run=f"r{b:g}", window=window, backlash_m=b, branch=bid, period=period, point=i,
+                             param="speed_rpm", value=v, stable=s, dte_min_m=lo, dte_max_m=hi, regime="single-sided",
+                             mu_max_abs=0.5 if s else 1.4))
+
+    v = np.linspace(90, 140, 30)
+    branch(0, 2e-5, v, 5e-5 + 3e-5 * np.exp(-((v - 120) / 8) ** 2), 3e-5 - 5e-5 * np.exp(-((v - 120) / 8) ** 2),
+           v < 135)
+    branch(1, 2e-5, np.linspace(135, 120, 10), np.linspace(7e-5, 9e-5, 10), np.linspace(1e-5, -1e-5, 10), [False] * 10)
+    branch(2, 2e-5, np.linspace(128, 140, 8), np.linspace(7e-5, 7.5e-5, 8), np.linspace(1e-5, 0.8e-5, 8), [True] * 8,
+           period=2)
+    branch(0, 8.8e-5, v, 8e-5 + 0 * v, 2e-5 + 0 * v, [True] * len(v))
+    br = pd.DataFrame(rows)
+    bf = pd.DataFrame([
+        dict(run="r2e-05", window=0, backlash_m=2e-5, branch=0, period=1, type="fold", param="speed_rpm", value=135.0,
+             tolerance=1e-6, dte_min_m=1e-5, dte_max_m=7e-5, regime="single-sided", mu_max_abs=1.0),
+        dict(run="r2e-05", window=0, backlash_m=2e-5, branch=0, period=1, type="period-doubling", param="speed_rpm",
+             value=128.0, tolerance=1e-6, dte_min_m=1e-5, dte_max_m=7e-5, regime="single-sided", mu_max_abs=1.0),
+        dict(run="r2e-05", window=0, backlash_m=2e-5, branch=0, period=1, type="grazing", param="speed_rpm",
+             value=112.0, tolerance=1e-6, dte_min_m=2e-5, dte_max_m=6e-5, regime="no-impact", mu_max_abs=0.5),
+    ])
+    speed = pd.DataFrame({"backlash_m": 2e-5, "speed_rpm": [95.0, 110.0, 125.0], "status": "ok",
+                          "dte_max_m": [5e-5, 6e-5, 7.5e-5], "dte_min_m": [3e-5, 2e-5, -1e-5]})
+    return br, bf, speed
+
+
+def synthetic_atlas():
+    speeds = np.geomspace(60, 3000, 40)
+    bs = np.linspace(0, 1e-4, 21)
+    rows = []
+    for b in bs:
+        for n in speeds:
+            amp = 3e-5 * (1 + 2 * np.exp(-((np.log(n) - np.log(125)) / 0.1) ** 2))
+            mean = 7e-5
+            dmin, dmax = mean - amp, mean + amp
+            rows.append(dict(speed_rpm=n, backlash_m=b, status="ok", regime=_regime(dmin, dmax, b),
+                             margin_drive_m=dmin - b, margin_back_m=dmin + b, margin_contact_m=dmax - b))
+    return pd.DataFrame(rows)
+
+
+def synthetic_basins(n=30):
+    x, v = np.meshgrid(np.linspace(-3, 3, n), np.linspace(-2, 2, n))
+    label = (np.sin(2 * x + v) > 0.3).astype(int).ravel()
+    return pd.DataFrame({"Omega": 0.66, "x": x.ravel(), "x_rate": v.ravel(), "label": label,
+                         "attractor_regime": np.where(label == 0, "no-impact", "single-sided"),
+                         "attractor_period": 1, "attractor_x": np.where(label == 0, 1.1, 0.4),
+                         "attractor_x_rate": np.where(label == 0, 0.1, -0.3)})
+
+
+def test_orbit_figures_render_and_save(tmp_path):
+    br, bf, speed = synthetic_orbits()
+    figs = {
+        "fr": plots.frequency_response(br, bf, window=0, speed=speed, title="window 1"),
+        "atlas": plots.regime_atlas(synthetic_atlas(), {"Fig. 2": 2e-5, "Fig. 4": 8e-5, "off axis": 3.33e-5},
+                                    speed_rpm=1500.0),
+        "lit": plots.literature_continuation(br[br["backlash_m"] == 2e-5], bf, basins_Omega=130.0),
+        "basins": plots.literature_basins(synthetic_basins()),
+    }
+    for name, fig in figs.items():
+        assert isinstance(fig, Figure)
+        paths = plots.save(fig, tmp_path / name)
+        assert all(p.stat().st_size > 5000 for p in paths), name
+    # the frequency response has one panel per backlash and a legend with every bifurcation type present
+    texts = [t.get_text() for leg in figs["fr"].legends for t in leg.get_texts()]
+    assert {"stable", "unstable", "fold", "period doubling", "grazing", "brute force (speed grid)"} <= set(texts)
+    assert len([a for a in figs["fr"].axes if a.get_xlabel() or a.lines]) == 2
+    # the basin legend carries the fractions
+    frac = synthetic_basins()["label"].value_counts(normalize=True)
+    texts = [t.get_text() for leg in figs["basins"].legends for t in leg.get_texts()]
+    assert any(f"{100 * frac[1]:.1f} %" in t and "single-sided" in t for t in texts)
+
+
+def test_three_states_uses_the_figure_rows_of_the_atlas():
+    at = synthetic_atlas()
+    tri = plots.three_states(at, {"a": 0.0, "b": 5e-5, "c": 1e-4, "off": 3.33e-5})
+    assert list(tri.columns) == ["speed_rpm", "a", "b", "c", "distinct", "as_paper"]
+    assert len(tri) == at["speed_rpm"].nunique()
+    row = tri.iloc[0]
+    assert row["distinct"] == (len({row["a"], row["b"], row["c"]}) == 3)

@@ -588,6 +588,86 @@ def test_sections_switched_off_are_left_out(tmp_path):
         assert f'id="{sid}"' in html, sid
 
 
+# ---------------------------------------------------------------- issue 13: periodic orbits
+
+def _write_orbit_tables(res: Path):
+    """Continuation tables with one fold-free branch per figure backlash and three grazings at 20 µm,
+    a small atlas over speed x backlash with the figure values as rows, and literature tables with
+    two folds and a basin grid."""
+    rows, bifs = [], []
+    for run, b in (("fig2", 2e-5), ("fig3", 3.2e-5), ("fig4", 8.8e-5)):
+        for w, v in enumerate((np.linspace(88, 163, 20), np.linspace(330, 612, 10))):
+            for i, n in enumerate(v):
+                rows.append(dict(run=run, window=w, backlash_m=b, branch=w, period=1, point=i, param="speed_rpm",
+                                 value=float(n), stable=True, dte_min_m=2e-5, dte_max_m=6e-5, regime="no-impact",
+                                 mu_max_abs=0.9))
+    for n in (120.225, 122.144, 128.209):
+        bifs.append(dict(run="fig2", window=0, backlash_m=2e-5, branch=0, period=1, type="grazing", param="speed_rpm",
+                         value=n, tolerance=1e-6, dte_min_m=2e-5, dte_max_m=6e-5, regime="single-sided",
+                         mu_max_abs=0.9))
+    (res / "continuation").mkdir(exist_ok=True)
+    pd.DataFrame(rows).to_parquet(res / "continuation" / "branches.parquet")
+    pd.DataFrame(bifs).to_parquet(res / "continuation" / "bifurcations.parquet")
+    arows = []
+    for b in (0.0, 2e-5, 3.2e-5, 8.8e-5):
+        for n in (100.0, 500.0, 1500.0):
+            reg = {0.0: "no-impact", 2e-5: "no-impact", 3.2e-5: "single-sided", 8.8e-5: "double-sided"}[b]
+            if n == 100.0 and b == 8.8e-5:
+                reg = "no-contact"
+            arows.append(dict(case_id=f"a{b}{n}", speed_rpm=n, backlash_m=b, status="ok", regime=reg, motion="period-1",
+                              period=1, method="shooting", dte_min_m=1e-5, dte_max_m=5e-5, margin_drive_m=1e-5 - b,
+                              margin_back_m=1e-5 + b, margin_contact_m=5e-5 - b, lle_per_s=-8.0))
+    pd.DataFrame(arows).to_parquet(res / "atlas.parquet")
+    lit = res / "literature"
+    lit.mkdir(exist_ok=True)
+    lrows = [dict(run="literature", window=0, backlash_m=1.6e-3, branch=0, period=1, point=i, param="Omega",
+                  value=float(o), stable=not (0.6 < o < 0.7), dte_min_m=1e-3, dte_max_m=2e-3, regime="single-sided",
+                  mu_max_abs=0.9, Omega=float(o)) for i, o in enumerate(np.linspace(0.45, 1.3, 30))]
+    lrows += [dict(run="literature", window=0, backlash_m=1.6e-3, branch=1, period=1, point=i, param="Omega",
+                   value=float(o), stable=True, dte_min_m=1.7e-3, dte_max_m=1.9e-3, regime="no-impact",
+                   mu_max_abs=0.9, Omega=float(o)) for i, o in enumerate(np.linspace(0.45, 0.75, 10))]
+    pd.DataFrame(lrows).to_parquet(lit / "branches.parquet")
+    lb = [dict(run="literature", window=0, backlash_m=1.6e-3, branch=0, period=1, type="fold", param="Omega", value=v,
+               tolerance=1e-7, dte_min_m=1e-3, dte_max_m=2e-3, regime="single-sided", mu_max_abs=1.0, Omega=v)
+          for v in (0.5853, 0.7314)]
+    pd.DataFrame(lb).to_parquet(lit / "bifurcations.parquet")
+    x, v = np.meshgrid(np.linspace(-3, 3, 10), np.linspace(-2, 2, 10))
+    label = (x.ravel() > 2.0).astype(int)  # 20 of 100 starts reach attractor 1
+    pd.DataFrame({"Omega": 0.66, "x": x.ravel(), "x_rate": v.ravel(), "label": label,
+                  "attractor_regime": np.where(label == 0, "single-sided", "no-impact"),
+                  "attractor_period": 1}).to_parquet(lit / "basins.parquet")
+
+
+def test_periodic_orbit_section_has_computed_numbers(tmp_path):
+    extra = {"continuation": {"speed_rpm": {"band": 0.3}, "backlash_m": "figures"},
+             "atlas": {"speed_rpm": {"from": 100.0, "to": 1500.0, "points": 3},
+                       "backlash_m": {"from": 0.0, "to": 8.8e-5, "points": 4}, "chunk_rows": 2},
+             "literature": {"nondim": {"zeta": 0.05, "load_F": 0.1, "er_over_b": 0.3},
+                            "Omega": {"from": 0.5, "to": 2.0, "points": 10}, "portrait_Omega": 1.0,
+                            "continuation": {"Omega": {"from": 0.45, "to": 1.3},
+                                             "nondim": {"zeta": 0.05, "load_F": 0.1, "er_over_b": 0.1},
+                                             "basins": {"Omega": 0.66, "points": 10}}}}
+    res = write_fake_results(tmp_path / "results", title="Orbits", figures=False, extra_config=extra)
+    _write_orbit_tables(res)
+    out, _ = report.build_report(res, tmp_path / "r.html", None)
+    html = out.read_text(encoding="utf-8")
+    for sid in ("orbits", "orbits-continuation", "orbits-atlas", "orbits-literature"):
+        assert f'id="{sid}"' in html, sid
+    text = _text(html)
+    section = text[text.index("Periodic orbits and bifurcations", text.index("Periodic orbits and bifurcations") + 1):]
+    assert "0 folds" in section and "3 grazings (at 120.2, 122.1, 128.2 rpm)" in section
+    assert "No fold and no coexistence" in section
+    assert "Coexisting stable orbits: none" in section
+    # the atlas: Fig. 4 is double-sided, Fig. 3 single-sided, Fig. 2 no-impact at 500 and 1500 rpm;
+    # at 100 rpm Fig. 4 is no-contact: three different states, but not the paper's three
+    assert "three different regimes occur at 3 of 3 speeds (100–1500 rpm)" in section
+    assert "the paper's three (no impact, single-sided, double-sided) at 2 speeds (500–1500 rpm)" in section
+    # the literature pair: its two folds, coexistence and the basin fractions from the tables
+    assert "Ω = 0.5853, 0.7314" in section
+    assert "single-sided impact (period 1) 80 %" in section and "no impact (period 1) 20 %" in section
+    assert "Newton shooting on the stroboscopic" in text
+
+
 if __name__ == "__main__":  # python tests/test_report.py OUTDIR  -> fake results + report
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "report_fixture")
     r = write_fake_results(out / "results")

@@ -133,3 +133,83 @@ def test_lyapunov_sum_equals_the_orbit_averaged_trace_with_contact_only_damping(
     # eq. (6)'s law: the trace is the same everywhere, the old value, bit for bit
     always = pair.replace(mesh_damping="always")
     assert mean_trace_per_s(always, frac) == always.trace_per_s()
+
+
+# ---------------------------------------------------------------- issue 13: continuation, atlas, basins
+
+def test_continuation_and_atlas_sections_validate_and_switch_off():
+    config = _merged()
+    jsonschema.validate(config, SCHEMA)
+    cfgmod.check_config(config)
+    assert cfgmod.continuation_runs(config) == {"fig2": 2e-5, "fig3": 3.2e-5, "fig4": 8.8e-5}
+    # two windows, n_res (1 ± band) around the computed contact resonances (≈ 126 and 471 rpm)
+    windows = cfgmod.continuation_windows(config)
+    res = cfgmod.resonance_speeds_rpm(config)
+    assert len(windows) == 2 and res[0] == pytest.approx(125.5, abs=0.5) and res[1] == pytest.approx(471.1, abs=0.5)
+    assert windows[0] == pytest.approx((0.7 * res[0], 1.3 * res[0]))
+    assert cfgmod.atlas_chunks(config) == 4
+    reg = cfgmod.figure_registry(config)
+    assert {"frequency_response_1", "frequency_response_2", "regime_atlas"} <= set(reg)
+    # listed backlash values, then each section off
+    listed = {**config, "continuation": {**config["continuation"], "backlash_m": [1e-5, 5e-5]}}
+    jsonschema.validate(listed, SCHEMA)
+    assert cfgmod.continuation_runs(listed) == {"b0": 1e-5, "b1": 5e-5}
+    off = {**config, "continuation": None, "atlas": None}
+    jsonschema.validate(off, SCHEMA)
+    cfgmod.check_config(off)
+    assert cfgmod.continuation_runs(off) == {} and cfgmod.atlas_chunks(off) == 0
+    assert not {"frequency_response_1", "regime_atlas"} & set(cfgmod.figure_registry(off))
+
+
+@pytest.mark.parametrize("change, key", [
+    ({"continuation": {"speed_rpm": {"band": 0.0}, "backlash_m": "figures"}}, "band"),
+    ({"continuation": {"speed_rpm": {"band": 0.3}, "backlash_m": "all"}}, "backlash_m"),
+    ({"continuation": {"speed_rpm": {"band": 0.3}, "backlash_m": "figures", "bogus": 1}}, "bogus"),
+    ({"atlas": {"speed_rpm": {"from": 60, "to": 3000, "points": 10, "spacing": "cubic"},
+                "backlash_m": {"from": 0, "to": 1e-4, "points": 5}, "chunk_rows": 2}}, "cubic"),
+])
+def test_bad_continuation_or_atlas_config_is_rejected_by_the_schema(change, key):
+    with pytest.raises(jsonschema.ValidationError, match=key):
+        jsonschema.validate({**_merged(), **change}, SCHEMA)
+
+
+def test_reversed_atlas_axis_and_basins_outside_the_range_are_named():
+    config = _merged()
+    config["atlas"] = {**config["atlas"], "speed_rpm": {"from": 3000.0, "to": 60.0, "points": 10}}
+    with pytest.raises(ValueError, match="atlas.speed_rpm"):
+        cfgmod.check_config(config)
+    lit = _merged("literature.yaml")
+    lit["literature"]["continuation"]["basins"]["Omega"] = 5.0
+    with pytest.raises(ValueError, match="basins.Omega"):
+        cfgmod.check_config(lit)
+
+
+def test_literature_config_continues_the_classic_pair_with_basins():
+    config = _merged("literature.yaml")
+    assert cfgmod.section(config, "continuation") is None and cfgmod.section(config, "atlas") is None
+    lc = cfgmod.literature_continuation(config)
+    assert lc["Omega"]["from"] < lc["basins"]["Omega"] < lc["Omega"]["to"]
+    from gearstudy.nondim import dimensionless
+
+    nd = dimensionless(cfgmod.literature_continuation_pair(config, 0.66))
+    assert nd["er_over_b"] == pytest.approx(0.1) and nd["Omega"] == pytest.approx(0.66)
+    assert {"literature_continuation", "literature_basins"} <= set(cfgmod.figure_registry(config))
+
+
+def test_merge_branches_drops_a_retraced_branch_and_repeated_events():
+    from gearstudy.continuation import Bifurcation, Branch, Point
+    from gearstudy.study import merge_branches
+
+    def pt(p, hi, lo):
+        return Point(param=p, x=np.zeros(4), stable=True, multipliers=np.array([0.5]), dte_min_m=lo, dte_max_m=hi,
+                     regime="no-impact", impacts={"drive": 0.0, "back": 0.0})
+
+    v = np.linspace(100, 150, 40)
+    curve = lambda p: 5e-5 + 4e-5 * np.exp(-((p - 125) / 6) ** 2)  # noqa: E731
+    a = Branch(0, 1, [pt(p, curve(p), 2e-5) for p in v])
+    b = Branch(1, 1, [pt(p, curve(p), 2e-5) for p in np.linspace(98, 148, 23)])   # the same orbit, other seed
+    c = Branch(2, 1, [pt(p, curve(p) + 3e-5, 1e-5) for p in v])                     # a distinct orbit
+    ev = lambda br, p: Bifurcation("grazing", p, br, 1e-6, np.array([0.5]), pt(p, 6e-5, 2e-5))  # noqa: E731
+    kept, events = merge_branches([a, b, c], [ev(0, 120.0), ev(0, 120.0), ev(1, 120.0), ev(2, 130.0)])
+    assert [br.id for br in kept] == [0, 2]
+    assert [(e.branch, e.param) for e in events] == [(0, 120.0), (2, 130.0)]

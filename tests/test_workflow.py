@@ -101,6 +101,30 @@ def test_every_declared_output_exists_and_is_sane(study):
         assert "cases done" in log.read_text()
 
 
+def test_periodic_orbit_outputs(study):
+    """Continuation, atlas and their report section (issue 13) on the tiny test config."""
+    workdir, _ = study
+    res = workdir / "results"
+    config = yaml.safe_load((res / "config.resolved.yaml").read_text())
+    branches = pd.read_parquet(res / "continuation/branches.parquet")
+    bifs = pd.read_parquet(res / "continuation/bifurcations.parquet")
+    assert len(pd.read_csv(res / "continuation/branches.csv")) == len(branches) > 0
+    assert set(branches["run"]) == {"b0"} and set(branches["window"]) == {0, 1}
+    assert branches["stable"].all() and (branches["mu_max_abs"] < 1).all()
+    assert set(bifs["type"]) <= {"fold", "period-doubling", "neimark-sacker", "grazing"}
+    assert not (bifs["type"] == "fold").any()  # the paper's pair: nearly linear, no jump
+    atlas = pd.read_parquet(res / "atlas.parquet")
+    a = config["atlas"]
+    assert len(atlas) == a["speed_rpm"]["points"] * a["backlash_m"]["points"]
+    assert set(atlas["regime"]) <= REGIMES and atlas["case_id"].is_unique
+    for name in ("frequency_response_1", "frequency_response_2", "regime_atlas"):
+        assert (res / "figures" / f"{name}.svg").stat().st_size > 5000
+    claims = json.loads((res / "claims.json").read_text())
+    assert claims[-1]["claim"].startswith("One steady state per backlash") and claims[-1]["holds"] == "yes"
+    text = _report_text(workdir / "report/output/report.html")
+    assert "Periodic orbits and bifurcations" in text and "Regime atlas over speed and backlash" in text
+
+
 def test_rerun_does_nothing_and_tables_are_deterministic(study):
     workdir, _ = study
     proc = _run(workdir, "--configfile", "config/test.yaml")

@@ -49,7 +49,8 @@ def _speed_runs(speeds: np.ndarray, mask: np.ndarray) -> str:
             start = i
         elif not m and start is not None:
             lo, hi = speeds[start], speeds[i - 1]
-            out.append(f"{fmt_num(lo, 4)} rpm" if start == i - 1 else f"{fmt_num(lo, 4)}–{fmt_num(hi, 4)} rpm")
+            out.append(f"{fmt_num(lo, 4, exact=True)} rpm" if start == i - 1
+                       else f"{fmt_num(lo, 4, exact=True)}–{fmt_num(hi, 4, exact=True)} rpm")
             start = None
     return ", ".join(out) if out else "none"
 
