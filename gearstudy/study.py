@@ -258,10 +258,8 @@ def stage_figures(config, out, inputs):
 
     def frequency_response(window):
         speed_sweep = pd.read_parquet(sweep_files["speed_rpm"]) if "speed_rpm" in sweep_files else None
-        lo, hi = continuation_windows(config)[window]
-        return plots.frequency_response(
-            orbits["branches"], orbits["bifurcations"], window=window, speed=speed, sweep=speed_sweep,
-            title=f"Periodic orbits around contact resonance {window + 1} ({lo:.4g}–{hi:.4g} rpm)")
+        return plots.frequency_response(orbits["branches"], orbits["bifurcations"], window=window, speed=speed,
+                                        sweep=speed_sweep)
 
     def literature(kind):
         files = {Path(p).stem: Path(p) for p in _files(inputs, "literature")}

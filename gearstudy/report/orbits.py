@@ -132,7 +132,7 @@ def _atlas(data, config) -> dict | None:
     return {"figure": embed_figure(data["figures"], "regime_atlas", "regime atlas over speed and backlash"),
             "n": len(at), "n_speed": at["speed_rpm"].nunique(), "n_b": at["backlash_m"].nunique(),
             "n_not_ok": int((~ok).sum()),
-            "speed": f"{fmt_num(at['speed_rpm'].min(), 4)}–{fmt_num(at['speed_rpm'].max(), 4, 'rpm')}",
+            "speed": f"{fmt_num(at['speed_rpm'].min(), 4, exact=True)}–{fmt_num(at['speed_rpm'].max(), 4, 'rpm', exact=True)}",
             "backlash": f"{fmt_num(at['backlash_m'].min(), 3, scale=1e6)}–{fmt_num(at['backlash_m'].max(), 3, 'µm', 1e6)}",
             "regimes": "; ".join(f"{REGIME_LABELS.get(r, r)} {fmt_pct(n / max(int(ok.sum()), 1))}"
                                  for r, n in counts.items()),
