@@ -1346,7 +1346,7 @@ def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figu
         handles = [Patch(color=c, label=n) for c, n in zip(palette, names)]
         if len(names) > len(palette):
             handles.append(Line2D([], [], ls="none", marker="*", ms=9, mfc="white", mec="0.1", mew=0.7, label=names[-1]))
-        fig.legend(handles=handles, loc="outside upper center", ncol=min(3, len(handles)),
+        fig.legend(handles=handles, loc="outside upper center", ncol=2 if len(handles) > 2 else len(handles),
                    title=f"attractor reached (Ω = {_fmt(om)})" if om is not None else "attractor reached")
         if title:
             fig.suptitle(title)
