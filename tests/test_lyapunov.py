@@ -35,19 +35,72 @@ def test_regimes_of_the_fixture_cases(results):
     assert results["period-2"][1].motion == "period-2"
 
 
+def _contact_matrix(p, km=None):
+    """Eq. (6) in contact, written out here (not model.region_system): with q = [θ1, θ2],
+    I1 θ̈1 + ct1 θ̇1 + kt1 θ1 + rb1 (k_m δ + c_m δ̇) = T1, I2 θ̈2 + ct2 θ̇2 + kt2 θ2 − rb2 (k_m δ + c_m δ̇) = −T2,
+    δ = rb1 θ1 − rb2 θ2 − e: the first-order matrix of x = [θ1, θ2, θ̇1, θ̇2]."""
+    km = p.km if km is None else km
+    k11, k12, k22 = p.kt1 + km * p.rb1**2, -km * p.rb1 * p.rb2, p.kt2 + km * p.rb2**2
+    c11, c12, c22 = p.ct1 + p.cm * p.rb1**2, -p.cm * p.rb1 * p.rb2, p.ct2 + p.cm * p.rb2**2
+    return np.array([[0.0, 0.0, 1.0, 0.0],
+                     [0.0, 0.0, 0.0, 1.0],
+                     [-k11 / p.I1, -k12 / p.I1, -c11 / p.I1, -c12 / p.I1],
+                     [-k12 / p.I2, -k22 / p.I2, -c12 / p.I2, -c22 / p.I2]])
+
+
 def test_no_impact_exponents_are_the_contact_eigenvalue_real_parts(results):
+    """A no-impact orbit stays in one linear system: its exponents are the real parts of that
+    system's eigenvalues (matrix built here from eq. (6)), and the multipliers exp(λT)."""
     pair, res = results["no-impact"]
-    real = np.sort(np.linalg.eigvals(model.region_system(pair, model.DRIVE)[0]).real)[::-1]
-    assert res.lyapunov_spectrum_per_s == pytest.approx(real, rel=1e-3)
+    lam = np.linalg.eigvals(_contact_matrix(pair))
+    real = np.sort(lam.real)[::-1]
+    assert res.lyapunov_spectrum_per_s == pytest.approx(real, rel=1e-6)
+    mu = np.sort_complex(np.exp(lam * pair.mesh_period_s))
+    assert np.sort_complex(res.floquet_multipliers) == pytest.approx(mu, rel=1e-8, abs=1e-12)
+
+
+def test_no_contact_exponents_are_the_free_flight_eigenvalue_real_parts(results):
+    """Teeth apart: no mesh spring, but eq. (6)'s mesh damping c_m δ̇ still acts (it is not
+    switched): the matrix of eq. (6) with k_m = 0, built here."""
+    pair, res = results["no-contact"]
+    real = np.sort(np.linalg.eigvals(_contact_matrix(pair, km=0.0)).real)[::-1]
+    assert res.lyapunov_spectrum_per_s == pytest.approx(real, rel=1e-6)
+
+
+def test_weighted_average_removes_the_rotation_bias():
+    """cum_log = λ t + a sin(νt) + 0.3 cos(2.3νt) (bounded rotation of a conjugate pair) over a window
+    that is not a whole number of rotations: the exponent is λ, which a plain average (or a slope
+    fit) misses by ~a/T; the bump-weighted average (Das & Yorke) gets it to ~2e-9 (measured), its half-window error
+    estimate to ~5e-6."""
+    from gearstudy.lyapunov import fit_exponents
+
+    t = np.linspace(0.0, 40.37, 8001)
+    lam = np.array([-7.0, 0.5, -30.0])
+    L = lam[None] * t[:, None] + np.array([1.0, 0.4, 2.0])[None] * np.sin(2 * np.pi * t)[:, None] \
+        + 0.3 * np.cos(2.3 * 2 * np.pi * t)[:, None]
+    exps, err = fit_exponents(t, L)
+    assert exps == pytest.approx(np.sort(lam)[::-1], abs=1e-7)
+    plain = (L[-1] - L[0]) / (t[-1] - t[0])  # what an unweighted average gives
+    assert np.max(np.abs(np.sort(plain)[::-1] - np.sort(lam)[::-1])) > 1e-2
+    assert np.all(err < 1e-4)  # and the error estimate says so
 
 
 @pytest.mark.parametrize("name", CASES)
-def test_lle_agrees_with_floquet(results, name):
+def test_lle_and_multipliers_agree_with_the_reference_variational_equations(results, name):
+    """The package's multipliers and LLE come from its own tangent kernel; the oracle integrates
+    the variational equations with the independent DOP853 reference along the same orbit."""
+    from gearstudy import reference as R
+
     pair, res = results[name]
-    assert res.floquet_multipliers is not None
-    floquet = floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
-    assert res.lle_per_s == pytest.approx(floquet, rel=0.01)
-    assert abs(res.lle_per_s - floquet) <= max(3 * res.lle_error_per_s, 1e-3 * abs(floquet))
+    x0 = [res.theta1_rad[0], res.theta2_rad[0], res.dtheta1_rad_s[0], res.dtheta2_rad_s[0]]
+    ref = R.reference_floquet({k: v for k, v in pair.as_dict().items() if k != "mesh_damping"}, x0,
+                              res.t_s[0], res.period, mesh_damping=pair.mesh_damping)
+    assert ref.closure < 1e-7  # the package's orbit closes under the reference's flow
+    assert res.lle_per_s == pytest.approx(ref.lle_per_s, rel=1e-6)
+    resolved = np.abs(ref.multipliers) > 1e-6 * np.abs(ref.multipliers[0])
+    assert np.abs(res.floquet_multipliers[resolved]) == pytest.approx(np.abs(ref.multipliers[resolved]), rel=1e-6)
+    assert floquet_exponents(ref.multipliers[resolved], res.period * pair.mesh_period_s)[0] == \
+        pytest.approx(res.lle_per_s, rel=1e-6)
 
 
 @pytest.mark.parametrize("mesh_damping", ["always", "contact"])
@@ -87,3 +140,25 @@ def test_nolds_cross_check_units_and_determinism():
     a = nolds_lle(res.dte_m, dt, max_samples=1500)
     b = nolds_lle(res.dte_m, dt, max_samples=1500)
     assert a == b and a[1] == 1500 and np.isfinite(a[0])
+
+
+@pytest.mark.parametrize("kw", [dict(backlash_m=3.2e-5, speed_rpm=480.0), dict(backlash_m=1e-6, er=6e-5)],
+                         ids=["single-sided", "double-sided"])
+def test_contact_only_damping_multipliers_against_the_reference(kw):
+    """The vector field jumps at δ = ±b (c_m only in contact): the kernel's saltation matrices
+    against the reference's own (variational DOP853 with its saltation at each switch)."""
+    from gearstudy import reference as R
+
+    pair = GearPair(mesh_damping="contact", **kw)
+    res = simulate(pair)
+    assert res.status == "ok" and res.period
+    x0 = [res.theta1_rad[0], res.theta2_rad[0], res.dtheta1_rad_s[0], res.dtheta2_rad_s[0]]
+    ref = R.reference_floquet({k: v for k, v in pair.as_dict().items() if k != "mesh_damping"}, x0,
+                              res.t_s[0], res.period, mesh_damping="contact")
+    assert ref.closure < 1e-7
+    resolved = np.abs(ref.multipliers) > 1e-6 * np.abs(ref.multipliers[0])
+    key = lambda m: (round(abs(m), 6), m.imag)  # noqa: E731
+    got = sorted(res.floquet_multipliers[resolved], key=key)
+    want = sorted(ref.multipliers[resolved], key=key)
+    assert np.max(np.abs(np.array(got) - np.array(want))) < 1e-6 * abs(ref.multipliers[0])
+    assert res.lle_per_s == pytest.approx(ref.lle_per_s, rel=1e-6)
