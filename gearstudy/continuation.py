@@ -338,16 +338,24 @@ def _section_points(pair, param, x, p, k, p_ref):
 
 
 def _on_branch(orbit, branches, x, p, period):
+    """Is the orbit through (x, p) on a branch already followed?  The branch's orbit at p is
+    re-solved by Newton from its interpolated points (interpolation alone errs on curved
+    branches) and compared with x."""
+    fix_p = np.concatenate([np.zeros(len(x)), [1.0]])
     for br in branches:
         if br.period != period:
             continue
         for a, b in zip(br.points[:-1], br.points[1:]):
             lo, hi = sorted((a.param, b.param))
-            if lo - 1e-9 * orbit.p_ref <= p <= hi + 1e-9 * orbit.p_ref:
-                w = 0.0 if hi == lo else (p - a.param) / (b.param - a.param)
-                xi = a.x + w * (b.x - a.x)
-                if np.max(np.abs((xi - x) * orbit.scale)) < 1e-3 * orbit.u_ref:
-                    return True
+            if not (lo - 1e-9 * orbit.p_ref <= p <= hi + 1e-9 * orbit.p_ref):
+                continue
+            w = 0.0 if hi == lo else (p - a.param) / (b.param - a.param)
+            xi = a.x + w * (b.x - a.x)
+            if np.max(np.abs((xi - x) * orbit.scale)) < 1e-3 * orbit.u_ref:
+                return True
+            solved = _correct(orbit, orbit.Y_of(xi, p), fix_p)
+            if solved is not None and np.max(np.abs((orbit.x_of(solved[0]) - x) * orbit.scale)) < 1e-6 * orbit.u_ref:
+                return True
     return False
 
 
