@@ -856,14 +856,15 @@ def save(fig: Figure, path_without_ext, formats=("svg", "png"), dpi: int = 150) 
 
 
 def convergence(histories: dict) -> Figure:
-    """Transient convergence: Poincaré residual max|P_j − P_{j−k}| (m) vs time, one line per case."""
+    """The approach from rest to the steady orbit: distance of the section points from the orbit's
+    (m on the line of action) vs time, one line per case; the slope is the largest Floquet exponent."""
     _style()
     fig = Figure(figsize=(_WIDTH_IN * 0.72, 2.6))
     ax = fig.add_subplot(1, 1, 1)
     for name, df in histories.items():
         ax.semilogy(df["t_s"], np.maximum(df["residual_m"], 1e-300), lw=1.0, label=name)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("Poincaré residual (m)")
+    ax.set_ylabel("distance from the orbit (m)")
     ax.grid(True, which="major", lw=0.3, alpha=0.5)
     ax.legend(frameon=False, fontsize="small")
     fig.tight_layout()

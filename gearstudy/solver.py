@@ -541,6 +541,24 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         poincare=np.tile(win.poincare, (repeats, 1)), final_state=x.copy(), convergence_m=convergence)
 
 
+def approach_history(pair: GearPair, res: CaseResult, x0=None, max_periods: int = 50_000):
+    """(t_s, distance_m): the trajectory from x0 (default the static equilibrium) on the section,
+    and its distance (metres on the line of action) from the steady period-k orbit of `res`
+    at the same phase, over res.transient_s: the transient that shooting did not integrate."""
+    if res.period is None or res.status != "ok":
+        return np.zeros(0), np.zeros(0)
+    tab = kernel.build_tables(pair, res.samples_per_period)
+    scale = model.state_scale_m(pair)
+    x = (model.static_equilibrium(pair, tab.xc, tab.xv) if x0 is None else np.array(x0, dtype=float)).copy()
+    region = model.region_of(float(tab.cd @ x - tab.e[0]), pair.backlash_m)
+    periods = int(min(max_periods, math.ceil(res.transient_s / pair.mesh_period_s)))
+    flow = kernel.propagate(tab, x, 0, region, periods)
+    first = int(round(res.t_s[0] * pair.mesh_hz))  # the window starts after `first` periods
+    j = np.arange(1, periods + 1)
+    orbit = res.poincare[(j - first - 1) % res.period]  # the orbit's section point at the same phase
+    return j * pair.mesh_period_s, np.max(np.abs((flow.poincare - orbit) * scale), axis=1)
+
+
 def _failed_result(pair: GearPair, N: int, transient_s: float, message: str) -> CaseResult:
     empty = np.zeros(0)
     nx = len(model.contact_vector(pair))

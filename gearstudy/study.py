@@ -22,7 +22,7 @@ from .config import (axis, base_pair, continuation_runs, continuation_windows, f
                      literature_continuation, literature_continuation_pair, literature_omega_axis, literature_pair,
                      load_config, section, solver_options, speed_axis, sweeps)
 from .params import GearPair
-from .solver import simulate
+from .solver import approach_history, simulate
 from .tables import CASE_COLUMNS, case_row, write_table, write_text
 
 
@@ -153,8 +153,9 @@ def stage_figure_case(config, out, name):
     spec = spectra.amplitude_spectrum(res.dte_m, dt, pair.mesh_hz,
                                       window="rectangular" if res.period else "hann")
     strobe, strobe_rate = model.stroboscopic_dte(pair, res.poincare)
-    conv = pd.DataFrame({"t_s": pair.mesh_period_s * np.arange(1, len(res.convergence_m) + 1),
-                         "residual_m": res.convergence_m})
+    # the approach from rest to the orbit that shooting found, integrated for the record
+    t_conv, distance = approach_history(pair, res)
+    conv = pd.DataFrame({"t_s": t_conv, "residual_m": distance})
     row = _row(pair, res, case_id=name, figure=fig.get("label", name))
     nolds_rate, nolds_n = nolds_lle(res.dte_m, dt, max_samples=config["nolds"]["max_samples"])
     floquet = (floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]

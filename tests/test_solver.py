@@ -96,3 +96,18 @@ def test_solver_options_are_validated():
         simulate(GearPair(), rtol=-1)
     with pytest.raises(ValueError, match="x0 must be 4 finite numbers"):
         simulate(GearPair(), x0=[0.0, np.nan, 0.0, 0.0])
+
+
+def test_trajectory_from_rest_approaches_the_shot_orbit_at_the_floquet_rate():
+    """Integrated from rest, the response reaches the orbit Newton found: its distance shrinks at the
+    largest Floquet exponent and is at the settling tolerance at the predicted transient_s."""
+    from gearstudy.solver import approach_history
+
+    pair = GearPair(backlash_m=2e-5)
+    res = simulate(pair)
+    t, distance = approach_history(pair, res)
+    half = len(t) // 2
+    slope = np.polyfit(t[half:], np.log(distance[half:]), 1)[0]
+    assert slope == pytest.approx(res.lle_per_s, rel=0.02)
+    tol = 1e-8 * max(pair.er, pair.backlash_m)
+    assert 0.3 * tol < distance[-1] < 3 * tol
