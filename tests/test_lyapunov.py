@@ -162,3 +162,17 @@ def test_contact_only_damping_multipliers_against_the_reference(kw):
     want = sorted(ref.multipliers[resolved], key=key)
     assert np.max(np.abs(np.array(got) - np.array(want))) < 1e-6 * abs(ref.multipliers[0])
     assert res.lle_per_s == pytest.approx(ref.lle_per_s, rel=1e-6)
+    # the multipliers come out the same with and without the saltation matrices (similar
+    # monodromies): the matrix itself must agree, in metres on the line of action
+    from gearstudy import kernel
+
+    tab = kernel.build_tables(pair, res.samples_per_period)
+    n0 = int(round(res.t_s[0] / tab.h))
+    x = np.array(x0)
+    d = pair.rb1 * x[0] - pair.rb2 * x[1] - pair.em - pair.er * np.sin(pair.omega_rad_s * res.t_s[0] + pair.phi)
+    region = model.DRIVE if d > pair.backlash_m else (model.BACK if d < -pair.backlash_m else model.FREE)
+    M = kernel.monodromy(tab, x.copy(), n0, region, res.period).jacobian
+    w = pair.omega_rad_s
+    D = np.array([pair.rb1, pair.rb2, pair.rb1 / w, pair.rb2 / w])
+    Ms, Rs = D[:, None] * M / D[None, :], D[:, None] * ref.monodromy / D[None, :]
+    assert np.max(np.abs(Ms - Rs)) < 1e-6 * np.max(np.abs(Rs))

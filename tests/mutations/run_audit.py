@@ -79,7 +79,7 @@ MUTATIONS = {
     "k": ("stage switch of the mesh-stiffness wave at 2 − ε instead of ε − 1", "gearstudy/model.py",
           "    return pair.contact_ratio - 1.0\n", "    return 2.0 - pair.contact_ratio\n",
           ["tests/test_mesh_stiffness.py::test_wave_propagator_matches_reference_in_every_regime"]),
-    "l": ("saltation with |δ̇| instead of δ̇", "gearstudy/kernel.py",
+    "l": ("saltation divided by abs(δ̇) instead of δ̇", "gearstudy/kernel.py",
           "Yn[i, k] = Y[i, k] + (f_new[i] - f_old[i]) * acc / v", "Yn[i, k] = Y[i, k] + (f_new[i] - f_old[i]) * acc / abs(v)",
           ["tests/test_lyapunov.py::test_floquet_multipliers_against_finite_differences",
            "tests/test_lyapunov.py::test_contact_only_damping_multipliers_against_the_reference"]),
@@ -126,8 +126,9 @@ def apply(dest: Path, path: str, old: str, new: str) -> None:
     target.write_text(text.replace(old, new))
 
 
-def run_one(key: str) -> dict:
-    desc, path, old, new, tests = MUTATIONS[key]
+def run_one(key: str, tests=None) -> dict:
+    desc, path, old, new, own = MUTATIONS[key]
+    tests = tests or own
     dest = make_copy(key)
     apply(dest, path, old, new)
     env = {**os.environ, "PYTHONPATH": str(dest), "NUMBA_CACHE_DIR": str(WORK / "numba-cache")}
@@ -154,6 +155,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("keys", nargs="*", help="mutation keys (default: all)")
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--tests", nargs="+", help="run these test ids instead of the mutation's own")
     args = ap.parse_args(argv)
     if args.list:
         for k, m in MUTATIONS.items():
@@ -166,7 +168,7 @@ def main(argv=None) -> int:
         raise SystemExit(f"unknown mutation keys {unknown}: allowed {', '.join(MUTATIONS)}")
     rows = []
     for key in keys:
-        row = run_one(key)
+        row = run_one(key, args.tests)
         rows.append(row)
         print(f"{key:3s} {row['verdict']:9s} {row['seconds']:6.0f} s  {row['desc']}  {' '.join(row['failed'])}", flush=True)
     lines = ["| key | mutation | verdict | caught by |", "|---|---|---|---|"]
