@@ -29,6 +29,8 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch, Rectangle  # noqa: E402
 
+from .vocabulary import REGIME_LABELS, REGIMES  # noqa: E402
+
 __all__ = [
     "REGIMES",
     "REGIME_COLORS",
@@ -82,20 +84,12 @@ _STYLE = {
 
 _WIDTH_IN = 7.5  # A4 text width with ~2 cm margins
 
-#: The four contact regimes, in legend order (the solver's spelling).
-REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
 #: Fixed regime colours (Okabe-Ito palette, colour-blind safe).
 REGIME_COLORS = {
     "no-contact": "#56B4E9",  # sky blue
     "no-impact": "#009E73",  # bluish green
     "single-sided": "#E69F00",  # orange
     "double-sided": "#D55E00",  # vermillion
-}
-REGIME_LABELS = {
-    "no-contact": "no contact",
-    "no-impact": "no impact",
-    "single-sided": "single-sided impact",
-    "double-sided": "double-sided impact",
 }
 #: Colour (with hatching) of cases whose status is not "ok".
 NOT_OK_COLOR = "#DDDDDD"

@@ -3,7 +3,10 @@
 Defined once here; the solver, tables, figures, claims and report import them.
 """
 STATUS = ("ok", "not converged", "failed")
-REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
+REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")  # also the legend order
+REGIME_LABELS = {"no-contact": "no contact", "no-impact": "no impact",
+                 "single-sided": "single-sided impact", "double-sided": "double-sided impact"}
+REGIME_ABBR = {"no-contact": "NC", "no-impact": "NI", "single-sided": "SS", "double-sided": "DS"}
 UNCLASSIFIED = "unclassified"
 NON_PERIODIC_MOTIONS = ("quasi-periodic", "chaotic")
 STEADY_METHODS = ("shooting", "integration")

@@ -14,12 +14,7 @@ from markupsafe import Markup
 DASH = "—"
 NBSP = "\u00a0"  # inside numbers ("2.54 × 10⁵") and between number and unit
 
-REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")
-REGIME_LABELS = {
-    "no-contact": "no contact", "no-impact": "no impact",
-    "single-sided": "single-sided impact", "double-sided": "double-sided impact",
-}
-REGIME_ABBR = {"no-contact": "NC", "no-impact": "NI", "single-sided": "SS", "double-sided": "DS"}
+from ..vocabulary import REGIME_ABBR, REGIME_LABELS, REGIMES  # noqa: F401  (re-exported)
 HOLDS_LABELS = {"yes": "holds", "no": "does not hold", "partly": "holds partly", "n/a": "not decidable"}
 HOLDS_CLASS = {"yes": "yes", "no": "no", "partly": "partly", "n/a": "na"}
 
