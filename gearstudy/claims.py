@@ -3,6 +3,8 @@ against the computed tables (never assumed). The report shows them for the paper
 or, if the config asks (`report: {claims: always}`), as the paper's claims tested on another one."""
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +36,8 @@ def backlash_trend(cases: pd.DataFrame, by: str, y: str = "dte_amp_m") -> pd.Ser
 
 
 def _share(rho: pd.Series, direction: str) -> float:
-    return float(np.mean(rho.map(trend_of) == direction)) if len(rho) else 0.0
+    """Fraction of the trends going `direction`; NaN when there is no trend to judge."""
+    return float(np.mean(rho.map(trend_of) == direction)) if len(rho) else math.nan
 
 
 def _count(rho: pd.Series, direction: str) -> int:
@@ -42,6 +45,8 @@ def _count(rho: pd.Series, direction: str) -> int:
 
 
 def _verdict(share: float) -> str:
+    if not np.isfinite(share):
+        return "n/a"  # the tables decide nothing (no ok case, or one backlash value per damping level)
     return "yes" if share >= 0.999 else ("no" if share <= 0.001 else "partly")
 
 

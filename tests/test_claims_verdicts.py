@@ -117,8 +117,6 @@ def test_trend_rule_thresholds():
         ["decreases", "decreases", "none", "none", "none", "increases", "increases"]
 
 
-@pytest.mark.xfail(strict=True, reason="claims.py: with no usable trend (no ok case, or one backlash per damping "
-                   "level) claims 2-5 say 'no' (does not hold) where the tables decide nothing: should be 'n/a'")
 def test_trend_claims_are_not_decidable_without_ok_cases(tmp_path):
     cases = [_case(b, cm, 1e-5 + b, 1.0 - 1e4 * b, 1e3 + 1e8 * b, status="failed") for cm in (500.0, 1000.0) for b in BS]
     verdicts, _ = _verdicts(tmp_path, cases, _speed({1500.0: PAPER3}), _figs(*PAPER3))

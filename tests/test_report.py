@@ -502,7 +502,7 @@ def test_atomic_no_leftovers(built):
 
 
 def test_pdf(built):
-    pypdf = pytest.importorskip("pypdf")
+    import pypdf  # a test dependency (pyproject's test extra): never skipped
     reader = pypdf.PdfReader(str(built["pdf_path"]))
     assert 8 <= len(reader.pages) <= 40
     assert reader.pages[0].mediabox.width == pytest.approx(595.3, abs=1)  # A4
