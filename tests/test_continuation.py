@@ -152,3 +152,27 @@ def test_period_doubled_branch_is_born_at_the_doubling(structure):
     # the period-2 branch reaches back to the doubling point
     closest = min(abs(p.param - ev.param) for br in doubled for p in br.points)
     assert closest < 0.01 * (HI - LO)
+
+
+def test_neimark_sacker_of_the_lightly_damped_paper_pair():
+    """With all damping scaled down, the paper pair's period-1 orbit (650 rpm, b = 41.5 µm) loses
+    stability through a complex pair: located where the reference's own Floquet multipliers cross
+    the unit circle, with a torus (quasi-periodic response) just beyond."""
+    from gearstudy import reference
+    from gearstudy.bifurcation import apply_param
+    from gearstudy.params import GearPair
+
+    base = GearPair(speed_rpm=650.2607252339848, backlash_m=4.1489744850676745e-05, er=4.282357143957393e-05,
+                    km=8436806.033373363)
+    branches, events = C.continue_study(base, "damping_scale", 0.04, 0.2, seed_points=5, max_period=1)
+    ns = [e for e in events if e.type == "neimark-sacker"]
+    assert len(ns) == 1
+    ev = ns[0]
+    pair_ns = apply_param(base, "damping_scale", ev.param)
+    p = {k: v for k, v in pair_ns.as_dict().items() if k != "mesh_damping"}
+    assert np.max(np.abs(reference.reference_floquet(p, ev.point.x, 0.0, 1).multipliers)) == pytest.approx(1.0, abs=1e-6)
+    crossing = ev.multipliers[np.argmin(np.abs(np.abs(ev.multipliers) - 1.0))]
+    assert abs(crossing.imag) > 0.1  # a complex pair, not ±1
+    above = simulate(apply_param(base, "damping_scale", ev.param * 1.05))
+    below = simulate(apply_param(base, "damping_scale", ev.param * 0.8))
+    assert above.motion == "period-1" and below.motion == "quasi-periodic"
