@@ -118,27 +118,6 @@ class Window(NamedTuple):
     visited: np.ndarray    # (3,) bool: BACK, FREE, DRIVE visited
 
 
-def expm(A: np.ndarray, balance: np.ndarray | None = None) -> np.ndarray:
-    """exp(A) of a small matrix or a stack of them: balanced by the diagonal similarity
-    `balance` (angles and rates differ in scale by ~ω), Taylor series of degree 20 on B/2^s
-    with ‖B/2^s‖₁ ≤ 1/2, then s squarings: truncation < 1e-25 relative, as accurate as
-    scipy's expm (checked against 40-digit arithmetic) at a fraction of its cost here."""
-    if balance is None:
-        balance = scipy.linalg.matrix_balance(A if A.ndim == 2 else A[-1], permute=False, separate=True)[1][0]
-    B = A * balance[None, :] / balance[:, None] if A.ndim == 2 else A * balance[None, None, :] / balance[None, :, None]
-    norm = float(np.max(np.sum(np.abs(B), axis=-2)))
-    s = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
-    B = B / 2.0**s
-    term = np.broadcast_to(np.eye(A.shape[-1]), A.shape).copy()
-    result = term.copy()
-    for j in range(1, 21):
-        term = term @ B / j
-        result = result + term
-    for _ in range(s):
-        result = result @ result
-    return result * balance[:, None] / balance[None, :]
-
-
 def samples_per_period_for(pair, requested: int) -> int:
     """Samples per mesh period: as requested, but ≥ 16 per period of the fastest mode.
 
@@ -190,7 +169,10 @@ def build_tables(pair, samples_per_period: int) -> Tables:
 
 @njit(cache=True)
 def _expm_balanced(A, balance):
-    """exp(A) (see :func:`expm`), compiled for one matrix."""
+    """exp(A) of a small matrix: balanced by the diagonal similarity `balance` (angles and rates
+    differ in scale by ~ω), Taylor series of degree 16 on B/2^s with ‖B/2^s‖₁ ≤ 1/2 (truncation
+    < 1e-18 relative), then s squarings.  As accurate as scipy's expm (checked against 40-digit
+    arithmetic) at a fraction of its cost at this size."""
     n = A.shape[0]
     B = np.empty((n, n))
     for i in range(n):
@@ -206,11 +188,20 @@ def _expm_balanced(A, balance):
     B /= 2.0**s
     term = np.eye(n)
     result = np.eye(n)
-    for j in range(1, 21):
-        term = term @ B / j
-        result += term
+    tmp = np.empty((n, n))
+    for j in range(1, 17):
+        for a in range(n):
+            for c in range(n):
+                acc = 0.0
+                for q in range(n):
+                    acc += term[a, q] * B[q, c]
+                tmp[a, c] = acc / j
+        for a in range(n):
+            for c in range(n):
+                term[a, c] = tmp[a, c]
+                result[a, c] += tmp[a, c]
     for _ in range(s):
-        result = result @ result
+        _matmul_into(result.copy(), result, tmp)  # result ← result²
     for i in range(n):
         for j in range(n):
             result[i, j] *= balance[i] / balance[j]

@@ -23,6 +23,7 @@ after (one pair); its mean is k_m.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -202,9 +203,16 @@ def rhs(pair: GearPair, t_s: float, x: np.ndarray) -> np.ndarray:
 def natural_frequencies_hz(pair: GearPair, region: int = DRIVE) -> np.ndarray:
     """Undamped natural frequencies of one contact state at the mean stiffness (Hz, ascending);
     free shafts: 0 (the rigid-body rotation) and the mesh mode."""
-    M, _, _, _, K, _ = _mass_stiffness_damping(pair)
-    s = 1.0 / np.sqrt(M)
-    w2 = np.linalg.eigvalsh(K[region] * s[:, None] * s[None, :])
+    stiff = pair.km if region != FREE else 0.0
+    return _natural_frequencies_hz(pair.I1, pair.I2, pair.rb1, pair.rb2, pair.kt1, pair.kt2, stiff).copy()
+
+
+@functools.lru_cache(maxsize=256)  # a grid or a sweep asks again and again for the same few
+def _natural_frequencies_hz(I1, I2, rb1, rb2, kt1, kt2, km):
+    s = 1.0 / np.sqrt([I1, I2])
+    c = np.array([rb1, -rb2])
+    K = np.diag([kt1, kt2]) + km * np.outer(c, c)
+    w2 = np.linalg.eigvalsh(K * s[:, None] * s[None, :])
     return np.sqrt(np.abs(w2)) / (2 * np.pi)
 
 

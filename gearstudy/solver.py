@@ -22,6 +22,7 @@ Benettin estimate is available as a cross-check (``benettin_check``).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -82,12 +83,25 @@ class SolverOptions:
 
     @classmethod
     def from_mapping(cls, values: dict | None) -> "SolverOptions":
-        values = dict(values or {})
+        items = tuple(sorted((values or {}).items()))
+        try:
+            return _options_from_items(cls, items)
+        except TypeError:  # an unhashable value: validate it the long way
+            return cls._from_items(items)
+
+    @classmethod
+    def _from_items(cls, items) -> "SolverOptions":
+        values = dict(items)
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(f"unknown solver option {unknown[0]!r}: allowed {', '.join(sorted(known))}")
         return cls(**values)
+
+
+@functools.lru_cache(maxsize=64)  # a stage passes the same options to every case
+def _options_from_items(cls, items):
+    return cls._from_items(items)
 
 
 @dataclasses.dataclass
