@@ -146,6 +146,7 @@ def build_tables(pair, samples_per_period: int) -> Tables:
             raise
         raise ValueError("free shafts with an undamped free flight (a repeated zero eigenvalue) are not "
                          "supported: set cm > 0 with mesh_damping 'always', or ct1 > 0 and ct2 > 0") from None
+    dc, dv, vc, vv, dh, vh, cdV, cvV = _projections(xc, xv, xh, V, cd, cv)
     stage_of_step, switch_k, switch_s = np.zeros(N, dtype=np.int64), -1, 0.0
     if len(model.stiffness_factors(pair)) > 1:
         u = model.stage_switch_fraction(pair) * N  # the change in steps from the period start
@@ -159,12 +160,31 @@ def build_tables(pair, samples_per_period: int) -> Tables:
         stage_of_step=stage_of_step, switch_k=switch_k, switch_s=switch_s,
         A=A, g=g, gh_re=gh.real.copy(), gh_im=gh.imag.copy(), Phi=Phi, lam=lam, V=V,
         Vinv=Vinv, xc=xc, xv=xv, xh_re=xh.real.copy(), xh_im=xh.imag.copy(), xp=xp, e=e, edot=edot,
-        dc=xc @ cd, dv=xv @ cd, vc=xc @ cv, vv=xv @ cv,
-        dh_re=(xh @ cd).real.copy(), dh_im=(xh @ cd).imag.copy(),
-        vh_re=(xh @ cv).real.copy(), vh_im=(xh @ cv).imag.copy(),
-        cdV=np.ascontiguousarray(np.einsum("i,rij->rj", cd, V)),
-        cvV=np.ascontiguousarray(np.einsum("i,rij->rj", cv, V)),
+        dc=dc, dv=dv, vc=vc, vv=vv, dh_re=dh.real.copy(), dh_im=dh.imag.copy(),
+        vh_re=vh.real.copy(), vh_im=vh.imag.copy(), cdV=cdV, cvV=cvV,
         n_modes=n_modes, mode=mode, weight=weight)
+
+
+@njit(cache=True)
+def _projections(xc, xv, xh, V, cd, cv):
+    """δ and δ̇ rows of the particular solutions and of the modes: cd·xc, cd·xv, cv·xc, cv·xv,
+    cd·x̂, cv·x̂, cd·V, cv·V (per system)."""
+    R, n = xc.shape
+    dc, dv, vc, vv = np.zeros(R), np.zeros(R), np.zeros(R), np.zeros(R)
+    dh, vh = np.zeros(R, dtype=np.complex128), np.zeros(R, dtype=np.complex128)
+    cdV, cvV = np.zeros((R, n), dtype=np.complex128), np.zeros((R, n), dtype=np.complex128)
+    for r in range(R):
+        for i in range(n):
+            dc[r] += cd[i] * xc[r, i]
+            dv[r] += cd[i] * xv[r, i]
+            vc[r] += cv[i] * xc[r, i]
+            vv[r] += cv[i] * xv[r, i]
+            dh[r] += cd[i] * xh[r, i]
+            vh[r] += cv[i] * xh[r, i]
+            for j in range(n):
+                cdV[r, j] += cd[i] * V[r, i, j]
+                cvV[r, j] += cv[i] * V[r, i, j]
+    return dc, dv, vc, vv, dh, vh, cdV, cvV
 
 
 @njit(cache=True)
@@ -339,16 +359,17 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
 
 def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop: float, tol_accept: float,
           max_iter: int):
-    """Newton on P^k(x) = x on the section t ≡ 0 (mod T), from x_guess: (x*, monodromy at x*)
-    or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept."""
+    """Newton on P^k(x) = x on the section t ≡ 0 (mod T), from x_guess: (x*, monodromy at x*,
+    its eigenvalues) or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept."""
     x = np.ascontiguousarray(x_guess, dtype=float).copy()
     M = np.eye(len(x))
-    ok = _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M)
-    return (x, M) if ok else None
+    mu = np.zeros(len(x), dtype=np.complex128)
+    ok = _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M, mu)
+    return (x, M, mu) if ok else None
 
 
 @njit(cache=True)
-def _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M):
+def _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M, mu):
     nx = x.shape[0]
     x_end = np.empty(nx)
     no = np.zeros((0, nx))
@@ -371,6 +392,7 @@ def _shoot(tab, x, k, scale, tol_stop, tol_accept, max_iter, M):
         for a in range(nx):
             res = max(res, abs((x_end[a] - x[a]) * scale[a]))
         if res <= tol_stop or (res <= tol_accept and res >= 0.5 * last):
+            mu[:] = np.linalg.eigvals(M.astype(np.complex128))
             return True
         J = M - np.eye(nx)
         dx = np.linalg.solve(J, x - x_end)

@@ -350,7 +350,7 @@ def _accept_orbit(case: _Case, x_traj, n, region, k):
     shot = case.shoot(x_traj, n, k)
     if shot is None:
         return None
-    x_star, M = shot
+    x_star, M, mu = shot
     if k > 1:
         orbit = kernel.propagate(case.tab, x_star.copy(), n, case.region_at_section(x_star), k)
         d = case.minimal_period(x_star, orbit, k)
@@ -359,9 +359,9 @@ def _accept_orbit(case: _Case, x_traj, n, region, k):
             if flow.status:
                 return None
             M = flow.jacobian
+            mu = np.linalg.eigvals(M)
     else:
         d = 1
-    mu = np.linalg.eigvals(M)
     mu_max = float(np.max(np.abs(mu)))
     if not mu_max < 1.0:
         return None
@@ -384,7 +384,7 @@ def _accept_orbit(case: _Case, x_traj, n, region, k):
         settle = d * case.T * math.log(case.tol / d0) / math.log(mu_max) if mu_max > 0.0 else 0.0
     else:
         settle = 0.0
-    order = np.argsort(-np.abs(mu), kind="stable")
+    order = _multiplier_order(mu)
     return {"status": 0, "x": x_star.copy(), "n": n, "region": case.region_at_section(x_star), "period": d,
             "method": "shooting", "transient_s": n * case.tab.h + settle, "multipliers": mu[order],
             "monodromy_x": x_star}
@@ -497,7 +497,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         if period and floquet is None:
             flow = kernel.monodromy(case.tab, x_window.copy(), n_window, case.region_at_section(x_window), period)
             mu = np.linalg.eigvals(flow.jacobian)
-            floquet = mu[np.argsort(-np.abs(mu), kind="stable")]
+            floquet = mu[_multiplier_order(mu)]
         if period is None or opts.benettin_check:
             benettin, code = _benettin(case, x.copy(), n_window + recorded * case.N, win.region)
             if code:
@@ -532,11 +532,11 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
 
     t = (n_window + np.arange(W * case.N)) * case.tab.h
     # statistics over the recorded periods (exact for an orbit), arrays over the window
-    dte_rec = win.samples @ case.tab.cd - np.tile(case.tab.e[:-1], recorded)
-    rate_rec = win.samples @ case.tab.cv - np.tile(case.tab.edot[:-1], recorded)
+    dte_rec = win.samples @ case.tab.cd - _repeat(case.tab.e[:-1], recorded)
+    rate_rec = win.samples @ case.tab.cv - _repeat(case.tab.edot[:-1], recorded)
     force = model.mesh_force_N(pair, dte_rec, rate_rec, t[:len(dte_rec)])
-    S = np.tile(win.samples, (repeats, 1))
-    dte, rate = np.tile(dte_rec, repeats), np.tile(rate_rec, repeats)
+    S = _repeat(win.samples, repeats)
+    dte, rate = _repeat(dte_rec, repeats), _repeat(rate_rec, repeats)
     regime = classify_regime(win.visited) if status == "ok" else "unclassified"
     angles = model.angles_of(pair, S)
     return CaseResult(
@@ -552,7 +552,19 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         benettin_lle_per_s=float(benettin[0][0]) if benettin else math.nan,
         benettin_error_per_s=float(benettin[1][0]) if benettin else math.nan,
         message=message, t_s=t, **angles, dte_m=dte, dte_rate_m_s=rate,
-        poincare=np.tile(win.poincare, (repeats, 1)), final_state=x.copy(), convergence_m=convergence)
+        poincare=_repeat(win.poincare, repeats), final_state=x.copy(), convergence_m=convergence)
+
+
+def _multiplier_order(mu: np.ndarray) -> np.ndarray:
+    """Floquet multipliers by modulus, descending; a conjugate pair with +imag first."""
+    return np.lexsort((-np.round(mu.imag, 12), -np.round(np.abs(mu), 12)))
+
+
+def _repeat(a: np.ndarray, times: int) -> np.ndarray:
+    """a stacked `times` times along its first axis (np.tile without its Python overhead)."""
+    out = np.empty((times * len(a),) + a.shape[1:], dtype=a.dtype)
+    out.reshape((times,) + a.shape)[:] = a
+    return out
 
 
 def approach_history(pair: GearPair, res: CaseResult, x0=None, max_periods: int = 50_000):

@@ -55,8 +55,11 @@ def test_no_impact_exponents_are_the_contact_eigenvalue_real_parts(results):
     lam = np.linalg.eigvals(_contact_matrix(pair))
     real = np.sort(lam.real)[::-1]
     assert res.lyapunov_spectrum_per_s == pytest.approx(real, rel=1e-6)
-    mu = np.sort_complex(np.exp(lam * pair.mesh_period_s))
-    assert np.sort_complex(res.floquet_multipliers) == pytest.approx(mu, rel=1e-8, abs=1e-12)
+    def canonical(z):  # a conjugate pair's real parts agree only to rounding: sort on a rounded key
+        return sorted(np.asarray(z), key=lambda m: (round(m.real, 9), m.imag))
+
+    mu = canonical(np.exp(lam * pair.mesh_period_s))
+    assert canonical(res.floquet_multipliers) == pytest.approx(mu, rel=1e-8, abs=1e-12)
 
 
 def test_no_contact_exponents_are_the_free_flight_eigenvalue_real_parts(results):
