@@ -31,36 +31,36 @@ LITERATURE = study_config.section(config, "literature")
 HAS_LIT_KM_VAR = bool(LITERATURE and LITERATURE.get("km_var"))
 WANT_CLAIMS = study_config.claims_wanted(config)
 REPORT_FILES = study_config.report_files()  # template + stylesheet, package data of gearstudy
-GRID_CHUNK_FILES = expand(R + "/chunks/grid_{chunk}.parquet", chunk=GRID_CHUNKS)
-SPEED_CHUNK_FILES = expand(R + "/chunks/speed_{chunk}.parquet", chunk=SPEED_CHUNKS)
+GRID_CHUNK_FILES = expand(f"{R}/chunks/grid_{{chunk}}.parquet", chunk=GRID_CHUNKS)
+SPEED_CHUNK_FILES = expand(f"{R}/chunks/speed_{{chunk}}.parquet", chunk=SPEED_CHUNKS)
 FIGURES = [f["name"] for f in config["figures"]]
 SWEEPS = list(study_config.sweeps(config))
-SWEEP_FILES = expand(R + "/bifurcation/{sweep}.parquet", sweep=SWEEPS)
+SWEEP_FILES = expand(f"{R}/bifurcation/{{sweep}}.parquet", sweep=SWEEPS)
 FIGURE_FILES = study_config.figure_names(config)  # the one figure registry (gearstudy.config)
 ARRAY_KINDS = ["timeseries", "spectrum", "poincare", "convergence"]
-CASES = [R + "/cases.parquet"] if HAS_GRID else []
-SPEED = [R + "/speed.parquet"] if HAS_SPEED else []
-CLAIMS = [R + "/claims.json"] if WANT_CLAIMS else []
-KM_VAR = [R + "/km_var_cases.parquet"] if HAS_KM_VAR else []
-LIT_FILES = ([R + "/literature/omega.parquet", R + "/literature/portrait_timeseries.parquet",
-              R + "/literature/portrait_poincare.parquet"] if LITERATURE else [])
-LIT_KM_VAR = [R + "/literature/km_var_speed.parquet"] if HAS_LIT_KM_VAR else []
+CASES = [f"{R}/cases.parquet"] if HAS_GRID else []
+SPEED = [f"{R}/speed.parquet"] if HAS_SPEED else []
+CLAIMS = [f"{R}/claims.json"] if WANT_CLAIMS else []
+KM_VAR = [f"{R}/km_var_cases.parquet"] if HAS_KM_VAR else []
+LIT_FILES = ([f"{R}/literature/omega.parquet", f"{R}/literature/portrait_timeseries.parquet",
+              f"{R}/literature/portrait_poincare.parquet"] if LITERATURE else [])
+LIT_KM_VAR = [f"{R}/literature/km_var_speed.parquet"] if HAS_LIT_KM_VAR else []
 # periodic orbits (issue 13): continuation runs (one per backlash), atlas chunks, literature orbits
 CONT_RUNS = list(study_config.continuation_runs(config))
 ATLAS_CHUNKS = range(study_config.atlas_chunks(config))
-ATLAS_CHUNK_FILES = expand(R + "/chunks/atlas_{chunk}.parquet", chunk=ATLAS_CHUNKS)
+ATLAS_CHUNK_FILES = expand(f"{R}/chunks/atlas_{{chunk}}.parquet", chunk=ATLAS_CHUNKS)
 LIT_CONT = study_config.literature_continuation(config)
-BRANCHES = ([R + "/continuation/branches.parquet", R + "/continuation/bifurcations.parquet"]
+BRANCHES = ([f"{R}/continuation/branches.parquet", f"{R}/continuation/bifurcations.parquet"]
             if CONT_RUNS else [])
-ATLAS = [R + "/atlas.parquet"] if ATLAS_CHUNK_FILES else []
-LIT_BRANCHES = ([R + "/literature/branches.parquet", R + "/literature/bifurcations.parquet"]
+ATLAS = [f"{R}/atlas.parquet"] if ATLAS_CHUNK_FILES else []
+LIT_BRANCHES = ([f"{R}/literature/branches.parquet", f"{R}/literature/bifurcations.parquet"]
                 if LIT_CONT else [])
-LIT_BASINS = [R + "/literature/basins.parquet"] if LIT_CONT and LIT_CONT.get("basins") else []
+LIT_BASINS = [f"{R}/literature/basins.parquet"] if LIT_CONT and LIT_CONT.get("basins") else []
 
 
 def figure_case_files(kind):
     """One file of `kind` per figure case, in config order."""
-    return expand(R + "/figure_cases/{fig}_{kind}.parquet", fig=FIGURES, kind=kind)
+    return expand(f"{R}/figure_cases/{{fig}}_{{kind}}.parquet", fig=FIGURES, kind=kind)
 
 
 def inputs_arg(key, files):
@@ -72,3 +72,40 @@ def stage_config(*sections, **only):
     """JSON of the config a stage reads (shared sections, `sections`, and `only={section: key}`
     for a single sweep or figure case): a change elsewhere does not rerun it."""
     return json.dumps(study_config.stage_config(config, *sections, **only), sort_keys=True)
+
+
+def tables_command():
+    parts = []
+    if HAS_GRID:
+        parts.append("gearstudy stage tables --config '{{}}' --input chunks {input.grid} --out {output.cases}")
+    if HAS_SPEED:
+        parts.append("gearstudy stage tables --config '{{}}' --input chunks {input.speed} --out {output.speed}")
+    parts.append("gearstudy stage tables --config '{{}}' --input chunks {input.figures} --out {output.figures}")
+    return "(" + " && ".join(parts) + ") 2> {log}"
+
+
+def upstream_benchmarks():
+    """The benchmark files of every job upstream of the report, in this study's logs directory."""
+    files = (expand(f"{L}/benchmarks/simulate_grid_{{chunk}}.tsv", chunk=GRID_CHUNKS)
+             + expand(f"{L}/benchmarks/speed_sweep_{{chunk}}.tsv", chunk=SPEED_CHUNKS)
+             + expand(f"{L}/benchmarks/figure_case_{{fig}}.tsv", fig=FIGURES)
+             + expand(f"{L}/benchmarks/bifurcation_{{sweep}}.tsv", sweep=SWEEPS)
+             + [f"{L}/benchmarks/tables.tsv", f"{L}/benchmarks/figures.tsv"])
+    if WANT_CLAIMS:
+        files.append(f"{L}/benchmarks/claims.tsv")
+    if HAS_KM_VAR:
+        files.append(f"{L}/benchmarks/km_var_cases.tsv")
+    if LITERATURE:
+        files += [f"{L}/benchmarks/literature_omega.tsv", f"{L}/benchmarks/literature_portrait.tsv"]
+    if HAS_LIT_KM_VAR:
+        files.append(f"{L}/benchmarks/literature_km_var.tsv")
+    if CONT_RUNS:
+        files += expand(f"{L}/benchmarks/continuation_{{run}}.tsv", run=CONT_RUNS)
+        files.append(f"{L}/benchmarks/continuation_tables.tsv")
+    if ATLAS:
+        files += expand(f"{L}/benchmarks/atlas_{{chunk}}.tsv", chunk=ATLAS_CHUNKS) + [f"{L}/benchmarks/atlas.tsv"]
+    if LIT_BRANCHES:
+        files.append(f"{L}/benchmarks/literature_continuation.tsv")
+    if LIT_BASINS:
+        files.append(f"{L}/benchmarks/literature_basins.tsv")
+    return files

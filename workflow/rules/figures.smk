@@ -19,7 +19,7 @@ rule figures:
         literature_branches=LIT_BRANCHES,
         literature_basins=LIT_BASINS,
     output:
-        expand(R + "/figures/{name}.{ext}", name=FIGURE_FILES, ext=["svg", "png"]),
+        expand(f"{R}/figures/{{name}}.{{ext}}", name=FIGURE_FILES, ext=["svg", "png"]),
     params:
         cfg=stage_config("figures", "grid", "speed", "bifurcation", "km_var", "literature", "continuation", "atlas"),
         optional=lambda wc, input: " ".join(a for a in (
@@ -32,9 +32,9 @@ rule figures:
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/figures.log",
+        f"{L}/figures.log",
     benchmark:
-        L + "/benchmarks/figures.tsv"
+        f"{L}/benchmarks/figures.tsv"
     shell:
         "gearstudy stage figures --config {params.cfg:q} {params.optional} "
         "--input timeseries {input.timeseries} --input spectrum {input.spectrum} "

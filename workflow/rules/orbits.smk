@@ -6,16 +6,16 @@
 
 rule continuation:
     output:
-        branches=R + "/chunks/continuation_{run}_branches.parquet",
-        bifurcations=R + "/chunks/continuation_{run}_bifurcations.parquet",
+        branches=f"{R}/chunks/continuation_{{run}}_branches.parquet",
+        bifurcations=f"{R}/chunks/continuation_{{run}}_bifurcations.parquet",
     params:
         cfg=stage_config("continuation", "figures"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/continuation_{run}.log",
+        f"{L}/continuation_{{run}}.log",
     benchmark:
-        L + "/benchmarks/continuation_{run}.tsv"
+        f"{L}/benchmarks/continuation_{{run}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage continuation --config {params.cfg:q} --name {wildcards.run} "
@@ -24,17 +24,17 @@ rule continuation:
 
 rule continuation_tables:
     input:
-        branches=expand(R + "/chunks/continuation_{run}_branches.parquet", run=CONT_RUNS),
-        bifurcations=expand(R + "/chunks/continuation_{run}_bifurcations.parquet", run=CONT_RUNS),
+        branches=expand(f"{R}/chunks/continuation_{{run}}_branches.parquet", run=CONT_RUNS),
+        bifurcations=expand(f"{R}/chunks/continuation_{{run}}_bifurcations.parquet", run=CONT_RUNS),
     output:
-        branches=multiext(R + "/continuation/branches", ".parquet", ".csv"),
-        bifurcations=multiext(R + "/continuation/bifurcations", ".parquet", ".csv"),
+        branches=multiext(f"{R}/continuation/branches", ".parquet", ".csv"),
+        bifurcations=multiext(f"{R}/continuation/bifurcations", ".parquet", ".csv"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/continuation_tables.log",
+        f"{L}/continuation_tables.log",
     benchmark:
-        L + "/benchmarks/continuation_tables.tsv"
+        f"{L}/benchmarks/continuation_tables.tsv"
     shell:
         "gearstudy stage continuation-tables --config '{{}}' --input branches {input.branches} "
         "--input bifurcations {input.bifurcations} --out {output.branches} {output.bifurcations} 2> {log}"
@@ -42,15 +42,15 @@ rule continuation_tables:
 
 rule atlas_chunk:
     output:
-        R + "/chunks/atlas_{chunk}.parquet",
+        f"{R}/chunks/atlas_{{chunk}}.parquet",
     params:
         cfg=stage_config("atlas"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/atlas_{chunk}.log",
+        f"{L}/atlas_{{chunk}}.log",
     benchmark:
-        L + "/benchmarks/atlas_{chunk}.tsv"
+        f"{L}/benchmarks/atlas_{{chunk}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage atlas --config {params.cfg:q} --chunk {wildcards.chunk} "
@@ -61,29 +61,29 @@ rule atlas:
     input:
         ATLAS_CHUNK_FILES,
     output:
-        multiext(R + "/atlas", ".parquet", ".csv"),
+        multiext(f"{R}/atlas", ".parquet", ".csv"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/atlas.log",
+        f"{L}/atlas.log",
     benchmark:
-        L + "/benchmarks/atlas.tsv"
+        f"{L}/benchmarks/atlas.tsv"
     shell:
         "gearstudy stage tables --config '{{}}' --input chunks {input} --out {output} 2> {log}"
 
 
 rule literature_continuation:
     output:
-        branches=multiext(R + "/literature/branches", ".parquet", ".csv"),
-        bifurcations=multiext(R + "/literature/bifurcations", ".parquet", ".csv"),
+        branches=multiext(f"{R}/literature/branches", ".parquet", ".csv"),
+        bifurcations=multiext(f"{R}/literature/bifurcations", ".parquet", ".csv"),
     params:
         cfg=stage_config("literature"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/literature_continuation.log",
+        f"{L}/literature_continuation.log",
     benchmark:
-        L + "/benchmarks/literature_continuation.tsv"
+        f"{L}/benchmarks/literature_continuation.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage literature-continuation --config {params.cfg:q} "
@@ -92,17 +92,17 @@ rule literature_continuation:
 
 rule literature_basins:
     input:
-        branches=R + "/literature/branches.parquet",
+        branches=f"{R}/literature/branches.parquet",
     output:
-        multiext(R + "/literature/basins", ".parquet", ".csv"),
+        multiext(f"{R}/literature/basins", ".parquet", ".csv"),
     params:
         cfg=stage_config("literature"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/literature_basins.log",
+        f"{L}/literature_basins.log",
     benchmark:
-        L + "/benchmarks/literature_basins.tsv"
+        f"{L}/benchmarks/literature_basins.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage literature-basins --config {params.cfg:q} "

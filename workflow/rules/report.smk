@@ -2,46 +2,19 @@
 # file and an A4 PDF.
 
 
-def _benchmarks():
-    """The benchmark files of every job upstream of the report, in this study's logs directory."""
-    files = (expand(L + "/benchmarks/simulate_grid_{chunk}.tsv", chunk=GRID_CHUNKS)
-             + expand(L + "/benchmarks/speed_sweep_{chunk}.tsv", chunk=SPEED_CHUNKS)
-             + expand(L + "/benchmarks/figure_case_{fig}.tsv", fig=FIGURES)
-             + expand(L + "/benchmarks/bifurcation_{sweep}.tsv", sweep=SWEEPS)
-             + [L + "/benchmarks/tables.tsv", L + "/benchmarks/figures.tsv"])
-    if WANT_CLAIMS:
-        files.append(L + "/benchmarks/claims.tsv")
-    if HAS_KM_VAR:
-        files.append(L + "/benchmarks/km_var_cases.tsv")
-    if LITERATURE:
-        files += [L + "/benchmarks/literature_omega.tsv", L + "/benchmarks/literature_portrait.tsv"]
-    if HAS_LIT_KM_VAR:
-        files.append(L + "/benchmarks/literature_km_var.tsv")
-    if CONT_RUNS:
-        files += expand(L + "/benchmarks/continuation_{run}.tsv", run=CONT_RUNS)
-        files.append(L + "/benchmarks/continuation_tables.tsv")
-    if ATLAS:
-        files += expand(L + "/benchmarks/atlas_{chunk}.tsv", chunk=ATLAS_CHUNKS) + [L + "/benchmarks/atlas.tsv"]
-    if LIT_BRANCHES:
-        files.append(L + "/benchmarks/literature_continuation.tsv")
-    if LIT_BASINS:
-        files.append(L + "/benchmarks/literature_basins.tsv")
-    return files
-
-
 rule provenance:
     input:
         # timing comes from this study's benchmark files only: every job upstream of the report
-        benchmarks=_benchmarks(),
+        benchmarks=upstream_benchmarks(),
     output:
-        config=R + "/config.resolved.yaml",
-        provenance=R + "/provenance.json",
+        config=f"{R}/config.resolved.yaml",
+        provenance=f"{R}/provenance.json",
     params:
         cfg=json.dumps(config, sort_keys=True),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/provenance.log",
+        f"{L}/provenance.log",
     shell:
         "gearstudy stage provenance --config {params.cfg:q} --input benchmarks {input.benchmarks} "
         "--out {output.config} {output.provenance} 2> {log}"
@@ -51,10 +24,10 @@ rule report:
     input:
         cases=CASES,
         speed=SPEED,
-        figure_cases=R + "/figure_cases.parquet",
+        figure_cases=f"{R}/figure_cases.parquet",
         claims=CLAIMS,
-        config=R + "/config.resolved.yaml",
-        provenance=R + "/provenance.json",
+        config=f"{R}/config.resolved.yaml",
+        provenance=f"{R}/provenance.json",
         sweeps=SWEEP_FILES,
         km_var=KM_VAR,
         literature=LIT_FILES,
@@ -64,7 +37,7 @@ rule report:
         literature_branches=LIT_BRANCHES,
         literature_basins=LIT_BASINS,
         arrays=[figure_case_files(kind) for kind in ARRAY_KINDS],
-        figures=expand(R + "/figures/{name}.svg", name=FIGURE_FILES),
+        figures=expand(f"{R}/figures/{{name}}.svg", name=FIGURE_FILES),
         template=REPORT_FILES["template"],
         style=REPORT_FILES["style"],
     output:
@@ -81,9 +54,9 @@ rule report:
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/report.log",
+        f"{L}/report.log",
     benchmark:
-        L + "/benchmarks/report.tsv"
+        f"{L}/benchmarks/report.tsv"
     shell:
         "gearstudy stage report --config {input.config} {params.optional} "
         "--input figure_cases {input.figure_cases} "

@@ -6,15 +6,15 @@
 
 rule simulate_grid:
     output:
-        R + "/chunks/grid_{chunk}.parquet",
+        f"{R}/chunks/grid_{{chunk}}.parquet",
     params:
         cfg=stage_config("grid"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/simulate_grid_{chunk}.log",
+        f"{L}/simulate_grid_{{chunk}}.log",
     benchmark:
-        L + "/benchmarks/simulate_grid_{chunk}.tsv"
+        f"{L}/benchmarks/simulate_grid_{{chunk}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage grid --config {params.cfg:q} --chunk {wildcards.chunk} "
@@ -23,15 +23,15 @@ rule simulate_grid:
 
 rule speed_sweep:
     output:
-        R + "/chunks/speed_{chunk}.parquet",
+        f"{R}/chunks/speed_{{chunk}}.parquet",
     params:
         cfg=stage_config("speed", "figures"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/speed_sweep_{chunk}.log",
+        f"{L}/speed_sweep_{{chunk}}.log",
     benchmark:
-        L + "/benchmarks/speed_sweep_{chunk}.tsv"
+        f"{L}/benchmarks/speed_sweep_{{chunk}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage speed --config {params.cfg:q} --chunk {wildcards.chunk} "
@@ -40,19 +40,19 @@ rule speed_sweep:
 
 rule figure_case:
     output:
-        timeseries=R + "/figure_cases/{fig}_timeseries.parquet",
-        spectrum=R + "/figure_cases/{fig}_spectrum.parquet",
-        poincare=R + "/figure_cases/{fig}_poincare.parquet",
-        convergence=R + "/figure_cases/{fig}_convergence.parquet",
-        row=R + "/figure_cases/{fig}_row.parquet",
+        timeseries=f"{R}/figure_cases/{{fig}}_timeseries.parquet",
+        spectrum=f"{R}/figure_cases/{{fig}}_spectrum.parquet",
+        poincare=f"{R}/figure_cases/{{fig}}_poincare.parquet",
+        convergence=f"{R}/figure_cases/{{fig}}_convergence.parquet",
+        row=f"{R}/figure_cases/{{fig}}_row.parquet",
     params:
         cfg=lambda wc: stage_config("nolds", "verification", figures=wc.fig),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/figure_case_{fig}.log",
+        f"{L}/figure_case_{{fig}}.log",
     benchmark:
-        L + "/benchmarks/figure_case_{fig}.tsv"
+        f"{L}/benchmarks/figure_case_{{fig}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage figure-case --config {params.cfg:q} --name {wildcards.fig} "
@@ -61,15 +61,15 @@ rule figure_case:
 
 rule bifurcation:
     output:
-        R + "/bifurcation/{sweep}.parquet",
+        f"{R}/bifurcation/{{sweep}}.parquet",
     params:
         cfg=lambda wc: stage_config(bifurcation=wc.sweep),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/bifurcation_{sweep}.log",
+        f"{L}/bifurcation_{{sweep}}.log",
     benchmark:
-        L + "/benchmarks/bifurcation_{sweep}.tsv"
+        f"{L}/benchmarks/bifurcation_{{sweep}}.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage bifurcation --config {params.cfg:q} --name {wildcards.sweep} "
@@ -78,15 +78,15 @@ rule bifurcation:
 
 rule km_var_cases:
     output:
-        R + "/km_var_cases.parquet",
+        f"{R}/km_var_cases.parquet",
     params:
         cfg=stage_config("km_var", "figures"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/km_var_cases.log",
+        f"{L}/km_var_cases.log",
     benchmark:
-        L + "/benchmarks/km_var_cases.tsv"
+        f"{L}/benchmarks/km_var_cases.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage km-var --config {params.cfg:q} --out {output} 2> {log}"
@@ -94,15 +94,15 @@ rule km_var_cases:
 
 rule literature_omega:
     output:
-        R + "/literature/omega.parquet",
+        f"{R}/literature/omega.parquet",
     params:
         cfg=stage_config("literature"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/literature_omega.log",
+        f"{L}/literature_omega.log",
     benchmark:
-        L + "/benchmarks/literature_omega.tsv"
+        f"{L}/benchmarks/literature_omega.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage literature-omega --config {params.cfg:q} --out {output} 2> {log}"
@@ -110,16 +110,16 @@ rule literature_omega:
 
 rule literature_portrait:
     output:
-        timeseries=R + "/literature/portrait_timeseries.parquet",
-        poincare=R + "/literature/portrait_poincare.parquet",
+        timeseries=f"{R}/literature/portrait_timeseries.parquet",
+        poincare=f"{R}/literature/portrait_poincare.parquet",
     params:
         cfg=stage_config("literature"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/literature_portrait.log",
+        f"{L}/literature_portrait.log",
     benchmark:
-        L + "/benchmarks/literature_portrait.tsv"
+        f"{L}/benchmarks/literature_portrait.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage literature-portrait --config {params.cfg:q} "
@@ -128,15 +128,15 @@ rule literature_portrait:
 
 rule literature_km_var:
     output:
-        R + "/literature/km_var_speed.parquet",
+        f"{R}/literature/km_var_speed.parquet",
     params:
         cfg=stage_config("literature"),
     conda:
         "../envs/gearstudy.yaml"
     log:
-        L + "/literature_km_var.log",
+        f"{L}/literature_km_var.log",
     benchmark:
-        L + "/benchmarks/literature_km_var.tsv"
+        f"{L}/benchmarks/literature_km_var.tsv"
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy stage literature-km-var --config {params.cfg:q} --out {output} 2> {log}"
