@@ -25,6 +25,7 @@ and δ̇ = cv·x − ė.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -133,20 +134,16 @@ def build_tables(pair, samples_per_period: int) -> Tables:
     h = pair.mesh_period_s / N
     w = pair.omega_rad_s
     cd, cv = model.contact_vector(pair), model.rate_vector(pair)
-    nq = len(cd) // 2
     A, g, gh = model.region_systems(pair)
-    # similarity that balances angles against rates (rates scaled by the fastest frequency)
-    w_ref = math.sqrt(max(float(np.max(np.abs(A[:, -nq:, 0]))), 1.0))
-    balance = np.concatenate([np.ones(len(cd) - nq), np.full(nq, w_ref)])
     try:
-        (Phi, lam, V, Vinv, xc, xv, xh, xp, e, edot, n_modes, mode, weight) = _tables_core(
-            A, g, gh.astype(np.complex128), w, h, N, pair.em, pair.er, pair.phi, balance)
+        lam, V, Vinv, zeros, n_modes, mode, weight = modal_forms(A)
     except ArithmeticError as exc:
         if "repeated zero" not in str(exc):
             raise
         raise ValueError("free shafts with an undamped free flight (a repeated zero eigenvalue) are not "
                          "supported: set cm > 0 with mesh_damping 'always', or ct1 > 0 and ct2 > 0") from None
-    dc, dv, vc, vv, dh, vh, cdV, cvV = _projections(xc, xv, xh, V, cd, cv)
+    Phi, xc, xv, xh, xp, e, edot, dc, dv, vc, vv, dh, vh, cdV, cvV = _tables_core(
+        A, g, gh, lam, V, Vinv, zeros, w, h, N, pair.em, pair.er, pair.phi, cd, cv)
     stage_of_step, switch_k, switch_s = np.zeros(N, dtype=np.int64), -1, 0.0
     if len(model.stiffness_factors(pair)) > 1:
         u = model.stage_switch_fraction(pair) * N  # the change in steps from the period start
@@ -228,26 +225,31 @@ def _expm_balanced(A, balance):
     return result
 
 
+@functools.lru_cache(maxsize=256)  # a grid or sweep shares A across backlash and speed values
+def _modal_forms_cached(shape, A_bytes):
+    return _modal_forms(np.frombuffer(A_bytes).reshape(shape))
+
+
+def modal_forms(A):
+    """(lam, V, Vinv, zero, n_modes, mode, weight) of every system matrix A[r] (see Tables;
+    zero[r]: index of the zero eigenvalue of a free flight, −1 if none).  Depends on A alone
+    (not on backlash, speed or the forcing), so it is computed once per distinct A; the
+    arrays are shared and must not be modified."""
+    return _modal_forms_cached(A.shape, np.ascontiguousarray(A, dtype=float).tobytes())
+
+
 @njit(cache=True)
-def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
-    """Eigen-decompositions, exp(A h), particular solutions and sample tables of the three
-    contact states (compiled: this setup would otherwise cost more than a case's propagation)."""
+def _modal_forms(A):
     R, n = A.shape[0], A.shape[1]
-    Phi = np.empty((R, n, n))
     lam = np.empty((R, n), dtype=np.complex128)
     V = np.empty((R, n, n), dtype=np.complex128)
     Vinv = np.empty((R, n, n), dtype=np.complex128)
-    xc = np.empty((R, n))
-    xv = np.zeros((R, n))
-    xh = np.empty((R, n), dtype=np.complex128)
-    xp = np.empty((R, N + 1, n))
+    zeros = np.full(R, -1, dtype=np.int64)
     n_modes = np.zeros(R, dtype=np.int64)
     mode = np.zeros((R, n), dtype=np.int64)
     weight = np.zeros((R, n))
     for r in range(R):
-        Phi[r] = _expm_balanced(A[r] * h, balance)
-        Ac = A[r].astype(np.complex128)
-        w, v = np.linalg.eig(Ac)
+        w, v = np.linalg.eig(A[r].astype(np.complex128))
         for j in range(n):
             if abs(w[j].imag) <= 1e-12 * abs(w[j]):
                 w[j] = w[j].real
@@ -256,30 +258,13 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
         scale = 0.0
         for j in range(n):
             scale = max(scale, abs(w[j]))
-        zero = -1
         for j in range(n):
             if abs(w[j]) <= 1e-10 * scale:
-                if zero >= 0:
+                if zeros[r] >= 0:
                     raise ArithmeticError("repeated zero eigenvalue: no modal form")
-                zero = j
+                zeros[r] = j
                 w[j] = 0.0
         lam[r] = w
-        if zero < 0:
-            xc[r] = -np.linalg.solve(A[r], g[r])
-        else:
-            # constant forcing along the null direction drives a drift x_c + xv·s:
-            # xv = w₀ (u₀·g), x_c = −Σ_{j≠0} V_j (Vinv_j·g) / λ_j
-            xc[r] = 0.0
-            for j in range(n):
-                coef = 0j
-                for i in range(n):
-                    coef += Vinv[r, j, i] * g[r, i]
-                for i in range(n):
-                    if j == zero:
-                        xv[r, i] += (V[r, i, j] * coef).real
-                    else:
-                        xc[r, i] -= (V[r, i, j] * coef / w[j]).real
-        xh[r] = np.linalg.solve(1j * omega * np.eye(n) - Ac, gh[r])
         # one representative per real eigenvalue (weight 1) or conjugate pair (weight 2)
         m = 0
         for j in range(n):
@@ -296,6 +281,45 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
                 mode[r, m], weight[r, m] = j, 2.0
                 m += 1
         n_modes[r] = m
+    return lam, V, Vinv, zeros, n_modes, mode, weight
+
+
+@njit(cache=True)
+def _tables_core(A, g, gh, lam, V, Vinv, zeros, omega, h, N, em, er, phi, cd, cv):
+    """exp(A h), particular solutions, sample tables and δ, δ̇ projections of every linear
+    system (compiled: this setup would otherwise cost more than a case's propagation)."""
+    R, n = A.shape[0], A.shape[1]
+    # similarity that balances angles against rates (rates scaled by the fastest frequency)
+    nq = n // 2
+    w_ref = 1.0
+    for r in range(R):
+        for i in range(n - nq, n):
+            w_ref = max(w_ref, abs(A[r, i, 0]))
+    balance = np.ones(n)
+    balance[n - nq:] = math.sqrt(w_ref)
+    Phi = np.empty((R, n, n))
+    xc = np.zeros((R, n))
+    xv = np.zeros((R, n))
+    xh = np.empty((R, n), dtype=np.complex128)
+    xp = np.empty((R, N + 1, n))
+    for r in range(R):
+        Phi[r] = _expm_balanced(A[r] * h, balance)
+        zero = zeros[r]
+        if zero < 0:
+            xc[r] = -np.linalg.solve(A[r], g[r])
+        else:
+            # constant forcing along the null direction drives a drift x_c + xv·s:
+            # xv = w₀ (u₀·g), x_c = −Σ_{j≠0} V_j (Vinv_j·g) / λ_j
+            for j in range(n):
+                coef = 0j
+                for i in range(n):
+                    coef += Vinv[r, j, i] * g[r, i]
+                for i in range(n):
+                    if j == zero:
+                        xv[r, i] += (V[r, i, j] * coef).real
+                    else:
+                        xc[r, i] -= (V[r, i, j] * coef / lam[r, j]).real
+        xh[r] = np.linalg.solve(1j * omega * np.eye(n) - A[r].astype(np.complex128), gh[r])
         for k in range(N + 1):
             ph = 2.0 * math.pi * k / N
             c, sn = math.cos(ph), math.sin(ph)
@@ -307,7 +331,8 @@ def _tables_core(A, g, gh, omega, h, N, em, er, phi, balance):
         ph = 2.0 * math.pi * k / N + phi
         e[k] = em + er * math.sin(ph)
         edot[k] = er * omega * math.cos(ph)
-    return Phi, lam, V, Vinv, xc, xv, xh, xp, e, edot, n_modes, mode, weight
+    dc, dv, vc, vv, dh, vh, cdV, cvV = _projections(xc, xv, xh, V, cd, cv)
+    return Phi, xc, xv, xh, xp, e, edot, dc, dv, vc, vv, dh, vh, cdV, cvV
 
 
 # ---------------------------------------------------------------- Python API

@@ -27,6 +27,7 @@ import functools
 import math
 
 import numpy as np
+from numba import njit
 
 from .params import GearPair
 
@@ -101,55 +102,61 @@ def effective_mass_kg(pair: GearPair) -> float:
     return 1.0 / (pair.rb1**2 / pair.I1 + pair.rb2**2 / pair.I2)
 
 
-def _mass_stiffness_damping(pair: GearPair, factor: float = 1.0):
-    """M (diagonal), K_r and C_r of the three contact states, stacked (BACK, FREE, DRIVE)."""
-    M = np.array([pair.I1, pair.I2])
-    c = np.array([pair.rb1, -pair.rb2])
-    cc = np.outer(c, c)
-    stiff = pair.km * factor * np.array([1.0, 0.0, 1.0])
-    damp = np.array([pair.cm, pair.cm if pair.mesh_damping == "always" else 0.0, pair.cm])
-    K = np.diag([pair.kt1, pair.kt2])[None] + stiff[:, None, None] * cc[None]
-    C = np.diag([pair.ct1, pair.ct2])[None] + damp[:, None, None] * cc[None]
-    return M, c, stiff, damp, K, C
-
-
-def _stage_systems(pair: GearPair, factor: float):
-    M, c, stiff, damp, K, C = _mass_stiffness_damping(pair, factor)
-    sign_b = np.array([-1.0, 0.0, 1.0])
-    # q-space forcing: [T1, −T2] + c·(k (e_m ± b) + k ẽ + c_m ė); e − e_m = Re(−i·er·e^{i(ωt+φ)}),
-    # ė = Re(ω·er·e^{i(ωt+φ)})
-    f_const = np.array([pair.T1, -pair.T2])[None] + c[None] * (stiff * (pair.em + sign_b * pair.backlash_m))[:, None]
-    f_hat = c[None] * (pair.er * np.exp(1j * pair.phi) * (damp * pair.omega_rad_s - 1j * stiff))[:, None]
-    kind = state_kind(pair)
-    if kind == "grounded":
-        A = np.zeros((3, 4, 4))
-        A[:, :2, 2:] = np.eye(2)
-        A[:, 2:, :2] = -K / M[None, :, None]
-        A[:, 2:, 2:] = -C / M[None, :, None]
-        g = np.concatenate([np.zeros((3, 2)), f_const / M], axis=1)
-        g_hat = np.concatenate([np.zeros((3, 2), complex), f_hat / M], axis=1)
-    elif kind == "free":  # x = [y, p1, p2]: ẏ = c·p, ṗ = M⁻¹(f − C p − k c y)
-        A = np.zeros((3, 3, 3))
-        A[:, 0, 1:] = c
-        A[:, 1:, 0] = -stiff[:, None] * c[None] / M[None]
-        A[:, 1:, 1:] = -C / M[None, :, None]
-        g = np.concatenate([np.zeros((3, 1)), f_const / M], axis=1)
-        g_hat = np.concatenate([np.zeros((3, 1), complex), f_hat / M], axis=1)
-    else:  # x = [y, ẏ]: ÿ = c·M⁻¹ f − (c_m ẏ + k y)/m_e
-        me = effective_mass_kg(pair)
-        A = np.zeros((3, 2, 2))
-        A[:, 0, 1] = 1.0
-        A[:, 1, 0] = -stiff / me
-        A[:, 1, 1] = -damp / me
-        g = np.stack([np.zeros(3), f_const @ (c / M)], axis=1)
-        g_hat = np.stack([np.zeros(3, complex), f_hat @ (c / M)], axis=1)
-    return A, g, g_hat
+_KIND_CODE = {"grounded": 0, "free": 1, "free-sdof": 2}
 
 
 def region_systems(pair: GearPair):
     """(A, g, ĝ) of every linear system, stacked: index stage·3 + region (BACK, FREE, DRIVE)."""
-    parts = [_stage_systems(pair, f) for f in stiffness_factors(pair)]
-    return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
+    cm_free = pair.cm if pair.mesh_damping == "always" else 0.0
+    return _systems(_KIND_CODE[state_kind(pair)], pair.I1, pair.I2, pair.rb1, pair.rb2, pair.kt1, pair.kt2,
+                    pair.ct1, pair.ct2, pair.cm, cm_free, pair.km, stiffness_factors(pair), pair.T1, pair.T2,
+                    pair.em, pair.backlash_m, pair.er, pair.phi, pair.omega_rad_s)
+
+
+@njit(cache=True)  # compiled: built once per case, and as plain array code it cost more than the propagation
+def _systems(kind, I1, I2, rb1, rb2, kt1, kt2, ct1, ct2, cm, cm_free, km, factors, T1, T2, em, b, er, phi, omega):
+    """In q = [θ1, θ2] with M = diag(I1, I2), c = [rb1, −rb2] and per contact state the mesh
+    stiffness k (0 in the dead zone) and damping d: K = diag(kt) + k c cᵀ, C = diag(ct) + d c cᵀ,
+    forcing f = [T1, −T2] + c (k (e_m ± b) + k ẽ + d ė) with e − e_m = Re(−i·er·e^{i(ωt+φ)}) and
+    ė = Re(ω·er·e^{i(ωt+φ)}).  kind 0: x = [q, q̇]; 1 (free shafts): x = [y, q̇], ẏ = c·q̇;
+    2 (also ct = 0): x = [y, ẏ], ÿ = c·M⁻¹f − (d ẏ + k y)/m_e."""
+    n = 4 - kind
+    R = 3 * len(factors)
+    A = np.zeros((R, n, n))
+    g = np.zeros((R, n))
+    gh = np.zeros((R, n), dtype=np.complex128)
+    m = np.array([I1, I2])
+    c = np.array([rb1, -rb2])
+    kt, ct = np.array([kt1, kt2]), np.array([ct1, ct2])
+    me = 1.0 / (rb1 * rb1 / I1 + rb2 * rb2 / I2)
+    harmonic = er * np.exp(1j * phi)
+    for r in range(R):
+        region = r % 3
+        k = km * factors[r // 3] * (0.0 if region == FREE else 1.0)
+        d = cm_free if region == FREE else cm
+        f0 = k * (em + (region - 1) * b)  # region − 1: −1 back flank, 0 free, +1 drive flank
+        f1 = harmonic * (d * omega - 1j * k)
+        if kind == 2:
+            A[r, 0, 1] = 1.0
+            A[r, 1, 0] = -k / me
+            A[r, 1, 1] = -d / me
+            g[r, 1] = T1 * rb1 / I1 + T2 * rb2 / I2 + f0 / me
+            gh[r, 1] = f1 / me
+            continue
+        off = n - 2  # first rate index
+        for i in range(2):
+            if kind == 0:
+                A[r, i, 2 + i] = 1.0
+                for j in range(2):
+                    A[r, 2 + i, j] = -(kt[i] * (i == j) + k * c[i] * c[j]) / m[i]
+            else:
+                A[r, 0, 1 + i] = c[i]
+                A[r, 1 + i, 0] = -k * c[i] / m[i]
+            for j in range(2):
+                A[r, off + i, off + j] = -(ct[i] * (i == j) + d * c[i] * c[j]) / m[i]
+            g[r, off + i] = ((T1 if i == 0 else -T2) + c[i] * f0) / m[i]
+            gh[r, off + i] = c[i] * f1 / m[i]
+    return A, g, gh
 
 
 def region_system(pair: GearPair, region: int, stage: int = 0):

@@ -402,8 +402,8 @@ def _floquet_spectrum(case: _Case, x_star, n, k, mu):
     with np.errstate(divide="ignore"):  # an unresolved μ may come out as 0; replaced below
         rates = np.log(np.abs(mu)) / period_s
     resolved = np.abs(mu) >= RESOLVED * np.abs(mu[0])
-    if resolved.all():
-        return rates
+    if resolved.all():  # sorted: a conjugate pair's moduli may differ in the last digit
+        return np.sort(rates)[::-1]
     nx = len(x_star)
     qr_every = max(1, int(QR_CONTRACTION / case.rates.max() / case.tab.h))
     flow = kernel.benettin(case.tab, x_star.copy(), n, case.region_at_section(x_star), ORTHOGONAL_PERIODS * k,

@@ -51,3 +51,23 @@ def test_linear_steady_state_equals_the_harmonic_solution(speed_rpm, phi):
     assert res.regime in ("no-impact", "double-sided")
     assert np.max(np.abs(res.dte_m - expected)) < 1e-7 * amplitude
     assert 0.5 * (res.dte_max_m - res.dte_min_m) == pytest.approx(amplitude, rel=1e-7)
+
+
+@pytest.mark.parametrize("kw", [{}, {"mesh_damping": "contact"}, {"km_var": 0.2, "phi": 0.7}])
+def test_region_systems_equal_the_plain_right_hand_side(kw):
+    """A x + g + Re(ĝ e^{iωt}) of the state's contact state and stiffness stage equals eq. (6)
+    written out (model.rhs), in all three contact states and at both stages of the wave."""
+    pair = GearPair(**kw)
+    A, g, gh = model.region_systems(pair)
+    rng = np.random.default_rng(3)
+    T = pair.mesh_period_s
+    for t in T * np.array([0.1, 0.45, 0.8, 3.3]):
+        stage = int(np.mod(t / T, 1.0) >= model.stage_switch_fraction(pair)) if pair.km_var else 0
+        e, _ = model.mesh_error(pair, t)
+        for delta in (-3 * pair.backlash_m, 0.3 * pair.backlash_m, 4 * pair.backlash_m):
+            x = rng.normal(size=4) * np.array([1e-4, 1e-4, 1.0, 1.0])
+            x[0] = (delta + e + pair.rb2 * x[1]) / pair.rb1  # put δ where wanted
+            r = 3 * stage + model.region_of(delta, pair.backlash_m)
+            got = A[r] @ x + g[r] + (gh[r] * np.exp(1j * pair.omega_rad_s * t)).real
+            want = model.rhs(pair, t, x)
+            assert np.allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
