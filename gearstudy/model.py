@@ -45,8 +45,7 @@ def state_kind(pair: GearPair) -> str:
 def dead_zone(delta_m, backlash_m):
     """f(δ) of eq. (5)."""
     delta_m = np.asarray(delta_m, dtype=float)
-    return np.where(delta_m > backlash_m, delta_m - backlash_m,
-                    np.where(delta_m < -backlash_m, delta_m + backlash_m, 0.0))
+    return delta_m - np.minimum(np.maximum(delta_m, -backlash_m), backlash_m)
 
 
 def mesh_error(pair: GearPair, t_s):
@@ -188,7 +187,7 @@ def static_equilibrium(pair: GearPair, rest: np.ndarray | None = None, drift: np
                 rest[i], drift[i] = -np.linalg.lstsq(a, b, rcond=None)[0], 1.0
     c = contact_vector(pair)
     for region in (DRIVE, FREE, BACK):
-        if (drift is None or not np.any(drift[region])) and region_of(c @ rest[region] - pair.em,
+        if (drift is None or not drift[region].any()) and region_of(c @ rest[region] - pair.em,
                                                                      pair.backlash_m) == region:
             return rest[region].copy()
     # Only reachable exactly on a boundary; the free solution is then consistent.
@@ -253,7 +252,7 @@ def mesh_force_N(pair: GearPair, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
     """Total mesh force k_m(t) f(δ) + c δ̇ along the line of action (N); c = c_m always, or
     only in contact with ``mesh_damping: contact``."""
     dte_m = np.asarray(dte_m, dtype=float)
-    spring = mesh_stiffness_N_m(pair, t_s) * dead_zone(dte_m, pair.backlash_m)
+    spring = (pair.km if pair.km_var == 0.0 else mesh_stiffness_N_m(pair, t_s)) * dead_zone(dte_m, pair.backlash_m)
     damping = pair.cm if pair.mesh_damping == "always" else pair.cm * (np.abs(dte_m) > pair.backlash_m)
     return spring + damping * np.asarray(dte_rate_m_s, dtype=float)
 

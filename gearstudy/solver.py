@@ -8,8 +8,9 @@ period) with the exact propagator of ``gearstudy.kernel``:
    map, its Jacobian the monodromy matrix, saltation included) for the period k that the
    recent section points suggest, k ≤ 16.  The orbit is accepted only as the attractor of
    *this* trajectory: Newton converged, every Floquet multiplier inside the unit circle,
-   and the trajectory, integrated on, follows the linearised approach to the orbit (so it
-   is inside the orbit's linear neighbourhood and converges to it).
+   and the trajectory's last section points (integrated on where there are too few)
+   follow the linearised approach to the orbit (so it is inside the orbit's linear
+   neighbourhood and converges to it).
 2. **Fallback: integration.**  Otherwise the trajectory runs on until its section points
    repeat with a period k ≤ 16 to rtol (the transient grows geometrically, shooting is
    retried at each stage).  A response that never settles is classified by its largest
@@ -43,11 +44,13 @@ CHUNK_HISTORY = 3 * MIN_CHUNK_PERIODS
 NEWTON_MAX_ITER = 25
 NEWTON_TOL = 1e-6          # Newton runs to NEWTON_TOL·tol (or until rounding stalls it): the orbit to ~1e-14 of its range
 CANDIDATES_PER_STAGE = 3   # periods tried by Newton per stage (k = 1 and the best recurrences)
-LINEAR_CHECK_RTOL = 0.1    # the trajectory follows the linearised approach to within 10 %
+LINEAR_CHECK_RTOL = 0.1    # the trajectory follows the linearised approach to within 10 % ...
+LINEAR_CHECK_CYCLES = 4    # ... over its last 4 orbit periods
 QR_CONTRACTION = 4.0       # re-orthonormalise before the fastest mode contracts by e^-4
 RESOLVED = 1e-6            # eig(M) gives log|μ| to ~1e-10 for |μ| above this fraction of max|μ|
 ORTHOGONAL_PERIODS = 8     # orthogonal iteration for the unresolved multipliers (orbit periods)
 QUASI_PERIODIC_RTOL = 1e-3  # |LLE| ≈ 0: against the slowest decay rate of the linear system
+_TINY = np.finfo(float).tiny  # floor of |μ| before the log (an unresolved multiplier may come out as 0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -283,7 +286,7 @@ class _Case:
         return model.region_of(float(self.tab.cd @ x - self.tab.e[0]), self.pair.backlash_m)
 
     def distance_m(self, a, b) -> float:
-        return float(np.max(np.abs((a - b) * self.scale)))
+        return float(np.abs((a - b) * self.scale).max())
 
     def shoot(self, x_guess, n, k):
         """Newton on P^k(x) = x from x_guess at global step n (a period boundary):
@@ -312,6 +315,7 @@ def _settle(case: _Case, x, n, region):
     max_periods = int(math.ceil(opts.max_transient_s / T))
     chunk = max(MIN_CHUNK_PERIODS, int(CHUNK_S / T))  # brute force: period test after each chunk
     points = []
+    x_start = x.copy()
     next_shot = FIRST_STAGE_PERIODS
     done = 0
     while done < max_periods:
@@ -326,8 +330,9 @@ def _settle(case: _Case, x, n, region):
         recent = np.concatenate(points[-3:])[-4 * MAX_PERIOD - CHUNK_HISTORY:]
         if opts.shooting and done >= next_shot:
             next_shot *= GROWTH
+            trajectory = np.concatenate([x_start[None]] + points)
             for k in candidate_periods(recent, case.scale):
-                found = _accept_orbit(case, x, n, region, k)
+                found = _accept_orbit(case, trajectory, n, region, k)
                 if found is not None:
                     found["history"] = np.concatenate(points)
                     return found
@@ -340,14 +345,17 @@ def _settle(case: _Case, x, n, region):
             "multipliers": None}
 
 
-def _accept_orbit(case: _Case, x_traj, n, region, k):
-    """A stable period-k orbit that the trajectory at x_traj (section, step n) approaches, or None.
+def _accept_orbit(case: _Case, trajectory, n, region, k):
+    """A stable period-k orbit that the trajectory approaches, or None.
 
-    The trajectory is integrated on for a few orbit periods and must follow the linearised
-    approach M^j (x − x*) to within LINEAR_CHECK_RTOL: it is then in the orbit's linear
-    neighbourhood, where |μ| < 1 makes it converge.
+    trajectory: its section points, the last one (at step n, in contact state `region`)
+    the start of Newton.  Over its last LINEAR_CHECK_CYCLES orbit periods (integrated on
+    if it is shorter) it must follow the linearised approach M^j (x − x*) to within
+    LINEAR_CHECK_RTOL: it is then in the orbit's linear neighbourhood, where |μ| < 1 makes
+    it converge.
     """
-    shot = case.shoot(x_traj, n, k)
+    x_end = trajectory[-1]
+    shot = case.shoot(x_end, n, k)
     if shot is None:
         return None
     x_star, M, mu = shot
@@ -362,26 +370,25 @@ def _accept_orbit(case: _Case, x_traj, n, region, k):
             mu = np.linalg.eigvals(M)
     else:
         d = 1
-    mu_max = float(np.max(np.abs(mu)))
+    mu_max = float(np.abs(mu).max())
     if not mu_max < 1.0:
         return None
-    dev = x_traj - x_star
-    d0 = case.distance_m(dev, 0.0)
-    if d0 > case.tol:
-        cycles = 4
-        x_check = x_traj.copy()
-        predicted = dev.copy()
-        probe = kernel.propagate(case.tab, x_check, n, region, cycles * d)
-        if probe.status:
-            return None
-        for _ in range(cycles):
+    d_end = case.distance_m(x_end, x_star)
+    if d_end > case.tol:
+        span = LINEAR_CHECK_CYCLES * d
+        if len(trajectory) > span:
+            first, last = trajectory[-1 - span], x_end
+        else:
+            first, last = x_end, x_end.copy()
+            if kernel.propagate(case.tab, last, n, region, span).status:
+                return None
+        predicted = first - x_star
+        for _ in range(LINEAR_CHECK_CYCLES):
             predicted = M @ predicted
-        actual = x_check - x_star
-        err = case.distance_m(actual, predicted)
-        if err > LINEAR_CHECK_RTOL * case.distance_m(predicted, 0.0) + case.tol:
+        if case.distance_m(last - x_star, predicted) > LINEAR_CHECK_RTOL * case.distance_m(predicted, 0.0) + case.tol:
             return None
         # time for the deviation to shrink below tol at the slowest rate
-        settle = d * case.T * math.log(case.tol / d0) / math.log(mu_max) if mu_max > 0.0 else 0.0
+        settle = d * case.T * math.log(case.tol / d_end) / math.log(mu_max) if mu_max > 0.0 else 0.0
     else:
         settle = 0.0
     order = _multiplier_order(mu)
@@ -399,9 +406,9 @@ def _floquet_spectrum(case: _Case, x_star, n, k, mu):
     converge to the moduli in order; each period's Σ log R_ii is log|det M| to rounding),
     averaged over each conjugate pair and shifted to that exact total."""
     period_s = k * case.T
-    with np.errstate(divide="ignore"):  # an unresolved μ may come out as 0; replaced below
-        rates = np.log(np.abs(mu)) / period_s
-    resolved = np.abs(mu) >= RESOLVED * np.abs(mu[0])
+    moduli = np.abs(mu)
+    rates = np.log(np.maximum(moduli, _TINY)) / period_s  # unresolved ones are replaced below
+    resolved = moduli >= RESOLVED * moduli[0]
     if resolved.all():  # sorted: a conjugate pair's moduli may differ in the last digit
         return np.sort(rates)[::-1]
     nx = len(x_star)
@@ -466,7 +473,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
     nx = case.tab.A.shape[1]
     x = (model.static_equilibrium(pair, case.tab.xc, case.tab.xv) if x0 is None
          else np.array(x0, dtype=float)).copy()
-    if x.shape != (nx,) or not np.all(np.isfinite(x)):
+    if x.shape != (nx,) or not np.isfinite(x).all():
         names = ", ".join(model.STATE_NAMES[model.state_kind(pair)])
         raise ValueError(f"x0 must be {nx} finite numbers [{names}]")
     region = model.region_of(float(case.tab.cd @ x - pair.em - pair.er * math.sin(pair.phi)), pair.backlash_m)
@@ -477,7 +484,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
     period = s["period"]
     history = s["history"] * case.scale
     k = period or 1
-    convergence = np.max(np.abs(history[k:] - history[:-k]), axis=1) if len(history) > k else np.zeros(0)
+    convergence = np.abs(history[k:] - history[:-k]).max(axis=1) if len(history) > k else np.zeros(0)
 
     W = int(math.ceil(opts.window_periods / k) * k)
     n_window, x_window = s["n"], s["x"].copy()
@@ -514,7 +521,7 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
     lle, lle_err = float(exponents[0]), float(errors[0])
     # without contact switching (b = 0, or one contact state throughout) the system is linear:
     # a growing response is a linear (parametric) instability, not chaos, and has no steady state
-    linear = pair.backlash_m == 0.0 or int(np.sum(win.visited)) == 1
+    linear = pair.backlash_m == 0.0 or int(win.visited.sum()) == 1
     if period:
         motion, status, message = f"period-{period}", "ok", ""
     elif linear and lle > 2 * lle_err:
@@ -544,8 +551,8 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         samples_per_period=case.N, transient_s=float(s["transient_s"]),
         method=s["method"] if status == "ok" else "",
         dte_min_m=win.dte_min_m, dte_max_m=win.dte_max_m,
-        dte_rms_m=float(np.sqrt(np.mean(dte_rec**2))), dte_amp_m=float(0.5 * (win.dte_max_m - win.dte_min_m)),
-        force_rms_N=float(np.sqrt(np.mean(force**2))), force_max_N=float(np.max(np.abs(force))),
+        dte_rms_m=_rms(dte_rec), dte_amp_m=float(0.5 * (win.dte_max_m - win.dte_min_m)),
+        force_rms_N=_rms(force), force_max_N=float(np.abs(force).max()),
         impacts_per_period={"drive": win.onsets_drive / recorded, "back": win.onsets_back / recorded},
         lle_per_s=lle, lle_error_per_s=lle_err, lyapunov_spectrum_per_s=exponents,
         floquet_multipliers=floquet,
@@ -555,9 +562,14 @@ def simulate(pair: GearPair, options: SolverOptions | dict | None = None, *, x0=
         poincare=_repeat(win.poincare, repeats), final_state=x.copy(), convergence_m=convergence)
 
 
-def _multiplier_order(mu: np.ndarray) -> np.ndarray:
+def _multiplier_order(mu: np.ndarray) -> list:
     """Floquet multipliers by modulus, descending; a conjugate pair with +imag first."""
-    return np.lexsort((-np.round(mu.imag, 12), -np.round(np.abs(mu), 12)))
+    values = mu.tolist()
+    return sorted(range(len(values)), key=lambda i: (-round(abs(values[i]), 12), -round(values[i].imag, 12)))
+
+
+def _rms(a: np.ndarray) -> float:
+    return math.sqrt(float(a @ a) / len(a))
 
 
 def _repeat(a: np.ndarray, times: int) -> np.ndarray:
