@@ -89,17 +89,18 @@ class GearPair:
             high, high_inclusive = upper or (math.inf, True)
             if key == "km_var":
                 high, high_inclusive = km_var_max(self.contact_ratio), False
-            allowed = _range_text(lower, inclusive, high, high_inclusive) + ('' if unit == '-' else f' {unit}')
+            def allowed():  # the text only when it is needed: a sweep validates thousands of pairs
+                return _range_text(lower, inclusive, high, high_inclusive) + ('' if unit == '-' else f' {unit}')
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"parameter {key!r} must be a number ({allowed}), got {value!r}")
+                raise ValueError(f"parameter {key!r} must be a number ({allowed()}), got {value!r}")
             if not math.isfinite(value):
-                raise ValueError(f"parameter {key!r} must be finite ({allowed}), got {value!r}")
+                raise ValueError(f"parameter {key!r} must be finite ({allowed()}), got {value!r}")
             if key in INTEGER_KEYS and value != int(value):
-                raise ValueError(f"parameter {key!r} must be a whole number ({allowed}), got {value!r}")
+                raise ValueError(f"parameter {key!r} must be a whole number ({allowed()}), got {value!r}")
             if value < lower or (value == lower and not inclusive) or value > high or (
                     value == high and not high_inclusive):
                 extra = f" (with contact_ratio = {self.contact_ratio:g})" if key == "km_var" else ""
-                raise ValueError(f"parameter {key!r} = {value!r} is out of range: allowed {allowed}{extra}")
+                raise ValueError(f"parameter {key!r} = {value!r} is out of range: allowed {allowed()}{extra}")
         if self.mesh_damping not in MESH_DAMPING:
             raise ValueError(f"parameter 'mesh_damping' = {self.mesh_damping!r}: allowed one of {MESH_DAMPING}")
 
