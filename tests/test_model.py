@@ -71,3 +71,23 @@ def test_region_systems_equal_the_plain_right_hand_side(kw):
             got = A[r] @ x + g[r] + (gh[r] * np.exp(1j * pair.omega_rad_s * t)).real
             want = model.rhs(pair, t, x)
             assert np.allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+
+
+def test_cached_modal_forms_give_the_tables_of_a_fresh_computation():
+    """The eigen-decompositions are cached on the system matrix: a pair that differs only in
+    backlash or speed (same A) reuses them; the tables must equal an uncached build exactly,
+    and a different damping must not hit the cache."""
+    from gearstudy import kernel
+
+    base = GearPair(backlash_m=2e-5, speed_rpm=1500.0)
+    variants = [base.replace(backlash_m=8.8e-5), base.replace(speed_rpm=700.0), base.replace(cm=2 * base.cm)]
+    kernel.build_tables(base, 32)  # fill the cache with base's A
+    for pair in variants:
+        hit = kernel.build_tables(pair, 40)
+        kernel._modal_forms_cached.cache_clear()
+        fresh = kernel.build_tables(pair, 40)
+        for name, a, b in zip(kernel.Tables._fields, hit, fresh):
+            assert np.array_equal(a, b), name
+    A = model.region_systems(base)[0]
+    assert kernel.modal_forms(A)[0] is kernel.modal_forms(model.region_systems(variants[0])[0])[0]
+    assert kernel.modal_forms(A)[0] is not kernel.modal_forms(model.region_systems(variants[2])[0])[0]
