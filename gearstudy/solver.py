@@ -334,7 +334,7 @@ def _settle(case: _Case, x, n, region):
             for k in candidate_periods(recent, case.scale):
                 found = _accept_orbit(case, trajectory, n, region, k)
                 if found is not None:
-                    found["history"] = np.concatenate(points)
+                    found["history"] = trajectory[1:]
                     return found
         period = detect_period(recent, case.scale, case.tol)
         if period:

@@ -683,46 +683,32 @@ def stage_report(config, out, inputs, template=None, style=None):
     build_report(files, out[0], out[1], template=template, style=style)
 
 
+# stage name → its call, from (config, outputs, the job's arguments)
+_STAGES = {
+    "grid": lambda c, o, j: stage_grid(c, o, j["chunk"]),
+    "speed": lambda c, o, j: stage_speed(c, o, j["chunk"]),
+    "bifurcation": lambda c, o, j: stage_bifurcation(c, o, j["name"]),
+    "figure-case": lambda c, o, j: stage_figure_case(c, o, j["name"]),
+    "km-var": lambda c, o, j: stage_km_var(c, o),
+    "literature-omega": lambda c, o, j: stage_literature_omega(c, o),
+    "literature-portrait": lambda c, o, j: stage_literature_portrait(c, o),
+    "literature-km-var": lambda c, o, j: stage_literature_km_var(c, o),
+    "continuation": lambda c, o, j: stage_continuation(c, o, j["name"]),
+    "continuation-tables": lambda c, o, j: stage_continuation_tables(c, o, j["inputs"]),
+    "atlas": lambda c, o, j: stage_atlas(c, o, j["chunk"]),
+    "literature-continuation": lambda c, o, j: stage_literature_continuation(c, o),
+    "literature-basins": lambda c, o, j: stage_literature_basins(c, o, j["inputs"]),
+    "tables": lambda c, o, j: stage_tables(c, o, j["inputs"]),
+    "figures": lambda c, o, j: stage_figures(c, o, j["inputs"]),
+    "claims": lambda c, o, j: stage_claims(c, o, j["inputs"]),
+    "provenance": lambda c, o, j: stage_provenance(c, o, j["inputs"]),
+    "report": lambda c, o, j: stage_report(c, o, j["inputs"], j["template"], j["style"]),
+}
+
+
 def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None, template=None, style=None):
     """Run one stage. ``inputs``: {key: [paths]} (the rule's named inputs)."""
-    config = load_config(config_path)
-    out = [Path(p) for p in out]
-    inputs = inputs or {}
-    if stage == "grid":
-        stage_grid(config, out, chunk)
-    elif stage == "speed":
-        stage_speed(config, out, chunk)
-    elif stage == "bifurcation":
-        stage_bifurcation(config, out, name)
-    elif stage == "figure-case":
-        stage_figure_case(config, out, name)
-    elif stage == "km-var":
-        stage_km_var(config, out)
-    elif stage == "literature-omega":
-        stage_literature_omega(config, out)
-    elif stage == "literature-portrait":
-        stage_literature_portrait(config, out)
-    elif stage == "literature-km-var":
-        stage_literature_km_var(config, out)
-    elif stage == "continuation":
-        stage_continuation(config, out, name)
-    elif stage == "continuation-tables":
-        stage_continuation_tables(config, out, inputs)
-    elif stage == "atlas":
-        stage_atlas(config, out, chunk)
-    elif stage == "literature-continuation":
-        stage_literature_continuation(config, out)
-    elif stage == "literature-basins":
-        stage_literature_basins(config, out, inputs)
-    elif stage == "tables":
-        stage_tables(config, out, inputs)
-    elif stage == "figures":
-        stage_figures(config, out, inputs)
-    elif stage == "claims":
-        stage_claims(config, out, inputs)
-    elif stage == "provenance":
-        stage_provenance(config, out, inputs)
-    elif stage == "report":
-        stage_report(config, out, inputs, template, style)
-    else:
-        raise ValueError(f"unknown stage {stage!r}")
+    if stage not in _STAGES:
+        raise ValueError(f"unknown stage {stage!r}: allowed {', '.join(_STAGES)}")
+    job = {"chunk": chunk, "name": name, "inputs": inputs or {}, "template": template, "style": style}
+    _STAGES[stage](load_config(config_path), [Path(p) for p in out], job)
