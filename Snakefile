@@ -23,9 +23,9 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 
 
-# the operating-envelope study (issue 21): only with `envelope:` / `tolerances:` sections
+# the operating-envelope study (issue 21), of a pair or a train: only with `envelope:` / `tolerances:`
 ENVELOPE_REPORT_FILES, ENVELOPE_BENCHMARKS = [], []
-if not TRAIN_STUDY and (config.get("envelope") or config.get("tolerances")):
+if config.get("envelope") or config.get("tolerances"):
 
     include: "workflow/rules/envelope.smk"
 

@@ -37,6 +37,7 @@ nav:
   - Command line: cli.md
   - Gear trains: trains.md
   - The pipeline: pipeline.md
+  - Operating envelope and tolerances: envelope.md
   - Literature study: literature.md
   - Configuration reference: config_reference.md
   - Data dictionary: data_dictionary.md

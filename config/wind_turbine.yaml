@@ -27,3 +27,32 @@ nolds: {max_samples: 4000}
 verification: {crosscheck_periods: 1}
 output: {results: results/wind_turbine, report: report/output/wind_turbine, logs: logs/wind_turbine}
 report: {claims: never}
+
+# The operating envelope (issue 21): hours per year in each regime per mesh, impacts per year.
+# The train file holds the rated load at the rotor (its speed body), so the turbine's envelope reaches
+# the drivetrain unscaled: rotor speed and rotor torque as the NREL 5-MW controller gives them.
+envelope:
+  turbine: nrel_5mw              # NREL/TP-500-38060 controller (gearstudy.wind.NREL_5MW)
+  climate: {iec_class: I}        # the reference turbine's design class (IEC 61400-1 class I, Rayleigh 10 m/s)
+  bin_width_m_s: 1.0
+  availability: 0.97             # ASSUMPTION: 97 % technical availability
+  speed_ratio: 1.0               # the speed body is the rotor
+  torque_at_rated_N_m: null      # the train file's torques are the rated load (4.18 MN·m at the rotor)
+  chunk_bins: 12
+# No `turbulence`: a turbulent run tabulates all 3^M contact regions (13 meshes here) and needs knots a
+# whole fundamental period apart (T0 = 165 s here); the pair and small trains have it.
+
+tolerances:
+  # ASSUMPTION: manufacturing scatter of the high-speed stage and one intermediate-stage sun mesh at
+  # 9 m/s (10.3 rpm, 2.49 MN·m), where the HSS is near its contact-loss boundary.
+  wind_m_s: 9.0
+  parameters:
+    hss.backlash_m: {dist: uniform, low: 1.5e-4, high: 3.5e-4}
+    hss.er: {dist: truncnormal, mean: 6.0e-6, std: 1.5e-6, low: 3.0e-6, high: 9.0e-6}
+    ps2.sun-p1.er: {dist: truncnormal, mean: 8.0e-6, std: 2.0e-6, low: 4.0e-6, high: 1.2e-5}
+  samples: 128
+  seed: 5
+  chunk: 64
+  level: 0.95
+  n_boot: 200
+  sobol: {n_base: 32, n_resamples: 500}

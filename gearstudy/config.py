@@ -58,6 +58,16 @@ def load_config(source) -> dict:
         return normalize_numbers(yaml.safe_load(fh))
 
 
+def read_schema(schema_path) -> dict:
+    """A workflow schema (YAML) with the properties of the schemas its ``x-include`` names (same
+    directory) joined to its own: sections that pair and train studies share are written once."""
+    path = Path(schema_path)
+    schema = yaml.load(path.read_text(encoding="utf-8"), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    for name in schema.pop("x-include", ()):
+        schema["properties"].update(read_schema(path.parent / name)["properties"])
+    return schema
+
+
 def validate(config: dict, schema_path) -> dict:
     """Validate ``config`` against the JSON schema at ``schema_path`` (YAML) and fill in the schema's
     ``default`` values, in place, as snakemake.utils.validate does; a section switched off
@@ -66,8 +76,7 @@ def validate(config: dict, schema_path) -> dict:
     import jsonschema
     from jsonschema import Draft202012Validator
 
-    text = Path(schema_path).read_text(encoding="utf-8")
-    schema = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    schema = read_schema(schema_path)
     properties = Draft202012Validator.VALIDATORS["properties"]
 
     def set_defaults(validator, props, instance, schema):

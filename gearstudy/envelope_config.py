@@ -1,5 +1,5 @@
-"""The `envelope`, `turbulence` and `tolerances` sections of a pair study: defaults, checks the
-schema cannot express, chunk counts, and the gear pair at an operating point.
+"""The `envelope`, `turbulence` and `tolerances` sections of a pair or train study: defaults,
+checks the schema cannot express, chunk counts, and the pair or train at an operating point.
 
 Kept free of pandas/scipy/numba (numpy only, through :mod:`gearstudy.wind`), so that building the
 Snakemake DAG stays fast. Every check raises a one-line :class:`~gearstudy.errors.InputError`
@@ -10,6 +10,14 @@ report states it): the pair's input speed is ``n1 = speed_ratio × rotor speed``
 torques scale with the rotor torque, ``T1 = torque_at_rated_N_m × T_rotor / T_rated`` with
 ``T2 = T1 × (T2/T1 of the study's pair)`` (the study's torque ratio kept). The pair is the paper's
 small model stage, so the load is scaled to its own rated value, not the turbine's.
+
+A train study (``train:``) maps the same way onto its train file: the speed body turns at
+``speed_ratio × rotor speed`` and every applied torque of the file scales with T_rotor/T_rated, so
+the file's torques are the rated load (``torque_at_rated_N_m``, if given, rescales them so that the
+input body carries that torque: :func:`input_torque_body`). A drivetrain whose speed body is the
+rotor and whose file holds the rated torques (config/wind_turbine.yaml) takes ``speed_ratio: 1``
+and no rescaling: the envelope then reaches it unscaled. Its toleranced parameters are per mesh,
+``<mesh>.<key>``.
 """
 from __future__ import annotations
 
@@ -48,8 +56,9 @@ TOLERANCE_DEFAULTS = {
     "n_boot": 200,
     "sobol": {"n_base": 256, "n_resamples": 500},
 }
-TOLERANCE_PARAMETERS = ("backlash_m", "er", "cm", "km_var")
+TOLERANCE_PARAMETERS = ("backlash_m", "er", "cm", "km_var")   # a train's: <mesh>.<one of these>
 PHYSICAL_BOUNDS = {"backlash_m": (0.0, None), "er": (0.0, None), "cm": (0.0, None), "km_var": (0.0, None)}
+MAX_RAMP_MESHES = 6   # a turbulent run tabulates all 3^M contact regions (gearstudy.turbulent): 729 at 6
 
 
 def _merged(defaults: dict, given) -> dict:
@@ -195,6 +204,33 @@ def power_of_two(n: int) -> int:
     return 1 << (int(n) - 1).bit_length()
 
 
+def tolerance_parameters(config: dict) -> tuple[str, ...]:
+    """The parameters a tolerance may name: the pair's, or ``<mesh>.<key>`` for each mesh of a train."""
+    from .config import is_train, study_train
+
+    if not is_train(config):
+        return TOLERANCE_PARAMETERS
+    return tuple(f"{m}.{k}" for m in study_train(config).mesh_names for k in TOLERANCE_PARAMETERS)
+
+
+def _allowed_text(config: dict) -> str:
+    from .config import is_train
+
+    if not is_train(config):
+        return ", ".join(TOLERANCE_PARAMETERS)
+    return f"<mesh>.<key> with key {', '.join(TOLERANCE_PARAMETERS)} (e.g. {tolerance_parameters(config)[0]})"
+
+
+def tolerance_field(name: str) -> str:
+    """backlash_m of ``backlash_m`` or ``stage2.backlash_m``."""
+    return name.rpartition(".")[2]
+
+
+def tolerance_bounds(config: dict) -> dict:
+    """Physical bounds of each parameter a tolerance may name."""
+    return {name: PHYSICAL_BOUNDS[tolerance_field(name)] for name in tolerance_parameters(config)}
+
+
 def tolerance_names(config: dict) -> list[str]:
     tol = tolerance_section(config)
     return sorted(tol["parameters"]) if tol and tol.get("parameters") else []
@@ -217,7 +253,7 @@ def tolerance_chunks(config: dict, kind: str) -> int:
     return math.ceil(tolerance_rows(config, kind) / int(tol["chunk"])) if tol else 0
 
 
-# ---------------------------------------------------------------- the pair at an operating point
+# ---------------------------------------------------------------- the pair or train at an operating point
 
 def _torque_map(config: dict, pair):
     env = envelope_section(config)
@@ -250,14 +286,68 @@ def pair_torques(config: dict, rotor_torque_N_m):
     return t1, t1 * ratio
 
 
+def input_torque_body(train) -> str:
+    """The body whose torque ``torque_at_rated_N_m`` sets: the speed body if the train file gives it a
+    torque, else the body with the largest |torque|."""
+    given = {b: v for b, v in train.torques if v}
+    if not given:
+        raise InputError(f"{train.source}: the train has no applied torque for the envelope to scale")
+    return train.speed_body if train.speed_body in given else max(given, key=lambda b: abs(given[b]))
+
+
+def train_torque_scale(config: dict, train) -> float:
+    """The factor on every torque of the train file at the rotor's rated torque: 1, or what turns
+    the input body's torque into ``torque_at_rated_N_m`` (its sign kept)."""
+    env = envelope_section(config)
+    if env.get("torque_at_rated_N_m") is None:
+        return 1.0
+    given = dict(train.torques)[input_torque_body(train)]
+    return float(env["torque_at_rated_N_m"]) / abs(given)
+
+
+def train_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
+    """The study's train at an operating point: the speed body at ``speed_ratio`` × rotor speed, every
+    applied torque of the train file scaled by T_rotor/T_rated (× :func:`train_torque_scale`), so
+    the train's torque balance is kept."""
+    from .config import study_train
+
+    env = envelope_section(config)
+    train = study_train(config)
+    import dataclasses
+
+    k = train_torque_scale(config, train) * float(rotor_torque_N_m) / rated_torque_N_m(env)
+    return dataclasses.replace(train, torques=tuple((body, value * k) for body, value in train.torques),
+                               speed_rpm=float(env["speed_ratio"]) * float(rotor_rpm))
+
+
+def system_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
+    """The study's pair (:func:`pair_at`) or train (:func:`train_at`) at an operating point."""
+    from .config import is_train
+
+    return (train_at if is_train(config) else pair_at)(config, rotor_rpm, rotor_torque_N_m)
+
+
+def torque_knots(config: dict, rotor_torque_N_m):
+    """(K, q): the applied torques (:func:`gearstudy.turbulent.applied_torques`) of the study's
+    system at each rotor torque of a series, by the mapping of :func:`system_at`."""
+    import numpy as np
+
+    from .config import is_train, study_train
+
+    tq = np.asarray(rotor_torque_N_m, dtype=float)
+    if not is_train(config):
+        return np.column_stack(pair_torques(config, tq))
+    train = study_train(config)
+    k = train_torque_scale(config, train) / rated_torque_N_m(envelope_section(config))
+    return np.outer(tq * k, [v for _, v in train.torques])
+
+
 def check(config: dict) -> None:
     """Physical checks of the three sections (the schema checks types and simple ranges)."""
-    from .config import base_pair, is_train
+    from .config import is_train, study_train
 
     if not has_envelope_study(config) and not config.get("turbulence"):
         return
-    if is_train(config):
-        raise InputError("envelope/turbulence/tolerances: only a gear-pair study (no `train:`) is supported")
     env = envelope_section(config)
     if config.get("turbulence") and not env:
         raise InputError("turbulence: needs an `envelope` section (the bins it runs in)")
@@ -269,8 +359,16 @@ def check(config: dict) -> None:
         op = envelope_model(env).operating(b.centre_m_s)
         for v, rpm, tq in zip(b.centre_m_s, op.rotor_rpm, op.torque_N_m):
             if rpm > 0:
-                pair_at(config, rpm, tq)
+                system_at(config, rpm, tq)
     tur = turbulence_section(config)
+    if tur and is_train(config):
+        train = study_train(config)
+        if len(train.meshes) > MAX_RAMP_MESHES or train.long_period:
+            raise InputError(f"turbulence: a turbulent run needs a train of at most {MAX_RAMP_MESHES} meshes "
+                             f"(it tabulates all 3^M contact regions) and a fundamental period short enough for "
+                             f"shooting; this train has {len(train.meshes)} meshes"
+                             + (f" and {train.long_period_text()}" if train.long_period else "")
+                             + ": remove the `turbulence` section")
     if tur:
         _number("turbulence.duration_s", tur["duration_s"], 1.0)
         _number("turbulence.dt_s", tur["dt_s"], 0.0, low_open=True)
@@ -284,13 +382,14 @@ def check(config: dict) -> None:
         from .tolerances import parse_spec
 
         params = tol.get("parameters")
+        allowed = tolerance_parameters(config)
         if not params:
             raise InputError("tolerances.parameters: allowed a non-empty mapping of "
-                             f"{', '.join(TOLERANCE_PARAMETERS)} to {{dist: ..., ...}}")
+                             f"{_allowed_text(config)} to {{dist: ..., ...}}")
         for name in params:
-            if name not in TOLERANCE_PARAMETERS:
-                raise InputError(f"tolerances.parameters.{name}: allowed {', '.join(TOLERANCE_PARAMETERS)}")
-        parse_spec(params, PHYSICAL_BOUNDS, prefix="tolerances.parameters")
+            if name not in allowed:
+                raise InputError(f"tolerances.parameters.{name}: allowed {_allowed_text(config)}")
+        parse_spec(params, tolerance_bounds(config), prefix="tolerances.parameters")
         if not 0 < float(tol["level"]) < 1:
             raise InputError(f"tolerances.level = {tol['level']!r} is out of range: allowed 0 < level < 1")
         if tol.get("wind_m_s") is not None:
@@ -301,4 +400,3 @@ def check(config: dict) -> None:
             if not op.rotor_rpm[0] > 0:
                 raise InputError(f"tolerances.wind_m_s = {tol['wind_m_s']!r}: the turbine is parked there: "
                                  "allowed a wind speed in the operating range")
-        base_pair(config)

@@ -1,12 +1,12 @@
-"""Workflow stages of the operating-envelope study (issue 21): the pair over the wind bins of a
-turbine's envelope, turbulent 10-minute runs per bin, and manufacturing tolerances.
+"""Workflow stages of the operating-envelope study (issue 21): the pair or train over the wind bins
+of a turbine's envelope, turbulent 10-minute runs per bin, and manufacturing tolerances.
 
 Stages (``gearstudy stage NAME --config ... --out ...``; the rules of workflow/rules/envelope.smk
 are thin):
 
 * ``envelope-bins --chunk i``: bins [i·chunk_bins, (i+1)·chunk_bins) of the wind bins
   (:func:`gearstudy.envelope_config.bins`): per bin the rotor speed and torque of the envelope, the
-  pair at that point (:func:`gearstudy.envelope_config.pair_at`), its steady state by shooting
+  pair or train at that point (:func:`gearstudy.envelope_config.system_at`), its steady state by shooting
   (:func:`gearstudy.solver.simulate`), per mesh the regime and the impacts per second on each flank
   (impacts per mesh period × mesh frequency), and per year (× bin hours × 3600 s).
 * ``envelope-table``: the chunks as one table (bins.parquet/.csv) and the summary per mesh
@@ -83,28 +83,45 @@ def bin_table(config) -> "pd.DataFrame":
     rows = []
     for i, v in enumerate(b.centre_m_s.tolist()):
         on = op.rotor_rpm[i] > 0
-        pair = ec.pair_at(config, op.rotor_rpm[i], op.torque_N_m[i]) if on else None
+        system = ec.system_at(config, op.rotor_rpm[i], op.torque_N_m[i]) if on else None
+        t1, t2 = input_torques(config, system) if on else (0.0, 0.0)
         rows.append({"bin": i, "wind_m_s": v, "lower_m_s": float(b.lower_m_s[i]), "upper_m_s": float(b.upper_m_s[i]),
                      "probability": float(b.probability[i]), "hours_per_year": float(b.hours_per_year[i]),
                      "rotor_rpm": float(op.rotor_rpm[i]), "rotor_torque_N_m": float(op.torque_N_m[i]),
                      "pitch_deg": float(op.pitch_deg[i]), "region": str(op.region[i]),
-                     "speed_rpm": pair.speed_rpm if pair else 0.0, "T1": pair.T1 if pair else 0.0,
-                     "T2": pair.T2 if pair else 0.0})
+                     "speed_rpm": system.speed_rpm if on else 0.0, "T1": t1, "T2": t2})
     return pd.DataFrame(rows)
 
 
+def input_torques(config, system) -> tuple[float, float]:
+    """(T1, T2) of a bin's table row: the pair's; a train's torque on its input body
+    (:func:`gearstudy.envelope_config.input_torque_body`) and NaN (a train has no single load torque)."""
+    from .params import GearPair
+
+    if isinstance(system, GearPair):
+        return system.T1, system.T2
+    return float(system.torques[_input_column(config)][1]), math.nan
+
+
+def mesh_names(config) -> tuple[str, ...]:
+    """The meshes of the study's pair (one, ``mesh``) or train."""
+    from .config import is_train, study_train
+    from .train import PAIR_MESH
+
+    return study_train(config).mesh_names if is_train(config) else (PAIR_MESH,)
+
+
 def simulate_bin(config, row: dict) -> list[dict]:
-    """The steady state of the pair in one bin: one row per mesh."""
+    """The steady state of the pair or train in one bin: one row per mesh."""
     from .solver import simulate
 
     out = dict(row)
     if not row["rotor_rpm"] > 0:
-        return [{**out, "mesh": "mesh", "mesh_hz": 0.0, "regime": PARKED, "motion": "", "status": "parked",
+        return [{**out, "mesh": name, "mesh_hz": 0.0, "regime": PARKED, "motion": "", "status": "parked",
                  "impacts_per_period_drive": 0.0, "impacts_per_period_back": 0.0, "impacts_per_s_drive": 0.0,
                  "impacts_per_s_back": 0.0, "impacts_per_year_drive": 0.0, "impacts_per_year_back": 0.0,
-                 "dte_amp_m": math.nan, "dte_min_m": math.nan, "dte_max_m": math.nan}]
-    pair = ec.pair_at(config, row["rotor_rpm"], row["rotor_torque_N_m"])
-    res = simulate(pair, **_solver(config))
+                 "dte_amp_m": math.nan, "dte_min_m": math.nan, "dte_max_m": math.nan} for name in mesh_names(config)]
+    res = simulate(ec.system_at(config, row["rotor_rpm"], row["rotor_torque_N_m"]), **_solver(config))
     rows = []
     for m in res.meshes:
         ipp = {k: float(v) for k, v in m.impacts_per_period.items()}
@@ -161,7 +178,7 @@ def stage_envelope_table(config, out, inputs):
     from .study import _files
 
     df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
-    df = df.sort_values(["bin", "mesh"], kind="stable").reset_index(drop=True)
+    df = df.sort_values("bin", kind="stable").reset_index(drop=True)  # a bin's meshes in the train's order
     _write(df, out[:2])
     _write(hours_summary(config, df), out[2:4])
 
@@ -176,17 +193,20 @@ def turbulence_seed(config, bin_index: int) -> int:
 def turbulent_input(config, row: dict) -> dict:
     """A bin's turbulent input: the seeded Kaimal series at the IEC class intensity, its
     quasi-static rotor torque (the controller's steady state at the instantaneous wind) and the
-    pair's torques at the knots (the envelope's mapping, :func:`gearstudy.envelope_config.pair_at`).
-    Knots are a whole number of mesh periods apart (``turbulence.dt_s`` rounded to it); the
+    applied torques of the pair or train at the knots (``knots``, one column per
+    :func:`gearstudy.turbulent.applied_torques`; the envelope's mapping,
+    :func:`gearstudy.envelope_config.system_at`), ``T1`` the input torque. Knots are a whole number
+    of fundamental periods apart (the pair: mesh periods; ``turbulence.dt_s`` rounded to it); the
     series is periodic over its record, so a last knot returns to the first."""
-    from . import wind
+    from . import model, wind
 
     tur = ec.turbulence_section(config)
     env = ec.envelope_section(config)
     turbine = ec.envelope_model(env)
-    pair = ec.pair_at(config, row["rotor_rpm"], row["rotor_torque_N_m"])
-    knot_periods = max(1, int(round(float(tur["dt_s"]) / pair.mesh_period_s)))
-    dt = knot_periods * pair.mesh_period_s
+    system = ec.system_at(config, row["rotor_rpm"], row["rotor_torque_N_m"])
+    period_s = model.as_system(system).train.fundamental_period_s
+    knot_periods = max(1, int(round(float(tur["dt_s"]) / period_s)))
+    dt = knot_periods * period_s
     seed = turbulence_seed(config, row["bin"])
     t, v = wind.kaimal_wind_series(row["wind_m_s"], turbulence_class=tur["turbulence_class"],
                                    hub_height_m=float(tur["hub_height_m"]), dt_s=dt,
@@ -194,16 +214,27 @@ def turbulent_input(config, row: dict) -> dict:
     torque = (turbine.operating(v).torque_N_m if env.get("table")
               else wind.rotor_response(turbine, t, v).torque_N_m)
     torque = np.append(torque, torque[0])
-    t1, t2 = ec.pair_torques(config, torque)
-    return {"pair": pair, "seed": seed, "t_s": np.append(t, t[-1] + dt), "wind_m_s": np.append(v, v[0]),
-            "rotor_torque_N_m": torque, "T1": t1, "T2": t2, "knot_periods": knot_periods, "knot_dt_s": dt}
+    knots = ec.torque_knots(config, torque)
+    t1 = knots[:, _input_column(config)]
+    return {"system": system, "seed": seed, "t_s": np.append(t, t[-1] + dt), "wind_m_s": np.append(v, v[0]),
+            "rotor_torque_N_m": torque, "knots": knots, "T1": t1, "knot_periods": knot_periods, "knot_dt_s": dt}
+
+
+def _input_column(config) -> int:
+    """The column of the input torque among the applied torques: the pair's T1, a train's input body
+    (of the train file: a bin's scaled torques keep its order)."""
+    from .config import is_train, study_train
+
+    if not is_train(config):
+        return 0
+    train = study_train(config)
+    return [b for b, _ in train.torques].index(ec.input_torque_body(train))
 
 
 def turbulent_bin(config, row: dict, *, series: bool = False):
     """One bin's 10-minute turbulent run: one row per mesh (with ``series``: also a DataFrame of
     the per-knot series: wind, T1, back-contact fraction, δ extremes)."""
-    from . import model, turbulent
-    from .kernel import samples_per_period_for
+    from . import turbulent
     from .solver import simulate
 
     tur = ec.turbulence_section(config)
@@ -212,18 +243,18 @@ def turbulent_bin(config, row: dict, *, series: bool = False):
             "turbulence_class": str(tur["turbulence_class"]).upper(), "duration_s": float(tur["duration_s"]),
             "hours_per_year": row["hours_per_year"]}
     if not row["rotor_rpm"] > 0:
-        out = [{**base, "mesh": "mesh", "status": "parked"}]
+        out = [{**base, "mesh": name, "status": "parked"} for name in mesh_names(config)]
         return (out, None) if series else out
     inp = turbulent_input(config, row)
-    pair, t1, t2 = inp["pair"], inp["T1"], inp["T2"]
-    N = samples_per_period_for(model.as_system(pair), int(_solver(config).get("samples_per_period", 32)))
-    x0 = simulate(pair.replace(T1=float(t1[0]), T2=float(t2[0])), **{**_solver(config), "lyapunov": False}).final_state
-    res = turbulent.run(pair, t1, t2, inp["knot_periods"], x0, samples_per_period=N)
+    system, knots, t1 = inp["system"], inp["knots"], inp["T1"]
+    N = int(_solver(config).get("samples_per_period", 32))
+    x0 = simulate(turbulent.with_torques(system, knots[0]), **{**_solver(config), "lyapunov": False}).final_state
+    res = turbulent.run(system, knots, inp["knot_periods"], x0, samples_per_period=N)
     sigma = float(np.std(inp["wind_m_s"][:-1]))
     rows = []
     for j, m in enumerate(res["meshes"]):
         rows.append({**base, "mesh": m["name"], "status": res["status"], "wind_std_m_s": sigma,
-                     "speed_rpm": pair.speed_rpm, "T1_mean": float(t1[:-1].mean()), "T1_std": float(t1[:-1].std()),
+                     "speed_rpm": system.speed_rpm, "T1_mean": float(t1[:-1].mean()), "T1_std": float(t1[:-1].std()),
                      "T1_min": float(t1.min()), "T1_max": float(t1.max()), "knot_dt_s": inp["knot_dt_s"],
                      "torque_model": "piecewise-linear (exact)",
                      "fraction_back": m["fraction"][0], "fraction_free": m["fraction"][1],
@@ -271,7 +302,7 @@ def stage_turbulence(config, out, chunk):
 SERIES_COLUMNS = ["bin", "wind_bin_m_s", "mesh", "t_s", "wind_m_s", "T1", "back_fraction", "dte_min_m", "dte_max_m"]
 
 
-def stage_concat(config, out, inputs, keys=("bin", "mesh")):
+def stage_concat(config, out, inputs, keys=("bin",)):
     """The chunks as one table (``out``: its parquet/csv); with ``--input series``, also the per-knot
     series as turbulence_series.parquet (the out path ending so)."""
     import pandas as pd
@@ -280,39 +311,50 @@ def stage_concat(config, out, inputs, keys=("bin", "mesh")):
 
     tables = [p for p in out if not Path(p).stem.endswith("_series")]
     df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
-    df = df.sort_values([k for k in keys if k in df.columns], kind="stable").reset_index(drop=True)
+    df = df.sort_values([k for k in keys if k in df.columns], kind="stable").reset_index(drop=True)  # meshes in order
     _write(df, tables)
     series_out = [p for p in out if Path(p).stem.endswith("_series")]
     if series_out:
         ser = pd.concat([pd.read_parquet(p) for p in _files(inputs, "series")], ignore_index=True)
-        ser = ser.sort_values(["bin", "mesh", "t_s"], kind="stable").reset_index(drop=True)
+        ser = ser.sort_values("bin", kind="stable").reset_index(drop=True)  # per bin: mesh by mesh, in time
         _write(ser, series_out)
 
 
 # ---------------------------------------------------------------- (c) tolerances
 
-def tolerance_pair(config):
-    """The pair at the tolerance study's operating point (``tolerances.wind_m_s``, else the study's
-    own pair)."""
-    from .config import base_pair
+def tolerance_system(config):
+    """The pair or train at the tolerance study's operating point (``tolerances.wind_m_s``, else the
+    study's own)."""
+    from .config import base_pair, is_train, study_train
 
     tol = ec.tolerance_section(config)
     if tol.get("wind_m_s") is None:
-        return base_pair(config)
+        return study_train(config) if is_train(config) else base_pair(config)
     env = ec.envelope_section(config)
     op = ec.envelope_model(env).operating([float(tol["wind_m_s"])])
-    return ec.pair_at(config, op.rotor_rpm[0], op.torque_N_m[0])
+    return ec.system_at(config, op.rotor_rpm[0], op.torque_N_m[0])
+
+
+def with_parameters(system, values: dict):
+    """The pair (keyword names) or train (``<mesh>.<key>``) with toleranced values set."""
+    from .params import GearPair
+
+    if isinstance(system, GearPair):
+        return system.replace(**values)
+    for key, value in values.items():
+        system = system.with_value(key, float(value))
+    return system
 
 
 def tolerance_model(config):
     """model({parameter: value}) -> per-mesh regime, impact rate (1/s, both flanks), DTE amplitude."""
     from .solver import simulate
 
-    pair0 = tolerance_pair(config)
+    system0 = tolerance_system(config)
     opts = _solver(config)
 
     def model(values):
-        res = simulate(pair0.replace(**values), **opts)
+        res = simulate(with_parameters(system0, values), **opts)
         out = {}
         for m in res.meshes:
             rate = (m.impacts_per_period["drive"] + m.impacts_per_period["back"]) * m.mesh_hz
@@ -326,7 +368,8 @@ def tolerance_model(config):
 def _spec(config):
     from .tolerances import parse_spec
 
-    return parse_spec(ec.tolerance_section(config)["parameters"], ec.PHYSICAL_BOUNDS, prefix="tolerances.parameters")
+    return parse_spec(ec.tolerance_section(config)["parameters"], ec.tolerance_bounds(config),
+                      prefix="tolerances.parameters")
 
 
 def design_rows(config, kind: str, chunk: int):
@@ -371,8 +414,9 @@ def tolerance_summary(config, mc, sobol=None) -> dict:
         cats = list(REGIMES) + (["unclassified"] if (labels == "unclassified").any() else [])
         for r in T.regime_probabilities(labels, categories=cats):
             prob.append({"mesh": mesh, **r})
-        if "backlash_m" in mc.columns:
-            t = T.backlash_threshold(mc["backlash_m"].to_numpy(), labels == "double-sided",
+        backlash = backlash_column(mc.columns, mesh)
+        if backlash:
+            t = T.backlash_threshold(mc[backlash].to_numpy(), labels == "double-sided",
                                      level=float(tol["level"]), n_boot=int(tol["n_boot"]), seed=int(tol["seed"]))
             thr.append({"mesh": mesh, **t})
     if sobol is not None and len(sobol):
@@ -392,6 +436,15 @@ def tolerance_summary(config, mc, sobol=None) -> dict:
     return {"probabilities": pd.DataFrame(prob), "threshold": pd.DataFrame(thr),
             "sobol": pd.DataFrame(sob, columns=["mesh", "output", "output_label", "parameter", "S1", "S1_conf",
                                                 "ST", "ST_conf"])}
+
+
+def backlash_column(columns, mesh: str) -> str | None:
+    """The toleranced backlash of a mesh in the samples: the pair's ``backlash_m``, a train mesh's
+    ``<mesh>.backlash_m``; None if it is not toleranced (no b* then)."""
+    for name in (f"{mesh}.backlash_m", "backlash_m"):
+        if name in columns:
+            return name
+    return None
 
 
 def stage_tolerances_summary(config, out, inputs):

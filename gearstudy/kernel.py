@@ -396,9 +396,15 @@ def _modal_forms(A):
     return _modal_forms_of(A, w.astype(np.complex128), v.astype(np.complex128))
 
 
+IMAG_NOISE = 1e-13   # |Im λ| below this × max|λ| is rounding: the eigenvalue is real
+
+
 def _modal_forms_of(A, w, v):
     n = A.shape[0]
-    w = np.where(np.abs(w.imag) <= 1e-12 * np.abs(w), w.real + 0j, w)
+    # a real eigenvalue's rounding noise in the imaginary part scales with the matrix (|A|·eps), not
+    # with the eigenvalue: a slow real mode of a stiff train came out as −0.0399 − 1.2e-13j and, taken
+    # for half of a conjugate pair, was dropped from the modal form
+    w = np.where(np.abs(w.imag) <= 1e-12 * np.abs(w) + IMAG_NOISE * np.abs(w).max(), w.real + 0j, w)
     Vinv = np.linalg.inv(v)
     small = np.flatnonzero(np.abs(w) <= 1e-10 * np.abs(w).max())
     if len(small) > 1:
@@ -429,6 +435,8 @@ def _modal_forms_of(A, w, v):
                 raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
             mode[m], weight[m] = j, 2.0
             m += 1
+    if weight.sum() != n:  # every eigenvalue once: a real one, or one of a conjugate pair
+        raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
     for a in (w, v, Vinv, zero, mode, weight):
         a.flags.writeable = False  # shared by every system with this A
     return w, v, Vinv, zero, m, mode, weight

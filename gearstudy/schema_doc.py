@@ -35,7 +35,9 @@ class Key:
 
 
 def load_schema(name: str, root: Path = ROOT) -> dict:
-    return yaml.safe_load((root / SCHEMAS[name]).read_text(encoding="utf-8"))
+    from .config import read_schema
+
+    return read_schema(root / SCHEMAS[name])
 
 
 def _resolve(node: dict, defs: dict) -> dict:

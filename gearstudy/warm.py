@@ -32,7 +32,7 @@ def main(argv=None) -> int:
         from . import turbulent
 
         pair = GearPair()
-        turbulent.run(pair, [pair.T1, pair.T1], [pair.T2, pair.T2], 1, res.final_state)
+        turbulent.run(pair, [[pair.T1, pair.T2]] * 2, 1, res.final_state)
     if helper.wait() != 0:
         raise RuntimeError("gearstudy warm: the helper compiling the tables' builders failed (its traceback is above)")
     print(f"numba kernels compiled or loaded in {time.perf_counter() - t0:.1f} s", file=sys.stderr)

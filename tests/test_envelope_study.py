@@ -104,7 +104,7 @@ def test_constant_torque_ramp_is_the_plain_propagation_bit_for_bit():
     tab = kernel.build_tables(RAMP_PAIR, 32)
     x = x0.copy()
     win = kernel.record_window(tab, x, 0, tab.code_at(x, 0), 20)
-    w = turbulent.window(RAMP_PAIR, [36.0] * 3, [108.0] * 3, 10, x0)
+    w = turbulent.window(RAMP_PAIR, [[36.0, 108.0]] * 3, 10, x0)
     assert np.array_equal(w["x"], win.samples) and np.array_equal(w["final_state"], x)
     assert np.array_equal(w["onsets_back"], win.onsets_back)
 
@@ -117,7 +117,7 @@ def test_linear_ramp_on_a_linear_pair_is_the_closed_form_affine_response():
     t1, t2 = _knots(1)
     kp = 10
     x0 = simulate(pair.replace(T1=float(t1[0]), T2=float(t2[0]))).final_state
-    w = turbulent.window(pair, t1, t2, kp, x0)
+    w = turbulent.window(pair, np.column_stack([t1, t2]), kp, x0)
     q = _q(pair)
     A, c0, cs, cc = R.region_matrices(q, 1)
     om = 2 * math.pi * pair.speed_rpm * pair.z1 / 60.0
@@ -156,8 +156,8 @@ def test_linear_ramp_on_a_linear_pair_is_the_closed_form_affine_response():
 def test_compiled_driver_statistics_equal_the_generic_window():
     t1, t2 = _knots(2)
     x0 = simulate(RAMP_PAIR.replace(T1=float(t1[0]), T2=float(t2[0]))).final_state
-    w = turbulent.window(RAMP_PAIR, t1, t2, 10, x0)
-    r = turbulent.run(RAMP_PAIR, t1, t2, 10, x0)
+    w = turbulent.window(RAMP_PAIR, np.column_stack([t1, t2]), 10, x0)
+    r = turbulent.run(RAMP_PAIR, np.column_stack([t1, t2]), 10, x0)
     m = r["meshes"][0]
     d = w["dte_m"][:, 0]
     b = RAMP_PAIR.backlash_m
@@ -181,7 +181,7 @@ def test_ramp_matches_the_independent_reference_with_the_same_ramp(extra):
     t1, t2 = _knots(1)
     kp = 10
     x0 = simulate(pair.replace(T1=float(t1[0]), T2=float(t2[0]))).final_state
-    w = turbulent.window(pair, t1, t2, kp, x0)
+    w = turbulent.window(pair, np.column_stack([t1, t2]), kp, x0)
     N = round(pair.mesh_period_s / (w["t_s"][1] - w["t_s"][0]))
     r = R.reference_torque_run(_q(pair), x0, np.arange(len(t1)) * kp * pair.mesh_period_s, t1, t2,
                                samples_per_period=N, mesh_damping=pair.mesh_damping)
@@ -200,13 +200,14 @@ def test_turbulent_input_is_the_quasi_static_rotor_torque():
     bins = es.bin_table(cfg)
     row = bins[bins["wind_m_s"] == 7.0].iloc[0].to_dict()
     inp = es.turbulent_input(cfg, row)
-    pair = inp["pair"]
+    pair = inp["system"]
     v = inp["wind_m_s"]
     # the controller's steady state at each instantaneous wind, independently of rotor_response
     expected = wind.NREL_5MW.operating(v).torque_N_m
     assert np.allclose(inp["rotor_torque_N_m"], expected, rtol=1e-12, atol=0)
     assert np.allclose(inp["T1"], 100.0 * expected / wind.NREL_5MW.rated_torque_N_m, rtol=1e-12)
-    assert np.allclose(inp["T2"], 3.0 * inp["T1"], rtol=1e-12)
+    assert np.array_equal(inp["knots"][:, 0], inp["T1"])
+    assert np.allclose(inp["knots"][:, 1], 3.0 * inp["T1"], rtol=1e-12)
     assert inp["T1"][5] == pytest.approx(ec.pair_at(cfg, row["rotor_rpm"], inp["rotor_torque_N_m"][5]).T1, rel=1e-14)
     # knots: whole mesh periods, ≈ dt_s; the series closes on itself; it fluctuates about the bin's torque
     assert inp["knot_dt_s"] == pytest.approx(inp["knot_periods"] * pair.mesh_period_s, rel=1e-14)

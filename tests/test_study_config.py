@@ -11,11 +11,12 @@ import pytest
 import yaml
 
 from gearstudy import config as cfgmod
+from gearstudy.config import read_schema
 from gearstudy.spectra import contact_fraction
 from gearstudy.study import mean_trace_per_s
 
 ROOT = Path(__file__).resolve().parents[1]
-SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+SCHEMA = read_schema(ROOT / "workflow/schemas/config.schema.yaml")
 
 
 def _merged(*names):

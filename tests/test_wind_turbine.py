@@ -132,3 +132,27 @@ def test_identical_planets_at_low_torque_are_simulated_not_failed(train):
     res = simulate(low, long_transient_s=0.05, long_window_s=0.1, lyapunov_window_s=0.05, lyapunov_max_s=0.1)
     assert res.status == "ok", res.message
     assert all(m.regime in ("no-impact", "single-sided", "double-sided", "no-contact") for m in res.meshes)
+
+
+def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
+    """Near cut-in (6.9 rpm, 1e5 N·m at the rotor) the planets lose contact one by one. In the region
+    where no planet of stage 1 carries torque, the slow relative rotation of the two halves is a
+    real eigenvalue (−0.0399 1/s) that LAPACK returns with an imaginary part of rounding size
+    (1.2e-13, above 1e-12 of the eigenvalue, far below the matrix's scale): it was taken for half a
+    conjugate pair and dropped, and the propagation blew up (every bin below 5 m/s failed)."""
+    from gearstudy import kernel, model
+
+    k = 1.0e5 / 4180074.4
+    low = train.with_value("rotor.torque", -4180074.4 * k).with_value("generator.torque", 43093.5505 * k).with_value(
+        "speed_rpm", 6.9)
+    s = model.system_of(low)
+    # hss, ps1 sun p1..p3, ps1 ring p1..p3, ps2 sun p1..p3, ps2 ring p1..p3 (0 back, 1 free, 2 drive)
+    code = model.contact_code([2, 1, 2, 1, 2, 1, 2, 1, 1, 2, 1, 1, 2])
+    A = model._assemble(code, 0, *s.structure)[0]
+    lam, V, Vinv, zero, n_modes, mode, weight = kernel.modal_forms(A)
+    assert weight[:n_modes].sum() == len(lam)
+    np.testing.assert_allclose((V * lam) @ Vinv, A, atol=1e-8 * np.abs(A).max())
+    res = simulate(low, long_transient_s=0.05, long_window_s=0.03, lyapunov_window_s=0.05, lyapunov_max_s=0.1)
+    assert res.status == "ok", res.message
+    err = reference_train.crosscheck(low.as_dict(expanded=True), res, periods=1)
+    assert np.all(err < 1e-5), err

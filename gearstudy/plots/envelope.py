@@ -19,7 +19,8 @@ def regime_strip(bins: pd.DataFrame):
     """One strip per mesh: each wind bin [lower, upper) coloured by the regime of its steady state."""
     meshes = list(dict.fromkeys(bins["mesh"]))
     with style():
-        fig = new_figure(figsize=(6.5, 0.9 + 0.55 * len(meshes)), layout="constrained")
+        row_in = 0.55 if len(meshes) <= GROUPED else 0.3   # many meshes: thinner strips, one page
+        fig = new_figure(figsize=(6.5, 1.2 + row_in * len(meshes)), layout="constrained")
         ax = fig.add_subplot()
         seen = []
         for k, mesh in enumerate(meshes):
@@ -35,13 +36,16 @@ def regime_strip(bins: pd.DataFrame):
         from matplotlib.patches import Patch
 
         handles = [Patch(facecolor=_COLORS[r], edgecolor="0.3", label=_LABELS.get(r, r)) for r in _ORDER if r in seen]
-        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.45), ncol=len(handles), frameon=False)
+        fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False)
     return fig
 
 
 def hours_bars(hours: pd.DataFrame):
-    """Hours per year in each regime, one group of bars per mesh."""
+    """Hours per year in each regime: one group of bars per regime, a bar per mesh (up to
+    :data:`GROUPED` meshes); more meshes: one stacked bar per mesh."""
     meshes = list(dict.fromkeys(hours["mesh"]))
+    if len(meshes) > GROUPED:
+        return _hours_stacked(hours, meshes, [r for r in _ORDER if r in set(hours[hours["hours_per_year"] > 0]["regime"])])
     regimes = [r for r in _ORDER if r in set(hours["regime"])]
     with style():
         fig = new_figure(figsize=(6.5, 3.2), layout="constrained")
@@ -60,24 +64,79 @@ def hours_bars(hours: pd.DataFrame):
     return fig
 
 
+GROUPED = 3   # meshes beyond which the hours are stacked per mesh
+
+
+def _hours_stacked(hours, meshes, regimes):
+    from matplotlib.patches import Patch
+
+    with style():
+        fig = new_figure(figsize=(6.5, 1.2 + 0.28 * len(meshes)), layout="constrained")
+        ax = fig.add_subplot()
+        left = np.zeros(len(meshes))
+        for r in regimes:
+            vals = np.array([float(hours[(hours["mesh"] == m) & (hours["regime"] == r)]["hours_per_year"].sum())
+                             for m in meshes])
+            ax.barh(np.arange(len(meshes)), vals, left=left, height=0.7, color=_COLORS[r], edgecolor="0.3",
+                    linewidth=0.5)
+            left += vals
+        ax.set_yticks(range(len(meshes)), meshes)
+        ax.invert_yaxis()
+        ax.set_xlabel("hours per year")
+        handles = [Patch(facecolor=_COLORS[r], edgecolor="0.3", label=_LABELS.get(r, r)) for r in regimes]
+        fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False)
+    return fig
+
+
 def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
-    """Impacts per second on each flank over wind speed: steady state per bin (lines), turbulent
-    runs (markers)."""
+    """Impacts per second on each flank over wind speed: steady state per bin (steps over the bin),
+    turbulent runs (markers). Meshes whose curves are equal share one line (identical planets), and
+    flanks without any impact are left out (the title counts them)."""
+    from ..train import mesh_group_label
+
+    meshes = list(dict.fromkeys(bins["mesh"]))
+    on = bins[bins["regime"] != PARKED]
+    tu = (turbulence[turbulence["status"] == "ok"] if turbulence is not None and len(turbulence)
+          and "impacts_per_s_drive" in turbulence else None)
+
+    def curve(mesh, col):
+        steady = tuple(on[on["mesh"] == mesh][col].round(9))
+        turb = tuple(tu[tu["mesh"] == mesh][col].round(9)) if tu is not None else ()
+        return steady, turb
+    lines, quiet = [], 0
+    for flank in ("drive", "back"):
+        col = f"impacts_per_s_{flank}"
+        groups: dict = {}
+        for m in meshes:
+            groups.setdefault(curve(m, col), []).append(m)
+        for (steady, turb), names in groups.items():
+            if len(meshes) > 1 and not any(v > 0 for v in steady + turb):
+                quiet += len(names)
+                continue
+            lines.append((mesh_group_label(names, meshes), flank, names[0]))
+    palette = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
     with style():
         fig = new_figure(figsize=(6.5, 3.2), layout="constrained")
         ax = fig.add_subplot()
-        for mesh in dict.fromkeys(bins["mesh"]):
-            df = bins[(bins["mesh"] == mesh) & (bins["regime"] != PARKED)]
-            for flank, color in (("drive", "#0072B2"), ("back", "#D55E00")):
-                ax.plot(df["wind_m_s"], df[f"impacts_per_s_{flank}"], "-", color=color, lw=1.2,
-                        label=f"{mesh}, {flank} flank, steady")
-                if turbulence is not None and len(turbulence) and f"impacts_per_s_{flank}" in turbulence:
-                    tu = turbulence[(turbulence["mesh"] == mesh) & (turbulence["status"] == "ok")]
-                    ax.plot(tu["wind_m_s"], tu[f"impacts_per_s_{flank}"], "o", color=color, ms=4, mfc="none",
-                            label=f"{mesh}, {flank} flank, turbulent 10 min")
+        for k, (label, flank, first) in enumerate(lines):
+            df = on[on["mesh"] == first]
+            col = f"impacts_per_s_{flank}"
+            # one mesh: a colour per flank; several: a colour per line, the back flank dashed
+            color = (("#0072B2" if flank == "drive" else "#D55E00") if len(meshes) == 1 else palette[k % len(palette)])
+            ls = "-" if flank == "drive" or len(meshes) == 1 else "--"
+            ax.plot(df["wind_m_s"], df[col], ls, drawstyle="steps-mid", color=color, lw=1.2,
+                    label=f"{label}, {flank} flank, steady")
+            if tu is not None:
+                t = tu[tu["mesh"] == first]
+                ax.plot(t["wind_m_s"], t[col], "o" if flank == "drive" else "s", color=color, ms=4, mfc="none",
+                        label=f"{label}, {flank} flank, turbulent run")
         ax.set_xlabel("wind speed at hub (m/s)")
         ax.set_ylabel("impacts per second")
-        ax.legend(fontsize=7, frameon=False)
+        if quiet:
+            ax.set_title(f"not drawn: {quiet} of {2 * len(meshes)} mesh flanks without impacts at any wind speed",
+                         fontsize=8)
+        if lines:
+            ax.legend(fontsize=7, frameon=False)
     return fig
 
 
@@ -108,8 +167,9 @@ def sobol_bars(sobol: pd.DataFrame | None):
 
 
 def turbulence_series(series: pd.DataFrame | None, bins: pd.DataFrame | None = None, config: dict | None = None):
-    """Per turbulent run (columns): the pair's input torque T1 over the record (top) and the range of
-    the DTE δ in each piece between torque knots against ±b (bottom; the first mesh)."""
+    """Per turbulent run (columns): the input torque T1 (a train: its input body's) over the record
+    (top) and the range of the DTE δ in each piece between torque knots against ±b (bottom; the
+    first mesh, named in the legend)."""
     with style():
         if series is None or not len(series):
             fig = new_figure(figsize=(6.5, 2.0), layout="constrained")
@@ -117,27 +177,27 @@ def turbulence_series(series: pd.DataFrame | None, bins: pd.DataFrame | None = N
             ax.text(0.5, 0.5, "no turbulent runs", ha="center", va="center", transform=ax.transAxes)
             ax.set_axis_off()
             return fig
+        mesh = series["mesh"].iloc[0]
         b = None
         if config is not None:
-            from ..config import base_pair
+            from ..config import base_pair, is_train, study_train
 
-            b = base_pair(config).backlash_m
+            b = study_train(config).mesh(mesh).backlash_m if is_train(config) else base_pair(config).backlash_m
         runs = list(dict.fromkeys(series["bin"]))
         fig = new_figure(figsize=(6.5, 4.2), layout="constrained")
         axes = fig.subplots(2, len(runs), squeeze=False, sharex="col")
-        mesh = series["mesh"].iloc[0]
         for c, run in enumerate(runs):
             df = series[(series["bin"] == run) & (series["mesh"] == mesh)]
             top, bot = axes[0, c], axes[1, c]
             top.plot(df["t_s"], df["T1"], color="0.2", lw=0.6)
             top.set_title(f"{df['wind_bin_m_s'].iloc[0]:g} m/s bin", fontsize=9)
             bot.fill_between(df["t_s"], 1e6 * df["dte_min_m"], 1e6 * df["dte_max_m"], color="#0072B2", alpha=0.5, lw=0,
-                             label="δ range per knot interval")
+                             label=f"δ range per knot interval ({mesh})")
             if b is not None:
                 for sgn, name in ((1, "+b (drive flank)"), (-1, "−b (back flank)")):
                     bot.axhline(sgn * 1e6 * b, color="#D55E00" if sgn < 0 else "0.3", lw=0.8, ls="--", label=name)
             bot.set_xlabel("time (s)")
-        axes[0, 0].set_ylabel("T1 (N·m)")
+        axes[0, 0].set_ylabel("input torque (N·m)")
         axes[1, 0].set_ylabel("DTE δ (µm)")
         handles, labels = axes[1, 0].get_legend_handles_labels()
         fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=7, frameon=False)

@@ -13,8 +13,27 @@ FIGURES = {"envelope_regimes": "Regime strip over wind speed", "envelope_hours":
            "turbulence_series": "Turbulent runs over time"}
 
 
+def _words(cfg: dict) -> dict:
+    """How the chapter names the system, its speed and its input torque: a pair's n1 and T1, a
+    train's speed body and input body."""
+    from markupsafe import Markup
+
+    from ..config import is_train, study_train
+    from ..envelope_config import input_torque_body
+
+    if not is_train(cfg):
+        return {"system": "pair", "speed_html": Markup("<var>n</var><sub>1</sub>"),
+                "torque_html": Markup("<var>T</var><sub>1</sub>"), "torque_text": "T1", "period": "mesh periods"}
+    train = study_train(cfg)
+    body = input_torque_body(train)
+    return {"system": "train", "speed_html": f"speed of {train.speed_body}", "torque_html": f"torque on {body}",
+            "torque_text": f"the torque on {body}", "period": "fundamental periods of the train", "body": body,
+            "speed_body": train.speed_body}
+
+
 def _assumptions(cfg: dict, bins) -> list[str]:
     env = envelope_section(cfg)
+    w = _words(cfg)
     c = env["climate"] or {}
     climate = (f"IEC 61400-1 wind class {c['iec_class']} (Rayleigh)" if "iec_class" in c
                else f"Weibull k = {c['weibull']['shape']:g}, A = {c['weibull']['scale_m_s']:g} m/s")
@@ -22,16 +41,28 @@ def _assumptions(cfg: dict, bins) -> list[str]:
                 else "the NREL 5-MW reference turbine's variable-speed controller (gearstudy.wind.NREL_5MW: "
                      "regions 1.5, 2, 2.5 and 3, Heier C_p curve rescaled to C_p,max 0.482 at λ 7.55)")
     t1 = bins.loc[bins["rotor_torque_N_m"].idxmax()]
+    if w["system"] == "pair":
+        mapping = (f"Pair input speed n1 = {fmt_num(env['speed_ratio'])} × rotor speed (the high-speed shaft); input "
+                   f"torque scaled with the rotor torque so that the rated rotor torque gives T1 = "
+                   f"{fmt_num(float(t1['T1']))} N·m (T2/T1 of the study's pair kept): the pair is the paper's small "
+                   "model stage, so its load is scaled to its own rated value, not the turbine's.")
+    else:
+        ratio = float(env["speed_ratio"])
+        mapping = (f"Train: {w['speed_body']} turns at " + ("the rotor speed" if ratio == 1 else
+                                                          f"{fmt_num(ratio)} × rotor speed")
+                   + "; every applied torque of the train file scales with the rotor torque (the file's torques are "
+                   + ("the rated load" if env.get("torque_at_rated_N_m") is None else
+                      f"rescaled so that {w['body']} carries {fmt_num(float(env['torque_at_rated_N_m']))} N·m at rated")
+                   + f"), so the train's torque balance is kept: at rated, {w['torque_text']} is "
+                   f"{fmt_num(float(t1['T1']))} N·m.")
     return [
         f"Wind climate: {climate}; bins of {fmt_num(env['bin_width_m_s'])} m/s over the operating range, "
         f"availability {fmt_num(env['availability'])}.",
         f"Envelope: {envelope}.",
-        f"Pair input speed n1 = {fmt_num(env['speed_ratio'])} × rotor speed (the high-speed shaft); input torque "
-        f"scaled with the rotor torque so that the rated rotor torque gives T1 = {fmt_num(float(t1['T1']))} N·m "
-        f"(T2/T1 of the study's pair kept): the pair is the paper's small model stage, so its load is scaled "
-        "to its own rated value, not the turbine's.",
-        "Per bin: the steady state by shooting at the bin centre; impacts per second = impacts per mesh period × "
-        "mesh frequency; hours and impacts per year = bin probability × 8766 h × availability.",
+        mapping,
+        "Per bin: the steady state at the bin centre (shooting; a train whose fundamental period is too long for "
+        "it: the long-window classification); impacts per second = impacts per mesh period × mesh frequency; "
+        "hours and impacts per year = bin probability × 8766 h × availability.",
     ]
 
 
@@ -59,6 +90,7 @@ def _hours_rows(hours) -> list[dict]:
 
 def _turbulence(tur, cfg) -> tuple[list[dict], str]:
     t = turbulence_section(cfg)
+    w = _words(cfg)
     rows = []
     for r in tur.itertuples(index=False):
         if r.status != "ok":
@@ -75,13 +107,14 @@ def _turbulence(tur, cfg) -> tuple[list[dict], str]:
             f"model, class {str(t['turbulence_class']).upper()}, hub height {fmt_num(t['hub_height_m'])} m, random phases "
             f"seeded by the seed shown: a rerun is bit-identical), the quasi-static rotor torque of the controller at "
             f"the instantaneous wind (rotor inertia ignored: it overstates the torque fluctuation above ≈ 0.02 Hz), and "
-            f"the pair's input torque scaled as above, given at knots ≈ {fmt_num(t['dt_s'])} s apart (whole mesh periods) "
+            f"the {w['system']}'s torques scaled as above, given at knots ≈ {fmt_num(t['dt_s'])} s apart (whole "
+            f"{w['period']}) "
             f"and linear in time between them. The propagation is exact for that piecewise-linear torque (a linear "
             f"ramp has an exact affine particular solution per contact region; checked against the independent DOP853 "
-            f"integrator to 1e-11 of the DTE range). The mesh frequency is held at the bin's mean speed (only the torque "
-            f"varies). The run starts on the steady orbit at the first knot's torque; no shooting, no Floquet. "
+            f"integrator to 1e-11 of the DTE range). The mesh frequencies are held at the bin's mean speed (only the "
+            f"torque varies). The run starts on the steady orbit at the first knot's torque; no shooting, no Floquet. "
             f"Columns: fraction of the sample instants in back / free / drive contact, contact onsets per second on each "
-            f"flank, and the longest run of consecutive mesh periods with a back-flank contact.")
+            f"flank, and the longest run of consecutive {w['period']} with a back-flank contact.")
     return rows, text
 
 
@@ -90,8 +123,10 @@ _PARAMETER_NAMES = {"backlash_m": ("backlash b", 1e6, "µm"), "er": ("transmissi
 
 
 def _parameter_text(name: str, spec: dict) -> str:
-    """'backlash b: uniform on [10, 50] µm' from a tolerance spec."""
-    label, scale, unit = _PARAMETER_NAMES.get(name, (name, 1.0, ""))
+    """'backlash b: uniform on [10, 50] µm' from a tolerance spec (a train's 'stage2 backlash b: …')."""
+    mesh, _, field = name.rpartition(".")
+    label, scale, unit = _PARAMETER_NAMES.get(field, (field, 1.0, ""))
+    label = f"{mesh} {label}" if mesh else label
     u = f" {unit}" if unit else ""
 
     def v(key):
@@ -110,13 +145,14 @@ def _parameter_text(name: str, spec: dict) -> str:
 def _tolerance_reading(cfg, tol) -> str:
     """How to read the regimes of the paper's pair: its shafts are sprung to ground, so the mesh can
     carry none of the torque (a backlash larger than the free mesh deflection plus the TE swing)."""
-    from ..envelope_study import tolerance_pair
+    from ..envelope_study import tolerance_system
+    from ..params import GearPair
 
     try:
-        p = tolerance_pair(cfg)
+        p = tolerance_system(cfg)
     except Exception:  # noqa: BLE001 - the text is an aid; the tables stand without it
         return ""
-    if not (p.kt1 > 0 and p.kt2 > 0):
+    if not isinstance(p, GearPair) or not (p.kt1 > 0 and p.kt2 > 0):
         return ""
     d_free = p.rb1 * p.T1 / p.kt1 + p.rb2 * p.T2 / p.kt2 - p.em
     out = (f" Reading the regimes: in the paper's model both shafts are torsional springs to ground (k_t1, k_t2), "
@@ -144,7 +180,7 @@ def _tolerances(tables, cfg) -> dict | None:
         return None
     prob = tables["probabilities"]
     n = int(prob["n"].iloc[0]) if len(prob) else 0
-    op = ("the study's own pair (its speed and torques)" if tol.get("wind_m_s") is None
+    op = (f"the study's own {_words(cfg)['system']} (its speed and torques)" if tol.get("wind_m_s") is None
           else f"the envelope's operating point at {fmt_num(tol['wind_m_s'])} m/s")
     text = (f"Monte Carlo over {n} scrambled Sobol' points (seed {tol['seed']}) of the toleranced parameters below, at "
             f"{op}; one steady state (shooting) per sample. Intervals: Wilson score at 95 % (independent-sample "
@@ -180,7 +216,7 @@ def envelope_context(data: dict) -> dict | None:
         return None
     cfg = data["config"]
     tables, figs = en["tables"], en["figures"]
-    out = {"bins": None, "turbulence": None, "tolerances": None, "toc": [],
+    out = {"bins": None, "turbulence": None, "tolerances": None, "toc": [], "words": _words(cfg),
            "figures": {k: embed_figure(figs, k, v) for k, v in FIGURES.items()}}
     if "bins" in tables and "hours" in tables:
         bins, hours = tables["bins"], tables["hours"]

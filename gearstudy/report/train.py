@@ -21,7 +21,8 @@ from ..train import group_meshes, mesh_group_label
 from .context import _provenance, _toc
 from .format import (AXES, DASH, as_text, finite, fmt_axis, fmt_count, fmt_duration, fmt_int, fmt_num, fmt_pct,
                      fmt_pm, intervals, ok_mask, regime_label)
-from .load import _orbits, _read_table, embed_figure
+from .envelope import envelope_context
+from .load import _envelope, _orbits, _read_table, embed_figure
 
 TRAIN_COLUMNS = (
     "case_id", "mesh", "mesh_hz", "speed_rpm", "fundamental_hz", "status", "regime", "motion", "period",
@@ -58,6 +59,7 @@ def load_train_results(inputs, config: dict) -> dict:
         "spectra": {p.stem[:-len("_spectrum")]: pd.read_parquet(p) for p in map(_path, inputs.arrays)
                     if p.stem.endswith("_spectrum")},
         "provenance": json.loads(_path(inputs.provenance).read_text(encoding="utf-8")),
+        "envelope": _envelope(inputs.envelope),
         "figures": {},
     }
     for p in map(_path, inputs.figures):
@@ -409,7 +411,7 @@ def build_train_context(data: dict) -> dict:
         "sanity": _sanity(data["figure_cases"], meshes), "meshes": meshes,
         "fig_items": _figure_items(data, cfg), "grid": _grid(data, cfg, meshes), "speed": _speed(data, cfg, train),
         "sweeps": _sweeps(data), "atlas": _atlas(data, cfg, meshes), "orbits": _orbits_context(data, cfg, train),
-        "verification": _verification(data, train), "regime_order": [regime_label(r) for r in REGIME_ORDER],
+        "verification": _verification(data, train), "envelope": envelope_context(data), "regime_order": [regime_label(r) for r in REGIME_ORDER],
         "provenance": _provenance(data["provenance"], cfg),
         "run_date": as_text(data["provenance"].get("run_date_utc")),
     }
@@ -437,6 +439,8 @@ def build_train_context(data: dict) -> dict:
         entries.append(("orbits", "Periodic orbits around the contact resonances", []))
     if ctx["atlas"]:
         entries.append(("atlas", f"Regime atlas over speed × {ctx['atlas']['mesh']} backlash", []))
+    if ctx["envelope"]:
+        entries.append(("envelope", "Operating envelope and tolerances", ctx["envelope"]["toc"]))
     entries += [("verification", "Numerical verification", []), ("provenance", "Provenance", [])]
     ctx["toc"] = _toc(entries)
     ctx["sec"] = {e["id"]: e for e in ctx["toc"]}

@@ -1,5 +1,5 @@
-# Operating envelope, turbulent wind and manufacturing tolerances (issue 21), for a pair study with
-# `envelope:` / `turbulence:` / `tolerances:` sections (the Snakefile includes this file only then).
+# Operating envelope, turbulent wind and manufacturing tolerances (issue 21), for a pair or train study
+# with `envelope:` / `turbulence:` / `tolerances:` sections (the Snakefile includes this file only then).
 # Chunked jobs: bins of the envelope, bins of the turbulent runs, rows of the tolerance designs; the
 # stages are gearstudy.envelope_study (`gearstudy stage NAME`).
 from gearstudy import envelope_config as env_config

@@ -17,7 +17,7 @@ rule numba_warm:
         LAYOUT.benchmark("numba_warm")
     params:
         # the torque-ramp driver only where this study runs turbulent wind (a rerun when that changes)
-        ramp="" if not TRAIN_STUDY and config.get("turbulence") else "--no-ramp",
+        ramp="" if config.get("turbulence") else "--no-ramp",
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy warm {params.ramp} 2> {log} && touch {output}"

@@ -5,6 +5,7 @@ description: >-
   file; `train_set` and `figures[].set` change some of them (keys as `gearstudy case --set`).
 type: object
 additionalProperties: false
+x-include: [envelope.schema.yaml]   # its properties join these (gearstudy.config.read_schema)
 required: [title, train, figures]
 $defs:
   axis:
