@@ -777,9 +777,9 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     fastest-mesh periods) gives each mesh's contact-state fractions, onsets per second on each
     flank, δ extremes and its regime by the definitions; the Lyapunov spectrum is Benettin's over
     the window that follows (QR at every section, the window doubled until the error is below
-    ``lyapunov_rtol``·|λ1| or ``lyapunov_max_s``).  motion: chaotic (λ1 > 2 err), quasi-periodic
-    (|λ1| ≈ 0) or, for λ1 < 0 beyond its error, "periodic (T0)": attracted to the response that
-    repeats after T0, whose period is not resolved."""
+    ``lyapunov_rtol``·|λ1| or ``lyapunov_max_s``).  motion: quasi-periodic (|λ1| ≈ 0: within
+    2 err or QUASI_PERIODIC_RTOL of the slowest decay rate), else chaotic (λ1 > 0) or "periodic
+    (T0)" (λ1 < 0): attracted to the response that repeats after T0, whose period is not resolved."""
     train = s.train
     harm = int(max(train.harmonics))
     N = kernel.samples_per_period_for(s, opts.samples_per_period)     # per true T0
@@ -861,10 +861,12 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     slowest = float(tab.system_rates()[tab.system_rates() > 0].min()) if (tab.system_rates() > 0).any() else 0.0
     if not opts.lyapunov:
         motion = "unclassified"
-    elif lle > 2 * lle_err:
-        motion = "chaotic"
     elif abs(lle) <= max(2 * lle_err, QUASI_PERIODIC_RTOL * slowest):
+        # first: a λ1 of rounding size (2.7e-13 1/s, "error" 3e-28: the free rotations of an unloaded
+        # train) is zero, not chaos
         motion = "quasi-periodic"
+    elif lle > 0:
+        motion = "chaotic"
     else:
         motion = "periodic (T0)"
     window_s = W * Ts

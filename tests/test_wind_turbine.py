@@ -156,3 +156,12 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
     assert res.status == "ok", res.message
     err = reference_train.crosscheck(low.as_dict(expanded=True), res, periods=1)
     assert np.all(err < 1e-5), err
+
+
+def test_an_unloaded_drivetrain_is_not_called_chaotic(train):
+    """No torque: every mesh floats in its backlash, the free rotations give λ1 of rounding size
+    (2.7e-13 1/s with a batch error of 3e-28) — zero, not chaos."""
+    idle = train.with_value("rotor.torque", 0.0).with_value("generator.torque", 0.0).with_value("speed_rpm", 6.9)
+    res = simulate(idle, long_transient_s=0.3, long_window_s=0.4, lyapunov_window_s=0.2, lyapunov_max_s=0.4)
+    assert res.status == "ok" and {m.regime for m in res.meshes} == {"no-contact"}
+    assert abs(res.lle_per_s) < 1e-9 and res.motion == "quasi-periodic"

@@ -67,6 +67,10 @@ def _assumptions(cfg: dict, bins) -> list[str]:
 
 
 def _bins_rows(bins) -> list[dict]:
+    """One row per bin: its operating point and the regime (a train: the meshes grouped by regime,
+    the largest impact rate on each flank and where)."""
+    if bins["mesh"].nunique() > 1:
+        return _train_bins_rows(bins)
     rows = []
     for r in bins.itertuples(index=False):
         rows.append({"wind": fmt_num(r.wind_m_s), "hours": fmt_num(r.hours_per_year, 4),
@@ -77,12 +81,55 @@ def _bins_rows(bins) -> list[dict]:
     return rows
 
 
+def _train_bins_rows(bins) -> list[dict]:
+    from ..train import group_meshes, mesh_group_label
+
+    rows = []
+    for _, df in bins.groupby("bin", sort=True):
+        r = df.iloc[0]
+        meshes = list(df["mesh"])
+        regimes = "; ".join(f"{label}: {regime}" for label, regime in group_meshes(zip(meshes, df["regime"])))
+
+        def largest(col):
+            top = float(df[col].max())
+            if not top > 0:
+                return fmt_num(top, 3) if math.isfinite(top) else "—"
+            return f"{fmt_num(top, 3)} ({mesh_group_label(df[df[col] == top]['mesh'], meshes)})"
+        rows.append({"wind": fmt_num(r.wind_m_s), "hours": fmt_num(r.hours_per_year, 4),
+                     "rotor_rpm": fmt_num(r.rotor_rpm, 3), "torque": fmt_num(r.rotor_torque_N_m / 1e3, 3),
+                     "region": r.region, "speed": fmt_num(r.speed_rpm, 4), "T1": fmt_num(r.T1, 3),
+                     "regime": regimes + (f" ({r.motion})" if r.motion and r.motion != "period-1" else ""),
+                     "drive": largest("impacts_per_s_drive"), "back": largest("impacts_per_s_back")})
+    return rows
+
+
+def _by_group(df, columns):
+    """(label, rows of the group's first mesh) for the meshes whose rows are equal in ``columns``
+    (identical planets: one group, ``ps1.* (6 meshes)``), in the table's order."""
+    from ..train import group_meshes
+
+    frames = {m: d for m, d in df.groupby("mesh", sort=False)}
+    key = {m: tuple(map(tuple, d[columns].to_numpy().tolist())) for m, d in frames.items()}
+    first = {}
+    for m, k in key.items():
+        first.setdefault(k, m)
+    return [(label, frames[first[k]]) for label, k in group_meshes(key.items())]
+
+
 def _hours_rows(hours) -> list[dict]:
+    rows = []
+    cols = ["regime", "hours_per_year", "impacts_per_year_drive", "impacts_per_year_back"]
+    for label, group in _by_group(hours, cols):
+        rows += _hours_group_rows(label, group)
+    return rows
+
+
+def _hours_group_rows(label, hours) -> list[dict]:
     rows = []
     for r in hours.itertuples(index=False):
         if r.hours_per_year == 0 and r.regime in ("unclassified", "no-contact"):
             continue
-        rows.append({"mesh": r.mesh, "regime": r.regime, "hours": fmt_num(r.hours_per_year, 4),
+        rows.append({"mesh": label, "regime": r.regime, "hours": fmt_num(r.hours_per_year, 4),
                      "share": fmt_num(100 * r.hours_per_year / r.hours_available, 3) + " %",
                      "drive": fmt_num(r.impacts_per_year_drive, 3), "back": fmt_num(r.impacts_per_year_back, 3)})
     return rows
@@ -183,14 +230,15 @@ def _tolerances(tables, cfg) -> dict | None:
     op = (f"the study's own {_words(cfg)['system']} (its speed and torques)" if tol.get("wind_m_s") is None
           else f"the envelope's operating point at {fmt_num(tol['wind_m_s'])} m/s")
     text = (f"Monte Carlo over {n} scrambled Sobol' points (seed {tol['seed']}) of the toleranced parameters below, at "
-            f"{op}; one steady state (shooting) per sample. Intervals: Wilson score at 95 % (independent-sample "
+            f"{op}; one steady state per sample (shooting; a train too long for it: the long-window classification). Intervals: Wilson score at 95 % (independent-sample "
             f"intervals; Sobol' points are more even, so they are conservative-ish). b*: the backlash at and below "
             f"which a gearbox is double-sided with probability ≥ {fmt_num(100 * float(tol['level']))} % (probit fit, "
             f"bootstrap interval).")
     params = [_parameter_text(k, v) for k, v in sorted((tol.get("parameters") or {}).items())]
     text += _tolerance_reading(cfg, tol)
-    prows = [{"mesh": r.mesh, "regime": r.regime, "count": str(r.count), "p": fmt_num(r.p, 3),
-              "interval": f"[{fmt_num(r.low, 3)}, {fmt_num(r.high, 3)}]"} for r in prob.itertuples(index=False)]
+    prows = [{"mesh": label, "regime": r.regime, "count": str(r.count), "p": fmt_num(r.p, 3),
+              "interval": f"[{fmt_num(r.low, 3)}, {fmt_num(r.high, 3)}]"}
+             for label, group in _by_group(prob, ["regime", "count"]) for r in group.itertuples(index=False)]
     trows = []
     for r in tables.get("threshold", prob.iloc[:0]).itertuples(index=False):
         if r.status in ("ok", "extrapolated", "separated"):
