@@ -120,6 +120,22 @@ OUTPUTS = {
                       "study: the pair's columns (of the first mesh) plus one group per mesh",
     "train_case_json": "`gearstudy case --train FILE --json`: one JSON object (`<mesh>`, `<body>`: a mesh or body "
                        "name of the train file)",
+    "envelope_bins": "`results/<study>/envelope/bins.parquet` / `.csv` (stages `envelope-bins`, `envelope-table`): "
+                     "one row per wind bin **and mesh** (a pair: the one mesh `mesh`; a train: its meshes in order)",
+    "envelope_hours": "`results/<study>/envelope/hours.parquet` / `.csv`: per mesh and regime, hours and impacts "
+                      "per year (the hours of a mesh sum to 8766 h × availability)",
+    "turbulence": "`results/<study>/envelope/turbulence.parquet` / `.csv` (stages `turbulence`, `turbulence-table`): "
+                  "one row per turbulent run and mesh",
+    "turbulence_series": "`results/<study>/envelope/turbulence_series.parquet`: per run and mesh, one row per "
+                         "torque knot",
+    "tolerance_samples": "`results/<study>/envelope/tolerances/samples.parquet` / `.csv` (stage `tolerances`): "
+                         "one row per Monte Carlo sample (`<parameter>`: a toleranced parameter, `<mesh>`: a mesh)",
+    "tolerance_probabilities": "`results/<study>/envelope/tolerances/probabilities.parquet` / `.csv` (stage "
+                               "`tolerances-summary`): per mesh and regime",
+    "tolerance_threshold": "`results/<study>/envelope/tolerances/threshold.parquet` / `.csv`: b* per mesh whose own "
+                           "backlash is toleranced",
+    "tolerance_sobol": "`results/<study>/envelope/tolerances/sobol.parquet` / `.csv`: Sobol' indices per mesh, "
+                       "output and parameter",
 }
 
 _ROW = ("cases", "speed", "bifurcation", "figure_cases", "km_var", "literature_omega")
@@ -584,9 +600,79 @@ TRAIN_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
 ]
 
 
+_EB, _EH, _TU, _TS = ("envelope_bins",), ("envelope_hours",), ("turbulence",), ("turbulence_series",)
+_MC, _PR, _TH, _SO = ("tolerance_samples",), ("tolerance_probabilities",), ("tolerance_threshold",), ("tolerance_sobol",)
+ENVELOPE_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
+    ("bin", "-", "wind bin index (from the lowest wind speed)", _EB + _TU + _TS),
+    ("wind_m_s", "m/s", "bin centre (series: the instantaneous hub-height wind)", _EB + _TU + _TS),
+    ("lower_m_s", "m/s", "bin lower edge", _EB), ("upper_m_s", "m/s", "bin upper edge", _EB),
+    ("probability", "-", "probability of the bin under the wind climate", _EB),
+    ("hours_per_year", "h", "hours per year in the bin (probability × 8766 h × availability); hours: in the regime",
+     _EB + _EH + _TU),
+    ("rotor_rpm", "rpm", "rotor speed of the envelope at the bin centre (0: parked)", _EB),
+    ("rotor_torque_N_m", "N·m", "rotor (low-speed shaft) torque of the envelope", _EB),
+    ("pitch_deg", "deg", "blade pitch of the controller", _EB),
+    ("region", "-", "controller region (1.5, 2, 2.5, 3; table: table)", _EB),
+    ("speed_rpm", "rpm", "the pair's pinion or the train's speed body speed (speed_ratio × rotor speed)", _EB + _TU),
+    ("T1", "N·m", "input torque: the pair's T1, a train's torque on its input body", _EB + _TS),
+    ("T2", "N·m", "the pair's load torque T2 (a train: NaN)", _EB),
+    ("mesh", "-", "mesh name (the pair: mesh)", _EB + _EH + _TU + _TS + _PR + _TH + _SO),
+    ("mesh_hz", "Hz", "mesh frequency (0: parked)", _EB),
+    ("regime", "-", "contact regime of the mesh; parked/idling outside the operating range, unclassified if not ok",
+     _EB + _EH + _PR),
+    ("motion", "-", "the steady state's motion (period-k, quasi-periodic, chaotic, periodic (T0))", _EB),
+    ("status", "-", "ok, failed, not converged, parked", _EB + _TU + _TH),
+    ("impacts_per_period_drive", "1/mesh period", "drive-flank contact onsets per mesh period", _EB),
+    ("impacts_per_period_back", "1/mesh period", "back-flank contact onsets per mesh period", _EB),
+    ("impacts_per_s_drive", "1/s", "drive-flank contact onsets per second", _EB + _TU),
+    ("impacts_per_s_back", "1/s", "back-flank contact onsets per second", _EB + _TU),
+    ("impacts_per_year_drive", "1/year", "drive-flank onsets per year (per second × bin hours × 3600)", _EB + _EH),
+    ("impacts_per_year_back", "1/year", "back-flank onsets per year", _EB + _EH),
+    ("dte_amp_m", "m", "DTE amplitude (max − min)/2 of the steady state", _EB),
+    ("dte_min_m", "m", "smallest δ (series: within the piece after the knot)", _EB + _TU + _TS),
+    ("dte_max_m", "m", "largest δ (series: within the piece after the knot)", _EB + _TU + _TS),
+    ("bins", "-", "bins in the regime", _EH), ("availability", "-", "fraction of the year available", _EH),
+    ("hours_available", "h", "8766 h × availability", _EH),
+    ("seed", "-", "seed of the bin's wind series (turbulence.seed × 1000 + bin)", _TU),
+    ("turbulence_class", "-", "IEC 61400-1 turbulence class", _TU), ("duration_s", "s", "length of the run", _TU),
+    ("wind_std_m_s", "m/s", "standard deviation of the wind series", _TU),
+    ("T1_mean", "N·m", "mean input torque over the run", _TU), ("T1_std", "N·m", "its standard deviation", _TU),
+    ("T1_min", "N·m", "smallest input torque", _TU), ("T1_max", "N·m", "largest input torque", _TU),
+    ("knot_dt_s", "s", "torque knot spacing (whole fundamental periods)", _TU),
+    ("torque_model", "-", "how the torque varies between knots", _TU),
+    ("fraction_back", "-", "fraction of the sample instants in back-flank contact", _TU),
+    ("fraction_free", "-", "fraction within the backlash", _TU), ("fraction_drive", "-", "fraction in drive-flank contact", _TU),
+    ("longest_double_sided_s", "s", "longest run of consecutive periods with a back-flank contact", _TU),
+    ("double_sided_fraction", "-", "fraction of the periods with a back-flank contact", _TU),
+    ("wall_s", "s", "wall time of the run", _TU),
+    ("wind_bin_m_s", "m/s", "the run's bin centre", _TS), ("t_s", "s", "knot time from the run's start", _TS),
+    ("back_fraction", "-", "fraction of the periods after the knot with a back-flank contact", _TS),
+    ("row", "-", "design row (Sobol' point index)", _MC),
+    ("<parameter>", "unit of the parameter", "sampled value: backlash_m, er, cm, km_var (a train: <mesh>.<key>)", _MC),
+    ("<mesh>:regime", "-", "regime of the mesh in the sample", _MC),
+    ("<mesh>:impacts_per_s", "1/s", "contact onsets per second, both flanks", _MC),
+    ("<mesh>:dte_amp_m", "m", "DTE amplitude", _MC),
+    ("count", "-", "samples in the regime", _PR), ("n", "-", "samples", _PR + _TH),
+    ("p", "-", "fraction of the samples in the regime", _PR),
+    ("low", "- (b*: m)", "lower end of the interval (probabilities: Wilson 95 %; b*: bootstrap)", _PR + _TH),
+    ("high", "- (b*: m)", "upper end of the interval", _PR + _TH), ("method", "-", "interval method", _PR),
+    ("b_star", "m", "backlash at and below which the mesh is double-sided with probability ≥ level", _TH),
+    ("b_median", "m", "backlash of P(double-sided) = 1/2 (the fit)", _TH), ("spread", "m", "scale s of the fit", _TH),
+    ("level", "-", "the probability b* is for", _TH), ("conf", "-", "confidence of the interval", _TH),
+    ("link", "-", "probit or logit", _TH), ("n_event", "-", "double-sided samples", _TH),
+    ("fraction_below", "-", "observed double-sided fraction among samples with b ≤ b* (a check of the fit)", _TH),
+    ("n_boot", "-", "bootstrap resamples", _TH), ("n_boot_undefined", "-", "resamples without a defined b*", _TH),
+    ("output", "-", "impacts_per_s or dte_amp_m", _SO), ("output_label", "-", "the output in words", _SO),
+    ("parameter", "-", "toleranced parameter", _SO), ("S1", "-", "first-order Sobol' index", _SO),
+    ("S1_conf", "-", "half-width of its bootstrap 95 % interval", _SO), ("ST", "-", "total Sobol' index", _SO),
+    ("ST_conf", "-", "half-width of its bootstrap 95 % interval", _SO),
+]
+
+
 def dictionary() -> list[tuple[str, str, str, tuple[str, ...]]]:
     """Every documented (name, unit, meaning, outputs), COLUMNS plus the nested JSON keys."""
-    entries = list(COLUMNS) + _sanity_entries() + _dimensionless_entries() + _options_entries() + TRAIN_ENTRIES
+    entries = (list(COLUMNS) + _sanity_entries() + _dimensionless_entries() + _options_entries() + TRAIN_ENTRIES
+               + ENVELOPE_ENTRIES)
     extra = [("dimensionless_input.zeta", "-", "ζ given", ("case_json",)),
              ("dimensionless_input.load_F", "-", "F given", ("case_json",)),
              ("dimensionless_input.er_over_b", "-", "ε given", ("case_json",)),

@@ -142,11 +142,19 @@ def test_documented_names_carry_units():
               "force_rms_osc", "force_max", "force_mean", "lle", "lle_error", "lyapunov_spectrum",
               "impacts_per_period.drive", "impacts_per_period.back", "start_state", "final_state",
               "poincare_dte_rate_m_s", "sanity.natural_frequencies_hz.contact",
-              "sanity.natural_frequencies_hz.no_contact"}
+              "sanity.natural_frequencies_hz.no_contact",
+              # the envelope tables name torques as the pair's parameters T1, T2 do
+              "T1", "T2", "T1_mean", "T1_std", "T1_min", "T1_max",
+              # per flank: the unit before the flank (impacts_per_s_drive)
+              "impacts_per_s_drive", "impacts_per_s_back",
+              # the threshold fit's names (gearstudy.tolerances.backlash_threshold), in metres
+              "b_star", "b_median", "spread"}
     for name, unit, meaning, where in tables.dictionary():
         assert meaning and where and set(where) <= set(tables.OUTPUTS), name
         # the unit sits on the leaf, or on its parent for a per-flank or per-name group (impacts_per_s.drive)
         parts = [part.replace("[]", "") for part in name.split(".") if not part.startswith("<")]
+        if not parts:  # a placeholder (<parameter>): the unit is the named parameter's
+            continue
         leaf = parts[-1] if parts[-1] not in ("drive", "back", "none") else parts[-2]
         if unit in unitless_ok or name in legacy or leaf in legacy or unit not in suffixes:  # the train JSON keeps them
             continue
@@ -221,3 +229,37 @@ def test_every_train_column_and_json_key_is_documented(tmp_path, capsys):
     for output, file in (("train_rows", "grid"), ("train_figure_cases", "fc_row")):
         columns = set(pd.read_parquet(tmp_path / f"{file}.parquet").columns)
         assert not sorted(_train_names(columns, meshes, bodies) - tables.documented(output)), output
+
+
+def test_every_envelope_column_is_documented():
+    """The envelope study's tables (bins, hours, turbulence and its series, the tolerance design and
+    its summary) of a one-bin pair study write only documented names."""
+    from gearstudy import envelope_config as ec
+    from gearstudy import envelope_study as es
+    from gearstudy import tolerances as T
+
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
+    cfg["envelope"] = {"table": {"wind_m_s": [6.5, 7.5], "rotor_rpm": [8.0, 8.0], "torque_N_m": [1.5e6, 1.5e6]},
+                       "climate": {"iec_class": "II"}, "cut_in_m_s": 6.5, "cut_out_m_s": 7.5, "torque_at_rated_N_m": 50.0}
+    cfg["turbulence"] = {"duration_s": 2.0, "dt_s": 0.1, "seed": 3}
+    cfg["tolerances"] = {"samples": 8, "chunk": 64, "n_boot": 20, "sobol": {"n_base": 4, "n_resamples": 20},
+                         "parameters": {"backlash_m": {"dist": "uniform", "low": 1e-5, "high": 5e-5}}}
+    ec.check(cfg)
+    b = es.bin_table(cfg)
+    bins = pd.DataFrame(sum((es.simulate_bin(cfg, r) for r in b.to_dict("records")), []))
+    turb, series = es.turbulent_bin(cfg, b.iloc[0].to_dict(), series=True)
+
+    def design(kind):
+        x, _ = es.design_rows(cfg, kind, 0)
+        df = pd.DataFrame({**x, **T.evaluate(es.tolerance_model(cfg), x)})
+        df.insert(0, "row", range(len(df)))
+        return df
+    mc = design("mc")
+    summary = es.tolerance_summary(cfg, mc, design("sobol"))
+    outputs = {"envelope_bins": bins, "envelope_hours": es.hours_summary(cfg, bins), "turbulence": pd.DataFrame(turb),
+               "turbulence_series": series, "tolerance_samples": mc, "tolerance_probabilities": summary["probabilities"],
+               "tolerance_threshold": summary["threshold"], "tolerance_sobol": summary["sobol"]}
+    for output, df in outputs.items():
+        names = {c.replace("mesh:", "<mesh>:") for c in df.columns} - {"backlash_m"} | (
+            {"<parameter>"} if output == "tolerance_samples" else set())
+        assert len(df) and not sorted(names - tables.documented(output)), output
