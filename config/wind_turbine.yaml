@@ -43,13 +43,15 @@ envelope:
 # whole fundamental period apart (T0 = 165 s here); the pair and small trains have it.
 
 tolerances:
-  # ASSUMPTION: manufacturing scatter of the high-speed stage and one intermediate-stage sun mesh at
-  # 9 m/s (10.3 rpm, 2.49 MN·m), where the HSS is near its contact-loss boundary.
-  wind_m_s: 9.0
+  # ASSUMPTION: the sun-planet backlash of each intermediate-stage planet scatters by ±15 µm about the
+  # file's 290 µm (planet-pin position and tooth-thickness tolerances; a torsional model sees a position
+  # error as a backlash difference), at 5 m/s (6.9 rpm, 0.56 MN·m) where that stage rattles: which
+  # planet carries the load, and which rattles, is then decided by the tolerances.
+  wind_m_s: 5.0
   parameters:
-    hss.backlash_m: {dist: uniform, low: 1.5e-4, high: 3.5e-4}
-    hss.er: {dist: truncnormal, mean: 6.0e-6, std: 1.5e-6, low: 3.0e-6, high: 9.0e-6}
-    ps2.sun-p1.er: {dist: truncnormal, mean: 8.0e-6, std: 2.0e-6, low: 4.0e-6, high: 1.2e-5}
+    ps2.sun-p1.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
+    ps2.sun-p2.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
+    ps2.sun-p3.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
   samples: 128
   seed: 5
   chunk: 64

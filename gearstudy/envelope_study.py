@@ -424,7 +424,7 @@ def tolerance_summary(config, mc, sobol=None) -> dict:
         for mesh in meshes:
             for output, label in (("impacts_per_s", "impact rate"), ("dte_amp_m", "DTE amplitude")):
                 y = sobol.sort_values("row")[f"{mesh}:{output}"].to_numpy(float)
-                if not np.all(np.isfinite(y)):
+                if not np.all(np.isfinite(y)) or np.ptp(y) == 0.0:  # no variance to apportion: no indices
                     continue
                 import warnings
 

@@ -140,29 +140,52 @@ def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
     return fig
 
 
+SOBOL_PANELS = 12   # panels of the Sobol' figure at most (the table lists every index)
+
+
 def sobol_bars(sobol: pd.DataFrame | None):
-    """S1 and ST with their bootstrap intervals, one panel per output."""
+    """S1 and ST with their bootstrap intervals, one panel per mesh and output (at most
+    :data:`SOBOL_PANELS`, three to a row)."""
     with style():
-        fig = new_figure(figsize=(6.5, 3.0), layout="constrained")
         if sobol is None or not len(sobol):
+            fig = new_figure(figsize=(6.5, 3.0), layout="constrained")
             ax = fig.add_subplot()
             ax.text(0.5, 0.5, "no Sobol' indices (output constant or design off)", ha="center", va="center",
                     transform=ax.transAxes)
             ax.set_axis_off()
             return fig
         keys = list(dict.fromkeys(zip(sobol["mesh"], sobol["output_label"])))
-        axes = fig.subplots(1, len(keys), squeeze=False)[0]
-        for ax, (mesh, label) in zip(axes, keys):
+        # the impact rate (what decides the regimes) first, then the DTE amplitude, meshes in order
+        keys.sort(key=lambda k: k[1] != "impact rate")
+        shown = keys[:SOBOL_PANELS]
+        params = list(dict.fromkeys(sobol["parameter"]))
+        fields = {p.rpartition(".")[2] for p in params}
+        # a train's <mesh>.<key> with one key: the ticks name the mesh, the axis the key
+        short = {p: p.rpartition(".")[0] or p for p in params} if len(fields) == 1 else {p: p for p in params}
+        cols = min(3, len(shown))
+        rows = -(-len(shown) // cols)
+        fig = new_figure(figsize=(6.5, 0.4 + 2.6 * rows), layout="constrained")
+        axes = fig.subplots(rows, cols, squeeze=False).ravel()
+        for ax, (mesh, label) in zip(axes, shown):
             df = sobol[(sobol["mesh"] == mesh) & (sobol["output_label"] == label)]
             x = np.arange(len(df))
             ax.bar(x - 0.2, df["S1"], 0.4, yerr=df["S1_conf"], color="#56B4E9", label="S1", capsize=2)
             ax.bar(x + 0.2, df["ST"], 0.4, yerr=df["ST_conf"], color="#E69F00", label="ST", capsize=2)
-            ax.set_xticks(x, list(df["parameter"]))
-            ax.set_title(f"{label} ({mesh})", fontsize=9)
+            ticks = [short[p] for p in df["parameter"]]
+            long = max(len(t) for t in ticks) > 8
+            ax.set_xticks(x, ticks, rotation=30 if long else 0, ha="right" if long else "center", fontsize=7)
+            if len(fields) == 1 and any(short[p] != p for p in params):
+                ax.set_xlabel(next(iter(fields)), fontsize=7)
+            ax.set_title(f"{label}\n{mesh}" if len(keys) > 1 and cols > 1 else f"{label} ({mesh})", fontsize=8)
             ax.set_ylim(min(0.0, float(np.nanmin(df["S1"] - df["S1_conf"]))) - 0.05, 1.1)
             ax.axhline(0.0, color="0.5", lw=0.5)
-        axes[0].set_ylabel("Sobol' index")
+        for ax in axes[len(shown):]:
+            ax.set_axis_off()
+        for ax in axes[::cols][:rows]:
+            ax.set_ylabel("Sobol' index")
         axes[0].legend(frameon=False)
+        if len(keys) > len(shown):
+            fig.suptitle(f"the first {len(shown)} of {len(keys)} mesh outputs (the table lists every index)", fontsize=8)
     return fig
 
 
