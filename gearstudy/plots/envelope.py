@@ -176,7 +176,8 @@ def sobol_bars(sobol: pd.DataFrame | None):
             ax.set_xticks(x, ticks, rotation=30 if long else 0, ha="right" if long else "center", fontsize=7)
             if len(fields) == 1 and any(short[p] != p for p in params):
                 ax.set_xlabel(next(iter(fields)), fontsize=7)
-            ax.set_title(f"{label}\n{mesh}" if len(keys) > 1 and cols > 1 else f"{label} ({mesh})", fontsize=8)
+            one_mesh = sobol["mesh"].nunique() == 1   # the pair: no mesh to name
+            ax.set_title(label if one_mesh else f"{label}\n{mesh}", fontsize=9 if one_mesh else 8)
             ax.set_ylim(min(0.0, float(np.nanmin(df["S1"] - df["S1_conf"]))) - 0.05, 1.1)
             ax.axhline(0.0, color="0.5", lw=0.5)
         for ax in axes[len(shown):]:
