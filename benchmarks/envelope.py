@@ -1,11 +1,14 @@
 """Benchmark of the envelope study (issue 21): 10 000 tolerance samples of the pair, and one
-10-minute turbulent run of the pair. Measures and prints; asserts nothing.
+10-minute turbulent run of the pair; then, side by side in the same run, the two-stage train
+(config/two_stage.yaml): tolerance samples one by one and a 60-s turbulent run. Measures and prints;
+asserts nothing.
 
-Run:  python benchmarks/envelope.py [--samples 10000] [--workers 2] [--skip-tolerances]
+Run:  python benchmarks/envelope.py [--samples 10000] [--workers 2] [--skip-tolerances] [--train-samples 64]
 
-The tolerance samples are split over ``--workers`` processes (as the pipeline's chunks are; the
-issue's target is for 2 cores); the wall time includes starting them.
-Last line (machine-readable): ``tolerance_samples=<n> tolerance_s=<s> turbulent_600s_run_s=<s>``
+The pair's tolerance samples are split over ``--workers`` processes (as the pipeline's chunks are;
+the issue's target is for 2 cores); the wall time includes starting them.
+Last line (machine-readable): ``tolerance_samples=<n> tolerance_s=<s> turbulent_600s_run_s=<s>
+train_tolerance_ms=<ms per sample> train_turbulent_60s_run_s=<s>``
 """
 from __future__ import annotations
 
@@ -41,6 +44,7 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=10000)
     ap.add_argument("--skip-tolerances", action="store_true")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--train-samples", type=int, default=64)
     args = ap.parse_args()
     cfg = _config()
     cfg["turbulence"] = {**cfg["turbulence"], "duration_s": 600.0}
@@ -67,7 +71,40 @@ def main() -> None:
     tur_s = time.perf_counter() - t0
     print(f"10-min turbulent run at {row['wind_m_s']:g} m/s (exact piecewise-linear torque): {tur_s:.2f} s (issue target <= 10 s); "
           f"back fraction {out[0]['fraction_back']:.3g}, impacts/s back {out[0]['impacts_per_s_back']:.3g}")
-    print(f"tolerance_samples={args.samples} tolerance_s={tol_s:.3f} turbulent_600s_run_s={tur_s:.3f}")
+    train_ms, train_tur_s = _train(args.train_samples)
+    print(f"tolerance_samples={args.samples} tolerance_s={tol_s:.3f} turbulent_600s_run_s={tur_s:.3f} "
+          f"train_tolerance_ms={train_ms:.2f} train_turbulent_60s_run_s={train_tur_s:.3f}")
+
+
+def _train(n: int) -> tuple[float, float]:
+    """The two-stage train at the 8 m/s point of a 124:1 envelope: ms per tolerance sample (one
+    process), seconds for a 60-s turbulent run."""
+    from gearstudy import config as C
+
+    cfg = C.load_config(REPO / "config" / "two_stage.yaml")
+    cfg["train"] = str(REPO / cfg["train"])
+    cfg["envelope"] = {"speed_ratio": 124.0, "torque_at_rated_N_m": 100.0}
+    cfg["turbulence"] = {"duration_s": 60.0, "wind_m_s": [8.0], "seed": 3}
+    cfg["tolerances"] = {"wind_m_s": 8.0, "samples": n, "parameters": {
+        "stage2.backlash_m": {"dist": "uniform", "low": 1.0e-5, "high": 8.0e-5},
+        "stage1.er": {"dist": "uniform", "low": 2.0e-5, "high": 4.0e-5}}}
+    C.validate(cfg, REPO / "workflow" / "schemas" / "train.schema.yaml")
+    cfg["train_spec"] = C.read_train_file(cfg["train"])
+    x = {k: v[:n] for k, v in T.samples(es._spec(cfg), T.sobol_size(n), 1).items()}
+    model = es.tolerance_model(cfg)
+    model({k: v[0] for k, v in x.items()})  # its tables and caches warm
+    t0 = time.perf_counter()
+    T.evaluate(model, x)
+    ms = 1e3 * (time.perf_counter() - t0) / n
+    table = es.bin_table(cfg)
+    row = table[table["wind_m_s"] == 8.0].iloc[0].to_dict()
+    t0 = time.perf_counter()
+    out = es.turbulent_bin(cfg, row)
+    tur_s = time.perf_counter() - t0
+    fractions = ", ".join(f"{r['mesh']} {r['fraction_back']:.3g}" for r in out)
+    print(f"two-stage train: {n} tolerance samples, {ms:.1f} ms each (one process); 60-s turbulent run at 8 m/s: "
+          f"{tur_s:.2f} s; back-contact fractions {fractions}")
+    return ms, tur_s
 
 
 if __name__ == "__main__":
