@@ -56,8 +56,10 @@ STATUS_MESSAGES = {
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
-EM, ER, PHI, BACKLASH, SWITCH, OMEGA = range(6)      # Data.mesh[j, ·]
+EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE = range(7)  # Data.mesh[j, ·]
 HARMONIC, PERIODS, POW3, WAVED = range(4)            # Data.mesh_i[j, ·]
+TE_AMPLITUDE, TE_PHASE, TE_OMEGA = range(3)          # Data.te[t, ·]: a te_harmonics term n ≥ 2 of a mesh
+TE_MESH, TE_HARMONIC, TE_PERIODS = range(3)          # Data.te_i[t, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
@@ -83,8 +85,12 @@ class Data(NamedTuple):
     ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_XV·τ + harmonics, τ from
                            #   the call's first step (VEC_XC is rebased to τ at every piece start); 0: as built
     harm: np.ndarray       # (H,) harmonic multiples p_h of the fundamental
-    mesh: np.ndarray       # (M, 6) EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1), OMEGA (rad/s)
+    mesh: np.ndarray       # (M, 7) EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1), OMEGA (rad/s),
+                           #   AMPLITUDE (m): e_r + Σ e_n, the error's scale
     mesh_i: np.ndarray     # (M, 4) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1)
+    te: np.ndarray         # (K, 3) per te_harmonics term, e_n sin(n ω_j t + φ_n): TE_AMPLITUDE (m), TE_PHASE
+                           #   (rad), TE_OMEGA = n ω_j (rad/s); K = 0 for the single harmonic e_r, φ
+    te_i: np.ndarray       # (K, 3) TE_MESH j, TE_HARMONIC index of n·p_j, TE_PERIODS n·p_j in T0
     cd: np.ndarray         # (M, nx) δ_j = cd_j·x − e_j
     cv: np.ndarray         # (M, nx) δ̇_j = cv_j·x − ė_j
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
@@ -132,7 +138,7 @@ class Window(NamedTuple):
 
 def samples_per_period_for(system, requested: int) -> int:
     """Samples per fundamental period: `requested` per period of the fastest mesh, but ≥ 16 per
-    period of the fastest mode.
+    period of the fastest mode and of the fastest transmission-error harmonic.
 
     The grazing screen in the loop assumes a step that is short against every natural period
     (at most one extremum of δ per step), not only against the mesh period.
@@ -140,7 +146,9 @@ def samples_per_period_for(system, requested: int) -> int:
     s = model.as_system(system)
     f_fast = float(s.natural_frequencies_hz.max())
     f0 = s.omega0 / (2 * math.pi)
-    return int(max(requested * int(s.harmonics.max()), math.ceil(16.0 * f_fast / f0)))
+    a = s.mesh_arrays
+    # and ≥ 16 per period of the fastest te_harmonics term, which may be faster than every mesh
+    return int(max(requested * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0))))
 
 
 # ---------------------------------------------------------------- the tables of one case
@@ -162,13 +170,14 @@ class Tables:
         self._drifts = []  # per slot: a free flight whose particular solution drifts
         self._structure = s.structure
         self._errors0 = None
-        harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
+        harm, mesh, mesh_i, te, te_i, wave, err = _case_arrays(s, N)
         self._backlash = mesh[:, BACKLASH].tolist()
         cap = _CAPACITY
         self.data = Data(
             N=N, h=self.h, omega0=s.omega0, contact_damping=int(s.contact_damping),
             n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2), n_stages=3**M,
-            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh, mesh_i=mesh_i,
+            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh,
+            mesh_i=mesh_i, te=te, te_i=te_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
             mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 5, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
             modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 1), dtype=np.int64),
@@ -300,27 +309,32 @@ def _empty_hash(cap: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=256)  # a case's phases, asked again by continuation and the figure stages
 def _case_arrays(s, N):
-    """(harm, mesh, mesh_i, wave, err) of Data for a System and N samples per period; wave and err
-    hold every sample when N·(H + M) ≤ TABULATE_LIMIT, else they are empty."""
+    """(harm, mesh, mesh_i, te, te_i, wave, err) of Data for a System and N samples per period; wave
+    and err hold every sample when N·(H + M) ≤ TABULATE_LIMIT, else they are empty."""
     a = s.mesh_arrays
     harm = s.harmonics
     tabulate = N * (len(harm) + s.n_meshes) <= TABULATE_LIMIT
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
-                                   s.mesh_harmonic, a["waved"])
+                                   s.mesh_harmonic, a["waved"], a["amplitude"])
+    te = np.stack([a["te_amplitude"], a["te_phase"], a["te_p"] * s.omega0], axis=-1)
+    te_i = np.stack([a["te_mesh"], s.te_harmonic, a["te_p"]], axis=-1).astype(np.int64)
+    if tabulate and len(te):
+        _add_te_errors(N, te, te_i, err)
     wave = _harmonic_table(N, tuple(harm)) if tabulate else np.zeros((0, len(harm), 2))
-    return harm, mesh, mesh_i, wave, err
+    return harm, mesh, mesh_i, te, te_i, wave, err
 
 
 @njit(cache=True, error_model="numpy")
-def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved):
+def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, amplitude):
     M = em.shape[0]
-    mesh = np.empty((M, 6))
+    mesh = np.empty((M, 7))
     mesh_i = np.empty((M, 4), dtype=np.int64)
     err = np.empty((N + 1 if tabulate else 0, M, 2))
     for j in range(M):
         w = p[j] * omega0
         mesh[j, EM], mesh[j, ER], mesh[j, PHI], mesh[j, BACKLASH], mesh[j, SWITCH], mesh[j, OMEGA] = (
             em[j], er[j], phi[j], b[j], switch[j], w)
+        mesh[j, AMPLITUDE] = amplitude[j]
         mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, POW3], mesh_i[j, WAVED] = harmonic[j], p[j], 3**j, waved[j]
         if tabulate:
             for k in range(N + 1):
@@ -328,6 +342,17 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved):
                 err[k, j, 0] = em[j] + er[j] * math.sin(a)
                 err[k, j, 1] = er[j] * w * math.cos(a)
     return mesh, mesh_i, err
+
+
+@njit(cache=True, error_model="numpy")
+def _add_te_errors(N, te, te_i, err):
+    """err[k] += the te_harmonics terms at the samples k = 0..N (exact integer phases, as _phases)."""
+    for t in range(te.shape[0]):
+        j = te_i[t, TE_MESH]
+        for k in range(err.shape[0]):
+            a = 2.0 * math.pi * ((te_i[t, TE_PERIODS] * k) % N) / N + te[t, TE_PHASE]
+            err[k, j, 0] += te[t, TE_AMPLITUDE] * math.sin(a)
+            err[k, j, 1] += te[t, TE_AMPLITUDE] * te[t, TE_OMEGA] * math.cos(a)
 
 
 @functools.lru_cache(maxsize=64)
@@ -750,6 +775,11 @@ def _phases(d, k, wave, err):
         a = 2.0 * math.pi * ((d.mesh_i[j, PERIODS] * k) % d.N) / d.N + d.mesh[j, PHI]
         err[j, 0] = d.mesh[j, EM] + d.mesh[j, ER] * math.sin(a)
         err[j, 1] = d.mesh[j, ER] * d.mesh[j, OMEGA] * math.cos(a)
+    for t in range(d.te.shape[0]):
+        j = d.te_i[t, TE_MESH]
+        a = 2.0 * math.pi * ((d.te_i[t, TE_PERIODS] * k) % d.N) / d.N + d.te[t, TE_PHASE]
+        err[j, 0] += d.te[t, TE_AMPLITUDE] * math.sin(a)
+        err[j, 1] += d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
 
 
 @njit(cache=True, error_model="numpy")
@@ -806,6 +836,11 @@ def _delta_at(d, slot, jm, z, ang, s):
     a = ang[d.mesh_i[jm, HARMONIC]] + w * s + d.mesh[jm, PHI]
     dd -= d.mesh[jm, EM] + d.mesh[jm, ER] * math.sin(a)
     vv -= d.mesh[jm, ER] * w * math.cos(a)
+    for t in range(d.te.shape[0]):
+        if d.te_i[t, TE_MESH] == jm:
+            a = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_OMEGA] * s + d.te[t, TE_PHASE]
+            dd -= d.te[t, TE_AMPLITUDE] * math.sin(a)
+            vv -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         ez = np.exp(d.lam[slot, j] * s) * z[m]
@@ -835,6 +870,11 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
                 cp, sp = math.cos(d.mesh[j, PHI]), math.sin(d.mesh[j, PHI])
                 dout[j] -= d.mesh[j, EM] + d.mesh[j, ER] * (sn * cp + c * sp)
                 vout[j] -= d.mesh[j, ER] * d.mesh[j, OMEGA] * (c * cp - sn * sp)
+    for t in range(d.te.shape[0]):
+        j = d.te_i[t, TE_MESH]
+        a = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_OMEGA] * s + d.te[t, TE_PHASE]
+        dout[j] -= d.te[t, TE_AMPLITUDE] * math.sin(a)
+        vout[j] -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
     for m in range(d.modes[slot, 0]):
         jm = d.modes[slot, 1 + m]
         ez = np.exp(d.lam[slot, jm] * s) * z[m]
@@ -878,7 +918,7 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
 def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     """Root of δ_jm(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
     secant guess, falling back to bisection whenever a step leaves the bracket."""
-    ftol = 1e-15 * (d.mesh[jm, ER] + d.mesh[jm, BACKLASH] + abs(d.mesh[jm, EM]))
+    ftol = 1e-15 * (d.mesh[jm, AMPLITUDE] + d.mesh[jm, BACKLASH] + abs(d.mesh[jm, EM]))
     s = (a * fc - c * fa) / (fc - fa)
     if not (a < s < c):
         s = 0.5 * (a + c)
@@ -988,7 +1028,7 @@ def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     if length <= 1e-13 * d.h:
         return best_s, best_r, best_thr
     b = d.mesh[jm, BACKLASH]
-    gtol = 1e-12 * (d.mesh[jm, ER] + b + abs(d.mesh[jm, EM]))
+    gtol = 1e-12 * (d.mesh[jm, AMPLITUDE] + b + abs(d.mesh[jm, EM]))
     for k in range(2):
         thr, sign, nr = _thresholds(r, b, k)
         if sign == 0.0:
@@ -1239,6 +1279,11 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                 dj += d.cd[j, a] * xs[a]
                 vj += d.cv[j, a] * xs[a]
             dd[j], vv[j] = dj, vj
+        for t in range(d.te.shape[0]):
+            j = d.te_i[t, TE_MESH]
+            a_t = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_PHASE]
+            dd[j] -= d.te[t, TE_AMPLITUDE] * math.sin(a_t)
+            vv[j] -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a_t)
         if on_mesh >= 0 and sc >= 0.0:
             dd[on_mesh] = thr  # on the surface by construction
             if tangent and d.contact_damping and vv[on_mesh] != 0.0:

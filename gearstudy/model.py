@@ -6,8 +6,9 @@ combination of them is one linear system
 
     ẋ = A x + g + Re Σ_h ĝ_h e^{i p_h ω0 t},
 
-p_h the distinct mesh harmonics of the fundamental ω0 = 2π/T0, so the exact solution is a
-particular part plus a matrix exponential.  A system is named by its *contact code*
+p_h the distinct forcing harmonics of the fundamental ω0 = 2π/T0 (each mesh's p_j, and n·p_j for
+its transmission-error harmonics n ≥ 2, ``te_harmonics``), so the exact solution is a particular
+part plus a matrix exponential.  A system is named by its *contact code*
 Σ_j state_j·3^j and its *stage code* Σ_j stage_j·2^j (the pair: code = region).
 
 The state (``System.kind``):
@@ -61,8 +62,9 @@ class System:
     rigid: np.ndarray       # (n, d): rigid-body modes (d = 0 when grounded)
     cd: np.ndarray          # (M, nx): δ_j = cd_j·x − e_j
     cv: np.ndarray          # (M, nx): δ̇_j = cv_j·x − ė_j
-    harmonics: np.ndarray   # (H,) distinct mesh harmonics p_h of the fundamental
-    mesh_harmonic: np.ndarray  # (M,) index h of each mesh's harmonic
+    harmonics: np.ndarray   # (H,) distinct forcing harmonics p_h of the fundamental, sorted
+    mesh_harmonic: np.ndarray  # (M,) index h of each mesh's harmonic p_j
+    te_harmonic: np.ndarray    # (K,) index h of each te_harmonics term's n·p_j (mesh_arrays["te_mesh"])
     omega0: float           # fundamental angular frequency 2π/T0 (rad/s)
 
     @property
@@ -86,9 +88,18 @@ class System:
         if waved.any():
             factors[waved, 0] = 1.0 + km_var[waved] * (2.0 - eps[waved])
             factors[waved, 1] = 1.0 - km_var[waved] * (eps[waved] - 1.0)
+        # the transmission-error harmonics n ≥ 2 as K terms: mesh, order, amplitude, phase, n·p_j
+        terms = [(j, n, a, ph) for j, m in enumerate(ms) for n, a, ph in m.te_harmonics]
+        te_mesh = np.array([t[0] for t in terms], dtype=np.int64)
+        te_amplitude = np.array([t[2] for t in terms], dtype=float)
+        amplitude = v[:, 5].copy()  # er + Σ e_n: the error's amplitude bound, the scale of δ's rounding
+        np.add.at(amplitude, te_mesh, te_amplitude)
         return {"km": v[:, 0], "cm": v[:, 1], "cm_free": v[:, 2], "factors": factors, "b": v[:, 3], "em": v[:, 4],
                 "er": v[:, 5], "phi": v[:, 6], "waved": waved, "switch": eps - 1.0,
-                "p": np.array(self.train.harmonics, dtype=np.int64)}
+                "p": np.array(self.train.harmonics, dtype=np.int64), "amplitude": amplitude,
+                "te_mesh": te_mesh, "te_order": np.array([t[1] for t in terms], dtype=np.int64),
+                "te_amplitude": te_amplitude, "te_phase": np.array([t[3] for t in terms], dtype=float),
+                "te_p": np.array(_te_periods(self.train), dtype=np.int64)}
 
     @property
     def contact_damping(self) -> bool:
@@ -100,6 +111,7 @@ class System:
         t, a = self.train, self.mesh_arrays
         return (1.0 / t.inertia, t.stiffness, t.damping, t.lines, a["km"], a["cm"], a["cm_free"], a["factors"],
                 a["b"], a["em"], a["er"] * np.exp(1j * a["phi"]), self.mesh_harmonic, self.harmonics * self.omega0,
+                a["te_mesh"], a["te_amplitude"] * np.exp(1j * a["te_phase"]), self.te_harmonic,
                 t.torque, self.T, self.S, self.kind == "grounded")
 
     @cached_property
@@ -129,19 +141,26 @@ def system_of(train: Train) -> System:
                                         if s.b != "ground" and s.k > 0.0)
     kind, T, S, Z, cd, cv = _reduction(train.lines.tobytes(), train.lines.shape, train.stiffness.tobytes(),
                                        train.damping.tobytes(), grounded, springs)
-    harmonics, mesh_harmonic = _harmonic_index(train.harmonics)
+    harmonics, mesh_harmonic, te_harmonic = _harmonic_index(train.harmonics, _te_periods(train))
     return System(train=train, kind=kind, T=T, S=S, rigid=Z, cd=cd, cv=cv, harmonics=harmonics,
-                  mesh_harmonic=mesh_harmonic, omega0=2.0 * math.pi * train.fundamental_hz)
+                  mesh_harmonic=mesh_harmonic, te_harmonic=te_harmonic, omega0=2.0 * math.pi * train.fundamental_hz)
+
+
+def _te_periods(train: Train) -> tuple[int, ...]:
+    """n·p_j of every te_harmonics term (mesh by mesh, order by order): its periods in T0."""
+    return tuple(n * p for m, p in zip(train.meshes, train.harmonics) for n, _, _ in m.te_harmonics)
 
 
 @functools.lru_cache(maxsize=256)
-def _harmonic_index(periods):
-    """(distinct harmonics, sorted; the index of each mesh's), read-only: shared between systems."""
-    p = np.array(periods, dtype=np.int64)
-    harmonics = np.unique(p)
+def _harmonic_index(periods, te_periods=()):
+    """(distinct harmonics of the meshes and their te_harmonics, sorted; the index of each mesh's;
+    the index of each te_harmonics term's), read-only: shared between systems."""
+    p, pt = np.array(periods, dtype=np.int64), np.array(te_periods, dtype=np.int64)
+    harmonics = np.unique(np.concatenate([p, pt]))
     index = np.searchsorted(harmonics, p).astype(np.int64)
-    harmonics.flags.writeable = index.flags.writeable = False
-    return harmonics, index
+    te_index = np.searchsorted(harmonics, pt).astype(np.int64)
+    harmonics.flags.writeable = index.flags.writeable = te_index.flags.writeable = False
+    return harmonics, index, te_index
 
 
 @functools.lru_cache(maxsize=256)  # by structure: a grid over backlash and mesh damping shares it
@@ -259,24 +278,28 @@ def _njit_on_first_call(**options):
 
 
 @_njit_on_first_call(cache=True, error_model="numpy")  # compiled: built for every visited system of every case
-def _assemble(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h, torque,
-              T, S, identity):
+def _assemble(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h, te_mesh,
+              te_c, te_h, torque, T, S, identity):
     """K = K_shafts + Σ k_j c_j c_jᵀ, C = C_shafts + Σ d_j c_j c_jᵀ (k_j = 0 and d_j = c_m or 0 in the
     gap), forcing f = T + Σ c_j (k_j (e_m + σ_j b) + k_j ẽ_j + d_j ė_j) with σ = −1, 0, +1 (back, free,
-    drive) and e_j − e_m = Re(−i e_r e^{i(ω_j t + φ)}), ė_j = Re(ω_j e_r e^{i(ω_j t + φ)}); the full
-    system ẋ = [[0, I], [−M⁻¹K, −M⁻¹C]] x + [0, M⁻¹f] reduced by T, S."""
+    drive) and e_j − e_m = Re(−i e_r e^{i(ω_j t + φ)}), ė_j = Re(ω_j e_r e^{i(ω_j t + φ)}), each
+    te_harmonics term (mesh te_mesh, amplitude·e^{iφ_n} te_c, harmonic te_h) alike at its n ω_j; the
+    full system ẋ = [[0, I], [−M⁻¹K, −M⁻¹C]] x + [0, M⁻¹f] reduced by T, S."""
     n = inv_m.shape[0]
     H = omega_h.shape[0]
     K = K0.copy()
     C = C0.copy()
     f0 = torque.copy()
     fh = np.zeros((H, n), dtype=np.complex128)
+    k_mesh = np.empty(lines.shape[0])
+    d_mesh = np.empty(lines.shape[0])
     for j in range(lines.shape[0]):
         state = (code // 3**j) % 3
         one_pair = (stage >> j) & 1
         k = 0.0 if state == 1 else km[j] * factors[j, one_pair]
         d = cm_free[j] if state == 1 else cm[j]
         h = mesh_h[j]
+        k_mesh[j], d_mesh[j] = k, d
         forcing = k * (em[j] + (state - 1) * b[j])
         harmonic = er_c[j] * (d * omega_h[h] - 1j * k)
         for p in range(n):
@@ -285,6 +308,11 @@ def _assemble(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em
             for q in range(n):
                 K[p, q] += k * lines[j, p] * lines[j, q]
                 C[p, q] += d * lines[j, p] * lines[j, q]
+    for t in range(te_mesh.shape[0]):
+        j, h = te_mesh[t], te_h[t]
+        harmonic = te_c[t] * (d_mesh[j] * omega_h[h] - 1j * k_mesh[j])
+        for p in range(n):
+            fh[h, p] += lines[j, p] * harmonic
     F = np.zeros((2 * n, 2 * n))
     g = np.zeros(2 * n)
     gh = np.zeros((H, 2 * n), dtype=np.complex128)
@@ -351,10 +379,31 @@ def dead_zone(delta_m, backlash_m):
 def mesh_errors(system, t_s):
     """e_j(t) and ė_j(t) of every mesh: arrays (…, M)."""
     s = as_system(system)
+    return _errors_at_angles(s, lambda p: np.multiply.outer(np.asarray(t_s, dtype=float), p * s.omega0))
+
+
+def mesh_errors_at_steps(system, k, N: int):
+    """e_j and ė_j, arrays (…, M), at the sample instants t = k·T0/N (k integers) from the kernel's
+    exact integer phases 2π (p·k mod N)/N."""
+    s = as_system(system)
+    k = np.asarray(k, dtype=np.int64)
+    return _errors_at_angles(s, lambda p: 2.0 * math.pi * (np.multiply.outer(k, p) % N) / N)
+
+
+def _errors_at_angles(s: System, angle):
+    """e_j, ė_j from angle(periods in T0) = the harmonic angles (…, len(periods)): e_m + e_r sin(p_j ω0 t + φ_j)
+    plus the te_harmonics terms e_n sin(n p_j ω0 t + φ_n) of each mesh."""
     a = s.mesh_arrays
     w = a["p"] * s.omega0
-    phase = np.multiply.outer(np.asarray(t_s, dtype=float), w) + a["phi"]
-    return a["em"] + a["er"] * np.sin(phase), a["er"] * w * np.cos(phase)
+    phase = angle(a["p"]) + a["phi"]
+    e, edot = a["em"] + a["er"] * np.sin(phase), a["er"] * w * np.cos(phase)
+    if len(a["te_mesh"]):
+        to_mesh = np.zeros((len(a["te_mesh"]), len(w)))
+        to_mesh[np.arange(len(a["te_mesh"])), a["te_mesh"]] = 1.0
+        phase = angle(a["te_p"]) + a["te_phase"]
+        e = e + (a["te_amplitude"] * np.sin(phase)) @ to_mesh
+        edot = edot + (a["te_amplitude"] * a["te_p"] * s.omega0 * np.cos(phase)) @ to_mesh
+    return e, edot
 
 
 def mesh_error(pair, t_s):
@@ -496,7 +545,7 @@ def state_scale_m(system) -> np.ndarray:
 
 
 def _state_scale_m(s: System) -> np.ndarray:
-    w = float(s.harmonics[-1]) * s.omega0  # harmonics are sorted
+    w = float(s.mesh_arrays["p"].max()) * s.omega0  # the fastest mesh
     r = body_radius_m(s)
     if s.kind == "grounded":
         return np.concatenate([r, r / w])

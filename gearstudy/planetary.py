@@ -50,7 +50,8 @@ the teeth follow one mesh period apart, so the sun–planet mesh of planet i lag
 two meshes act on opposite flanks of a planet tooth (half a pitch further for standard teeth with
 zero backlash), so γ_rs = frac((z_p + 1)/2): 0 for an odd, 1/2 for an even planet tooth number
 (pitch-point passage as the reference of both meshes).  A lag γ enters the transmission error as
-e(t) = e_m + e_r sin(ω t + φ − 2πγ).
+e(t) = e_m + e_r sin(ω t + φ − 2πγ), and its harmonic n (``te_harmonics``) as e_n sin(n ω t + φ_n − 2πnγ):
+the same delay γ/f in time.
 """
 from __future__ import annotations
 
@@ -59,7 +60,8 @@ import math
 from fractions import Fraction
 
 from .errors import InputError
-from .train import GROUND, MESH_SPEC, Body, Mesh, apply_geometry, check_number, geometry_as_dict, parse_geometry
+from .train import (GROUND, MESH_SPEC, Body, Mesh, apply_geometry, check_number, geometry_as_dict, parse_geometry,
+                    parse_te_harmonics, te_harmonics_as_list)
 
 PRESSURE_ANGLE_DEG = 20.0
 # rb/z of sun, ring and planet, and the pin radius against (rb_s + rb_p)/cos α, may differ by this
@@ -68,7 +70,7 @@ STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_a
 MEMBER_KEYS = {"sun": ("body", "z", "rb"), "ring": ("body", "z", "rb"), "carrier": ("body", "r")}
 PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "angles_deg")
 LAW_KEYS = ("km", "cm", "backlash_m", "em", "er", "phi", "km_var", "contact_ratio")
-LAW_FILE_KEYS = LAW_KEYS + ("geometry",)
+LAW_FILE_KEYS = LAW_KEYS + ("te_harmonics", "geometry")
 LAW_DEFAULTS = {"phi": 0.0, "km_var": 0.0, "contact_ratio": 1.6}
 
 
@@ -83,6 +85,7 @@ class MeshLaw:
     phi: float = 0.0
     km_var: float = 0.0
     contact_ratio: float = 1.6
+    te_harmonics: tuple = ()   # (order, amplitude_m, phase_rad) of planet 1's meshes (gearstudy.train.Mesh)
     geometry: tuple = ()   # the law's geometry block (gearstudy.train.parse_geometry), () without one
     derived: tuple = dataclasses.field(default=(), compare=False)  # the law's keys it fixed (km, contact_ratio)
 
@@ -209,14 +212,17 @@ class PlanetaryStage:
                 out.append(Mesh(f"{self.name}.{side}-p{i + 1}", member, planet, z,
                                 self.z_planet, rb, self.rb_planet, law.km, law.cm, law.backlash_m, law.em, law.er,
                                 law.phi - 2.0 * math.pi * lag, law.km_var, law.contact_ratio, law.module_m,
+                                te_harmonics=tuple((n, a, p - 2.0 * math.pi * n * lag) for n, a, p in law.te_harmonics),
                                 terms=line, carrier=self.carrier, internal=internal, geometry=law.geometry,
                                 derived=law.derived))
         return tuple(sun_meshes + ring_meshes)
 
     def as_dict(self) -> dict:
         def law(l):
-            d = {k: v for k, v in dataclasses.asdict(l).items() if k not in ("geometry", "derived")
+            d = {k: v for k, v in dataclasses.asdict(l).items() if k not in ("geometry", "derived", "te_harmonics")
                  and k not in l.derived}
+            if l.te_harmonics:
+                d["te_harmonics"] = te_harmonics_as_list(l.te_harmonics)
             if l.geometry:
                 d["geometry"] = geometry_as_dict(l.geometry)
             return d
@@ -338,7 +344,9 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
         if values["km_var"] != 0.0:
             raise InputError(f"{lw}.km_var = {kv!r}: a stiffness wave on planetary meshes is not supported yet (it "
                              f"would not follow the mesh phasing): allowed 0")
-        laws[side] = MeshLaw(**values, geometry=geometry, derived=derived)
+        te_harmonics = parse_te_harmonics(f"{lw}.te_harmonics", entry["te_harmonics"]) if "te_harmonics" in entry \
+            else ()
+        laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, geometry=geometry, derived=derived)
     for key, value in (("sun.rb", numbers[("sun", "rb")]), ("ring.rb", numbers[("ring", "rb")]), ("planets.rb", rb_p)):
         if value is None:
             raise InputError(f"{where}.{key}: missing (m; or a geometry block on the {key.split('.')[0].rstrip('s')}'s "

@@ -7,8 +7,10 @@ gives it: planetary stages written out as their planets and meshes) and re-deriv
 Model (SI units), bodies q (angles about the nominal rotation), full state y = [q, q̇]::
 
     M q'' + C q' + K q + Σ_j c_j F_j = T,     F_j = d_j δ_j' + k_j(t) f(δ_j),
-    δ_j = c_j·q − e_j(t),   e_j = e_m + e_r sin(ω_j t + φ_j),   c_j = +rb at the driver, −rb at the driven
-                                                                (or the mesh's ``line`` {body: coefficient})
+    δ_j = c_j·q − e_j(t),   e_j = e_m + e_r sin(ω_j t + φ_j) + Σ_n e_n sin(n ω_j t + φ_n),
+    c_j = +rb at the driver, −rb at the driven (or the mesh's ``line`` {body: coefficient})
+
+(the sum over the mesh's ``te_harmonics`` entries {order n, amplitude_m e_n, phase_rad φ_n})
 
 with f the dead zone of half-width b_j, d_j = c_m (or 0 in the gap with ``mesh_damping: contact``)
 and k_j(t) the rectangular wave k_m(1 + v(2 − ε)) for the mesh-phase fraction s < ε − 1,
@@ -97,6 +99,17 @@ class TrainModel:
         self.km, self.cm, self.b = get("km"), get("cm"), get("backlash_m")
         self.em, self.er, self.phi = get("em"), get("er"), get("phi", 0.0)
         self.kv, self.eps = get("km_var", 0.0), get("contact_ratio", 1.6)
+        # te_harmonics as terms: column n of `self.to_mesh` adds e_n sin(n ω_j t + φ_n) to mesh j
+        terms = [(j, int(h["order"]), float(h["amplitude_m"]), float(h.get("phase_rad", 0.0)))
+                 for j, m in enumerate(ms) for h in m.get("te_harmonics") or []]
+        self.to_mesh = np.zeros((len(terms), self.m))
+        for i, (j, *_) in enumerate(terms):
+            self.to_mesh[i, j] = 1.0
+        self.h_order = np.array([t[1] for t in terms], dtype=float)
+        self.h_amp = np.array([t[2] for t in terms])
+        self.h_phase = np.array([t[3] for t in terms])
+        self.h_mesh = np.array([t[0] for t in terms], dtype=int)
+        self.scale = self.er + self.h_amp @ self.to_mesh   # the error's amplitude per mesh (tolerances)
         # nominal speeds by the tooth numbers (exact fractions of the speed body's), as one linear
         # system solved exactly: a shaft n_a = n_b; a mesh z_driven n_driven = z_driver n_driver; a
         # mesh with a carrier rolls relative to it, z_driven (n_driven − n_c) = ∓ z_driver
@@ -136,12 +149,23 @@ class TrainModel:
         self.periods = np.array([int(t / g) for t in teeth])   # mesh periods in T0
         self.T0 = 60.0 / (float(g) * rpm)
         self.w = 2 * math.pi * self.mesh_hz
+        self.h_w = self.h_order * self.w[self.h_mesh]
 
     # ---- mesh kinematics
 
-    def e(self, t):
+    def e_dynamic(self, t):
+        """(e_j − e_m, ė_j) at t (scalar, or a column of times)."""
         ph = self.w * t + self.phi
-        return self.em + self.er * np.sin(ph), self.er * self.w * np.cos(ph)
+        e, ed = self.er * np.sin(ph), self.er * self.w * np.cos(ph)
+        if len(self.h_amp):
+            ph = self.h_w * t + self.h_phase
+            e = e + (self.h_amp * np.sin(ph)) @ self.to_mesh
+            ed = ed + (self.h_amp * self.h_w * np.cos(ph)) @ self.to_mesh
+        return e, ed
+
+    def e(self, t):
+        e, ed = self.e_dynamic(t)
+        return self.em + e, ed
 
     def delta(self, t, y):
         e, ed = self.e(t)
@@ -177,9 +201,7 @@ class TrainModel:
         off = k * (self.em + states * self.b)
 
         def f(t, y):
-            ph = self.w * t + self.phi
-            e_dyn = self.er * np.sin(ph)
-            ed = self.er * self.w * np.cos(ph)
+            e_dyn, ed = self.e_dynamic(t)
             force = self.T + c.T @ (off + k * e_dyn + d * ed)
             acc = self.Minv * (force - K @ y[:n] - C @ y[n:])
             return np.concatenate([y[n:], acc])
@@ -217,13 +239,13 @@ def _atol(model: TrainModel, rtol: float) -> np.ndarray:
     """Absolute tolerances: rtol times 1 % of the DTE scale, as angles (per body radius) and rates."""
     r = np.abs(model.c).max(axis=0)
     r = np.where(r > 0, r, r.max())
-    angle = 0.01 * max(float((model.er + model.b).max()), 1e-6) / r
+    angle = 0.01 * max(float((model.scale + model.b).max()), 1e-6) / r
     return rtol * np.concatenate([angle, angle * model.w.max()])
 
 
 def _skipped(model: TrainModel, states, meta, sol, t_stop) -> bool:
     """An extremum of δ_j beyond a surface of mesh j's state before t_stop: a crossing skipped."""
-    tol = 1e-12 * max(float((model.er + model.b).max()), 1e-9)
+    tol = 1e-12 * max(float((model.scale + model.b).max()), 1e-9)
     for (j, nxt), te, ye in zip(meta, sol.t_events, sol.y_events):
         if nxt is not None:
             continue
@@ -303,7 +325,8 @@ def _fastest_hz(model: TrainModel) -> float:
     K = model.K0 + (model.c.T * model.km) @ model.c
     s = np.sqrt(model.Minv)
     w2 = np.linalg.eigvalsh(K * s[:, None] * s[None, :])
-    return max(float(np.sqrt(max(w2.max(), 0.0)) / (2 * math.pi)), float(model.mesh_hz.max()))
+    return max(float(np.sqrt(max(w2.max(), 0.0)) / (2 * math.pi)), float(model.mesh_hz.max()),
+               float(model.h_w.max(initial=0.0)) / (2 * math.pi))
 
 
 def static_state(model: TrainModel) -> np.ndarray:

@@ -395,8 +395,8 @@ class _Case:
         self.T = self.system.train.fundamental_period_s
         self.scale = self.system.state_scale_m
         a = self.system.mesh_arrays
-        self.tol = opts.rtol * max(max(a["er"].tolist()), max(a["b"].tolist()), 1e-6)
-        self.p_max = int(self.system.harmonics[-1])
+        self.tol = opts.rtol * max(max(a["amplitude"].tolist()), max(a["b"].tolist()), 1e-6)
+        self.p_max = int(a["p"].max())  # periods of the fastest mesh in T0
 
     def in_fundamental(self, mesh_periods: int) -> int:
         """A count of periods of the fastest mesh as whole fundamental periods (at least one)."""
@@ -616,7 +616,7 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
     convergence = np.abs(history[k:] - history[:-k]).max(axis=1) if len(history) > k else np.zeros(0)
 
     # the window: window_periods periods of the fastest mesh, in whole orbit periods
-    fundamental = max(1, math.ceil(opts.window_periods / int(s.harmonics.max())))
+    fundamental = max(1, math.ceil(opts.window_periods / case.p_max))
     W = int(math.ceil(fundamental / k) * k)
     n_window, x_window = st["n"], st["x"].copy()
     x = st["x"].copy()
@@ -825,11 +825,8 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
         return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(win.status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
     code = win.region
     t = (n_window + np.arange(W * steps)) * tab.h
-    a = s.mesh_arrays  # e_j at the samples from the kernel's integer phases (p_j·k mod N)/N
     k = (n_window + np.arange(W * steps, dtype=np.int64)) % N
-    ang = 2.0 * math.pi * ((k[:, None] * a["p"][None, :]) % N) / N + a["phi"][None, :]
-    e = a["em"] + a["er"] * np.sin(ang)
-    ed = a["er"] * (a["p"] * s.omega0) * np.cos(ang)
+    e, ed = model.mesh_errors_at_steps(s, k, N)  # the kernel's integer phases
     dte = win.samples @ s.cd.T - e
     rate = win.samples @ s.cv.T - ed
     poincare = np.vstack([x_window[None], win.samples[steps::steps]]) if W > 1 else x_window[None]

@@ -1,7 +1,8 @@
 """Gear trains: rigid bodies, torsional shafts, backlash meshes and applied torques (SI units).
 
     M q'' + C q' + K q + Σ_j c_j F_j(t) = T,      q = body angles (vibration about the nominal rotation)
-    F_j = cm_j δ_j' + km_j(t) f_j(δ_j),           δ_j = c_j·q − e_j(t),   e_j = em_j + er_j sin(ω_j t + φ_j)
+    F_j = cm_j δ_j' + km_j(t) f_j(δ_j),           δ_j = c_j·q − e_j(t),
+    e_j = em_j + er_j sin(ω_j t + φ_j) + Σ_n e_jn sin(n ω_j t + φ_jn)     (``te_harmonics``, n ≥ 2)
 
 c_j is the mesh's line of action in body coordinates (+rb at the driver, −rb at the driven), f_j the
 dead zone of eq. (5) with the mesh's own backlash, km_j(t) the mesh-stiffness wave of the pair
@@ -55,7 +56,10 @@ MESH_SPEC = {
     "module_m": (math.nan, "m", "module (optional: checks the base radii)", 0.0, False, math.inf, True),
 }
 MESH_NUMBERS = tuple(MESH_SPEC)
-MESH_KEYS = ("name", "driver", "driven") + MESH_NUMBERS + ("geometry",)
+MESH_KEYS = ("name", "driver", "driven") + MESH_NUMBERS + ("te_harmonics", "geometry")
+# an entry of a mesh's ``te_harmonics`` list (Kahraman & Singh 1991): the transmission error's
+# harmonic ``order`` n ≥ 2 of the mesh frequency (n = 1 is er, phi), e_n sin(n ω t + φ_n)
+TE_HARMONIC_KEYS = ("order", "amplitude_m", "phase_rad")
 # a mesh's optional ``geometry`` block (issue 20): key -> (default (None: required, ""
 # optional), unit, SI factor, argument of gearstudy.geometry.mesh_parameters, lower, inclusive)
 GEOMETRY_SPEC = {
@@ -101,6 +105,50 @@ def check_number(where: str, value, lower: float = -math.inf, inclusive: bool = 
     if value < lower or (value == lower and not inclusive) or value > upper or (value == upper and not upper_inclusive):
         raise InputError(f"{where} = {value!r} is out of range: allowed {allowed}")
     return int(value) if integer else float(value)
+
+
+def check_te_harmonics(where: str, terms) -> None:
+    """(order, amplitude_m, phase_rad) terms of ``te_harmonics``: InputError naming the entry's key
+    (``where`` names the list: 'train file x: meshes[1] (stage2).te_harmonics')."""
+    seen = {}
+    for i, (order, amplitude_m, phase_rad) in enumerate(terms):
+        w = f"{where}[{i}]"
+        if order == 1 and not isinstance(order, bool):
+            raise InputError(f"{w}.order = 1: the first harmonic is the mesh's er and phi: allowed a whole number >= 2")
+        check_number(f"{w}.order", order, 2, True, integer=True)
+        if order in seen:
+            raise InputError(f"{w}.order = {order:g}: also the order of [{seen[order]}]: each order once")
+        seen[order] = i
+        check_number(f"{w}.amplitude_m", amplitude_m, 0.0, True, unit="m")
+        check_number(f"{w}.phase_rad", phase_rad, unit="rad")
+
+
+def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
+    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked (order,
+    amplitude, phase) terms, sorted by order (one train however the file orders them)."""
+    if not isinstance(spec, list):
+        raise InputError(f"{where} must be a list of mappings {{{', '.join(TE_HARMONIC_KEYS)}}}, "
+                         f"got {type(spec).__name__}")
+    terms = []
+    for i, entry in enumerate(spec):
+        w = f"{where}[{i}]"
+        if not isinstance(entry, dict):
+            raise InputError(f"{w} must be a mapping {{{', '.join(TE_HARMONIC_KEYS)}}}, got {type(entry).__name__}")
+        unknown = sorted(set(entry) - set(TE_HARMONIC_KEYS), key=str)
+        if unknown:
+            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(TE_HARMONIC_KEYS)}")
+        for key, text in (("order", "a whole number >= 2"), ("amplitude_m", ">= 0 m")):
+            if key not in entry:
+                raise InputError(f"{w}.{key}: missing ({text})")
+        terms.append((_as_number(entry["order"]), _as_number(entry["amplitude_m"]),
+                      _as_number(entry.get("phase_rad", 0.0))))
+    check_te_harmonics(where, terms)
+    return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+
+
+def te_harmonics_as_list(terms) -> list[dict]:
+    """Parsed te_harmonics as a train file writes them."""
+    return [{"order": n, "amplitude_m": a, "phase_rad": p} for n, a, p in terms]
 
 
 # ---------------------------------------------------------------- geometry blocks (issue 20)
@@ -273,6 +321,9 @@ class Mesh:
     km_var: float = 0.0   # stiffness wave: peak-to-peak over k_m (0: constant)
     contact_ratio: float = 1.6
     module_m: float = math.nan
+    # harmonics n ≥ 2 of the transmission error as (order n, amplitude (m), phase (rad)), sorted by
+    # order: e += Σ amplitude·sin(n ω t + phase); () for the single harmonic er, phi
+    te_harmonics: tuple[tuple[int, float, float], ...] = ()
     # a planetary mesh (see gearstudy.planetary): its direction vector and the carrier its
     # tooth-passing is relative to; empty for a parallel mesh
     terms: tuple[tuple[str, float], ...] = ()
@@ -527,7 +578,9 @@ class Train:
 
         def mesh_dict(m):
             d = {k: v for k, v in dataclasses.asdict(m).items() if not (k == "module_m" and math.isnan(v))
-                 and k not in ("terms", "carrier", "internal", "geometry", "derived")}
+                 and k not in ("terms", "carrier", "internal", "geometry", "derived", "te_harmonics")}
+            if m.te_harmonics:
+                d["te_harmonics"] = te_harmonics_as_list(m.te_harmonics)
             if m.geometry and not m.terms and not expanded:  # the block, without what it fixes
                 d = {k: v for k, v in d.items() if k not in m.derived and k != "module_m"}
                 d["geometry"] = geometry_as_dict(m.geometry)
@@ -740,6 +793,7 @@ def _validate(t: Train) -> None:
                 upper, upper_inclusive = 1.0 / (m.contact_ratio - 1.0), False
             check_number(f"{where}.{key}", value, lower, inclusive, upper, upper_inclusive, unit,
                          integer=key in INTEGER_KEYS)
+        check_te_harmonics(f"{where}.te_harmonics", m.te_harmonics)
     for body, value in t.torques:
         if body not in names or body in stage_bodies:
             raise InputError(f"{src}: torques.{body}: not a body: allowed {allowed}")
@@ -864,8 +918,10 @@ def train_from_mapping(data, source: str = "train") -> Train:
                 check_number(f"{where}.{key}", given[key], 1, True, integer=True)
             derived = apply_geometry(where, given, geometry)
             spec = {**spec, **{k: v for k, v in given.items() if v is not None}}
+        te_harmonics = parse_te_harmonics(f"{where}.te_harmonics", spec["te_harmonics"]) if "te_harmonics" in spec \
+            else ()
         for key in MESH_KEYS:
-            if key == "geometry":
+            if key in ("geometry", "te_harmonics"):
                 continue
             default = MESH_SPEC[key][0] if key in MESH_SPEC else None
             if key not in spec:
@@ -874,7 +930,7 @@ def train_from_mapping(data, source: str = "train") -> Train:
                 values[key] = default
             else:
                 values[key] = spec[key] if key in ("name", "driver", "driven") else _as_number(spec[key])
-        meshes.append(Mesh(**values, geometry=geometry, derived=derived))
+        meshes.append(Mesh(**values, te_harmonics=te_harmonics, geometry=geometry, derived=derived))
     stages = []
     planetary = data.get("planetary") or []
     if not isinstance(planetary, list):
