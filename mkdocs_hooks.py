@@ -66,6 +66,9 @@ def _mesh_keys() -> str:
         if key == "km_var":
             allowed += " and < 1/(ε − 1)"
         lines.append(f"| `{key}` | {unit} | {shown} | {allowed} | {text} |")
+    lines.append("| `te_harmonics` | - | none | a list of `{order, amplitude_m, phase_rad}` (order ≥ 2 once each, "
+                 "amplitude ≥ 0 m, phase rad, default 0) | transmission-error harmonics n ≥ 2 "
+                 "([below](#transmission-error-harmonics)) |")
     return "\n".join(lines)
 
 

@@ -89,7 +89,9 @@ def _train_tables(train) -> dict:
             "rb": f"{fmt_num(m.rb_driver, 4)} / {fmt_num(m.rb_driven, 4)} m",
             "km": fmt_num(m.km, 4, "N/m") + (f" ± {fmt_pct(m.km_var / 2)}" if m.km_var else ""),
             "cm": fmt_num(m.cm, 4, "N·s/m"), "b": fmt_axis("backlash_m", m.backlash_m),
-            "e": f"{fmt_num(m.em * 1e6, 3)} + {fmt_num(m.er * 1e6, 3)} sin(ω t + {fmt_num(m.phi, 3)}) µm",
+            "e": f"{fmt_num(m.em * 1e6, 3)} + {fmt_num(m.er * 1e6, 3)} sin(ω t + {fmt_num(m.phi, 3)})"
+                 + "".join(f" + {fmt_num(a * 1e6, 3)} sin({n}ω t + {fmt_num(ph, 3)})" for n, a, ph in m.te_harmonics)
+                 + " µm",
             "hz": fmt_num(f, 5, "Hz"), "periods": fmt_int(round(periods))})
     phasing = [{"stage": r["stage"], "planet": r["planet"], "angle": fmt_num(r["angle_deg"], 4, "°"),
                 "sun_mesh": r["sun_mesh"], "sun_phase": fmt_num(r["sun_phase"], 4),
