@@ -56,10 +56,8 @@ STATUS_MESSAGES = {
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
-EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE = range(7)  # Data.mesh[j, ·]
-HARMONIC, PERIODS, POW3, WAVED = range(4)            # Data.mesh_i[j, ·]
-TE_AMPLITUDE, TE_PHASE, TE_OMEGA = range(3)          # Data.te[t, ·]: a te_harmonics term n ≥ 2 of a mesh
-TE_MESH, TE_HARMONIC, TE_PERIODS = range(3)          # Data.te_i[t, ·]
+EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE = range(7)  # Data.mesh[r, ·]
+HARMONIC, PERIODS, POW3, WAVED, OWNER = range(5)     # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
@@ -85,12 +83,13 @@ class Data(NamedTuple):
     ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_XV·τ + harmonics, τ from
                            #   the call's first step (VEC_XC is rebased to τ at every piece start); 0: as built
     harm: np.ndarray       # (H,) harmonic multiples p_h of the fundamental
-    mesh: np.ndarray       # (M, 7) EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1), OMEGA (rad/s),
-                           #   AMPLITUDE (m): e_r + Σ e_n, the error's scale
-    mesh_i: np.ndarray     # (M, 4) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1)
-    te: np.ndarray         # (K, 3) per te_harmonics term, e_n sin(n ω_j t + φ_n): TE_AMPLITUDE (m), TE_PHASE
-                           #   (rad), TE_OMEGA = n ω_j (rad/s); K = 0 for the single harmonic e_r, φ
-    te_i: np.ndarray       # (K, 3) TE_MESH j, TE_HARMONIC index of n·p_j, TE_PERIODS n·p_j in T0
+    mesh: np.ndarray       # (M + K, 7) row j < M, mesh j: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1),
+                           #   OMEGA (rad/s), AMPLITUDE (m: e_r + Σ e_n, the error's scale); rows M.., one per
+                           #   te_harmonics term e_n sin(n ω_j t + φ_n) (K = 0 without): ER e_n, PHI φ_n, OMEGA
+                           #   n ω_j, the rest 0.  Rows, not arrays of their own: every array of Data costs each
+                           #   compiled call its arguments
+    mesh_i: np.ndarray     # (M + K, 5) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1), OWNER: the mesh
+                           #   j (a term's row: the mesh it belongs to)
     cd: np.ndarray         # (M, nx) δ_j = cd_j·x − e_j
     cv: np.ndarray         # (M, nx) δ̇_j = cv_j·x − ė_j
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
@@ -108,7 +107,7 @@ class Data(NamedTuple):
                            #   conjugate pair), then their eigenvalue indices
     hvec: np.ndarray       # (S, 2, H, nx) HV_G: harmonic forcing ĝ_h, HV_X: x̂_h (complex)
     proj: np.ndarray       # (S, 4, M) cd_j·xc, cd_j·xv, cv_j·xc, cv_j·xv
-    hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex)
+    hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex), less mesh j's te_harmonics terms at h
     mproj: np.ndarray      # (S, 2, M, nx) cd_j·V, cv_j·V (complex)
 
 
@@ -170,14 +169,14 @@ class Tables:
         self._drifts = []  # per slot: a free flight whose particular solution drifts
         self._structure = s.structure
         self._errors0 = None
-        harm, mesh, mesh_i, te, te_i, wave, err = _case_arrays(s, N)
-        self._backlash = mesh[:, BACKLASH].tolist()
+        harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
+        self._backlash = mesh[:M, BACKLASH].tolist()
         cap = _CAPACITY
         self.data = Data(
             N=N, h=self.h, omega0=s.omega0, contact_damping=int(s.contact_damping),
             n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2), n_stages=3**M,
             tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh,
-            mesh_i=mesh_i, te=te, te_i=te_i,
+            mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
             mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 5, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
             modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 1), dtype=np.int64),
@@ -188,7 +187,7 @@ class Tables:
 
     @property
     def b(self) -> np.ndarray:
-        return self.data.mesh[:, BACKLASH]
+        return self.data.mesh[:self.M, BACKLASH]
 
     @property
     def cd(self) -> np.ndarray:
@@ -274,7 +273,7 @@ class Tables:
             self._grow()
         d = self.data
         _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, d.h, d.omega0, d.harm, d.n_angles,
-                   d.cd, d.cv, d.mat, d.vec, d.lam, d.modal, d.modes, d.hvec, d.proj, d.hproj, d.mproj)
+                   d.cd, d.cv, d.mesh, d.mesh_i, d.mat, d.vec, d.lam, d.modal, d.modes, d.hvec, d.proj, d.hproj, d.mproj)
         self._keys[key] = slot
         self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
         _insert(d.hash, key, slot)
@@ -309,26 +308,25 @@ def _empty_hash(cap: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=256)  # a case's phases, asked again by continuation and the figure stages
 def _case_arrays(s, N):
-    """(harm, mesh, mesh_i, te, te_i, wave, err) of Data for a System and N samples per period; wave
-    and err hold every sample when N·(H + M) ≤ TABULATE_LIMIT, else they are empty."""
+    """(harm, mesh, mesh_i, wave, err) of Data for a System and N samples per period; wave and err
+    hold every sample when N·(H + M) ≤ TABULATE_LIMIT, else they are empty."""
     a = s.mesh_arrays
     harm = s.harmonics
     tabulate = N * (len(harm) + s.n_meshes) <= TABULATE_LIMIT
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
-                                   s.mesh_harmonic, a["waved"], a["amplitude"])
-    te = np.stack([a["te_amplitude"], a["te_phase"], a["te_p"] * s.omega0], axis=-1)
-    te_i = np.stack([a["te_mesh"], s.te_harmonic, a["te_p"]], axis=-1).astype(np.int64)
-    if tabulate and len(te):
-        _add_te_errors(N, te, te_i, err)
+                                   s.mesh_harmonic, a["waved"], a["amplitude"], a["te_mesh"], a["te_amplitude"],
+                                   a["te_phase"], a["te_p"], s.te_harmonic)
     wave = _harmonic_table(N, tuple(harm)) if tabulate else np.zeros((0, len(harm), 2))
-    return harm, mesh, mesh_i, te, te_i, wave, err
+    return harm, mesh, mesh_i, wave, err
 
 
 @njit(cache=True, error_model="numpy")
-def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, amplitude):
+def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, amplitude, te_mesh, te_amplitude,
+               te_phase, te_p, te_harmonic):
     M = em.shape[0]
-    mesh = np.empty((M, 7))
-    mesh_i = np.empty((M, 4), dtype=np.int64)
+    K = te_mesh.shape[0]
+    mesh = np.zeros((M + K, 7))
+    mesh_i = np.zeros((M + K, 5), dtype=np.int64)
     err = np.empty((N + 1 if tabulate else 0, M, 2))
     for j in range(M):
         w = p[j] * omega0
@@ -336,23 +334,22 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, 
             em[j], er[j], phi[j], b[j], switch[j], w)
         mesh[j, AMPLITUDE] = amplitude[j]
         mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, POW3], mesh_i[j, WAVED] = harmonic[j], p[j], 3**j, waved[j]
+        mesh_i[j, OWNER] = j
         if tabulate:
             for k in range(N + 1):
                 a = 2.0 * math.pi * ((p[j] * k) % N) / N + phi[j]
                 err[k, j, 0] = em[j] + er[j] * math.sin(a)
                 err[k, j, 1] = er[j] * w * math.cos(a)
+    for t in range(K):  # the te_harmonics terms, after the meshes' own rows
+        r, j = M + t, te_mesh[t]
+        mesh[r, ER], mesh[r, PHI], mesh[r, OMEGA] = te_amplitude[t], te_phase[t], te_p[t] * omega0
+        mesh_i[r, HARMONIC], mesh_i[r, PERIODS], mesh_i[r, OWNER] = te_harmonic[t], te_p[t], j
+        if tabulate:
+            for k in range(N + 1):
+                a = 2.0 * math.pi * ((te_p[t] * k) % N) / N + te_phase[t]
+                err[k, j, 0] += te_amplitude[t] * math.sin(a)
+                err[k, j, 1] += te_amplitude[t] * mesh[r, OMEGA] * math.cos(a)
     return mesh, mesh_i, err
-
-
-@njit(cache=True, error_model="numpy")
-def _add_te_errors(N, te, te_i, err):
-    """err[k] += the te_harmonics terms at the samples k = 0..N (exact integer phases, as _phases)."""
-    for t in range(te.shape[0]):
-        j = te_i[t, TE_MESH]
-        for k in range(err.shape[0]):
-            a = 2.0 * math.pi * ((te_i[t, TE_PERIODS] * k) % N) / N + te[t, TE_PHASE]
-            err[k, j, 0] += te[t, TE_AMPLITUDE] * math.sin(a)
-            err[k, j, 1] += te[t, TE_AMPLITUDE] * te[t, TE_OMEGA] * math.cos(a)
 
 
 @functools.lru_cache(maxsize=64)
@@ -539,8 +536,8 @@ def _expm_balanced(A, balance):
 
 
 @njit(cache=True, error_model="numpy")
-def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, omega0, harm, n_angles, cd, cv,
-               mat, vec, lams, modal, modes, hvec, proj, hproj, mproj):
+def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, omega0, harm, n_angles, cd, cv, mesh,
+               mesh_i, mat, vec, lams, modal, modes, hvec, proj, hproj, mproj):
     """Write one system into its slot: exp(A h), particular solutions, δ and δ̇ projections
     (compiled: this setup would otherwise cost more than a case's propagation)."""
     n = A.shape[0]
@@ -629,6 +626,13 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
                 cdv += cd[j, i] * V[i, q]
                 cvv += cv[j, i] * V[i, q]
             mproj[slot, MP_D, j, q], mproj[slot, MP_V, j, q] = cdv, cvv
+    # the te_harmonics terms ride on their harmonic's projections, so that δ(s) needs no sum of its own:
+    # −e_n sin(a + φ_n) = Re(i e_n e^{iφ_n} e^{ia}) in δ, −n ω e_n cos(a + φ_n) = Re(−n ω e_n e^{iφ_n} e^{ia}) in δ̇
+    for r in range(M, mesh.shape[0]):
+        j, hh = mesh_i[r, OWNER], mesh_i[r, HARMONIC]
+        e_c = mesh[r, ER] * complex(math.cos(mesh[r, PHI]), math.sin(mesh[r, PHI]))
+        hproj[slot, HP_D, hh, j] += 1j * e_c
+        hproj[slot, HP_V, hh, j] -= mesh[r, OMEGA] * e_c
 
 
 # ---------------------------------------------------------------- Python API
@@ -775,11 +779,11 @@ def _phases(d, k, wave, err):
         a = 2.0 * math.pi * ((d.mesh_i[j, PERIODS] * k) % d.N) / d.N + d.mesh[j, PHI]
         err[j, 0] = d.mesh[j, EM] + d.mesh[j, ER] * math.sin(a)
         err[j, 1] = d.mesh[j, ER] * d.mesh[j, OMEGA] * math.cos(a)
-    for t in range(d.te.shape[0]):
-        j = d.te_i[t, TE_MESH]
-        a = 2.0 * math.pi * ((d.te_i[t, TE_PERIODS] * k) % d.N) / d.N + d.te[t, TE_PHASE]
-        err[j, 0] += d.te[t, TE_AMPLITUDE] * math.sin(a)
-        err[j, 1] += d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
+    for r in range(d.cd.shape[0], d.mesh.shape[0]):  # te_harmonics terms
+        j = d.mesh_i[r, OWNER]
+        a = 2.0 * math.pi * ((d.mesh_i[r, PERIODS] * k) % d.N) / d.N + d.mesh[r, PHI]
+        err[j, 0] += d.mesh[r, ER] * math.sin(a)
+        err[j, 1] += d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a)
 
 
 @njit(cache=True, error_model="numpy")
@@ -836,11 +840,6 @@ def _delta_at(d, slot, jm, z, ang, s):
     a = ang[d.mesh_i[jm, HARMONIC]] + w * s + d.mesh[jm, PHI]
     dd -= d.mesh[jm, EM] + d.mesh[jm, ER] * math.sin(a)
     vv -= d.mesh[jm, ER] * w * math.cos(a)
-    for t in range(d.te.shape[0]):
-        if d.te_i[t, TE_MESH] == jm:
-            a = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_OMEGA] * s + d.te[t, TE_PHASE]
-            dd -= d.te[t, TE_AMPLITUDE] * math.sin(a)
-            vv -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         ez = np.exp(d.lam[slot, j] * s) * z[m]
@@ -870,11 +869,6 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
                 cp, sp = math.cos(d.mesh[j, PHI]), math.sin(d.mesh[j, PHI])
                 dout[j] -= d.mesh[j, EM] + d.mesh[j, ER] * (sn * cp + c * sp)
                 vout[j] -= d.mesh[j, ER] * d.mesh[j, OMEGA] * (c * cp - sn * sp)
-    for t in range(d.te.shape[0]):
-        j = d.te_i[t, TE_MESH]
-        a = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_OMEGA] * s + d.te[t, TE_PHASE]
-        dout[j] -= d.te[t, TE_AMPLITUDE] * math.sin(a)
-        vout[j] -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a)
     for m in range(d.modes[slot, 0]):
         jm = d.modes[slot, 1 + m]
         ez = np.exp(d.lam[slot, jm] * s) * z[m]
@@ -1279,11 +1273,11 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                 dj += d.cd[j, a] * xs[a]
                 vj += d.cv[j, a] * xs[a]
             dd[j], vv[j] = dj, vj
-        for t in range(d.te.shape[0]):
-            j = d.te_i[t, TE_MESH]
-            a_t = ang[d.te_i[t, TE_HARMONIC]] + d.te[t, TE_PHASE]
-            dd[j] -= d.te[t, TE_AMPLITUDE] * math.sin(a_t)
-            vv[j] -= d.te[t, TE_AMPLITUDE] * d.te[t, TE_OMEGA] * math.cos(a_t)
+        for r in range(M, d.mesh.shape[0]):  # te_harmonics terms
+            j = d.mesh_i[r, OWNER]
+            a_j = ang[d.mesh_i[r, HARMONIC]] + d.mesh[r, PHI]
+            dd[j] -= d.mesh[r, ER] * math.sin(a_j)
+            vv[j] -= d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a_j)
         if on_mesh >= 0 and sc >= 0.0:
             dd[on_mesh] = thr  # on the surface by construction
             if tangent and d.contact_damping and vv[on_mesh] != 0.0:
