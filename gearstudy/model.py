@@ -88,17 +88,17 @@ class System:
         if waved.any():
             factors[waved, 0] = 1.0 + km_var[waved] * (2.0 - eps[waved])
             factors[waved, 1] = 1.0 - km_var[waved] * (eps[waved] - 1.0)
-        # the transmission-error harmonics n ≥ 2 as K terms: mesh, order, amplitude, phase, n·p_j
-        terms = [(j, n, a, ph) for j, m in enumerate(ms) for n, a, ph in m.te_harmonics]
+        # the transmission-error harmonics n ≥ 2 as K terms (mesh by mesh, order by order): their mesh,
+        # amplitude, phase and periods n·p_j in T0
+        terms = [(j, a, ph) for j, m in enumerate(ms) for _, a, ph in m.te_harmonics]
         te_mesh = np.array([t[0] for t in terms], dtype=np.int64)
-        te_amplitude = np.array([t[2] for t in terms], dtype=float)
+        te_amplitude = np.array([t[1] for t in terms], dtype=float)
         amplitude = v[:, 5].copy()  # er + Σ e_n: the error's amplitude bound, the scale of δ's rounding
         np.add.at(amplitude, te_mesh, te_amplitude)
         return {"km": v[:, 0], "cm": v[:, 1], "cm_free": v[:, 2], "factors": factors, "b": v[:, 3], "em": v[:, 4],
                 "er": v[:, 5], "phi": v[:, 6], "waved": waved, "switch": eps - 1.0,
                 "p": np.array(self.train.harmonics, dtype=np.int64), "amplitude": amplitude,
-                "te_mesh": te_mesh, "te_order": np.array([t[1] for t in terms], dtype=np.int64),
-                "te_amplitude": te_amplitude, "te_phase": np.array([t[3] for t in terms], dtype=float),
+                "te_mesh": te_mesh, "te_amplitude": te_amplitude, "te_phase": np.array([t[2] for t in terms], dtype=float),
                 "te_p": np.array(_te_periods(self.train), dtype=np.int64)}
 
     @property
@@ -352,8 +352,9 @@ def _assemble(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em
 def region_systems(pair):
     """(A, g, ĝ) of every linear system of a *single-mesh* system, stacked: index stage·3 + region."""
     s = as_system(pair)
-    if s.n_meshes != 1:
-        raise ValueError("region_systems stacks the systems of one mesh: use region_system(system, code, stage)")
+    if s.n_meshes != 1 or len(s.harmonics) != 1:  # te_harmonics: more forcing rows than the one stacked
+        raise ValueError("region_systems stacks the systems of one mesh with one harmonic: use region_system(system, "
+                         "code, stage)")
     stages = 2 if s.mesh_arrays["waved"][0] else 1
     parts = [assemble(s, r, st) for st in range(stages) for r in REGIONS]
     return (np.array([p[0] for p in parts]), np.array([p[1] for p in parts]),

@@ -99,7 +99,7 @@ class TrainModel:
         self.km, self.cm, self.b = get("km"), get("cm"), get("backlash_m")
         self.em, self.er, self.phi = get("em"), get("er"), get("phi", 0.0)
         self.kv, self.eps = get("km_var", 0.0), get("contact_ratio", 1.6)
-        # te_harmonics as terms: column n of `self.to_mesh` adds e_n sin(n ω_j t + φ_n) to mesh j
+        # te_harmonics as terms: term i adds e_n sin(n ω_j t + φ_n) to the mesh j of row i of `self.to_mesh`
         terms = [(j, int(h["order"]), float(h["amplitude_m"]), float(h.get("phase_rad", 0.0)))
                  for j, m in enumerate(ms) for h in m.get("te_harmonics") or []]
         self.to_mesh = np.zeros((len(terms), self.m))

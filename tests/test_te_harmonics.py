@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import yaml
 
-from gearstudy import cli, model, reference_train
+from gearstudy import cli, kernel, model, reference_train
 from gearstudy.errors import InputError
 from gearstudy.solver import simulate
 from gearstudy.train import load_train, train_from_mapping
@@ -170,6 +170,26 @@ def test_linear_train_is_the_frequency_domain_solution(case):
     # the harmonics are there: without them the DTE differs by far more than the tolerance
     plain, _ = _closed_form_dte(train_from_mapping(_without(t.as_dict()), "plain"), res.t_s, flank)
     assert np.max(np.abs(plain - dte) / span) > MATTERS
+
+
+def test_errors_at_the_kernels_samples_are_the_formula():
+    """e_j, ė_j from the kernel's tables, its per-sample phases, the long-window path's integer phases
+    and model.mesh_errors at t = k·T0/N all equal e_m + e_r sin(ω t + φ) + Σ e_n sin(n ω t + φ_n) written here."""
+    t = train_from_mapping(_with(shipped_two_stage()), "t")
+    s = model.system_of(t)
+    N = kernel.samples_per_period_for(s, 32)
+    tab, computed = kernel.build_tables(s, N), kernel.build_tables(s, N)
+    computed.data = computed.data._replace(tabulated=0)  # e from the integer phase at each sample (large N)
+    k = np.arange(0, N, 7)
+    time = k * t.fundamental_period_s / N
+    w = 2 * math.pi * np.array(t.mesh_hz)
+    e = np.array([[m.em + sum(a * math.sin(n * w[j] * tt + ph) for n, a, ph in ((1, m.er, m.phi),) + m.te_harmonics)
+                   for j, m in enumerate(t.meshes)] for tt in time])
+    edot = np.array([[sum(a * n * w[j] * math.cos(n * w[j] * tt + ph) for n, a, ph in ((1, m.er, m.phi),) + m.te_harmonics)
+                      for j, m in enumerate(t.meshes)] for tt in time])
+    for got_e, got_edot in (tab.sample_errors()[k].transpose(2, 0, 1), computed.sample_errors()[k].transpose(2, 0, 1),
+                            model.mesh_errors_at_steps(s, k, N), model.mesh_errors(s, time)):
+        assert np.max(np.abs(got_e - e)) < 1e-9 * 4e-5 and np.max(np.abs(got_edot - edot)) < 1e-9 * np.abs(edot).max()
 
 
 # ---------------------------------------------------------------- zero amplitudes
