@@ -39,6 +39,7 @@ SLOW_TESTS = (
     "tests/test_train_reference.py::test_train_matches_reference",  # 15 trains vs the reference (the _fast 3 stay)
     "tests/test_envelope_study.py::test_ramp_matches_the_independent_reference_with_the_same_ramp",
     "tests/test_envelope_study.py::test_envelope_pipeline_end_to_end",  # snakemake on a tiny envelope config
+    "tests/test_te_harmonics.py::test_shipped_two_stage_with_harmonics_matches_the_reference",  # ~5 s reference
     "tests/test_te_harmonics.py::test_shipped_planetary_train_with_harmonics_matches_the_reference",  # ~10 s reference
 )
 SLURM_MODULES = ("tests/slurm/",)

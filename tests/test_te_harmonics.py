@@ -94,21 +94,30 @@ CASES = [
                  id="stage1-stiffness-wave"),
     pytest.param(free_train, lambda d, t, r: _free(t, r), id="free-train-no-grounded-shaft"),
     pytest.param(always_in_contact, _no_impact, id="no-impact"),
-    pytest.param(shipped_two_stage, lambda d, t, r: _kinds(r, t, "single", "single"), id="shipped-two-stage-98-periods"),
 ]
 
 
-@pytest.mark.parametrize("build, defining", CASES)
-def test_harmonics_match_the_reference(build, defining):
-    """Regime and contact onsets per mesh exactly, DTE extremes within 1e-6 of the range, the
-    reference's orbit closed (tests/test_train_reference.py), and the harmonics matter."""
+def _compare(build, defining):
     d = _with(build())
 
     def check(d, train, res):
         assert [len(m.te_harmonics) for m in train.meshes] == [1, 2]
         defining(d, train, res)
         _harmonics_matter(d, res)
-    compare_with_reference(lambda: d, check)
+    return compare_with_reference(lambda: d, check)
+
+
+@pytest.mark.parametrize("build, defining", CASES)
+def test_harmonics_match_the_reference(build, defining):
+    """Regime and contact onsets per mesh exactly, DTE extremes within 1e-6 of the range, the
+    reference's orbit closed (tests/test_train_reference.py), and the harmonics matter; small
+    trains (T0 = 2 stage-1 periods)."""
+    _compare(build, defining)
+
+
+def test_shipped_two_stage_with_harmonics_matches_the_reference():
+    """The same on config/trains/two_stage.yaml (T0 = 98 stage-1 periods: slow, ~5 s of reference)."""
+    _compare(shipped_two_stage, lambda d, t, r: _kinds(r, t, "single", "single"))
 
 
 # ---------------------------------------------------------------- the linear train in closed form
