@@ -56,8 +56,8 @@ STATUS_MESSAGES = {
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
-EM, ER, PHI, BACKLASH, SWITCH, OMEGA = range(6)      # Data.mesh[j, ·]
-HARMONIC, PERIODS, POW3, WAVED = range(4)            # Data.mesh_i[j, ·]
+EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE = range(7)  # Data.mesh[r, ·]
+HARMONIC, PERIODS, POW3, WAVED, OWNER = range(5)     # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
@@ -83,8 +83,13 @@ class Data(NamedTuple):
     ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_XV·τ + harmonics, τ from
                            #   the call's first step (VEC_XC is rebased to τ at every piece start); 0: as built
     harm: np.ndarray       # (H,) harmonic multiples p_h of the fundamental
-    mesh: np.ndarray       # (M, 6) EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1), OMEGA (rad/s)
-    mesh_i: np.ndarray     # (M, 4) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1)
+    mesh: np.ndarray       # (M + K, 7) row j < M, mesh j: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1),
+                           #   OMEGA (rad/s), AMPLITUDE (m: e_r + Σ e_n, the error's scale); rows M.., one per
+                           #   te_harmonics term e_n sin(n ω_j t + φ_n) (K = 0 without): ER e_n, PHI φ_n, OMEGA
+                           #   n ω_j, the rest 0.  Rows, not arrays of their own: every array of Data costs each
+                           #   compiled call its arguments
+    mesh_i: np.ndarray     # (M + K, 5) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1), OWNER: the mesh
+                           #   j (a term's row: the mesh it belongs to)
     cd: np.ndarray         # (M, nx) δ_j = cd_j·x − e_j
     cv: np.ndarray         # (M, nx) δ̇_j = cv_j·x − ė_j
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
@@ -102,7 +107,7 @@ class Data(NamedTuple):
                            #   conjugate pair), then their eigenvalue indices
     hvec: np.ndarray       # (S, 2, H, nx) HV_G: harmonic forcing ĝ_h, HV_X: x̂_h (complex)
     proj: np.ndarray       # (S, 4, M) cd_j·xc, cd_j·xv, cv_j·xc, cv_j·xv
-    hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex)
+    hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex), less mesh j's te_harmonics terms at h
     mproj: np.ndarray      # (S, 2, M, nx) cd_j·V, cv_j·V (complex)
 
 
@@ -132,7 +137,7 @@ class Window(NamedTuple):
 
 def samples_per_period_for(system, requested: int) -> int:
     """Samples per fundamental period: `requested` per period of the fastest mesh, but ≥ 16 per
-    period of the fastest mode.
+    period of the fastest mode and of the fastest transmission-error harmonic.
 
     The grazing screen in the loop assumes a step that is short against every natural period
     (at most one extremum of δ per step), not only against the mesh period.
@@ -140,7 +145,9 @@ def samples_per_period_for(system, requested: int) -> int:
     s = model.as_system(system)
     f_fast = float(s.natural_frequencies_hz.max())
     f0 = s.omega0 / (2 * math.pi)
-    return int(max(requested * int(s.harmonics.max()), math.ceil(16.0 * f_fast / f0)))
+    a = s.mesh_arrays
+    # and ≥ 16 per period of the fastest te_harmonics term, which may be faster than every mesh
+    return int(max(requested * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0))))
 
 
 # ---------------------------------------------------------------- the tables of one case
@@ -163,12 +170,13 @@ class Tables:
         self._structure = s.structure
         self._errors0 = None
         harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
-        self._backlash = mesh[:, BACKLASH].tolist()
+        self._backlash = mesh[:M, BACKLASH].tolist()
         cap = _CAPACITY
         self.data = Data(
             N=N, h=self.h, omega0=s.omega0, contact_damping=int(s.contact_damping),
             n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2), n_stages=3**M,
-            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh, mesh_i=mesh_i,
+            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh,
+            mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
             mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 5, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
             modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 1), dtype=np.int64),
@@ -179,7 +187,7 @@ class Tables:
 
     @property
     def b(self) -> np.ndarray:
-        return self.data.mesh[:, BACKLASH]
+        return self.data.mesh[:self.M, BACKLASH]
 
     @property
     def cd(self) -> np.ndarray:
@@ -265,7 +273,7 @@ class Tables:
             self._grow()
         d = self.data
         _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, d.h, d.omega0, d.harm, d.n_angles,
-                   d.cd, d.cv, d.mat, d.vec, d.lam, d.modal, d.modes, d.hvec, d.proj, d.hproj, d.mproj)
+                   d.cd, d.cv, d.mesh, d.mesh_i, d.mat, d.vec, d.lam, d.modal, d.modes, d.hvec, d.proj, d.hproj, d.mproj)
         self._keys[key] = slot
         self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
         _insert(d.hash, key, slot)
@@ -306,27 +314,41 @@ def _case_arrays(s, N):
     harm = s.harmonics
     tabulate = N * (len(harm) + s.n_meshes) <= TABULATE_LIMIT
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
-                                   s.mesh_harmonic, a["waved"])
+                                   s.mesh_harmonic, a["waved"], a["amplitude"], a["te_mesh"], a["te_amplitude"],
+                                   a["te_phase"], a["te_p"], s.te_harmonic)
     wave = _harmonic_table(N, tuple(harm)) if tabulate else np.zeros((0, len(harm), 2))
     return harm, mesh, mesh_i, wave, err
 
 
 @njit(cache=True, error_model="numpy")
-def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved):
+def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, amplitude, te_mesh, te_amplitude,
+               te_phase, te_p, te_harmonic):
     M = em.shape[0]
-    mesh = np.empty((M, 6))
-    mesh_i = np.empty((M, 4), dtype=np.int64)
+    K = te_mesh.shape[0]
+    mesh = np.zeros((M + K, 7))
+    mesh_i = np.zeros((M + K, 5), dtype=np.int64)
     err = np.empty((N + 1 if tabulate else 0, M, 2))
     for j in range(M):
         w = p[j] * omega0
         mesh[j, EM], mesh[j, ER], mesh[j, PHI], mesh[j, BACKLASH], mesh[j, SWITCH], mesh[j, OMEGA] = (
             em[j], er[j], phi[j], b[j], switch[j], w)
+        mesh[j, AMPLITUDE] = amplitude[j]
         mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, POW3], mesh_i[j, WAVED] = harmonic[j], p[j], 3**j, waved[j]
+        mesh_i[j, OWNER] = j
         if tabulate:
             for k in range(N + 1):
                 a = 2.0 * math.pi * ((p[j] * k) % N) / N + phi[j]
                 err[k, j, 0] = em[j] + er[j] * math.sin(a)
                 err[k, j, 1] = er[j] * w * math.cos(a)
+    for t in range(K):  # the te_harmonics terms, after the meshes' own rows
+        r, j = M + t, te_mesh[t]
+        mesh[r, ER], mesh[r, PHI], mesh[r, OMEGA] = te_amplitude[t], te_phase[t], te_p[t] * omega0
+        mesh_i[r, HARMONIC], mesh_i[r, PERIODS], mesh_i[r, OWNER] = te_harmonic[t], te_p[t], j
+        if tabulate:
+            for k in range(N + 1):
+                a = 2.0 * math.pi * ((te_p[t] * k) % N) / N + te_phase[t]
+                err[k, j, 0] += te_amplitude[t] * math.sin(a)
+                err[k, j, 1] += te_amplitude[t] * mesh[r, OMEGA] * math.cos(a)
     return mesh, mesh_i, err
 
 
@@ -522,8 +544,8 @@ def _expm_balanced(A, balance):
 
 
 @njit(cache=True, error_model="numpy")
-def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, omega0, harm, n_angles, cd, cv,
-               mat, vec, lams, modal, modes, hvec, proj, hproj, mproj):
+def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, omega0, harm, n_angles, cd, cv, mesh,
+               mesh_i, mat, vec, lams, modal, modes, hvec, proj, hproj, mproj):
     """Write one system into its slot: exp(A h), particular solutions, δ and δ̇ projections
     (compiled: this setup would otherwise cost more than a case's propagation)."""
     n = A.shape[0]
@@ -612,6 +634,13 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
                 cdv += cd[j, i] * V[i, q]
                 cvv += cv[j, i] * V[i, q]
             mproj[slot, MP_D, j, q], mproj[slot, MP_V, j, q] = cdv, cvv
+    # the te_harmonics terms ride on their harmonic's projections, so that δ(s) needs no sum of its own:
+    # −e_n sin(a + φ_n) = Re(i e_n e^{iφ_n} e^{ia}) in δ, −n ω e_n cos(a + φ_n) = Re(−n ω e_n e^{iφ_n} e^{ia}) in δ̇
+    for r in range(M, mesh.shape[0]):
+        j, hh = mesh_i[r, OWNER], mesh_i[r, HARMONIC]
+        e_c = mesh[r, ER] * complex(math.cos(mesh[r, PHI]), math.sin(mesh[r, PHI]))
+        hproj[slot, HP_D, hh, j] += 1j * e_c
+        hproj[slot, HP_V, hh, j] -= mesh[r, OMEGA] * e_c
 
 
 # ---------------------------------------------------------------- Python API
@@ -758,6 +787,11 @@ def _phases(d, k, wave, err):
         a = 2.0 * math.pi * ((d.mesh_i[j, PERIODS] * k) % d.N) / d.N + d.mesh[j, PHI]
         err[j, 0] = d.mesh[j, EM] + d.mesh[j, ER] * math.sin(a)
         err[j, 1] = d.mesh[j, ER] * d.mesh[j, OMEGA] * math.cos(a)
+    for r in range(d.cd.shape[0], d.mesh.shape[0]):  # te_harmonics terms
+        j = d.mesh_i[r, OWNER]
+        a = 2.0 * math.pi * ((d.mesh_i[r, PERIODS] * k) % d.N) / d.N + d.mesh[r, PHI]
+        err[j, 0] += d.mesh[r, ER] * math.sin(a)
+        err[j, 1] += d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a)
 
 
 @njit(cache=True, error_model="numpy")
@@ -886,7 +920,7 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
 def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     """Root of δ_jm(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
     secant guess, falling back to bisection whenever a step leaves the bracket."""
-    ftol = 1e-15 * (d.mesh[jm, ER] + d.mesh[jm, BACKLASH] + abs(d.mesh[jm, EM]))
+    ftol = 1e-15 * (d.mesh[jm, AMPLITUDE] + d.mesh[jm, BACKLASH] + abs(d.mesh[jm, EM]))
     s = (a * fc - c * fa) / (fc - fa)
     if not (a < s < c):
         s = 0.5 * (a + c)
@@ -996,7 +1030,7 @@ def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     if length <= 1e-13 * d.h:
         return best_s, best_r, best_thr
     b = d.mesh[jm, BACKLASH]
-    gtol = 1e-12 * (d.mesh[jm, ER] + b + abs(d.mesh[jm, EM]))
+    gtol = 1e-12 * (d.mesh[jm, AMPLITUDE] + b + abs(d.mesh[jm, EM]))
     for k in range(2):
         thr, sign, nr = _thresholds(r, b, k)
         if sign == 0.0:
@@ -1247,6 +1281,11 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                 dj += d.cd[j, a] * xs[a]
                 vj += d.cv[j, a] * xs[a]
             dd[j], vv[j] = dj, vj
+        for r in range(M, d.mesh.shape[0]):  # te_harmonics terms
+            j = d.mesh_i[r, OWNER]
+            a_j = ang[d.mesh_i[r, HARMONIC]] + d.mesh[r, PHI]
+            dd[j] -= d.mesh[r, ER] * math.sin(a_j)
+            vv[j] -= d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a_j)
         if on_mesh >= 0 and sc >= 0.0:
             dd[on_mesh] = thr  # on the surface by construction
             if tangent and d.contact_damping and vv[on_mesh] != 0.0:
