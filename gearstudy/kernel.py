@@ -56,7 +56,7 @@ STATUS_MESSAGES = {
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
-EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE = range(7)  # Data.mesh[r, ·]
+EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, POW3, WAVED, OWNER = range(5)     # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
@@ -83,8 +83,9 @@ class Data(NamedTuple):
     ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_XV·τ + harmonics, τ from
                            #   the call's first step (VEC_XC is rebased to τ at every piece start); 0: as built
     harm: np.ndarray       # (H,) harmonic multiples p_h of the fundamental
-    mesh: np.ndarray       # (M + K, 7) row j < M, mesh j: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1),
-                           #   OMEGA (rad/s), AMPLITUDE (m: e_r + Σ e_n, the error's scale); rows M.., one per
+    mesh: np.ndarray       # (M + K, 8) row j < M, mesh j: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1),
+                           #   OMEGA (rad/s), AMPLITUDE (m: e_r + Σ e_n, the error's scale), LAG (the stiffness
+                           #   wave's km_lag, in units of 1/N of the mesh period); rows M.., one per
                            #   te_harmonics term e_n sin(n ω_j t + φ_n) (K = 0 without): ER e_n, PHI φ_n, OMEGA
                            #   n ω_j, the rest 0.  Rows, not arrays of their own: every array of Data costs each
                            #   compiled call its arguments
@@ -315,24 +316,24 @@ def _case_arrays(s, N):
     tabulate = N * (len(harm) + s.n_meshes) <= TABULATE_LIMIT
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
                                    s.mesh_harmonic, a["waved"], a["amplitude"], a["te_mesh"], a["te_amplitude"],
-                                   a["te_phase"], a["te_p"], s.te_harmonic)
+                                   a["te_phase"], a["te_p"], s.te_harmonic, a["lag"])
     wave = _harmonic_table(N, tuple(harm)) if tabulate else np.zeros((0, len(harm), 2))
     return harm, mesh, mesh_i, wave, err
 
 
 @njit(cache=True, error_model="numpy")
 def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, amplitude, te_mesh, te_amplitude,
-               te_phase, te_p, te_harmonic):
+               te_phase, te_p, te_harmonic, lag):
     M = em.shape[0]
     K = te_mesh.shape[0]
-    mesh = np.zeros((M + K, 7))
+    mesh = np.zeros((M + K, 8))
     mesh_i = np.zeros((M + K, 5), dtype=np.int64)
     err = np.empty((N + 1 if tabulate else 0, M, 2))
     for j in range(M):
         w = p[j] * omega0
         mesh[j, EM], mesh[j, ER], mesh[j, PHI], mesh[j, BACKLASH], mesh[j, SWITCH], mesh[j, OMEGA] = (
             em[j], er[j], phi[j], b[j], switch[j], w)
-        mesh[j, AMPLITUDE] = amplitude[j]
+        mesh[j, AMPLITUDE], mesh[j, LAG] = amplitude[j], lag[j] * N   # the lag in units of 1/N period
         mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, POW3], mesh_i[j, WAVED] = harmonic[j], p[j], 3**j, waved[j]
         mesh_i[j, OWNER] = j
         if tabulate:
@@ -1130,15 +1131,17 @@ def _saltation(d, jm, slot_old, slot_new, x, ang, v, Y):
 @njit(cache=True, error_model="numpy")
 def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     """Stage code at the start of step k and the wave switches inside it (offset, mesh, new
-    bit), sorted by offset: mesh j is in its one-pair stage (bit 1) while its phase fraction is
-    ≥ ε_j − 1, and returns to two pairs at each of its period starts."""
+    bit), sorted by offset: mesh j is in its one-pair stage (bit 1) while its phase fraction
+    (behind its lag km_lag) is ≥ ε_j − 1, and returns to two pairs at each of its period starts."""
     stage = 0
     count = 0
     for j in range(d.cd.shape[0]):
         if not d.mesh_i[j, WAVED]:
             continue
         p = d.mesh_i[j, PERIODS]
-        a = (p * k) % d.N          # mesh phase at the step start, in units of 1/N period
+        a = (p * k) % d.N - d.mesh[j, LAG]   # mesh phase at the step start, in units of 1/N period
+        if a < 0.0:
+            a += d.N
         u = d.mesh[j, SWITCH] * d.N
         if a >= u:
             stage |= 1 << j

@@ -97,6 +97,7 @@ class System:
         np.add.at(amplitude, te_mesh, te_amplitude)
         return {"km": v[:, 0], "cm": v[:, 1], "cm_free": v[:, 2], "factors": factors, "b": v[:, 3], "em": v[:, 4],
                 "er": v[:, 5], "phi": v[:, 6], "waved": waved, "switch": eps - 1.0,
+                "lag": np.array([m.km_lag for m in ms], dtype=float),
                 "p": np.array(self.train.harmonics, dtype=np.int64), "amplitude": amplitude,
                 "te_mesh": te_mesh, "te_amplitude": te_amplitude, "te_phase": np.array([t[2] for t in terms], dtype=float),
                 "te_p": np.array(_te_periods(self.train), dtype=np.int64)}
@@ -436,7 +437,7 @@ def mesh_stiffnesses_N_m(system, t_s) -> np.ndarray:
     s = as_system(system)
     a = s.mesh_arrays
     t_s = np.asarray(t_s, dtype=float)
-    frac = np.mod(np.multiply.outer(t_s, a["p"] * s.omega0 / (2 * math.pi)), 1.0)
+    frac = np.mod(np.multiply.outer(t_s, a["p"] * s.omega0 / (2 * math.pi)) - a["lag"], 1.0)
     one_pair = a["waved"] & (frac >= a["switch"])
     return a["km"] * np.where(one_pair, a["factors"][:, 1], a["factors"][:, 0])
 

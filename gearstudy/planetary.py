@@ -212,6 +212,7 @@ class PlanetaryStage:
                 out.append(Mesh(f"{self.name}.{side}-p{i + 1}", member, planet, z,
                                 self.z_planet, rb, self.rb_planet, law.km, law.cm, law.backlash_m, law.em, law.er,
                                 law.phi - 2.0 * math.pi * lag, law.km_var, law.contact_ratio, law.module_m,
+                                km_lag=lag,  # the stiffness wave follows the same mesh phasing as e(t)
                                 te_harmonics=tuple((n, a, p - 2.0 * math.pi * n * lag) for n, a, p in law.te_harmonics),
                                 terms=line, carrier=self.carrier, internal=internal, geometry=law.geometry,
                                 derived=law.derived))
@@ -325,10 +326,10 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             member = side
             rb_key = (member, "rb")
             given = {"z_driver": numbers[(member, "z")], "z_driven": z_p, "rb_driver": numbers[rb_key],
-                     "rb_driven": rb_p, **{k: _as(entry[k]) for k in ("km", "contact_ratio") if k in entry}}
-            derived = apply_geometry(lw, given, geometry, internal=side == "ring", wave=False)
+                     "rb_driven": rb_p, **{k: _as(entry[k]) for k in ("km", "contact_ratio", "km_var") if k in entry}}
+            derived = apply_geometry(lw, given, geometry, internal=side == "ring")
             numbers[rb_key], rb_p = given["rb_driver"], given["rb_driven"]
-            entry = {**entry, "km": given["km"], "contact_ratio": given["contact_ratio"]}
+            entry = {**entry, **{k: given[k] for k in ("km", "contact_ratio", "km_var") if k in given}}
             if side == "sun":
                 from .train import mesh_geometry
                 centre = mesh_geometry(geometry, z_s, z_p, False, f"{lw}.geometry").centre_distance_m
@@ -341,9 +342,6 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             values[key] = check_number(f"{lw}.{key}", value, lower, inclusive, upper, upper_inclusive, unit)
         kv = _get(lw, entry, "km_var") if "km_var" in entry else 0.0
         values["km_var"] = check_number(f"{lw}.km_var", kv, 0.0, True, 1.0 / (values["contact_ratio"] - 1.0), False)
-        if values["km_var"] != 0.0:
-            raise InputError(f"{lw}.km_var = {kv!r}: a stiffness wave on planetary meshes is not supported yet (it "
-                             f"would not follow the mesh phasing): allowed 0")
         te_harmonics = parse_te_harmonics(f"{lw}.te_harmonics", entry["te_harmonics"]) if "te_harmonics" in entry \
             else ()
         laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, geometry=geometry, derived=derived)

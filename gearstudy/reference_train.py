@@ -99,6 +99,7 @@ class TrainModel:
         self.km, self.cm, self.b = get("km"), get("cm"), get("backlash_m")
         self.em, self.er, self.phi = get("em"), get("er"), get("phi", 0.0)
         self.kv, self.eps = get("km_var", 0.0), get("contact_ratio", 1.6)
+        self.lag = get("km_lag", 0.0)   # the wave's lag in mesh periods (planetary meshes: their phasing)
         # te_harmonics as terms: term i adds e_n sin(n ω_j t + φ_n) to the mesh j of row i of `self.to_mesh`
         terms = [(j, int(h["order"]), float(h["amplitude_m"]), float(h.get("phase_rad", 0.0)))
                  for j, m in enumerate(ms) for h in m.get("te_harmonics") or []]
@@ -172,8 +173,8 @@ class TrainModel:
         return self.c @ y[:self.n] - e, self.c @ y[self.n:] - ed
 
     def stiffness(self, t):
-        """k_j(t): piecewise constant; the stage from the mesh-phase fraction of ω_j t."""
-        s = np.mod(self.mesh_hz * t, 1.0)
+        """k_j(t): piecewise constant; the stage from the mesh-phase fraction of f_j t − lag_j."""
+        s = np.mod(self.mesh_hz * t - self.lag, 1.0)
         two = s < self.eps - 1.0
         return self.km * np.where(self.kv > 0, np.where(two, 1 + self.kv * (2 - self.eps), 1 - self.kv * (self.eps - 1)),
                                   1.0)
@@ -183,7 +184,7 @@ class TrainModel:
         out = []
         for j in np.flatnonzero(self.kv > 0):
             f = self.mesh_hz[j]
-            for frac in (0.0, self.eps[j] - 1.0):
+            for frac in (self.lag[j], self.lag[j] + self.eps[j] - 1.0):
                 m0 = math.floor(t0 * f - frac)
                 for m in range(m0, m0 + int((t1 - t0) * f) + 3):
                     t = (m + frac) / f

@@ -53,6 +53,8 @@ MESH_SPEC = {
     "phi": (0.0, "rad", "transmission-error phase", -math.inf, True, math.inf, True),
     "km_var": (0.0, "-", "mesh-stiffness variation (peak-to-peak over k_m)", 0.0, True, math.inf, True),
     "contact_ratio": (1.6, "-", "contact ratio ε of the stiffness wave", 1.0, False, 2.0, False),
+    "km_lag": (0.0, "mesh periods", "lag of the stiffness wave behind the mesh's phase origin: two tooth pairs while "
+               "(f t − km_lag) mod 1 < ε − 1 (a planetary mesh: its phasing)", 0.0, True, 1.0, False),
     "module_m": (math.nan, "m", "module (optional: checks the base radii)", 0.0, False, math.inf, True),
 }
 MESH_NUMBERS = tuple(MESH_SPEC)
@@ -206,11 +208,11 @@ def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False
         raise InputError(f"{where}: {text}") from None
 
 
-def apply_geometry(where: str, values: dict, geometry, internal: bool = False, wave: bool = True) -> tuple:
+def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -> tuple:
     """Fill a mesh's numbers (``values``: rb_driver, rb_driven, contact_ratio, km, km_var as far as
     given) from its geometry block, in place: base radii z·m·cos α/2 (given ones must agree within
     1 %), contact_ratio = ε_α, and with a face width km = c_γα·b and km_var from the one- and
-    two-pair levels (``wave`` False: km_var stays as given, default 0).  Returns the keys it set."""
+    two-pair levels (a given km_var stays).  Returns the keys it set."""
     g = mesh_geometry(geometry, values["z_driver"], values["z_driven"], internal, f"{where}.geometry")
     derived = []
     rb = {"rb_driver": g.rb2_m if internal else g.rb1_m, "rb_driven": g.rb1_m if internal else g.rb2_m}
@@ -235,7 +237,7 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False, w
                              f"{g.km_N_m:.6g} N/m: give one of them")
         values["km"] = g.km_N_m
         derived.append("km")
-        if wave and values.get("km_var") is None:
+        if values.get("km_var") is None:
             values["km_var"] = g.km_var
             derived.append("km_var")
     elif values.get("km") is None:
@@ -321,6 +323,7 @@ class Mesh:
     km_var: float = 0.0   # stiffness wave: peak-to-peak over k_m (0: constant)
     contact_ratio: float = 1.6
     module_m: float = math.nan
+    km_lag: float = 0.0   # the stiffness wave's lag in mesh periods (a planetary mesh: its mesh phasing)
     # harmonics n ≥ 2 of the transmission error as (order n, amplitude (m), phase (rad)), sorted by
     # order: e += Σ amplitude·sin(n ω t + phase); () for the single harmonic er, phi
     te_harmonics: tuple[tuple[int, float, float], ...] = ()
@@ -578,6 +581,7 @@ class Train:
 
         def mesh_dict(m):
             d = {k: v for k, v in dataclasses.asdict(m).items() if not (k == "module_m" and math.isnan(v))
+                 and not (k == "km_lag" and v == 0.0)
                  and k not in ("terms", "carrier", "internal", "geometry", "derived", "te_harmonics")}
             if m.te_harmonics:
                 d["te_harmonics"] = te_harmonics_as_list(m.te_harmonics)
@@ -779,9 +783,6 @@ def _validate(t: Train) -> None:
                 continue
             if getattr(m, key) not in names or (not m.terms and getattr(m, key) in stage_bodies):
                 raise InputError(f"{where}.{key} = {getattr(m, key)!r} is not a body: allowed {allowed}")
-        if m.terms and m.km_var != 0.0:
-            raise InputError(f"{where}.km_var = {m.km_var!r}: a stiffness wave on a planetary mesh is not supported "
-                             f"yet (it would not follow the mesh phasing): allowed 0")
         if m.driver == m.driven:
             raise InputError(f"{where}: driver and driven are the same body {m.driver!r}")
         for key in MESH_NUMBERS:

@@ -170,10 +170,11 @@ def test_phasing_worked_out_by_hand():
 
 
 def _hand_expanded(n, zs=22, zp=38, b=2e-5, er=1e-5, cm=(4000.0, 5000.0), torque=3000.0, rpm=7000.0, k_carrier=2e6,
-                   phases=None, ring_sun=0.5):
+                   phases=None, ring_sun=0.5, wave=((0.0, 1.6), (0.0, 1.6))):
     """The stage written out by hand as the reference reads it: planets as bodies, the carrier with
     N m_p r_c², each mesh's line {body: coefficient} from the derivation (δ_sp = rb_s θ_s + rb_p θ_p
-    − (rb_s + rb_p) θ_c, δ_rp = −rb_p θ_p − (rb_r − rb_p) θ_c), phases φ = −2πγ."""
+    − (rb_s + rb_p) θ_c, δ_rp = −rb_p θ_p − (rb_r − rb_p) θ_c), phases φ = −2πγ; ``wave``: (km_var,
+    ε) of the sun and ring meshes, each planet's wave lagging by its γ as its error does."""
     zr = zs + 2 * zp
     pitch = RB_S / zs
     rs, rp, rr = RB_S, zp * pitch, zr * pitch
@@ -186,32 +187,38 @@ def _hand_expanded(n, zs=22, zp=38, b=2e-5, er=1e-5, cm=(4000.0, 5000.0), torque
         bodies[p] = {"inertia": 0.15}
         law = {"backlash_m": b, "em": 0.0, "er": er, "z_driven": zp, "rb_driven": rp, "carrier": "carrier"}
         meshes.append({"name": f"ps.sun-p{i + 1}", "driver": "sun", "driven": p, "z_driver": zs, "rb_driver": rs,
-                       "km": 1.2e9, "cm": cm[0], "phi": -2 * math.pi * phases[i],
+                       "km": 1.2e9, "cm": cm[0], "phi": -2 * math.pi * phases[i], "km_var": wave[0][0],
+                       "contact_ratio": wave[0][1], "km_lag": phases[i],
                        "line": {"sun": rs, p: rp, "carrier": -(rs + rp)}, **law})
     for i in range(n):
         p = f"ps.p{i + 1}"
         law = {"backlash_m": b, "em": 0.0, "er": er, "z_driven": zp, "rb_driven": rp, "carrier": "carrier"}
         meshes.append({"name": f"ps.ring-p{i + 1}", "driver": "ground", "driven": p, "z_driver": zr, "rb_driver": rr,
                        "km": 1.6e9, "cm": cm[1], "phi": -2 * math.pi * ((phases[i] + ring_sun) % 1.0), "internal": True,
+                       "km_var": wave[1][0], "contact_ratio": wave[1][1], "km_lag": (phases[i] + ring_sun) % 1.0,
                        "line": {p: -rp, "carrier": -(rr - rp)}, **law})
     return {"bodies": bodies, "shafts": [{"between": ["sun", "ground"], "k": 0.0, "c": 20.0},
                                          {"between": ["carrier", "ground"], "k": k_carrier, "c": 200.0}],
             "meshes": meshes, "torques": {"sun": torque}, "speed": {"body": "sun", "rpm": rpm}}
 
 
-@pytest.mark.parametrize("n, rpm, torque, cm, phases", [
-    (1, 9000.0, 50.0, (400.0, 500.0), [0.0]),
-    (3, 7000.0, 3000.0, (4000.0, 5000.0), [0.0, 1 / 3, 2 / 3]),
-], ids=["one-planet", "three-planets"])
-def test_against_the_reference_integrator(n, rpm, torque, cm, phases):
+@pytest.mark.parametrize("n, rpm, torque, cm, phases, wave", [
+    (1, 9000.0, 50.0, (400.0, 500.0), [0.0], ((0.0, 1.6), (0.0, 1.6))),
+    (3, 7000.0, 3000.0, (4000.0, 5000.0), [0.0, 1 / 3, 2 / 3], ((0.0, 1.6), (0.0, 1.6))),
+    (3, 7000.0, 3000.0, (4000.0, 5000.0), [0.0, 1 / 3, 2 / 3], ((0.3, 1.6), (0.2, 1.75))),
+], ids=["one-planet", "three-planets", "three-planets-stiffness-waves"])
+def test_against_the_reference_integrator(n, rpm, torque, cm, phases, wave):
     """The package's steady orbit (period 1, double-sided impacts on every mesh) re-integrated by
     the reference from its first state, on the train written out by hand: extremes to 1e-6 of the
-    range, contact onsets per mesh period exact."""
-    train = train_from_mapping(_train_spec(_stage(n=n, cm=cm), torque=torque, rpm=rpm))
+    range, contact onsets per mesh period exact. With stiffness waves, each planet's wave lags by
+    its mesh phase (22 sun teeth over 3 planets: γ = 0, 1/3, 2/3)."""
+    over = {"meshes__sun__km_var": wave[0][0], "meshes__sun__contact_ratio": wave[0][1],
+            "meshes__ring__km_var": wave[1][0], "meshes__ring__contact_ratio": wave[1][1]}
+    train = train_from_mapping(_train_spec(_stage(n=n, cm=cm, **over), torque=torque, rpm=rpm))
     res = simulate(train)
     assert res.status == "ok" and res.period == 1
     assert {m.regime for m in res.meshes} == {"double-sided"}
-    spec = _hand_expanded(n, cm=cm, torque=torque, rpm=rpm, phases=phases)
+    spec = _hand_expanded(n, cm=cm, torque=torque, rpm=rpm, phases=phases, wave=wave)
     ref = reference_train.run(spec, y0=np.concatenate([res.angles_rad[0], res.rates_rad_s[0]]), t0=float(res.t_s[0]),
                               transient_periods=0, window_periods=1)
     assert ref.T0 == pytest.approx(train.fundamental_period_s, rel=1e-14)
@@ -248,7 +255,7 @@ def test_shipped_train_and_round_trip():
     ({"planets__angles_deg": [0, 120]}, "planets.angles_deg must be a list of 3 angles"),
     ({"sun__body": "motor"}, "planetary[0] (ps).sun.body = 'motor' is not a body"),
     ({"carrier__body": "sun"}, "sun, ring and carrier must be three different bodies"),
-    ({"meshes__sun__km_var": 0.2}, "meshes.sun.km_var = 0.2: a stiffness wave on planetary meshes is not supported"),
+    ({"meshes__sun__km_var": 5.0}, "meshes.sun.km_var = 5.0 is out of range"),
     ({"planets__colour": "red"}, "planetary[0] (ps).planets.colour: unknown key"),
     ({"meshes__ring__km": -1.0}, "planetary[0] (ps).meshes.ring.km = -1.0 is out of range"),
 ])

@@ -160,7 +160,16 @@ speed: {body: sun, rpm: 1500}
     q = C[0] + C[1] / 39
     c_prime = 0.8 * (1 + 0.5 * (1.2 - 1.25)) / q
     assert st.ring_law.km == pytest.approx(c_prime * (0.75 * st.ring_law.contact_ratio + 0.25) * 60.0 * 1e6, rel=1e-12)
-    assert st.sun_law.km_var == 0.0 and st.ring_law.km_var == 0.0   # no wave on planetary meshes yet
+    # the wave's one-pair level is c′b, as on a parallel mesh; each planet's wave follows its mesh phasing
+    c_prime_sun, _ = hand_c_gamma_alpha(21, 39, eps=eps)
+    sun = st.sun_law
+    assert sun.km * (1 - sun.km_var * (sun.contact_ratio - 1)) == pytest.approx(c_prime_sun * 60.0 * 1e6, rel=1e-12)
+    ring = st.ring_law
+    assert ring.km * (1 - ring.km_var * (ring.contact_ratio - 1)) == pytest.approx(c_prime * 60.0 * 1e6, rel=1e-12)
+    lags = {m.name: m.km_lag for m in t.meshes}
+    for row in st.phasing:
+        assert lags[row["sun_mesh"]] == row["sun_phase"] and lags[row["ring_mesh"]] == row["ring_phase_total"]
+    assert set(lags.values()) == {0.0}   # 21 sun and 99 ring teeth over 3 equally spaced planets: in phase
     assert train_from_mapping(t.as_dict(), source="p") == t
     bad = yaml.safe_load(text)
     bad["planetary"][0]["sun"]["rb"] = 0.06

@@ -102,6 +102,12 @@ def stage1_stiffness_wave():
     return _two_stage(stage1=dict(km_var=0.3, contact_ratio=1.6))
 
 
+def stiffness_waves_lagged():
+    # both stages waved, stage 2's wave lagging 0.37 of its mesh period behind its error's origin
+    return _two_stage(stage1=dict(km_var=0.3, contact_ratio=1.6), stage2=dict(km_var=0.25, contact_ratio=1.7,
+                                                                               km_lag=0.37))
+
+
 def free_train():
     # no shaft spring to ground (dampers only): the rigid-body rotation is dropped; the torques
     # balance through the ratios 2 and 3
@@ -248,6 +254,13 @@ def is_stiffness_wave(d, train, res):
     assert abs(a.dte_max_m - w.dte_max_m) > 1e-3 * (w.dte_max_m - w.dte_min_m)
 
 
+def is_lagged_waves(d, train, res):
+    assert train.meshes[1].km_lag == 0.37 and train.meshes[1].km_var == 0.25
+    unlagged = simulate(train.with_value("stage2.km_lag", 0.0))
+    a, w = unlagged.meshes[1], res.meshes[1]
+    assert abs(a.dte_max_m - w.dte_max_m) > 1e-4 * (w.dte_max_m - w.dte_min_m)   # the lag matters
+
+
 def is_free(d, train, res):
     s = model.system_of(train)
     assert s.kind == "free" and s.rigid.shape == (3, 1) and s.nx == 5 and not train.grounded
@@ -297,6 +310,7 @@ CASES = [
     pytest.param(contact_only_damping, is_contact_only_damping, id="contact-only-damping-double-sided"),
     pytest.param(stage1_stiffness_wave, is_stiffness_wave, id="stage1-km-var-stiffness-wave"),
     pytest.param(free_train, is_free, id="free-train-no-grounded-shaft"),
+    pytest.param(stiffness_waves_lagged, is_lagged_waves, id="stiffness-waves-on-both-stages-one-lagged"),
     pytest.param(free_sdof_train, is_free_sdof, id="free-sdof-train-no-shafts"),
     pytest.param(three_stage, is_three_stage, id="three-stage-all-single-sided"),
     pytest.param(idler_no_contact, is_idler_no_contact, id="idler-mesh-no-contact"),
