@@ -98,7 +98,7 @@ class _Orbit:
         base = model.as_system(family)
         self.scale = model.state_scale_m(base)
         a = base.mesh_arrays
-        self.u_ref = max(float(a["er"].max()), float(a["b"].max()), 1e-6)
+        self.u_ref = max(float(a["amplitude"].max()), float(a["b"].max()), 1e-6)  # e_r + Σ e_n: the error's scale
         self._cache = {}
 
     def member(self, p: float):
