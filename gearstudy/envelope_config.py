@@ -309,12 +309,12 @@ def train_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
     """The study's train at an operating point: the speed body at ``speed_ratio`` × rotor speed, every
     applied torque of the train file scaled by T_rotor/T_rated (× :func:`train_torque_scale`), so
     the train's torque balance is kept."""
+    import dataclasses
+
     from .config import study_train
 
     env = envelope_section(config)
     train = study_train(config)
-    import dataclasses
-
     k = train_torque_scale(config, train) * float(rotor_torque_N_m) / rated_torque_N_m(env)
     return dataclasses.replace(train, torques=tuple((body, value * k) for body, value in train.torques),
                                speed_rpm=float(env["speed_ratio"]) * float(rotor_rpm))

@@ -118,11 +118,13 @@ def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
     with style():
         fig = new_figure(figsize=(6.5, 3.2), layout="constrained")
         ax = fig.add_subplot()
-        for k, (label, flank, first) in enumerate(lines):
+        labels = list(dict.fromkeys(label for label, _, _ in lines))
+        for label, flank, first in lines:
             df = on[on["mesh"] == first]
             col = f"impacts_per_s_{flank}"
-            # one mesh: a colour per flank; several: a colour per line, the back flank dashed
-            color = (("#0072B2" if flank == "drive" else "#D55E00") if len(meshes) == 1 else palette[k % len(palette)])
+            # one mesh: a colour per flank; several: a colour per mesh (group), the back flank dashed
+            color = (("#0072B2" if flank == "drive" else "#D55E00") if len(meshes) == 1
+                     else palette[labels.index(label) % len(palette)])
             ls = "-" if flank == "drive" or len(meshes) == 1 else "--"
             ax.plot(df["wind_m_s"], df[col], ls, drawstyle="steps-mid", color=color, lw=1.2,
                     label=f"{label}, {flank} flank, steady")
@@ -135,8 +137,10 @@ def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
         if quiet:
             ax.set_title(f"not drawn: {quiet} of {2 * len(meshes)} mesh flanks without impacts at any wind speed",
                          fontsize=8)
-        if lines:
+        if lines and len(meshes) == 1:
             ax.legend(fontsize=7, frameon=False)
+        elif lines:  # several meshes: below the axes, clear of the curves
+            fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=7, frameon=False)
     return fig
 
 
