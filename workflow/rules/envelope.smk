@@ -27,10 +27,6 @@ ENVELOPE_BENCHMARKS = (expand(f"{L}/benchmarks/envelope_bins_{{chunk}}.tsv", chu
                        + ([f"{L}/benchmarks/envelope_figures.tsv"] if ENVELOPE_FIGURES else []))
 
 
-def envelope_stage_config():
-    return json.dumps(study_config.stage_config(config, "envelope", "turbulence", "tolerances"), sort_keys=True)
-
-
 rule envelope_bins:
     input:
         warm=ancient(NUMBA_WARM),
@@ -38,6 +34,8 @@ rule envelope_bins:
         f"{E}/chunks/bins_{{chunk}}.parquet",
     params:
         cfg=json.dumps(study_config.stage_config(config, "envelope"), sort_keys=True),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/envelope_bins_{{chunk}}.log",
     benchmark:
@@ -55,6 +53,8 @@ rule envelope_table:
         ENVELOPE_TABLES,
     params:
         cfg=json.dumps(study_config.stage_config(config, "envelope"), sort_keys=True),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/envelope_table.log",
     shell:
@@ -69,6 +69,8 @@ rule turbulence:
         f"{E}/chunks/turbulence_series_{{chunk}}.parquet",
     params:
         cfg=json.dumps(study_config.stage_config(config, "envelope", "turbulence"), sort_keys=True),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/turbulence_{{chunk}}.log",
     benchmark:
@@ -85,6 +87,8 @@ rule turbulence_table:
         series=expand(f"{E}/chunks/turbulence_series_{{chunk}}.parquet", chunk=TURBULENCE_CHUNKS),
     output:
         TURBULENCE_TABLES,
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/turbulence_table.log",
     shell:
@@ -101,6 +105,8 @@ rule tolerances:
         kind="mc|sobol",
     params:
         cfg=json.dumps(study_config.stage_config(config, "envelope", "tolerances"), sort_keys=True),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/tolerances_{{kind}}_{{chunk}}.log",
     benchmark:
@@ -120,6 +126,8 @@ rule tolerances_summary:
     params:
         cfg=json.dumps(study_config.stage_config(config, "envelope", "tolerances"), sort_keys=True),
         sobol=lambda wc, input: inputs_arg("sobol", input.sobol),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/tolerances_summary.log",
     shell:
@@ -137,11 +145,13 @@ rule envelope_figures:
     output:
         ENVELOPE_FIGURE_FILES,
     params:
-        cfg=envelope_stage_config(),
+        cfg=json.dumps(study_config.stage_config(config, "envelope", "turbulence", "tolerances"), sort_keys=True),
         optional=lambda wc, input: " ".join(a for a in (
             inputs_arg("bins", input.bins), inputs_arg("hours", input.hours),
             inputs_arg("turbulence", input.turbulence), inputs_arg("series", input.series),
             inputs_arg("sobol", input.sobol)) if a),
+    conda:
+        "../envs/gearstudy.yaml"
     log:
         f"{L}/envelope_figures.log",
     benchmark:
