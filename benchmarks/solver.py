@@ -51,9 +51,11 @@ The machine may be shared: timings are best (and median) of several repeats, and
 gearstudy / scipy runs are interleaved so that ratios are measured side by side.
 The last printed line is machine-readable:
 ``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err> per_case_ms_median=<ms>
-train_case_ms_median=<ms> train_scipy_ratio=<ratio> compile_s=<s>``
-(compile_s = the cold start: import and first default case on an empty numba cache
-(``NUMBA_CACHE_DIR`` a new temporary directory, a fresh process) minus the same case warm;
+train_case_ms_median=<ms> train_scipy_ratio=<ratio> compile_s=<s> compile_1proc_s=<s>``
+(compile_s = the cold start of a run: ``gearstudy warm --no-ramp``, the pipeline's first job, on an
+empty numba cache (``NUMBA_CACHE_DIR`` a new temporary directory), wall seconds: it compiles the
+propagation loop and, in a helper process on the second core, the tables' builders;
+compile_1proc_s = the same compile in one process: import and first default case minus the same case warm;
 ratio = selected scipy run time / time of simulate, both reaching the same steady state at
 the stated accuracy; errors = "ext"; train_scipy_ratio = the train's scipy run time / median
 train case time).  ``--train-only`` runs part 8 alone; its last line has the two train keys.
@@ -206,7 +208,7 @@ def main(argv=None):
         train = train_benchmark(quick, a.repeats or (1 if quick else 3))
         planetary_benchmark(3 if quick else 5)
         print(f"\ntotal benchmark wall time {time.perf_counter() - t_start:.1f} s")
-        print(train_keys(train) + f" compile_s={cold_compile_s():.3g}")
+        print(train_keys(train) + f" compile_s={cold_warm_s():.3g} compile_1proc_s={cold_compile_s():.3g}")
         return
     reps = a.repeats or (1 if quick else 3)
     gs_reps = 5
@@ -387,12 +389,13 @@ def main(argv=None):
     train = train_benchmark(quick, reps)
     planetary_benchmark(3 if quick else 5)
 
-    compile_s = cold_compile_s()
-    print(f"\ncold start: numba compile of a default case on an empty cache {compile_s:.1f} s (target <= 20 s)")
+    compile_s, compile_1proc_s = cold_warm_s(), cold_compile_s()
+    print(f"\ncold start on an empty numba cache: gearstudy warm (2 processes) {compile_s:.1f} s (target <= 20 s); "
+          f"a default case in one process {compile_1proc_s:.1f} s")
     print(f"\ntotal benchmark wall time {time.perf_counter() - t_start:.1f} s")
     print(f"speedup_vs_scipy={speedup:.4g} dte_error_gearstudy={gs_ext:.3e} "
           f"dte_error_scipy={srow['ext']:.3e} per_case_ms_median={np.median(per_case) * 1e3:.3g} "
-          + train_keys(train) + f" compile_s={compile_s:.3g}")
+          + train_keys(train) + f" compile_s={compile_s:.3g} compile_1proc_s={compile_1proc_s:.3g}")
 
 
 COLD_CASE = """
@@ -405,6 +408,18 @@ t1 = time.perf_counter()
 simulate(GearPair())
 print(2 * t1 - t0 - time.perf_counter())
 """
+
+
+def cold_warm_s() -> float:
+    """Wall seconds of ``gearstudy warm --no-ramp`` (the pipeline's first job) on an empty numba cache."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as cache:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "gearstudy.warm", "--no-ramp"], env={**os.environ, "NUMBA_CACHE_DIR": cache},
+                       capture_output=True, text=True, check=True)
+        return time.perf_counter() - t0
 
 
 def cold_compile_s() -> float:

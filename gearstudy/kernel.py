@@ -48,7 +48,7 @@ from .model import BACK, DRIVE, FREE
 
 MAX_CROSSINGS_PER_STEP = 16  # per mesh, a step is ≤ 1/16 of the fastest period: more is a numerical failure
 BLOWUP_M = 1.0  # |δ| beyond a metre is not a gear any more: report failure
-OK, DIVERGED, TOO_MANY_SWITCHES, MISSING, SINGULAR = 0, 1, 2, 3, 4
+OK, DIVERGED, TOO_MANY_SWITCHES, MISSING = 0, 1, 2, 3
 STATUS_MESSAGES = {
     DIVERGED: "numerical failure: non-finite or diverging state (|δ| > 1 m)",
     TOO_MANY_SWITCHES: f"numerical failure: more than {MAX_CROSSINGS_PER_STEP} contact switches within one sample step",
@@ -378,7 +378,7 @@ def _insert(table, key, slot):
     table[1, i] = slot
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _find(table, key):
     cap = table.shape[1]
     i = key % cap
@@ -498,7 +498,7 @@ def _solve(A, b, x):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _expm_balanced(A, balance):
     """exp(A) of a small matrix: balanced by the diagonal similarity `balance` (angles and rates
     differ in scale by ~ω), Taylor series of degree 16 on B/2^s with ‖B/2^s‖₁ ≤ 1/2 (truncation
@@ -699,65 +699,29 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
 def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop: float, tol_accept: float,
           max_iter: int):
     """Newton on P^k(x) = x on the section t ≡ 0 (mod T0), from x_guess: (x*, monodromy at x*,
-    its eigenvalues) or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept."""
-    x = np.ascontiguousarray(x_guess, dtype=float).copy()
-    M = np.eye(len(x))
-    iterations = 0
-    while True:
-        status, key, iterations = _shoot(tab.data, x, k, scale, tol_stop, tol_accept, max_iter, iterations, M)
-        if status != MISSING:
-            return (x, M, np.linalg.eigvals(M)) if status == OK else None
-        tab.ensure(key)
+    its eigenvalues) or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept.
 
-
-@njit(cache=True, error_model="numpy")
-def _shoot(d, x, k, scale, tol_stop, tol_accept, max_iter, done, M):
-    """Newton iterations from `done` on; (OK | DIVERGED | SINGULAR | MISSING, missing key, iterations done)."""
-    nx = x.shape[0]
-    x_end = np.empty(nx)
+    The loop is Python around the compiled monodromy: compiled, it would embed a second copy of the
+    whole propagation loop (5 s of a cold start) to save ~20 µs a Newton step."""
+    x = np.array(x_guess, dtype=float)
+    nx = len(x)
     dx = np.empty(nx)
-    rhs = np.empty(nx)
-    J = np.empty((nx, nx))
-    no = np.zeros((0, nx))
-    poincare = np.zeros((k, nx))
-    cum = np.zeros((k, nx))
-    log_r = np.zeros(nx)
-    stats = np.zeros((d.cd.shape[0], 7))
     last = np.inf
-    # runtime values, not literals: a literal argument would compile a second copy of _run
-    zero = np.int64(k - k)
-    no_record = k < 0
-    while done < max_iter:
-        for a in range(nx):
-            x_end[a] = x[a]
-        for a in range(nx):
-            for c in range(nx):
-                M[a, c] = 1.0 if a == c else 0.0
-        code = _code_of(d, x, zero)
-        code, status, _, key = _run(d, x_end, zero, code, k * d.N, zero, M, log_r, zero, no_record, no, poincare, cum,
-                                    stats)
-        if status == MISSING:
-            return MISSING, key, done
-        if status != OK:
-            return DIVERGED, -1, done
-        res = 0.0
-        for a in range(nx):
-            res = max(res, abs((x_end[a] - x[a]) * scale[a]))
+    for _ in range(max_iter):
+        x_end = x.copy()
+        flow = monodromy(tab, x_end, 0, _code_of(tab.data, x, 0), k)
+        if flow.status != OK:
+            return None
+        res = float(np.max(np.abs((x_end - x) * scale)))
         if res <= tol_stop or (res <= tol_accept and res >= 0.5 * last):
-            return OK, -1, done
-        for a in range(nx):
-            rhs[a] = x[a] - x_end[a]
-            for c in range(nx):
-                J[a, c] = M[a, c] - (1.0 if a == c else 0.0)
-        if not _solve(J, rhs, dx):  # a multiplier at +1
-            return SINGULAR, -1, done
-        for a in range(nx):
-            if not math.isfinite(dx[a]):
-                return DIVERGED, -1, done
-            x[a] += dx[a]
+            return x, flow.jacobian, np.linalg.eigvals(flow.jacobian)
+        if not _solve(flow.jacobian - np.eye(nx), x - x_end, dx):  # a multiplier at +1
+            return None
+        if not np.isfinite(dx).all():
+            return None
+        x += dx
         last = res
-        done += 1
-    return DIVERGED, -1, done
+    return None
 
 
 # ---------------------------------------------------------------- compiled loop
@@ -813,7 +777,7 @@ def _code_of(d, x, k):
 # Modal form: x(s) = x_p + Σ_m w_m Re(V[:, j_m] e^{λ_j s} z_j) over one representative j_m of
 # each real eigenvalue (w = 1) or conjugate pair (w = 2): half the complex exponentials.
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _modal_coeffs(d, slot, x, ang, z):
     """z_m ← (V⁻¹ (x − x_p))_j for the representative modes of the system in `slot`, x_p at the
     harmonic angles `ang` (s = 0 from the piece start)."""
@@ -834,7 +798,7 @@ def _modal_coeffs(d, slot, x, ang, z):
         z[m] = acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _delta_at(d, slot, jm, z, ang, s):
     """(δ, δ̇) of mesh jm at offset s from a piece start with modal coefficients z and angles ang."""
     dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * s
@@ -858,7 +822,7 @@ def _delta_at(d, slot, jm, z, ang, s):
     return dd, vv
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _deltas_at(d, slot, z, ang, s, dout, vout):
     """(δ_j, δ̇_j) of every mesh at offset s (as _delta_at, the harmonics' and modes' exponentials
     computed once for all meshes)."""
@@ -887,7 +851,7 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
             vout[j] += wm * (d.mproj[slot, MP_V, j, jm] * ez).real
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
     """out ← x(s) in the system of `slot`; with tangent also E ← exp(A s) (same exponentials)."""
     nx = out.shape[0]
@@ -917,7 +881,7 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
                     E[i, k] += (vi * d.modal[slot, MODAL_VINV, j, k]).real
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     """Root of δ_jm(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
     secant guess, falling back to bisection whenever a step leaves the bracket."""
@@ -942,7 +906,7 @@ def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     return c
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rate_root(d, slot, jm, z, ang, a, va, c):
     """Zero of δ̇_jm in [a, c] (sign change given, va = δ̇(a)) on the exact modal form: regula falsi
     with the Illinois step (superlinear: a handful of evaluations where bisection needs ~47), the
@@ -1013,7 +977,7 @@ def _graze_suspect(r, b, d0, v0, d1, v1, h):
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     """Earliest s in [0, length] where δ of mesh jm leaves its state r: (s, entered state,
     surface δ value), or (-1, r, 0).
@@ -1066,7 +1030,7 @@ def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     return best_s, best_r, best_thr
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _extremum(d, slot, jm, z, ang, length, v_start, stats):
     """Widen [stats[jm, 2], stats[jm, 3]] = [δmin, δmax] by δ at the zero of δ̇ in (0, length)."""
     v = _delta_at(d, slot, jm, z, ang, _rate_root(d, slot, jm, z, ang, 0.0, v_start, length))[0]
@@ -1074,7 +1038,7 @@ def _extremum(d, slot, jm, z, ang, length, v_start, stats):
     stats[jm, 3] = max(stats[jm, 3], v)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _matmul_into(A, Y, tmp):
     """Y ← A Y (explicit loops: BLAS call overhead dominates at this size)."""
     n = Y.shape[0]
@@ -1089,14 +1053,14 @@ def _matmul_into(A, Y, tmp):
             Y[i, k] = tmp[i, k]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _copy2(src, dst):
     for i in range(src.shape[0]):
         for j in range(src.shape[1]):
             dst[i, j] = src[i, j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_slot(d, slot, x, ang, out):
     nx = x.shape[0]
     for i in range(nx):
@@ -1111,7 +1075,7 @@ def _rhs_slot(d, slot, x, ang, out):
             out[i] += gh.real * c - gh.imag * s
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _saltation(d, jm, slot_old, slot_new, x, ang, v, Y):
     """Y ← S Y at a crossing of mesh jm where the vector field jumps (contact-only mesh damping):
     S = I + (f_new − f_old) ∇δᵀ / δ̇."""
@@ -1128,7 +1092,7 @@ def _saltation(d, jm, slot_old, slot_new, x, ang, v, Y):
             Y[i, k] += (f_new[i] - f_old[i]) * acc / v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     """Stage code at the start of step k and the wave switches inside it (offset, mesh, new
     bit), sorted by offset: mesh j is in its one-pair stage (bit 1) while its phase fraction
@@ -1161,7 +1125,7 @@ def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     return stage, count
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rebase(d, tau):
     """A torque ramp: every system's constant particular part at τ, VEC_XC = VEC_P0 + VEC_XV·τ, and its
     δ, δ̇ projections (the modal form restarts its particular solution at a piece start)."""
@@ -1177,7 +1141,7 @@ def _rebase(d, tau):
             d.proj[slot, PR_DC, j], d.proj[slot, PR_VC, j] = dc, vc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
                d0, v0, xs, z, ang0, ang, dd, vv, E, Ytmp, Ysave, stats_save, tau0):
     """One step that may change contact states or stiffness stages, piece by piece in modal form
