@@ -465,7 +465,7 @@ def _modal_forms_of(A, w, v):
     return w, v, Vinv, zero, m, mode, weight
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _solve(A, b, x):
     """x ← A⁻¹ b by Gaussian elimination with partial pivoting (small systems; written out, so
     the kernel compiles without numba's linear algebra).  False if A is singular."""
@@ -704,24 +704,48 @@ def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop:
     The loop is Python around the compiled monodromy: compiled, it would embed a second copy of the
     whole propagation loop (5 s of a cold start) to save ~20 µs a Newton step."""
     x = np.array(x_guess, dtype=float)
-    nx = len(x)
-    dx = np.empty(nx)
+    dx = np.empty(len(x))
     last = np.inf
     for _ in range(max_iter):
         x_end = x.copy()
         flow = monodromy(tab, x_end, 0, _code_of(tab.data, x, 0), k)
         if flow.status != OK:
             return None
-        res = float(np.max(np.abs((x_end - x) * scale)))
-        if res <= tol_stop or (res <= tol_accept and res >= 0.5 * last):
+        outcome, last = _newton_step(x, x_end, flow.jacobian, scale, tol_stop, tol_accept, last, dx)
+        if outcome == _CONVERGED:
             return x, flow.jacobian, np.linalg.eigvals(flow.jacobian)
-        if not _solve(flow.jacobian - np.eye(nx), x - x_end, dx):  # a multiplier at +1
+        if outcome == _FAILED:
             return None
-        if not np.isfinite(dx).all():
-            return None
-        x += dx
-        last = res
     return None
+
+
+_CONVERGED, _STEPPED, _FAILED = 0, 1, 2
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_step(x, x_end, M, scale, tol_stop, tol_accept, last, dx):
+    """Given x_end = P^k(x) and M = ∂P^k/∂x: (_CONVERGED, residual), or x ← x + (I − M)⁻¹(x_end − x)
+    and (_STEPPED, residual), or (_FAILED, residual) for a multiplier at +1 or a non-finite step."""
+    nx = x.shape[0]
+    res = 0.0
+    for a in range(nx):
+        res = max(res, abs((x_end[a] - x[a]) * scale[a]))
+    if res <= tol_stop or (res <= tol_accept and res >= 0.5 * last):
+        return _CONVERGED, res
+    rhs = np.empty(nx)
+    J = np.empty((nx, nx))
+    for a in range(nx):
+        rhs[a] = x[a] - x_end[a]
+        for c in range(nx):
+            J[a, c] = M[a, c] - (1.0 if a == c else 0.0)
+    if not _solve(J, rhs, dx):
+        return _FAILED, res
+    for a in range(nx):
+        if not math.isfinite(dx[a]):
+            return _FAILED, res
+    for a in range(nx):
+        x[a] += dx[a]
+    return _STEPPED, res
 
 
 # ---------------------------------------------------------------- compiled loop

@@ -3,9 +3,9 @@
 The pipeline's first job and the test session's start run this, so that later processes load the
 compiled code instead of compiling it side by side (``gearstudy warm``; ``python -m gearstudy.warm``).
 One default case types every kernel function (numba compiles a function's callees with it). The
-compiled builders of a case's tables do not depend on the propagation loop, so a helper process
-compiles them on the second core while this one compiles the loop; each loads what the other has
-cached by the time it needs it.
+compiled builders of a case's tables and the Newton step do not depend on the propagation loop, so
+a helper process compiles them on the second core while this one compiles the loop; each loads what
+the other has cached by the time it needs it.
 """
 from __future__ import annotations
 
@@ -40,11 +40,17 @@ def main(argv=None) -> int:
 
 
 def compile_tables() -> None:
-    """The compiled builders of a case's tables (phases, assembly, a system's modal slot)."""
+    """The compiled builders of a case's tables (phases, assembly, a system's modal slot), and the
+    small compiled pieces of the Newton loop around the propagation loop."""
+    import numpy as np
+
     from . import kernel
     from .params import GearPair
 
-    kernel.build_tables(GearPair(), 32)
+    tab = kernel.build_tables(GearPair(), 32)
+    x = np.zeros(tab.nx)
+    kernel._code_of(tab.data, x, 0)
+    kernel._newton_step(x, x.copy(), np.eye(tab.nx), np.ones(tab.nx), 1.0, 1.0, np.inf, np.empty(tab.nx))
 
 
 def compile_loop() -> None:
