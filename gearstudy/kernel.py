@@ -1460,6 +1460,23 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     return code, OK, nsteps, -1
 
 
+def loop_helpers(data: Data) -> list:
+    """(dispatcher, signature) of the propagation loop's compiled helpers, with the argument types
+    the loop calls them with.  ``gearstudy warm`` compiles them into numba's cache in a helper
+    process before this one types the loop, which then loads them (compiling a helper is ~40 % of
+    compiling the loop).  A signature that drifts from the loop's costs only time: the loop compiles
+    that helper again (warm reports it)."""
+    from numba import typeof, types
+
+    D, i, f = typeof(data), types.int64, types.float64
+    v, c, m = types.float64[::1], types.complex128[::1], types.float64[:, ::1]
+    return [(_deltas_at, (D, i, c, v, f, v, v)), (_delta_at, (D, i, i, c, v, f)),
+            (_propagate_modal, (D, i, c, v, f, v, m, types.boolean)), (_root, (D, i, i, c, v, f, f, f, f, f)),
+            (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, f)), (_modal_coeffs, (D, i, v, v, c)),
+            (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
+            (_copy2, (m, m)), (_find, (typeof(data.hash), i))]
+
+
 # ---------------------------------------------------------------- torque ramps (a turbulent input)
 #
 # Input torques T (q of them) linear in time within a piece, T(τ) = T_a + Ṫ τ, enter the forcing

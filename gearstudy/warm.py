@@ -2,10 +2,12 @@
 
 The pipeline's first job and the test session's start run this, so that later processes load the
 compiled code instead of compiling it side by side (``gearstudy warm``; ``python -m gearstudy.warm``).
-One default case types every kernel function (numba compiles a function's callees with it). The
-compiled builders of a case's tables and the Newton step do not depend on the propagation loop, so
-a helper process compiles them on the second core while this one compiles the loop; each loads what
-the other has cached by the time it needs it.
+One default case types every kernel function (numba compiles a function's callees with it). The work
+is shared by two processes on two cores: a helper compiles the propagation loop's helpers
+(``kernel.loop_helpers``) and then the tables' builders; this process compiles what it needs to type
+the loop (the case arrays, the contact code, the Newton step), waits for the helper's first part,
+and compiles the loop, which loads the helpers from the cache.  Each loads what the other has cached
+by the time it needs it.
 """
 from __future__ import annotations
 
@@ -14,6 +16,8 @@ import subprocess
 import sys
 import time
 
+LOOP_HELPERS_DONE = "loop helpers compiled"
+
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="gearstudy warm", description=__doc__.splitlines()[0])
@@ -21,11 +25,15 @@ def main(argv=None) -> int:
                     help="leave out the torque-ramp driver of the turbulent runs (a study without them)")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    helper = subprocess.Popen([sys.executable, "-c", "from gearstudy.warm import compile_tables; compile_tables()"])
+    helper = subprocess.Popen([sys.executable, "-c", "from gearstudy.warm import helper; helper()"],
+                              stdout=subprocess.PIPE, text=True)
+    from . import kernel
     from .params import GearPair
     from .solver import simulate
 
-    compile_loop()
+    tab = compile_newton_step()
+    ready = helper.stdout.readline().strip() == LOOP_HELPERS_DONE  # else the loop compiles them itself
+    compile_loop(tab)
     res = simulate(GearPair())
     if not args.no_ramp:
         # the torque-ramp driver of the turbulent runs (gearstudy.turbulent; its own compiled functions)
@@ -33,35 +41,53 @@ def main(argv=None) -> int:
 
         pair = GearPair()
         turbulent.run(pair, [[pair.T1, pair.T2]] * 2, 1, res.final_state)
-    if helper.wait() != 0:
-        raise RuntimeError("gearstudy warm: the helper compiling the tables' builders failed (its traceback is above)")
+    helper.stdout.read()
+    if helper.wait() != 0 or not ready:
+        raise RuntimeError("gearstudy warm: the helper compiling the loop's helpers and the tables' builders failed "
+                           "(its traceback is above)")
+    stale = [fn.__name__ for fn, _ in kernel.loop_helpers(tab.data) if fn.stats.cache_misses]
+    if stale:
+        print(f"gearstudy warm: kernel.loop_helpers has stale signatures for {', '.join(stale)} "
+              "(the loop compiled them again)", file=sys.stderr)
     print(f"numba kernels compiled or loaded in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
 
 
-def compile_tables() -> None:
-    """The compiled builders of a case's tables (phases, assembly, a system's modal slot), and the
-    small compiled pieces of the Newton loop around the propagation loop."""
-    import numpy as np
-
+def helper() -> None:
+    """The helper process: the loop's helpers, a line on stdout, then the tables' builders."""
     from . import kernel
     from .params import GearPair
 
-    tab = kernel.build_tables(GearPair(), 32)
+    tab = kernel.Tables(GearPair(), 32)
+    for fn, signature in kernel.loop_helpers(tab.data):
+        fn.compile(signature)
+    print(LOOP_HELPERS_DONE, flush=True)
+    kernel.build_tables(GearPair(), 32)  # phases, assembly, a system's modal slot
+
+
+def compile_newton_step():
+    """Tables with no system built yet, the contact code and the Newton step around the loop."""
+    import numpy as np
+
+    from . import kernel
+    from .lyapunov import qr_reorthonormalize
+    from .params import GearPair
+
+    tab = kernel.Tables(GearPair(), 32)
     x = np.zeros(tab.nx)
     kernel._code_of(tab.data, x, 0)
     kernel._newton_step(x, x.copy(), np.eye(tab.nx), np.ones(tab.nx), 1.0, 1.0, np.inf, np.empty(tab.nx))
+    qr_reorthonormalize(np.eye(tab.nx), np.zeros(tab.nx))  # the loop's QR step (gearstudy.lyapunov)
+    return tab
 
 
-def compile_loop() -> None:
+def compile_loop(tab) -> None:
     """The propagation loop, typed on tables with no system built yet (it asks for its first
     system at once: by then the helper may have cached the builders)."""
     import numpy as np
 
     from . import kernel, model
-    from .params import GearPair
 
-    tab = kernel.Tables(GearPair(), 32)
     kernel.propagate(tab, np.zeros(tab.nx), 0, model.all_contact(tab.system), 1)
 
 

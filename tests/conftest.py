@@ -23,6 +23,7 @@ SLOW_MODULES = (
     "tests/test_lyapunov_literature.py",  # long generic Benettin runs (Lorenz, Linz-Sprott)
     "tests/test_reference_chaos.py",    # the reference integrator over hundreds of chaotic periods
     "tests/test_robustness.py",         # seeded physical-box cases against the reference
+    "tests/test_warm.py",               # gearstudy warm on an empty numba cache (~20 s on two cores)
 )
 SLOW_TESTS = (
     "tests/regression/test_regimes.py::test_golden_rows_rederive_with_the_independent_integrator",
