@@ -55,6 +55,11 @@ STATUS_MESSAGES = {
 }
 
 
+# A compiled helper that only compiled code calls gets no Python or C entry point: each would unbox
+# all of Data's fields, and the wrappers were ~5 s of a cold start.  Calling one from Python crashes.
+_compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, POW3, WAVED, OWNER = range(5)     # Data.mesh_i[r, ·]
@@ -378,7 +383,7 @@ def _insert(table, key, slot):
     table[1, i] = slot
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _find(table, key):
     cap = table.shape[1]
     i = key % cap
@@ -465,7 +470,7 @@ def _modal_forms_of(A, w, v):
     return w, v, Vinv, zero, m, mode, weight
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _solve(A, b, x):
     """x ← A⁻¹ b by Gaussian elimination with partial pivoting (small systems; written out, so
     the kernel compiles without numba's linear algebra).  False if A is singular."""
@@ -702,7 +707,7 @@ def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop:
     its eigenvalues) or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept.
 
     The loop is Python around the compiled monodromy: compiled, it would embed a second copy of the
-    whole propagation loop (5 s of a cold start) to save ~20 µs a Newton step."""
+    whole propagation loop (5 s of a cold start) to save ~10 µs a Newton step."""
     x = np.array(x_guess, dtype=float)
     dx = np.empty(len(x))
     last = np.inf
@@ -801,7 +806,7 @@ def _code_of(d, x, k):
 # Modal form: x(s) = x_p + Σ_m w_m Re(V[:, j_m] e^{λ_j s} z_j) over one representative j_m of
 # each real eigenvalue (w = 1) or conjugate pair (w = 2): half the complex exponentials.
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _modal_coeffs(d, slot, x, ang, z):
     """z_m ← (V⁻¹ (x − x_p))_j for the representative modes of the system in `slot`, x_p at the
     harmonic angles `ang` (s = 0 from the piece start)."""
@@ -822,7 +827,7 @@ def _modal_coeffs(d, slot, x, ang, z):
         z[m] = acc
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _delta_at(d, slot, jm, z, ang, s):
     """(δ, δ̇) of mesh jm at offset s from a piece start with modal coefficients z and angles ang."""
     dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * s
@@ -846,7 +851,7 @@ def _delta_at(d, slot, jm, z, ang, s):
     return dd, vv
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _deltas_at(d, slot, z, ang, s, dout, vout):
     """(δ_j, δ̇_j) of every mesh at offset s (as _delta_at, the harmonics' and modes' exponentials
     computed once for all meshes)."""
@@ -875,7 +880,7 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
             vout[j] += wm * (d.mproj[slot, MP_V, j, jm] * ez).real
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
     """out ← x(s) in the system of `slot`; with tangent also E ← exp(A s) (same exponentials)."""
     nx = out.shape[0]
@@ -905,7 +910,7 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
                     E[i, k] += (vi * d.modal[slot, MODAL_VINV, j, k]).real
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     """Root of δ_jm(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
     secant guess, falling back to bisection whenever a step leaves the bracket."""
@@ -930,7 +935,7 @@ def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     return c
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _rate_root(d, slot, jm, z, ang, a, va, c):
     """Zero of δ̇_jm in [a, c] (sign change given, va = δ̇(a)) on the exact modal form: regula falsi
     with the Illinois step (superlinear: a handful of evaluations where bisection needs ~47), the
@@ -1054,7 +1059,7 @@ def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     return best_s, best_r, best_thr
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _extremum(d, slot, jm, z, ang, length, v_start, stats):
     """Widen [stats[jm, 2], stats[jm, 3]] = [δmin, δmax] by δ at the zero of δ̇ in (0, length)."""
     v = _delta_at(d, slot, jm, z, ang, _rate_root(d, slot, jm, z, ang, 0.0, v_start, length))[0]
@@ -1062,7 +1067,7 @@ def _extremum(d, slot, jm, z, ang, length, v_start, stats):
     stats[jm, 3] = max(stats[jm, 3], v)
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _matmul_into(A, Y, tmp):
     """Y ← A Y (explicit loops: BLAS call overhead dominates at this size)."""
     n = Y.shape[0]
@@ -1077,14 +1082,14 @@ def _matmul_into(A, Y, tmp):
             Y[i, k] = tmp[i, k]
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _copy2(src, dst):
     for i in range(src.shape[0]):
         for j in range(src.shape[1]):
             dst[i, j] = src[i, j]
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _rhs_slot(d, slot, x, ang, out):
     nx = x.shape[0]
     for i in range(nx):
@@ -1149,7 +1154,7 @@ def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     return stage, count
 
 
-@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@_compiled_only
 def _rebase(d, tau):
     """A torque ramp: every system's constant particular part at τ, VEC_XC = VEC_P0 + VEC_XV·τ, and its
     δ, δ̇ projections (the modal form restarts its particular solution at a piece start)."""
