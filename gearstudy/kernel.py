@@ -322,7 +322,11 @@ def _case_arrays(s, N):
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
                                    s.mesh_harmonic, a["waved"], a["amplitude"], a["te_mesh"], a["te_amplitude"],
                                    a["te_phase"], a["te_p"], s.te_harmonic, a["lag"])
-    wave = _harmonic_table(N, tuple(harm)) if tabulate else np.zeros((0, len(harm), 2))
+    if tabulate:
+        wave = _harmonic_table(N, tuple(harm))
+    else:  # read-only like the tabulated one: one array type in Data, one compiled loop
+        wave = np.zeros((0, len(harm), 2))
+        wave.flags.writeable = False
     return harm, mesh, mesh_i, wave, err
 
 

@@ -80,9 +80,11 @@ class System:
         """Per-mesh parameters as arrays (the kernel's and the assembly's inputs)."""
         ms = self.train.meshes
         always = self.train.mesh_damping == "always"
-        v = np.array([(m.km, m.cm, m.cm if always else 0.0, m.backlash_m, m.em, m.er, m.phi, m.km_var,
-                       m.contact_ratio) for m in ms])
-        km_var, eps = v[:, 7], v[:, 8]
+        # one contiguous row per parameter: column slices of a train's table would give the compiled
+        # functions non-contiguous arrays, and compile them a second time for that layout
+        v = np.ascontiguousarray(np.array([(m.km, m.cm, m.cm if always else 0.0, m.backlash_m, m.em, m.er, m.phi,
+                                            m.km_var, m.contact_ratio) for m in ms], dtype=float).T)
+        km_var, eps = v[7], v[8]
         waved = km_var > 0.0
         factors = np.ones((len(ms), 2))  # k_m multipliers: two tooth pairs, one pair (see Mesh.stiffness_factors)
         if waved.any():
@@ -93,10 +95,10 @@ class System:
         terms = [(j, a, ph) for j, m in enumerate(ms) for _, a, ph in m.te_harmonics]
         te_mesh = np.array([t[0] for t in terms], dtype=np.int64)
         te_amplitude = np.array([t[1] for t in terms], dtype=float)
-        amplitude = v[:, 5].copy()  # er + Σ e_n: the error's amplitude bound, the scale of δ's rounding
+        amplitude = v[5].copy()  # er + Σ e_n: the error's amplitude bound, the scale of δ's rounding
         np.add.at(amplitude, te_mesh, te_amplitude)
-        return {"km": v[:, 0], "cm": v[:, 1], "cm_free": v[:, 2], "factors": factors, "b": v[:, 3], "em": v[:, 4],
-                "er": v[:, 5], "phi": v[:, 6], "waved": waved, "switch": eps - 1.0,
+        return {"km": v[0], "cm": v[1], "cm_free": v[2], "factors": factors, "b": v[3], "em": v[4],
+                "er": v[5], "phi": v[6], "waved": waved, "switch": eps - 1.0,
                 "lag": np.array([m.km_lag for m in ms], dtype=float),
                 "p": np.array(self.train.harmonics, dtype=np.int64), "amplitude": amplitude,
                 "te_mesh": te_mesh, "te_amplitude": te_amplitude, "te_phase": np.array([t[2] for t in terms], dtype=float),
