@@ -53,8 +53,9 @@ The last printed line is machine-readable:
 ``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err> per_case_ms_median=<ms>
 train_case_ms_median=<ms> train_scipy_ratio=<ratio> compile_s=<s> compile_1proc_s=<s>``
 (compile_s = the cold start of a run: ``gearstudy warm --no-ramp``, the pipeline's first job, on an
-empty numba cache (``NUMBA_CACHE_DIR`` a new temporary directory), wall seconds: it compiles the
-propagation loop and, in a helper process on the second core, the tables' builders;
+empty numba cache (``NUMBA_CACHE_DIR`` a new temporary directory), wall seconds: a helper process
+on the second core compiles the loop's helpers and the tables' builders while the main one compiles
+the Newton step and the propagation loop (``gearstudy.warm``);
 compile_1proc_s = the same compile in one process: import and first default case minus the same case warm;
 ratio = selected scipy run time / time of simulate, both reaching the same steady state at
 the stated accuracy; errors = "ext"; train_scipy_ratio = the train's scipy run time / median
