@@ -19,6 +19,7 @@ solver:
   window_periods: 64          # recorded steady-state window (mesh periods)
   lyapunov_window_s: 1.0      # first Lyapunov averaging window (doubled until converged)
   lyapunov_max_s: 32.0
+  lyapunov_exponents: null    # Benettin follows all exponents (periodic orbits: all, by Floquet)
 
 figures:                      # the paper's figure cases
   - {name: fig2, label: "Fig. 2", backlash_m: 2.0e-5}

@@ -14,6 +14,7 @@ solver:
   long_window_s: 0.4            # s: the classified window (≥ 200 HSS mesh periods)
   lyapunov_window_s: 0.2
   lyapunov_max_s: 0.4
+  lyapunov_exponents: 2         # λ1 (and λ2) decide the motion; the figure cases follow all 27 (sum = trace)
 figures:
   - {name: rated, label: "rated torque 4.18 MN·m (LSS)"}
   - {name: partial, label: "25 % of rated torque", set: {rotor.torque: -1045018.6, generator.torque: 10773.3876}}

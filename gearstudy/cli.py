@@ -34,6 +34,8 @@ SOLVER_HELP = {
     "lyapunov_window_s": "first Benettin averaging window (s), doubled until converged",
     "lyapunov_max_s": "longest Benettin averaging (s)",
     "lyapunov_rtol": "Benettin: the window doubles until the standard error is below this fraction of |LLE|",
+    "lyapunov_exponents": "Benettin (non-periodic responses, the long-window fallback): how many leading "
+                          "exponents it follows; periodic orbits get all of them from Floquet",
     "lyapunov": "Lyapunov exponents and Floquet multipliers (--no-lyapunov: skip them)",
     "shooting": "Newton shooting for periodic orbits (--no-shooting: brute-force integration only)",
     "benettin_check": "also run Benettin on periodic orbits (cross-check of the Floquet exponents)",
@@ -502,9 +504,10 @@ def main(argv=None) -> int:
                 g.add_argument(flag, dest=f.name, action=argparse.BooleanOptionalAction, default=None,
                                help=f"{SOLVER_HELP[f.name]} (default {'on' if f.default else 'off'})")
             else:
-                kind = int if f.type in (int, "int") else float
+                kind = int if f.type in (int, "int", "int | None") else float
+                default = "all" if f.default is None else f"{f.default:g}"
                 g.add_argument(flag, dest=f.name, type=kind, default=None, metavar=kind.__name__.upper(),
-                               help=f"{SOLVER_HELP[f.name]} (default {f.default:g})")
+                               help=f"{SOLVER_HELP[f.name]} (default {default})")
 
     def dimensionless_option(p, what):
         p.add_argument("--dimensionless", metavar="ZETA,F,EPS,OMEGA",

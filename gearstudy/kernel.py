@@ -512,7 +512,9 @@ def _expm_balanced(A, balance):
     """exp(A) of a small matrix: balanced by the diagonal similarity `balance` (angles and rates
     differ in scale by ~ω), Taylor series of degree 16 on B/2^s with ‖B/2^s‖₁ ≤ 1/2 (truncation
     < 1e-18 relative), then s squarings.  As accurate as scipy's expm (checked against 40-digit
-    arithmetic) at a fraction of its cost at this size."""
+    arithmetic) at a fraction of its cost at this size.  The series is evaluated by Paterson and
+    Stockmeyer (SIAM J. Comput. 2, 1973): Horner in B⁴ over cubics in B, 7 products instead of 16
+    (the products are most of a system's build)."""
     n = A.shape[0]
     B = np.empty((n, n))
     for i in range(n):
@@ -529,20 +531,27 @@ def _expm_balanced(A, balance):
     for i in range(n):
         for j in range(n):
             B[i, j] *= scale
-    term = np.eye(n)
-    result = np.eye(n)
-    tmp = np.empty((n, n))
+    B2 = np.empty((n, n))
+    B3 = np.empty((n, n))
+    B4 = np.empty((n, n))
+    _product(B, B, B2)
+    _product(B2, B, B3)
+    _product(B2, B2, B4)
+    inv_fact = np.empty(17)
+    inv_fact[0] = 1.0
     for j in range(1, 17):
-        for a in range(n):
-            for c in range(n):
-                acc = 0.0
-                for q in range(n):
-                    acc += term[a, q] * B[q, c]
-                tmp[a, c] = acc / j
-        for a in range(n):
-            for c in range(n):
-                term[a, c] = tmp[a, c]
-                result[a, c] += tmp[a, c]
+        inv_fact[j] = inv_fact[j - 1] / j
+    result = np.zeros((n, n))  # the top group: B⁴·(c16 I), folded into the first Horner step
+    for i in range(n):
+        result[i, i] = inv_fact[16]
+    tmp = np.empty((n, n))
+    for g in range(3, -1, -1):  # result ← result·B⁴ + c_4g I + c_4g+1 B + c_4g+2 B² + c_4g+3 B³
+        _product(result, B4, tmp)
+        c0, c1, c2, c3 = inv_fact[4 * g], inv_fact[4 * g + 1], inv_fact[4 * g + 2], inv_fact[4 * g + 3]
+        for i in range(n):
+            for j in range(n):
+                result[i, j] = tmp[i, j] + c1 * B[i, j] + c2 * B2[i, j] + c3 * B3[i, j]
+            result[i, i] += c0
     square = np.empty((n, n))
     for _ in range(s):
         _copy2(result, square)
@@ -656,7 +665,7 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
 # ---------------------------------------------------------------- Python API
 
 _NO_SAMPLES = np.zeros((0, 0))
-_NO_TANGENT = np.zeros((0, 0))
+NO_TANGENT = np.zeros((0, 0))
 
 
 def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record):
@@ -677,8 +686,8 @@ def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record):
 
 def propagate(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
     """Advance x (in place) by whole fundamental periods from global step n0 (t = n0·h)."""
-    code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, _NO_TANGENT, np.zeros(len(x)), 0, False)
-    return Flow(code, status, poincare, _NO_TANGENT, _NO_SAMPLES)
+    code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, NO_TANGENT, np.zeros(len(x)), 0, False)
+    return Flow(code, status, poincare, NO_TANGENT, _NO_SAMPLES)
 
 
 def monodromy(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
@@ -697,12 +706,24 @@ def benettin(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: 
     return Flow(code, status, poincare, Y, cum_log)
 
 
-def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Window:
-    """Advance x (in place) over a window, recording samples, exact extremes and contacts."""
-    code, status, poincare, _, samples, stats = _call(
-        tab, x, n0, region, periods, _NO_TANGENT, np.zeros(len(x)), 0, True)
+def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: np.ndarray = NO_TANGENT,
+                  log_r: np.ndarray | None = None, qr_every: int = 0) -> Window:
+    """Advance x (in place) over a window, recording samples, exact extremes and contacts; with a
+    tangent basis Y (nx × p) also advance it as :func:`benettin` does."""
+    log_r = np.zeros(len(x)) if log_r is None else log_r
+    code, status, poincare, _, samples, stats = _call(tab, x, n0, region, periods, Y, log_r, qr_every, True)
     return Window(code, status, samples, poincare, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
                   stats[:, 2].copy(), stats[:, 3].copy(), stats[:, 4:7] > 0)
+
+
+def joined(windows: list) -> Window:
+    """One Window from consecutive ones (the last one's region and status)."""
+    if len(windows) == 1:
+        return windows[0]
+    return Window(windows[-1].region, windows[-1].status, np.vstack([w.samples for w in windows]),
+                  np.vstack([w.poincare for w in windows]), sum(w.onsets_drive for w in windows),
+                  sum(w.onsets_back for w in windows), np.min([w.dte_min_m for w in windows], axis=0),
+                  np.max([w.dte_max_m for w in windows], axis=0), np.any([w.visited for w in windows], axis=0))
 
 
 def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop: float, tol_accept: float,
@@ -885,9 +906,11 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
 
 
 @_compiled_only
-def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
-    """out ← x(s) in the system of `slot`; with tangent also E ← exp(A s) (same exponentials)."""
+def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
+    """out ← x(s) in the system of `slot`; with tangent also Y ← exp(A s) Y, mode by mode (the same
+    exponentials; never forming exp(A s): 2·nx² flops a mode and column instead of nx³ + nx² a column)."""
     nx = out.shape[0]
+    p = Y.shape[1]
     for i in range(nx):
         out[i] = d.vec[slot, VEC_XC, i] + d.vec[slot, VEC_XV, i] * s
     for hh in range(d.harm.shape[0]):
@@ -898,8 +921,8 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
             out[i] += xh.real * c - xh.imag * sn
     if tangent:
         for i in range(nx):
-            for k in range(nx):
-                E[i, k] = 0.0
+            for k in range(p):
+                Ytmp[i, k] = 0.0
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         w = d.vec[slot, VEC_WEIGHT, m]
@@ -908,10 +931,17 @@ def _propagate_modal(d, slot, z, ang, s, out, E, tangent):
         for i in range(nx):
             out[i] += w * (d.modal[slot, MODAL_V, i, j] * ez).real
         if tangent:
+            for k in range(p):
+                acc = 0j
+                for b in range(nx):
+                    acc += d.modal[slot, MODAL_VINV, j, b] * Y[b, k]
+                zt[k] = w * e * acc
             for i in range(nx):
-                vi = w * d.modal[slot, MODAL_V, i, j] * e
-                for k in range(nx):
-                    E[i, k] += (vi * d.modal[slot, MODAL_VINV, j, k]).real
+                v = d.modal[slot, MODAL_V, i, j]
+                for k in range(p):
+                    Ytmp[i, k] += (v * zt[k]).real
+    if tangent:
+        _copy2(Ytmp, Y)
 
 
 @_compiled_only
@@ -1074,16 +1104,28 @@ def _extremum(d, slot, jm, z, ang, length, v_start, stats):
 @_compiled_only
 def _matmul_into(A, Y, tmp):
     """Y ← A Y (explicit loops: BLAS call overhead dominates at this size)."""
-    n = Y.shape[0]
+    n, p = Y.shape
     for i in range(n):
-        for k in range(n):
+        for k in range(p):
             acc = 0.0
             for j in range(n):
                 acc += A[i, j] * Y[j, k]
             tmp[i, k] = acc
     for i in range(n):
-        for k in range(n):
+        for k in range(p):
             Y[i, k] = tmp[i, k]
+
+
+@_compiled_only
+def _product(A, B, out):
+    """out ← A B (square, small)."""
+    n = A.shape[0]
+    for a in range(n):
+        for c in range(n):
+            acc = 0.0
+            for q in range(n):
+                acc += A[a, q] * B[q, c]
+            out[a, c] = acc
 
 
 @_compiled_only
@@ -1117,7 +1159,7 @@ def _saltation(d, jm, slot_old, slot_new, x, ang, v, Y):
     f_new = np.empty(nx)
     _rhs_slot(d, slot_old, x, ang, f_old)
     _rhs_slot(d, slot_new, x, ang, f_new)
-    for k in range(nx):  # column by column: the column's δ-row product is taken before it changes
+    for k in range(Y.shape[1]):  # column by column: the column's δ-row product is taken before it changes
         acc = 0.0
         for j in range(nx):
             acc += d.cd[jm, j] * Y[j, k]
@@ -1176,7 +1218,7 @@ def _rebase(d, tau):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
-               d0, v0, xs, z, ang0, ang, dd, vv, E, Ytmp, Ysave, stats_save, tau0):
+               d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, tau0):
     """One step that may change contact states or stiffness stages, piece by piece in modal form
     (its own function: the loop around it compiles faster).  Returns (status, code, key, slot,
     missing key); on MISSING, Y, stats and state are those at the step start and x is untouched.
@@ -1227,9 +1269,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                     if vv[j] * v_end[j] < 0.0:
                         _extremum(d, slot, j, z, ang, piece, vv[j], stats)
         if sc < 0.0:
-            _propagate_modal(d, slot, z, ang, end - s, xs, E, tangent)
-            if tangent:
-                _matmul_into(E, Y, Ytmp)
+            _propagate_modal(d, slot, z, ang, end - s, xs, Y, Ytmp, zt, tangent)
             if end == h:
                 break
             # a stiffness changes at a fixed instant: the state is continuous, no saltation
@@ -1245,9 +1285,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             cur_key = key
             on_mesh, on_sign = np.int64(-1), np.int64(0)  # typed, not literal: one compiled _first_crossing
         else:
-            _propagate_modal(d, slot, z, ang, sc, xs, E, tangent)
-            if tangent:
-                _matmul_into(E, Y, Ytmp)
+            _propagate_modal(d, slot, z, ang, sc, xs, Y, Ytmp, zt, tangent)
             s += sc
             on_mesh = jc
             on_sign = 1 if thr > 0.0 or (thr == 0.0 and nr == DRIVE) else -1
@@ -1325,9 +1363,9 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     xp0 = np.empty(nx)
     xp1 = np.empty(nx)
     xcl = np.empty(nx)
-    E = np.empty((nx, nx))
-    Ytmp = np.empty((nx, nx))
-    Ysave = np.empty((nx, nx))
+    zt = np.empty(Y.shape[1], dtype=np.complex128)
+    Ytmp = np.empty(Y.shape)
+    Ysave = np.empty(Y.shape)
     stats_save = np.empty((M, 7))
     z = np.empty(nx, dtype=np.complex128)
     wave0 = np.empty((H, 2))
@@ -1425,7 +1463,7 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
         else:
             status, code, cur_key, slot, missing = _slow_step(
                 d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
-                d0, v0, xs, z, ang0, ang, dd, vv, E, Ytmp, Ysave, stats_save, i * h)
+                d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, i * h)
             if status == MISSING:
                 return code, MISSING, i, missing
             if status != OK:
@@ -1480,7 +1518,7 @@ def loop_helpers(data: Data) -> list:
     D, i, f = typeof(data), types.int64, types.float64
     v, c, m = types.float64[::1], types.complex128[::1], types.float64[:, ::1]
     return [(_deltas_at, (D, i, c, v, f, v, v)), (_delta_at, (D, i, i, c, v, f)),
-            (_propagate_modal, (D, i, c, v, f, v, m, types.boolean)), (_root, (D, i, i, c, v, f, f, f, f, f)),
+            (_propagate_modal, (D, i, c, v, f, v, m, m, c, types.boolean)), (_root, (D, i, i, c, v, f, f, f, f, f)),
             (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, f)), (_modal_coeffs, (D, i, v, v, c)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
             (_copy2, (m, m)), (_find, (typeof(data.hash), i))]

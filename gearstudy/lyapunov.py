@@ -68,7 +68,7 @@ _DEPENDENT_TOL = 1e-14
 
 @njit(cache=True)
 def qr_reorthonormalize(Y, log_r):
-    """In-place QR of the square float64 matrix ``Y`` (n x n, n small).
+    """In-place QR of the float64 matrix ``Y`` (n x p, p ≤ n small: a tangent basis of p columns).
 
     Modified Gram-Schmidt on the columns, with a second orthogonalisation pass
     per column ("twice is enough"), so the result is orthonormal to machine
@@ -82,8 +82,8 @@ def qr_reorthonormalize(Y, log_r):
     1e-300 to stay finite -- and the column is replaced by a unit vector
     orthogonal to the previous columns, so Q stays orthonormal.
     """
-    n = Y.shape[0]
-    for j in range(n):
+    n, p = Y.shape
+    for j in range(p):
         # norm before orthogonalisation (for the dependency test)
         nrm0 = 0.0
         for k in range(n):

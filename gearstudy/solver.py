@@ -69,6 +69,7 @@ class SolverOptions:
     lyapunov_window_s: float = 1.0   # first Benettin averaging window, doubled until converged
     lyapunov_max_s: float = 32.0
     lyapunov_rtol: float = 0.005     # Benettin: the window doubles until the standard error is below this fraction of |LLE|
+    lyapunov_exponents: int | None = None  # Benettin: the leading exponents it follows (None: all; periodic orbits: all, by Floquet)
     lyapunov: bool = True            # False: no exponents, no multipliers
     shooting: bool = True            # False: brute-force integration only (validation)
     benettin_check: bool = False     # also run Benettin on periodic orbits (cross-check of Floquet)
@@ -89,19 +90,24 @@ class SolverOptions:
         "lyapunov_window_s": {"exclusiveMinimum": 0.0},
         "lyapunov_max_s": {"exclusiveMinimum": 0.0},
         "lyapunov_rtol": {"exclusiveMinimum": 0.0},
+        "lyapunov_exponents": {"minimum": 1},
     }
+    NULLABLE: typing.ClassVar[dict] = {"lyapunov_exponents": "null (all of them)"}  # options that may be None
 
     def __post_init__(self):
         for name, bounds in self.BOUNDS.items():
             value = getattr(self, name)
+            if value is None and name in self.NULLABLE:
+                continue
             lo, hi = bounds.get("minimum", bounds.get("exclusiveMinimum")), bounds.get("maximum", math.inf)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     math.isfinite(value) and (value >= lo if "minimum" in bounds else value > lo) and value <= hi):
                 allowed = (f"{'>=' if 'minimum' in bounds else '>'} {lo:g}"
-                           + (f" and <= {hi:g}" if math.isfinite(hi) else ""))
+                           + (f" and <= {hi:g}" if math.isfinite(hi) else "")
+                           + (f", or {self.NULLABLE[name]}" if name in self.NULLABLE else ""))
                 raise InputError(f"{name} = {value!r} is out of range: allowed {allowed}")
-        for name in ("samples_per_period", "window_periods"):
-            if getattr(self, name) != int(getattr(self, name)):
+        for name in ("samples_per_period", "window_periods", "lyapunov_exponents"):
+            if getattr(self, name) is not None and getattr(self, name) != int(getattr(self, name)):
                 raise InputError(f"{name} = {getattr(self, name)!r} must be a whole number")
         for name in ("lyapunov", "shooting", "benettin_check", "repeat_orbit"):
             if not isinstance(getattr(self, name), bool):
@@ -555,12 +561,20 @@ def _floquet_spectrum(case: _Case, x_star, n, k, mu):
     return np.sort(rates)[::-1]
 
 
+def _exponent_count(opts: SolverOptions, nx: int) -> int:
+    """Columns of Benettin's tangent basis: the leading exponents it resolves (0: no Lyapunov)."""
+    if not opts.lyapunov:
+        return 0
+    return nx if opts.lyapunov_exponents is None else min(nx, opts.lyapunov_exponents)
+
+
 def _benettin(case: _Case, x, n, region):
     """Benettin spectrum from (x, n): (exponents, errors) after the averaging windows."""
     opts, tab, T = case.opts, case.tab, case.T
     nx = len(x)
     x = x.copy()
-    Y, log_r = np.eye(nx), np.zeros(nx)
+    p = _exponent_count(opts, nx)
+    Y, log_r = np.ascontiguousarray(np.eye(nx)[:, :p]), np.zeros(nx)
     qr_every = max(1, int(QR_CONTRACTION / case.rates.max() / tab.h))
     logs = []
     n_start = n
@@ -574,7 +588,7 @@ def _benettin(case: _Case, x, n, region):
             region = flow.region
             n += (target - done) * case.N
             logs.append(flow.cum_log)
-        cum = np.concatenate(logs)
+        cum = np.concatenate(logs)[:, :p]
         t_log = n_start * tab.h + T * np.arange(1, len(cum) + 1)
         exponents, errors = fit_exponents(t_log, cum)
         if errors[0] <= opts.lyapunov_rtol * abs(exponents[0]) or len(cum) * T >= opts.lyapunov_max_s:
@@ -816,41 +830,52 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
         return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(flow.status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
     code = flow.region
     transient_s = n * tab.h
-    # the window
+    # the window, with the Lyapunov tangent along it (QR at every section and whenever the fastest
+    # mode would contract by e^-4); Benettin's average goes on past the window while it is not converged
     W = max(1, int(math.ceil(max(opts.long_window_s, opts.window_periods / f_fast) / Ts)))
+    nx = s.nx
+    p = _exponent_count(opts, nx)
+    if p:
+        rates = tab.system_rates()
+        rates = rates[rates > 0.0]
+        qr_every = max(1, int(QR_CONTRACTION / rates.max() / tab.h)) if len(rates) else steps
+        Y, log_r = np.ascontiguousarray(np.eye(nx)[:, :p]), np.zeros(nx)
+    else:
+        qr_every, Y, log_r = 0, kernel.NO_TANGENT, np.zeros(nx)
     n_window, x_window = n, x.copy()
-    win = kernel.record_window(view, x, n, code, W)
-    n += W * steps
-    if win.status or diverged(x, n):
-        return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(win.status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
-    code = win.region
+    sections, cum = [], []
+    for _ in range(W):
+        sections.append(kernel.record_window(view, x, n, code, 1, Y, log_r, qr_every))
+        n += steps
+        if sections[-1].status or diverged(x, n):
+            return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(
+                sections[-1].status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
+        code = sections[-1].region
+        if p:
+            qr_reorthonormalize(Y, log_r)   # a section end is a QR point (the loop's is at T0 ends)
+            cum.append(log_r.copy())
+    win = kernel.joined(sections)
     t = (n_window + np.arange(W * steps)) * tab.h
     k = (n_window + np.arange(W * steps, dtype=np.int64)) % N
     e, ed = model.mesh_errors_at_steps(s, k, N)  # the kernel's integer phases
     dte = win.samples @ s.cd.T - e
     rate = win.samples @ s.cv.T - ed
     poincare = np.vstack([x_window[None], win.samples[steps::steps]]) if W > 1 else x_window[None]
-    # Lyapunov spectrum (Benettin, QR at every section and whenever the fastest mode would contract by e^-4)
-    nx = s.nx
-    exponents, errors = np.full(nx, np.nan), np.full(nx, np.nan)
-    if opts.lyapunov:
-        rates = tab.system_rates()
-        rates = rates[rates > 0.0]
-        qr_every = max(1, int(QR_CONTRACTION / rates.max() / tab.h)) if len(rates) else steps
-        Y, log_r = np.eye(nx), np.zeros(nx)
-        cum, target = [], int(math.ceil(opts.lyapunov_window_s / Ts))
+    exponents, errors = np.full(p or nx, np.nan), np.full(p or nx, np.nan)
+    if p:
         xb, nb, cb = x.copy(), n, code
+        target = max(W, int(math.ceil(opts.lyapunov_window_s / Ts)))
         while True:
             while len(cum) < target:
                 flow = kernel.benettin(view, xb, nb, cb, 1, Y, log_r, qr_every)
                 nb += steps
                 if flow.status or diverged(xb, nb):
                     return _failed_result(s, steps, nb * tab.h, kernel.STATUS_MESSAGES[kernel.DIVERGED])
-                qr_reorthonormalize(Y, log_r)   # a section end is a QR point (the loop's is at T0 ends)
+                qr_reorthonormalize(Y, log_r)
                 cb = flow.region
                 cum.append(log_r.copy())
-            t_log = n * tab.h + Ts * np.arange(1, len(cum) + 1)
-            exponents, errors = fit_exponents(t_log, np.array(cum))
+            t_log = n_window * tab.h + Ts * np.arange(1, len(cum) + 1)
+            exponents, errors = fit_exponents(t_log, np.array(cum)[:, :p])
             if errors[0] <= opts.lyapunov_rtol * abs(exponents[0]) or len(cum) * Ts >= opts.lyapunov_max_s:
                 break
             target = 2 * len(cum)

@@ -451,7 +451,7 @@ def _options_entries():
     import dataclasses
 
     units = {"samples_per_period": "-", "rtol": "-", "max_transient_s": "s", "window_periods": "mesh periods",
-             "lyapunov_window_s": "s", "lyapunov_max_s": "s", "lyapunov_rtol": "-", "long_transient_s": "s",
+             "lyapunov_window_s": "s", "lyapunov_max_s": "s", "lyapunov_rtol": "-", "lyapunov_exponents": "-", "long_transient_s": "s",
              "long_window_s": "s"}
     return [(f"options.{f.name}", units.get(f.name, "-"), f"solver option {f.name} (flag --{f.name.replace('_', '-')})",
              ("case_json", "train_case_json")) for f in dataclasses.fields(SolverOptions)]

@@ -125,7 +125,8 @@ def stage_figure_case(config, out, name):
     train = figure_train(config, name)
     s = model.system_of(train)
     opts = solver_options(config)
-    res = simulate(s, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256)})
+    # the whole Lyapunov spectrum: its sum is checked against the trace
+    res = simulate(s, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256), "lyapunov_exponents": None})
     if res.status == "failed":
         raise ArithmeticError(f"figure case {name!r}: {res.message}")
     tables = case_tables(s, res)

@@ -65,7 +65,10 @@ def test_constant_increments_give_no_error():
 
 def test_chaotic_free_shaft_pair_lle_error_covers_a_long_run():
     """The issue's case (ζ = 0.05, F = 0.1, ε = 0.2, Ω = 1.3, chaotic; two independent long
-    integrations: λ1 = 40.1 ± 0.5 1/s) from 24 seeded starts with the default solver options."""
+    integrations: λ1 = 40.1 ± 0.5 1/s) from 96 seeded starts with the default solver options.
+    The estimates have heavier tails than a normal law: 96 starts (not 24, whose coverage moved
+    by ±10 % with any rounding change in the kernel) measured 54–67 % within 1σ and 85–96 % within
+    2σ for two seeds."""
     from gearstudy.nondim import from_dimensionless
     from gearstudy.solver import simulate
 
@@ -76,10 +79,10 @@ def test_chaotic_free_shaft_pair_lle_error_covers_a_long_run():
     rng = np.random.default_rng(2026)
     x = np.asarray(long.final_state)
     z = []
-    for _ in range(24):
+    for _ in range(96):
         r = simulate(pair, x0=x * (1 + 0.05 * rng.standard_normal(len(x))))
         assert r.motion == "chaotic" and r.lle_error_per_s > 0
         z.append((r.lle_per_s - long.lle_per_s) / math.hypot(r.lle_error_per_s, long.lle_error_per_s))
     z = np.abs(np.array(z))
-    assert 0.45 <= np.mean(z <= 1) <= 0.9, z   # 24 starts: 68 % ± 9.5 % (1σ)
+    assert 0.5 <= np.mean(z <= 1) <= 0.9, z   # 96 starts: 68 % ± 4.8 % (1σ) for a normal law
     assert np.mean(z <= 2) >= 0.83, z

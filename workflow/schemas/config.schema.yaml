@@ -65,6 +65,7 @@ properties:
       window_periods: {type: integer, minimum: 2, maximum: 100000, description: "recorded steady-state window (mesh periods)"}
       lyapunov_window_s: {type: number, exclusiveMinimum: 0, description: "first Lyapunov averaging window (s), doubled until converged"}
       lyapunov_max_s: {type: number, exclusiveMinimum: 0, description: "longest Lyapunov averaging (s)"}
+      lyapunov_exponents: {type: [integer, "null"], minimum: 1, description: "Benettin: how many leading exponents it follows (null: all)"}
   figures:
     type: array
     minItems: 1

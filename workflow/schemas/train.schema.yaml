@@ -50,6 +50,7 @@ properties:
       window_periods: {type: integer, minimum: 8, maximum: 100000, description: "recorded window, periods of the fastest mesh"}
       lyapunov_window_s: {type: number, exclusiveMinimum: 0, description: "first Lyapunov averaging window (s), doubled until converged"}
       lyapunov_max_s: {type: number, exclusiveMinimum: 0, description: "longest Lyapunov averaging (s)"}
+      lyapunov_exponents: {type: [integer, "null"], minimum: 1, description: "Benettin: how many leading exponents it follows (null: all)"}
       long_transient_s: {type: number, exclusiveMinimum: 0, description: "T0 too long for shooting (long-window fallback): transient (s)"}
       long_window_s: {type: number, exclusiveMinimum: 0, description: "T0 too long for shooting: the classified window (s)"}
   figures:
