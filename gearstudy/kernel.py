@@ -62,7 +62,7 @@ _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
-HARMONIC, PERIODS, POW3, WAVED, OWNER = range(5)     # Data.mesh_i[r, ·]
+HARMONIC, PERIODS, POW3, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
@@ -94,8 +94,9 @@ class Data(NamedTuple):
                            #   te_harmonics term e_n sin(n ω_j t + φ_n) (K = 0 without): ER e_n, PHI φ_n, OMEGA
                            #   n ω_j, the rest 0.  Rows, not arrays of their own: every array of Data costs each
                            #   compiled call its arguments
-    mesh_i: np.ndarray     # (M + K, 5) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1), OWNER: the mesh
-                           #   j (a term's row: the mesh it belongs to)
+    mesh_i: np.ndarray     # (M + K, 6) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1: the rectangular
+                           #   wave), OWNER: the mesh j (a term's row: the mesh it belongs to), RADIX: the period L
+                           #   (steps) of the smooth waves' joint phases on a smooth mesh, 0 else (_stage_events)
     cd: np.ndarray         # (M, nx) δ_j = cd_j·x − e_j
     cv: np.ndarray         # (M, nx) δ̇_j = cv_j·x − ė_j
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
@@ -143,7 +144,8 @@ class Window(NamedTuple):
 
 def samples_per_period_for(system, requested: int) -> int:
     """Samples per fundamental period: `requested` per period of the fastest mesh, but ≥ 16 per
-    period of the fastest mode and of the fastest transmission-error harmonic.
+    period of the fastest mode and of the fastest transmission-error harmonic, and ≥ SMOOTH_SAMPLES
+    per period of a mesh with a smooth stiffness wave.
 
     The grazing screen in the loop assumes a step that is short against every natural period
     (at most one extremum of δ per step), not only against the mesh period.
@@ -153,7 +155,22 @@ def samples_per_period_for(system, requested: int) -> int:
     f0 = s.omega0 / (2 * math.pi)
     a = s.mesh_arrays
     # and ≥ 16 per period of the fastest te_harmonics term, which may be faster than every mesh
-    return int(max(requested * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0))))
+    n = max(requested * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0)))
+    smooth = [(m, p) for m, p in zip(s.train.meshes, a["p"].tolist()) if m.smooth]
+    if smooth:  # Magnus' error falls as h⁴, the crossings' partial steps' as h²–h³ (docs/trains.md)
+        n = max([n, math.ceil(SMOOTH_SAMPLES_PER_MODE * f_fast / f0)]
+                + [p * max(SMOOTH_SAMPLES, SMOOTH_SAMPLES_PER_ORDER * max(o for o, _, _ in m.km_harmonics))
+                   for m, p in smooth])
+        g = math.gcd(*[p for _, p in smooth])   # a multiple of g: the smooth waves' joint phases repeat
+        n = -(-n // g) * g                      # every n/g steps, and so does the system of a step
+    return int(n)
+
+
+# samples of a smooth stiffness wave (km_harmonics): per mesh period, per period of its highest
+# harmonic and per period of the fastest mode.  The paper's pair with k_1 = 0.2, k_2 = 0.05 is then
+# within 5e-9 of the DTE range of the reference with impacts, 5e-11 without (32 samples: 8e-8
+# and 1.3e-8); a planetary stage whose modes are 9× faster than its mesh needs the third
+SMOOTH_SAMPLES, SMOOTH_SAMPLES_PER_ORDER, SMOOTH_SAMPLES_PER_MODE = 128, 64, 64
 
 
 # ---------------------------------------------------------------- the tables of one case
@@ -181,7 +198,7 @@ class Tables:
         self.data = Data(
             N=N, h=self.h, omega0=s.omega0, contact_damping=int(s.contact_damping),
             n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2), n_stages=3**M,
-            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any()), ramped=0, harm=harm, mesh=mesh,
+            tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any() or mesh_i[:, RADIX].any()), ramped=0, harm=harm, mesh=mesh,
             mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
             mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 5, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
@@ -265,7 +282,10 @@ class Tables:
 
     def _build(self, key: int) -> None:
         stage, code = divmod(key, self.data.n_stages)
-        A, g, gh = model._assemble(code, stage, *self._structure)
+        if self.data.mesh_i[:, RADIX].any():
+            A, g, gh = self.magnus_system(code, stage)
+        else:
+            A, g, gh = model._assemble(code, stage, *self._structure)
         try:
             lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
         except ArithmeticError as exc:
@@ -284,6 +304,23 @@ class Tables:
         self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
         _insert(d.hash, key, slot)
 
+    def magnus_system(self, code: int, stage: int):
+        """(A, g, ĝ) of the system of a step whose stage code holds smooth stiffness waves: the
+        constant system whose step exponential is the fourth-order Magnus propagator of that
+        step's time-varying system (:func:`magnus4`, from the systems at its two Gauss nodes)."""
+        d, M, s = self.data, self.M, self.system
+        bits, k = stage % 2 ** M, stage >> M
+        smooth = [j for j in range(M) if d.mesh_i[j, RADIX]]
+        systems = []
+        for c in MAGNUS_NODES:
+            factors = self._structure[7].copy()
+            for j in smooth:   # mesh phase (mesh periods) at the node: (p_j k mod N + p_j c)/N
+                p = int(d.mesh_i[j, PERIODS])
+                factors[j, :] = s.train.meshes[j].stiffness_factor(((p * k) % d.N + p * c) / d.N)
+            args = self._structure[:7] + (factors,) + self._structure[8:]
+            systems.append(model._assemble(code, bits, *args))
+        return magnus4(systems, d.harm * d.omega0, d.h)
+
     def _grow(self) -> None:
         d = self.data
         cap = 2 * d.mat.shape[0]
@@ -297,6 +334,36 @@ class Tables:
         for key, slot in self._keys.items():
             _insert(table, key, slot)
         self.data = d._replace(hash=table, **grown)
+
+
+MAGNUS_NODES = (0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0)  # Gauss–Legendre, on [0, 1] of a step
+
+
+def magnus4(systems, omega_h: np.ndarray, h: float):
+    """(A, g, ĝ) of the constant system ẋ = A x + g + Re Σ_h ĝ_h e^{iω_h t} whose exponential over
+    one step h is the fourth-order Magnus propagator of the step's time-varying system, given as
+    that system at the two Gauss nodes, systems = ((A1, g1, ĝ1), (A2, g2, ĝ2)):
+    Ω = h/2 (Â1 + Â2) + √3 h²/12 [Â2, Â1] (Iserles & Nørsett 1999; Blanes, Casas, Oteo & Ros,
+    Phys. Rep. 470, 2009), Â the generator of the state augmented by 1 and by cos, sin of every
+    harmonic.  The augmented rows of Â are the same at both nodes (0, and the rotations at ω_h),
+    so the commutator has none and Ω/h is again such a system: exact propagation, particular
+    solutions and crossings carry over.  Local error O(h⁵), global O(h⁴)."""
+    (A1, g1, gh1), (A2, g2, gh2) = systems
+    n, H = A1.shape[0], len(omega_h)
+
+    def augmented(A, g, gh):
+        Z = np.zeros((n + 1 + 2 * H, n + 1 + 2 * H))
+        Z[:n, :n], Z[:n, n] = A, g
+        Z[:n, n + 1::2], Z[:n, n + 2::2] = gh.real.T, -gh.imag.T   # Re(ĝ e^{iθ}) = Re ĝ cos θ − Im ĝ sin θ
+        for hh, w in enumerate(omega_h):
+            c = n + 1 + 2 * hh
+            Z[c, c + 1], Z[c + 1, c] = -w, w    # (cos θ)' = −ω sin θ, (sin θ)' = ω cos θ
+        return Z
+
+    Z1, Z2 = augmented(A1, g1, gh1), augmented(A2, g2, gh2)
+    Z = 0.5 * (Z1 + Z2) + (math.sqrt(3.0) / 12.0) * h * (Z2 @ Z1 - Z1 @ Z2)
+    return (np.ascontiguousarray(Z[:n, :n]), np.ascontiguousarray(Z[:n, n]),
+            np.ascontiguousarray((Z[:n, n + 1::2] - 1j * Z[:n, n + 2::2]).T))
 
 
 def build_tables(system, samples_per_period: int) -> Tables:
@@ -322,6 +389,18 @@ def _case_arrays(s, N):
     mesh, mesh_i, err = _case_core(N, tabulate, s.omega0, a["em"], a["er"], a["phi"], a["b"], a["switch"], a["p"],
                                    s.mesh_harmonic, a["waved"], a["amplitude"], a["te_mesh"], a["te_amplitude"],
                                    a["te_phase"], a["te_p"], s.te_harmonic, a["lag"])
+    # the smooth waves' stage digit is the step's place k mod L in the period L of their joint phases
+    # (p_j k mod N for every smooth mesh j), above the rectangular waves' bits
+    radix = np.zeros(len(mesh_i), dtype=np.int64)
+    smooth = np.flatnonzero(a["smooth"])
+    if len(smooth):
+        L = N // math.gcd(N, *[int(a["p"][j]) for j in smooth])
+        radix[smooth] = L
+        if L * 6 ** s.n_meshes >= 2 ** 62:
+            raise InputError(f"a smooth stiffness wave (km_harmonics) on a train of {s.n_meshes} meshes with {L} "
+                             "distinct step phases numbers more systems than a 64-bit key holds: a shorter fundamental "
+                             "period, or km_var (the rectangular wave)")
+    mesh_i = np.ascontiguousarray(np.column_stack([mesh_i, radix]))
     if tabulate:
         wave = _harmonic_table(N, tuple(harm))
     else:  # read-only like the tabulated one: one array type in Data, one compiled loop
@@ -1171,10 +1250,16 @@ def _saltation(d, jm, slot_old, slot_new, x, ang, v, Y):
 def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     """Stage code at the start of step k and the wave switches inside it (offset, mesh, new
     bit), sorted by offset: mesh j is in its one-pair stage (bit 1) while its phase fraction
-    (behind its lag km_lag) is ≥ ε_j − 1, and returns to two pairs at each of its period starts."""
+    (behind its lag km_lag) is ≥ ε_j − 1, and returns to two pairs at each of its period starts.
+    Smooth waves add the step's place k mod L in their joint period, above the bits."""
     stage = 0
     count = 0
-    for j in range(d.cd.shape[0]):
+    M = d.cd.shape[0]
+    for j in range(M):
+        if d.mesh_i[j, RADIX]:  # smooth waves: one system per step phase (Tables.magnus_system), no switch inside
+            stage = (k % d.mesh_i[j, RADIX]) << M
+            break
+    for j in range(M):
         if not d.mesh_i[j, WAVED]:
             continue
         p = d.mesh_i[j, PERIODS]
@@ -1550,6 +1635,10 @@ def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
     the loop must not meet a missing one), switch ``data.ramped`` on, and tabulate S, W, x_c.
     G (nx, q): ∂g/∂T of the integrated state; T0: the torques the tables were built with."""
     M = tab.M
+    if tab.data.mesh_i[:, RADIX].any():
+        raise InputError("a torque ramp (turbulent wind) with a smooth stiffness wave (km_harmonics) is not "
+                         "supported: it would build one system per sample of the period for every contact region "
+                         "up front; give the mesh km_var (the rectangular wave) instead")
     waved = [j for j in range(M) if tab.data.mesh_i[j, WAVED]]
     stages = sorted({sum(1 << waved[b] for b in range(len(waved)) if (m >> b) & 1) for m in range(1 << len(waved))})
     for stage in stages:

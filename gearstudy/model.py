@@ -97,7 +97,8 @@ class System:
         te_amplitude = np.array([t[1] for t in terms], dtype=float)
         amplitude = v[5].copy()  # er + Σ e_n: the error's amplitude bound, the scale of δ's rounding
         np.add.at(amplitude, te_mesh, te_amplitude)
-        return {"km": v[0], "cm": v[1], "cm_free": v[2], "factors": factors, "b": v[3], "em": v[4],
+        smooth = np.array([m.smooth for m in ms], dtype=bool)   # the smooth wave of km_harmonics
+        return {"km": v[0], "cm": v[1], "cm_free": v[2], "factors": factors, "smooth": smooth, "b": v[3], "em": v[4],
                 "er": v[5], "phi": v[6], "waved": waved, "switch": eps - 1.0,
                 "lag": np.array([m.km_lag for m in ms], dtype=float),
                 "p": np.array(self.train.harmonics, dtype=np.int64), "amplitude": amplitude,
@@ -435,13 +436,18 @@ def stage_switch_fraction(pair) -> float:
 
 
 def mesh_stiffnesses_N_m(system, t_s) -> np.ndarray:
-    """k_m,j(t) (N/m) of every mesh: constant, or the rectangular wave phase-locked to the mesh."""
+    """k_m,j(t) (N/m) of every mesh: constant, the rectangular wave phase-locked to the mesh, or the
+    smooth wave of its km_harmonics."""
     s = as_system(system)
     a = s.mesh_arrays
     t_s = np.asarray(t_s, dtype=float)
-    frac = np.mod(np.multiply.outer(t_s, a["p"] * s.omega0 / (2 * math.pi)) - a["lag"], 1.0)
+    phase = np.multiply.outer(t_s, a["p"] * s.omega0 / (2 * math.pi))   # mesh periods
+    frac = np.mod(phase - a["lag"], 1.0)
     one_pair = a["waved"] & (frac >= a["switch"])
-    return a["km"] * np.where(one_pair, a["factors"][:, 1], a["factors"][:, 0])
+    k = a["km"] * np.where(one_pair, a["factors"][:, 1], a["factors"][:, 0])
+    for j in np.flatnonzero(a["smooth"]):
+        k[..., j] = a["km"][j] * s.train.meshes[j].stiffness_factor(phase[..., j])
+    return k
 
 
 def mesh_stiffness_N_m(pair, t_s) -> np.ndarray:
@@ -589,7 +595,7 @@ def mesh_forces_N(system, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
     s = as_system(system)
     a = s.mesh_arrays
     dte_m = np.asarray(dte_m, dtype=float)
-    k = a["km"] if not a["waved"].any() else mesh_stiffnesses_N_m(s, t_s)
+    k = a["km"] if not (a["waved"].any() or a["smooth"].any()) else mesh_stiffnesses_N_m(s, t_s)
     spring = k * dead_zone(dte_m, a["b"])
     damping = a["cm"] if not s.contact_damping else a["cm"] * (np.abs(dte_m) > a["b"])
     return spring + damping * np.asarray(dte_rate_m_s, dtype=float)

@@ -60,8 +60,8 @@ import math
 from fractions import Fraction
 
 from .errors import InputError
-from .train import (GROUND, MESH_SPEC, Body, Mesh, apply_geometry, check_number, geometry_as_dict, parse_geometry,
-                    parse_te_harmonics, te_harmonics_as_list)
+from .train import (GROUND, MESH_SPEC, Body, Mesh, apply_geometry, check_number, geometry_as_dict, km_harmonics_as_list,
+                    parse_geometry, parse_km_harmonics, parse_te_harmonics, te_harmonics_as_list)
 
 PRESSURE_ANGLE_DEG = 20.0
 # rb/z of sun, ring and planet, and the pin radius against (rb_s + rb_p)/cos α, may differ by this
@@ -70,7 +70,7 @@ STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_a
 MEMBER_KEYS = {"sun": ("body", "z", "rb"), "ring": ("body", "z", "rb"), "carrier": ("body", "r")}
 PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "angles_deg")
 LAW_KEYS = ("km", "cm", "backlash_m", "em", "er", "phi", "km_var", "contact_ratio")
-LAW_FILE_KEYS = LAW_KEYS + ("te_harmonics", "geometry")
+LAW_FILE_KEYS = LAW_KEYS + ("te_harmonics", "km_harmonics", "geometry")
 LAW_DEFAULTS = {"phi": 0.0, "km_var": 0.0, "contact_ratio": 1.6}
 
 
@@ -86,6 +86,7 @@ class MeshLaw:
     km_var: float = 0.0
     contact_ratio: float = 1.6
     te_harmonics: tuple = ()   # (order, amplitude_m, phase_rad) of planet 1's meshes (gearstudy.train.Mesh)
+    km_harmonics: tuple = ()   # the smooth stiffness wave (order, amplitude, phase_rad); each planet's lags by its km_lag
     geometry: tuple = ()   # the law's geometry block (gearstudy.train.parse_geometry), () without one
     derived: tuple = dataclasses.field(default=(), compare=False)  # the law's keys it fixed (km, contact_ratio)
 
@@ -214,16 +215,19 @@ class PlanetaryStage:
                                 law.phi - 2.0 * math.pi * lag, law.km_var, law.contact_ratio, law.module_m,
                                 km_lag=lag,  # the stiffness wave follows the same mesh phasing as e(t)
                                 te_harmonics=tuple((n, a, p - 2.0 * math.pi * n * lag) for n, a, p in law.te_harmonics),
+                                km_harmonics=law.km_harmonics,
                                 terms=line, carrier=self.carrier, internal=internal, geometry=law.geometry,
                                 derived=law.derived))
         return tuple(sun_meshes + ring_meshes)
 
     def as_dict(self) -> dict:
         def law(l):
-            d = {k: v for k, v in dataclasses.asdict(l).items() if k not in ("geometry", "derived", "te_harmonics")
-                 and k not in l.derived}
+            d = {k: v for k, v in dataclasses.asdict(l).items()
+                 if k not in ("geometry", "derived", "te_harmonics", "km_harmonics") and k not in l.derived}
             if l.te_harmonics:
                 d["te_harmonics"] = te_harmonics_as_list(l.te_harmonics)
+            if l.km_harmonics:
+                d["km_harmonics"] = km_harmonics_as_list(l.km_harmonics)
             if l.geometry:
                 d["geometry"] = geometry_as_dict(l.geometry)
             return d
@@ -344,7 +348,10 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
         values["km_var"] = check_number(f"{lw}.km_var", kv, 0.0, True, 1.0 / (values["contact_ratio"] - 1.0), False)
         te_harmonics = parse_te_harmonics(f"{lw}.te_harmonics", entry["te_harmonics"]) if "te_harmonics" in entry \
             else ()
-        laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, geometry=geometry, derived=derived)
+        km_harmonics = parse_km_harmonics(f"{lw}.km_harmonics", entry["km_harmonics"]) if "km_harmonics" in entry \
+            else ()
+        laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
+                             derived=derived)
     for key, value in (("sun.rb", numbers[("sun", "rb")]), ("ring.rb", numbers[("ring", "rb")]), ("planets.rb", rb_p)):
         if value is None:
             raise InputError(f"{where}.{key}: missing (m; or a geometry block on the {key.split('.')[0].rstrip('s')}'s "

@@ -14,7 +14,8 @@ Model (SI units), bodies q (angles about the nominal rotation), full state y = [
 
 with f the dead zone of half-width b_j, d_j = c_m (or 0 in the gap with ``mesh_damping: contact``)
 and k_j(t) the rectangular wave k_m(1 + v(2 − ε)) for the mesh-phase fraction s < ε − 1,
-k_m(1 − v(ε − 1)) after (s from ω_j t).  Nominal speeds follow from the tooth numbers through
+k_m(1 − v(ε − 1)) after (s from ω_j t), or the smooth wave k_m (1 − Σ_n k_n cos(2π n (f_j t − lag_j) + ψ_n))
+of the mesh's ``km_harmonics`` {order n, amplitude k_n, phase_rad ψ_n}, evaluated at every t.  Nominal speeds follow from the tooth numbers through
 the train (a mesh with a ``carrier`` rolls relative to it); ω_j = 2π |n_driver − n_carrier| z_driver / 60; the fundamental period T0 = 1/gcd(f_j).
 
 Method: each mesh is in one contact state (−1 back flank, 0 gap, +1 drive flank); the
@@ -100,6 +101,10 @@ class TrainModel:
         self.em, self.er, self.phi = get("em"), get("er"), get("phi", 0.0)
         self.kv, self.eps = get("km_var", 0.0), get("contact_ratio", 1.6)
         self.lag = get("km_lag", 0.0)   # the wave's lag in mesh periods (planetary meshes: their phasing)
+        # the smooth stiffness waves: mesh j's (order, amplitude, phase) terms of km_harmonics
+        self.km_terms = [[(int(h["order"]), float(h["amplitude"]), float(h.get("phase_rad", 0.0)))
+                          for h in m.get("km_harmonics") or []] for m in ms]
+        self.smooth = any(self.km_terms)
         # te_harmonics as terms: term i adds e_n sin(n ω_j t + φ_n) to the mesh j of row i of `self.to_mesh`
         terms = [(j, int(h["order"]), float(h["amplitude_m"]), float(h.get("phase_rad", 0.0)))
                  for j, m in enumerate(ms) for h in m.get("te_harmonics") or []]
@@ -173,11 +178,15 @@ class TrainModel:
         return self.c @ y[:self.n] - e, self.c @ y[self.n:] - ed
 
     def stiffness(self, t):
-        """k_j(t): piecewise constant; the stage from the mesh-phase fraction of f_j t − lag_j."""
+        """k_j(t): piecewise constant (the stage from the mesh-phase fraction of f_j t − lag_j), or smooth."""
         s = np.mod(self.mesh_hz * t - self.lag, 1.0)
         two = s < self.eps - 1.0
-        return self.km * np.where(self.kv > 0, np.where(two, 1 + self.kv * (2 - self.eps), 1 - self.kv * (self.eps - 1)),
-                                  1.0)
+        k = self.km * np.where(self.kv > 0, np.where(two, 1 + self.kv * (2 - self.eps), 1 - self.kv * (self.eps - 1)),
+                               1.0)
+        for j, terms in enumerate(self.km_terms):  # k_m (1 − Σ k_n cos(2π n (f t − lag) + ψ_n))
+            for order, amplitude, phase in terms:
+                k[j] -= self.km[j] * amplitude * math.cos(2 * math.pi * order * (self.mesh_hz[j] * t - self.lag[j]) + phase)
+        return k
 
     def switch_times(self, t0, t1):
         """Stiffness-stage changes in (t0, t1)."""
@@ -206,7 +215,14 @@ class TrainModel:
             force = self.T + c.T @ (off + k * e_dyn + d * ed)
             acc = self.Minv * (force - K @ y[:n] - C @ y[n:])
             return np.concatenate([y[n:], acc])
-        return f
+
+        def f_smooth(t, y):  # the stiffness at t itself
+            e_dyn, ed = self.e_dynamic(t)
+            kt = self.stiffness(t) * (states != GAP)
+            force = self.T + c.T @ (kt * (self.em + states * self.b) + kt * e_dyn + d * ed)
+            acc = self.Minv * (force - (self.K0 + (c.T * kt) @ c) @ y[:n] - C @ y[n:])
+            return np.concatenate([y[n:], acc])
+        return f_smooth if self.smooth else f
 
 
 def _events(model: TrainModel, states):

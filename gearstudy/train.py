@@ -58,10 +58,13 @@ MESH_SPEC = {
     "module_m": (math.nan, "m", "module (optional: checks the base radii)", 0.0, False, math.inf, True),
 }
 MESH_NUMBERS = tuple(MESH_SPEC)
-MESH_KEYS = ("name", "driver", "driven") + MESH_NUMBERS + ("te_harmonics", "geometry")
+MESH_KEYS = ("name", "driver", "driven") + MESH_NUMBERS + ("te_harmonics", "km_harmonics", "geometry")
 # an entry of a mesh's ``te_harmonics`` list (Kahraman & Singh 1991): the transmission error's
 # harmonic ``order`` n ≥ 2 of the mesh frequency (n = 1 is er, phi), e_n sin(n ω t + φ_n)
 TE_HARMONIC_KEYS = ("order", "amplitude_m", "phase_rad")
+# an entry of a mesh's ``km_harmonics`` list (the smooth stiffness of Kahraman & Singh 1991 and most
+# papers since): k(t) = k_m (1 − Σ_n k_n cos(n ω (t − km_lag/f) + ψ_n)), order n ≥ 1, k_n relative to k_m
+KM_HARMONIC_KEYS = ("order", "amplitude", "phase_rad")
 # a mesh's optional ``geometry`` block (issue 20): key -> (default (None: required, ""
 # optional), unit, SI factor, argument of gearstudy.geometry.mesh_parameters, lower, inclusive)
 GEOMETRY_SPEC = {
@@ -146,6 +149,51 @@ def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]
                       _as_number(entry.get("phase_rad", 0.0))))
     check_te_harmonics(where, terms)
     return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+
+
+def check_km_harmonics(where: str, terms) -> None:
+    """(order, amplitude, phase_rad) terms of ``km_harmonics``: InputError naming the entry's key.
+    Σ amplitude < 1 keeps the stiffness positive at every phase."""
+    seen = {}
+    for i, (order, amplitude, phase_rad) in enumerate(terms):
+        w = f"{where}[{i}]"
+        check_number(f"{w}.order", order, 1, True, integer=True)
+        if order in seen:
+            raise InputError(f"{w}.order = {order:g}: also the order of [{seen[order]}]: each order once")
+        seen[order] = i
+        check_number(f"{w}.amplitude", amplitude, 0.0, True, 1.0, False)
+        check_number(f"{w}.phase_rad", phase_rad, unit="rad")
+    total = sum(a for _, a, _ in terms)
+    if total >= 1.0:
+        raise InputError(f"{where}: the amplitudes sum to {total:g}: allowed a sum < 1 (the stiffness "
+                         f"k_m (1 − Σ k_n cos(…)) must stay positive)")
+
+
+def parse_km_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
+    """A mesh's ``km_harmonics`` list of {order, amplitude, phase_rad} as checked terms, sorted by order."""
+    if not isinstance(spec, list):
+        raise InputError(f"{where} must be a list of mappings {{{', '.join(KM_HARMONIC_KEYS)}}}, "
+                         f"got {type(spec).__name__}")
+    terms = []
+    for i, entry in enumerate(spec):
+        w = f"{where}[{i}]"
+        if not isinstance(entry, dict):
+            raise InputError(f"{w} must be a mapping {{{', '.join(KM_HARMONIC_KEYS)}}}, got {type(entry).__name__}")
+        unknown = sorted(set(entry) - set(KM_HARMONIC_KEYS), key=str)
+        if unknown:
+            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(KM_HARMONIC_KEYS)}")
+        for key, text in (("order", "a whole number >= 1"), ("amplitude", ">= 0 and < 1")):
+            if key not in entry:
+                raise InputError(f"{w}.{key}: missing ({text})")
+        terms.append((_as_number(entry["order"]), _as_number(entry["amplitude"]),
+                      _as_number(entry.get("phase_rad", 0.0))))
+    check_km_harmonics(where, terms)
+    return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+
+
+def km_harmonics_as_list(terms) -> list[dict]:
+    """Parsed km_harmonics as a train file writes them."""
+    return [{"order": n, "amplitude": a, "phase_rad": p} for n, a, p in terms]
 
 
 def te_harmonics_as_list(terms) -> list[dict]:
@@ -327,6 +375,9 @@ class Mesh:
     # harmonics n ≥ 2 of the transmission error as (order n, amplitude (m), phase (rad)), sorted by
     # order: e += Σ amplitude·sin(n ω t + phase); () for the single harmonic er, phi
     te_harmonics: tuple[tuple[int, float, float], ...] = ()
+    # the smooth stiffness wave as (order n ≥ 1, amplitude k_n, phase ψ_n (rad)), sorted by order:
+    # k(t) = k_m (1 − Σ k_n cos(n ω (t − km_lag/f) + ψ_n)); () without (km_var: the rectangular wave)
+    km_harmonics: tuple[tuple[int, float, float], ...] = ()
     # a planetary mesh (see gearstudy.planetary): its direction vector and the carrier its
     # tooth-passing is relative to; empty for a parallel mesh
     terms: tuple[tuple[str, float], ...] = ()
@@ -345,6 +396,19 @@ class Mesh:
         if self.terms:
             return self.terms
         return (self.driver, self.rb_driver), (self.driven, -self.rb_driven)
+
+    @property
+    def smooth(self) -> bool:
+        """The stiffness is the smooth wave of km_harmonics."""
+        return bool(self.km_harmonics)
+
+    def stiffness_factor(self, phase) -> np.ndarray:
+        """k(t)/k_m of the smooth wave at the mesh-phase fraction(s) f t (the lag is applied here)."""
+        u = 2.0 * np.pi * (np.asarray(phase, dtype=float) - self.km_lag)
+        out = np.ones_like(u)
+        for n, a, psi in self.km_harmonics:
+            out = out - a * np.cos(n * u + psi)
+        return out
 
     def stiffness_factors(self) -> tuple[float, ...]:
         """k_m multipliers of the wave's stages: two tooth pairs for the mesh-period fraction
@@ -582,9 +646,11 @@ class Train:
         def mesh_dict(m):
             d = {k: v for k, v in dataclasses.asdict(m).items() if not (k == "module_m" and math.isnan(v))
                  and not (k == "km_lag" and v == 0.0)
-                 and k not in ("terms", "carrier", "internal", "geometry", "derived", "te_harmonics")}
+                 and k not in ("terms", "carrier", "internal", "geometry", "derived", "te_harmonics", "km_harmonics")}
             if m.te_harmonics:
                 d["te_harmonics"] = te_harmonics_as_list(m.te_harmonics)
+            if m.km_harmonics:
+                d["km_harmonics"] = km_harmonics_as_list(m.km_harmonics)
             if m.geometry and not m.terms and not expanded:  # the block, without what it fixes
                 d = {k: v for k, v in d.items() if k not in m.derived and k != "module_m"}
                 d["geometry"] = geometry_as_dict(m.geometry)
@@ -795,6 +861,10 @@ def _validate(t: Train) -> None:
             check_number(f"{where}.{key}", value, lower, inclusive, upper, upper_inclusive, unit,
                          integer=key in INTEGER_KEYS)
         check_te_harmonics(f"{where}.te_harmonics", m.te_harmonics)
+        check_km_harmonics(f"{where}.km_harmonics", m.km_harmonics)
+        if m.km_harmonics and m.km_var > 0.0:
+            raise InputError(f"{where}: km_var (the rectangular stiffness wave) and km_harmonics (the smooth one) "
+                             f"are both given: one stiffness wave per mesh")
     for body, value in t.torques:
         if body not in names or body in stage_bodies:
             raise InputError(f"{src}: torques.{body}: not a body: allowed {allowed}")
@@ -921,8 +991,10 @@ def train_from_mapping(data, source: str = "train") -> Train:
             spec = {**spec, **{k: v for k, v in given.items() if v is not None}}
         te_harmonics = parse_te_harmonics(f"{where}.te_harmonics", spec["te_harmonics"]) if "te_harmonics" in spec \
             else ()
+        km_harmonics = parse_km_harmonics(f"{where}.km_harmonics", spec["km_harmonics"]) if "km_harmonics" in spec \
+            else ()
         for key in MESH_KEYS:
-            if key in ("geometry", "te_harmonics"):
+            if key in ("geometry", "te_harmonics", "km_harmonics"):
                 continue
             default = MESH_SPEC[key][0] if key in MESH_SPEC else None
             if key not in spec:
@@ -931,7 +1003,8 @@ def train_from_mapping(data, source: str = "train") -> Train:
                 values[key] = default
             else:
                 values[key] = spec[key] if key in ("name", "driver", "driven") else _as_number(spec[key])
-        meshes.append(Mesh(**values, te_harmonics=te_harmonics, geometry=geometry, derived=derived))
+        meshes.append(Mesh(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
+                           derived=derived))
     stages = []
     planetary = data.get("planetary") or []
     if not isinstance(planetary, list):

@@ -89,7 +89,9 @@ def _train_tables(train) -> dict:
         meshes.append({
             "name": m.name, "pair": f"{m.driver} → {m.driven}", "teeth": f"{m.z_driver}/{m.z_driven}",
             "rb": f"{fmt_num(m.rb_driver, 4)} / {fmt_num(m.rb_driven, 4)} m",
-            "km": fmt_num(m.km, 4, "N/m") + (f" ± {fmt_pct(m.km_var / 2)}" if m.km_var else ""),
+            "km": fmt_num(m.km, 4, "N/m") + (f" ± {fmt_pct(m.km_var / 2)}" if m.km_var else "")
+                  + (" × (1" + "".join(f" − {fmt_num(a, 3)} cos({n}ω t + {fmt_num(ps, 3)})" for n, a, ps in m.km_harmonics)
+                     + ")" if m.km_harmonics else ""),
             "cm": fmt_num(m.cm, 4, "N·s/m"), "b": fmt_axis("backlash_m", m.backlash_m),
             "e": f"{fmt_num(m.em * 1e6, 3)} + {fmt_num(m.er * 1e6, 3)} sin(ω t + {fmt_num(m.phi, 3)})"
                  + "".join(f" + {fmt_num(a * 1e6, 3)} sin({n}ω t + {fmt_num(ph, 3)})" for n, a, ph in m.te_harmonics)
@@ -108,7 +110,9 @@ def _train_tables(train) -> dict:
                 (m["name"], m["periods"]) for m in meshes)),
             "mesh_list": mesh_group_label(train.mesh_names, train.mesh_names, every=False),
             "speed_body": train.speed_body, "speed": fmt_num(train.speed_rpm, 5, "rpm"),
-            "mesh_damping": train.mesh_damping, "n_bodies": len(train.bodies), "n_meshes": len(train.meshes)}
+            "mesh_damping": train.mesh_damping, "n_bodies": len(train.bodies), "n_meshes": len(train.meshes),
+            "smooth": mesh_group_label([m.name for m in train.meshes if m.smooth], train.mesh_names, every=False)
+            if any(m.smooth for m in train.meshes) else ""}
 
 
 def _sanity(fc: pd.DataFrame, meshes) -> dict:
