@@ -42,6 +42,7 @@ SLOW_TESTS = (
     "tests/test_envelope_study.py::test_envelope_pipeline_end_to_end",  # snakemake on a tiny envelope config
     "tests/test_te_harmonics.py::test_shipped_two_stage_with_harmonics_matches_the_reference",  # ~5 s reference
     "tests/test_te_harmonics.py::test_shipped_planetary_train_with_harmonics_matches_the_reference",  # ~10 s reference
+    "tests/test_smooth_stiffness.py::test_phased_planetary_stage_with_smooth_stiffness_against_the_reference",  # ~17 s
 )
 SLURM_MODULES = ("tests/slurm/",)
 

@@ -148,3 +148,23 @@ def test_a_turbulent_input_with_a_smooth_wave_is_refused():
     tab = kernel.build_tables(smooth_pair(), 128)
     with pytest.raises(InputError, match="km_harmonics"):
         kernel.torque_ramp(tab, np.zeros((tab.nx, 1)), [0.0])
+
+
+def test_fourier_partial_sums_of_the_rectangular_wave_converge_to_its_exact_response():
+    """The rectangular wave (km_var, ε) is propagated exactly, without Magnus; its Fourier series
+    k/k_m = 1 + Σ (2v sin(nπd)/(nπ)) cos(n(ωt − πd)), d = ε − 1, as km_harmonics converges to it:
+    measured 6e-4 of the DTE range with one term, 8e-5 with two, 5e-8 with sixteen."""
+    v, eps = 0.3, 1.6
+    d = eps - 1.0
+    exact = simulate(as_train(GearPair().replace(km_var=v, contact_ratio=eps))).meshes[0]
+    span = exact.dte_max_m - exact.dte_min_m
+    errors = {}
+    for count in (2, 16):
+        terms = []
+        for n in range(1, count + 1):
+            a = 2.0 * v * math.sin(n * math.pi * d) / (n * math.pi)
+            terms.append((n, abs(a), (math.pi * (1.0 if a > 0 else 0.0) - n * math.pi * d) % (2.0 * math.pi)))
+        m = simulate(smooth_pair(tuple(terms))).meshes[0]
+        assert m.regime == exact.regime
+        errors[count] = max(abs(m.dte_min_m - exact.dte_min_m), abs(m.dte_max_m - exact.dte_max_m)) / span
+    assert errors[2] < 3e-4 and errors[16] < 1e-6, errors
