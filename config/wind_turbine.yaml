@@ -1,7 +1,7 @@
 # The NREL 5-MW drivetrain (issue 20 part 3): `snakemake --cores 2 --configfile config/wind_turbine.yaml`.
 # Its T0 (19 rotor turns, 49 761 HSS mesh periods) is too long for shooting: every case is
-# classified from a long window (gearstudy.solver, "long-window"); there is no continuation
-# section because continuation needs periodic orbits over T0 (shooting), which this train does not allow.
+# classified from a long window (gearstudy.solver, "long-window"), and the continuation runs on the
+# reduced model of the high-speed stage (gearstudy.reduction), whose T0 is one mesh period.
 title: "NREL 5-MW drivetrain: which gearbox stage rattles between cut-in and rated rotor speed?"
 train: config/trains/wind_turbine.yaml
 train_set: {}
@@ -24,6 +24,12 @@ speed:                          # rotor speeds from cut-in (6.9 rpm) to rated (1
   points: 8
   resonance_points: 0
   chunk: 8
+continuation:                   # periodic orbits around the mesh resonances in the operating range
+  reduce_to: hss                # the HSS mesh, the rest of the drivetrain lumped rigidly at its shafts' far ends
+  harmonics: [1, 2, 3]          # 3 × the HSS mesh frequency meets its mesh mode (1284 Hz) at 9.8 rpm
+  speed_rpm: {band: 0.1, from: 6.9, to: 12.1}
+  seed_points: 3
+  max_period: 2
 nolds: {max_samples: 4000}
 verification: {crosscheck_periods: 1}
 output: {results: results/wind_turbine, report: report/output/wind_turbine, logs: logs/wind_turbine}

@@ -506,17 +506,29 @@ def resonance_speeds(train, harmonics=(1,)) -> list[tuple[float, str]]:
     return sorted(out)
 
 
+def continuation_model(config: dict, train=None):
+    """(the train continued, its speed body's rpm per rpm of the study's): the study's train, or
+    with ``continuation.reduce_to`` the reduced model of that stage (:mod:`gearstudy.reduction`)."""
+    from .reduction import stage_model
+
+    train = train or study_train(config)
+    name = (section(config, "continuation") or {}).get("reduce_to")
+    return (train, 1.0) if not name else stage_model(train, name)[:2]
+
+
 def resonance_windows(config: dict, train=None) -> list[tuple[float, float, str]]:
-    """Continuation windows n_res·(1 ± band) around every contact resonance of the train, merged
-    where they overlap: (from, to, the resonances inside)."""
+    """Continuation windows n_res·(1 ± band) around every contact resonance of the train (of the
+    mesh-frequency harmonics ``continuation.harmonics``; with ``reduce_to`` of the reduced model),
+    merged where they overlap: (from, to in the study's speed, the resonances inside)."""
     cont = section(config, "continuation")
     if not cont:
         return []
     band = float(cont["speed_rpm"]["band"])
-    train = train or study_train(config)
+    continued, factor = continuation_model(config, train)
     lo_cap, hi_cap = cont["speed_rpm"].get("from", 0.0), cont["speed_rpm"].get("to", math.inf)
     windows = []
-    for n, label in resonance_speeds(train):
+    for n, label in resonance_speeds(continued, tuple(cont.get("harmonics", (1,)))):
+        n /= factor
         lo, hi = max(n * (1 - band), lo_cap), min(n * (1 + band), hi_cap)
         if not lo < hi:
             continue
@@ -534,6 +546,16 @@ def _check_train_config(config: dict) -> None:
     train = study_train(config)
     for name in train_figures(config):
         figure_train(config, name)
+    cont = section(config, "continuation")
+    if cont and cont.get("reduce_to"):
+        continued, _ = continuation_model(config, train)   # a name that is no stage: one error
+        if continued.long_period:
+            raise InputError(f"continuation.reduce_to = {cont['reduce_to']!r}: its reduced model still has "
+                             f"{continued.long_period_text()}")
+    elif cont and train.long_period:
+        raise InputError(f"continuation: the train's {train.long_period_text()} for shooting, so it has no "
+                         "periodic orbit to continue: give continuation.reduce_to (a planetary stage or a parallel "
+                         "mesh) to continue its reduced model")
     g = section(config, "grid")
     if g:
         for key in (g["x"], g["y"]):

@@ -562,15 +562,16 @@ def _mu_abs(mu) -> float:
     return float(np.max(np.abs(mu))) if mu.size else math.nan
 
 
-def branch_rows(branches, events, param: str, value_of=lambda p: p, **labels):
+def branch_rows(branches, events, param: str, value_of=lambda p: p, mesh_columns: bool = False, **labels):
     """Tidy rows: one per branch point, one per bifurcation. ``value_of`` maps the continued
     parameter to the value tabulated (e.g. speed → Ω); ``labels`` go into every row.  The pair's
-    columns (δ extremes, regime, impacts) are those of mesh 0; a train adds ``<mesh>.…`` columns."""
+    columns (δ extremes, regime, impacts) are those of mesh 0; a train (or with mesh_columns any
+    system, as a train study's tables have them) adds ``<mesh>.…`` columns."""
     period = {br.id: br.period for br in branches}
     points, bifs = [], []
 
     def per_mesh(pt):
-        if len(pt.meshes) == 1:
+        if len(pt.meshes) == 1 and not mesh_columns:
             return {}
         return {f"{m.name}.{key}": value for m in pt.meshes for key, value in (
             ("dte_min_m", m.dte_min_m), ("dte_max_m", m.dte_max_m), ("regime", m.regime),

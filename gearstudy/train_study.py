@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from . import model, sanity, spectra
-from .config import (axis, figure_train, resonance_windows, solver_options, speed_axis, study_train,
+from .config import (axis, continuation_model, figure_train, resonance_windows, solver_options, speed_axis, study_train,
                      sweeps, train_figures)
 from .errors import InputError
 from .solver import approach_history, simulate
@@ -163,9 +163,11 @@ def stage_continuation(config, out, name):
 
     cont = config["continuation"]
     train = figure_train(config, name)
+    continued, factor = continuation_model(config, train)   # a reduced model runs factor × the study's speed
     points, bifs, offset = [], [], 0
     for w, (lo, hi, label) in enumerate(resonance_windows(config, train)):
-        branches, events = continue_study(train, "speed_rpm", lo, hi, seed_points=int(cont.get("seed_points", 4)),
+        branches, events = continue_study(continued, "speed_rpm", lo * factor, hi * factor,
+                                          seed_points=int(cont.get("seed_points", 4)),
                                           max_period=int(cont.get("max_period", 2)),
                                           ds_max=float(cont.get("ds_max", 0.05)), **solver_options(config))
         for br in branches:
@@ -173,7 +175,8 @@ def stage_continuation(config, out, name):
         for ev in events:
             ev.branch += offset
         offset += len(branches)
-        p, b = branch_rows(branches, events, "speed_rpm", run=name, window=w, resonance=label)
+        p, b = branch_rows(branches, events, "speed_rpm", value_of=lambda v: v / factor, mesh_columns=True,
+                           run=name, window=w, resonance=label)
         points += p
         bifs += b
         print(f"continuation {name} window {w} ({lo:.4g}-{hi:.4g} rpm, {label}): {len(branches)} branches, "

@@ -15,7 +15,9 @@ import math
 import numpy as np
 import pandas as pd
 
+from .. import model, sanity
 from ..config import figure_train, resonance_windows, study_train, train_figures
+from ..reduction import stage_model
 from ..spectra import cross_excitation
 from ..train import group_meshes, mesh_group_label
 from .context import _provenance, _toc
@@ -350,7 +352,32 @@ def _orbits_context(data, config, train) -> dict | None:
                                             f"Periodic orbits of {fig['label']} over speed")})
     windows = [f"{fmt_num(lo, 4)}–{fmt_num(hi, 4, 'rpm')} ({label})"
                for lo, hi, label in resonance_windows(config, train)]
-    return {"runs": runs, "windows": windows, "band": fmt_pct(config["continuation"]["speed_rpm"]["band"])}
+    return {"runs": runs, "windows": windows, "band": fmt_pct(config["continuation"]["speed_rpm"]["band"]),
+            "reduced": _reduced_context(config, train)}
+
+
+def _reduced_context(config, train) -> dict | None:
+    """What the reduced model of continuation.reduce_to keeps and lumps, and its stage's mesh modes
+    beside the train's (eigenvalues only: no simulation in the report)."""
+    name = config["continuation"].get("reduce_to")
+    if not name:
+        return None
+    red = stage_model(train, name)
+    meshes = set(red.train.mesh_names)
+
+    def mesh_modes(t):
+        return [m for m in sanity.train_panel(model.system_of(t))["modes"]
+                if not m["rigid_body"] and sum(m["energy_share"].get(k, 0.0) for k in meshes) >= 0.3]
+    full = mesh_modes(train)
+    modes = []
+    for m in mesh_modes(red.train):
+        twin = min(full, key=lambda x: abs(x["frequency_hz"] - m["frequency_hz"]))
+        modes.append(f"{fmt_num(m['frequency_hz'], 5, 'Hz')} (train: {fmt_num(twin['frequency_hz'], 5, 'Hz')})")
+    parts = [f"{root} ← {', '.join(b for b in members if b != root)}" for root, members in red.parts.items()
+             if len(members) > 1]
+    return {"stage": name, "bodies": ", ".join(b.name for b in red.train.bodies), "parts": "; ".join(parts),
+            "speed_body": train.speed_body, "modes": ", ".join(modes) or DASH,
+            "why": train.long_period_text() if train.long_period else ""}
 
 
 # ------------------------------------------------------------------ verification

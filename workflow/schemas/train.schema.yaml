@@ -110,6 +110,13 @@ properties:
       seed_points: {type: integer, minimum: 2, maximum: 100, default: 4, description: "brute-force seeds per window (up and down sweeps)"}
       max_period: {type: integer, minimum: 1, maximum: 16, default: 2, description: "period-doubled branches followed up to this period"}
       ds_max: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "largest pseudo-arclength step (scaled units)"}
+      harmonics:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 1, maximum: 10}
+        default: [1]
+        description: "the mesh-frequency harmonics h whose resonances (h·f_mesh at a natural frequency) get a window"
+      reduce_to: {type: string, description: "continue the reduced model of this planetary stage or parallel mesh (gearstudy.reduction: the rest of the train lumped rigidly), for a train whose T0 is too long for shooting; speeds stay those of the study's speed body"}
   atlas:
     type: [object, "null"]
     description: "regime of every mesh over speed × one mesh's backlash"
