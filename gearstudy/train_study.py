@@ -246,7 +246,8 @@ def stage_figures(config, out, inputs, outputs=None):
             _only(table("speed"), train.figure_meshes()), speed_body=train.speed_body),
         "train_bifurcation": lambda name: plots.train_bifurcation(pd.read_parquet(sweep_files[name])),
         "train_frequency_response": lambda run: plots.train_frequency_response(
-            orbits["branches"], orbits["bifurcations"], run, speed_body=train.speed_body),
+            orbits["branches"], orbits["bifurcations"], run, speed_body=train.speed_body,
+            backlash_m={m.name: m.backlash_m for m in train.meshes}),
         "train_atlas": lambda _: plots.train_atlas(table("atlas"), config["atlas"]["mesh"],
                                                    speed_rpm=train.speed_rpm, speed_body=train.speed_body),
         "convergence": lambda _: plots.convergence({n: pd.read_parquet(p) for n, p in arrays["convergence"].items()}),

@@ -228,10 +228,11 @@ def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figur
 
 
 def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, run: str, *,
-                             speed_body: str | None = None, title: str | None = None) -> Figure:
+                             speed_body: str | None = None, title: str | None = None,
+                             backlash_m: dict | None = None) -> Figure:
     """Continued periodic orbits of one figure case over speed: δ_max and δ_min of every mesh
     (stable solid, unstable dashed), one panel per mesh, bifurcations marked (a grazing at the
-    mesh that grazes)."""
+    mesh that grazes, on the extreme that touches ±b); ±b dotted where the extremes reach near it."""
     br = branches[branches["run"] == run]
     if br.empty:
         raise ValueError(f"train_frequency_response: no branch points for run {run!r}")
@@ -251,17 +252,30 @@ def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame,
                     for stable, ls in ((True, _STABLE_LS), (False, _UNSTABLE_LS)):
                         yy = np.where(st == stable, y, np.nan)
                         ax.plot(v, yy, ls=ls, color=color, lw=0.9)
+            b = (backlash_m or {}).get(m)
+            if b is not None:
+                lo, hi = br[f"{m}.dte_min_m"].min(), br[f"{m}.dte_max_m"].max()
+                pad = 0.25 * (hi - lo)
+                for level in (b, -b):
+                    if lo - pad <= level <= hi + pad:
+                        ax.axhline(level * 1e6, color="0.45", ls=":", lw=0.8)
             if len(bif):
                 for _, e in bif.iterrows():
                     if e["type"] == "grazing" and e.get("mesh", "") not in ("", m):
                         continue
                     y = e[f"{m}.dte_max_m"] if f"{m}.dte_max_m" in e.index else np.nan
+                    if e["type"] == "grazing" and b is not None and f"{m}.dte_min_m" in e.index:
+                        # the extreme that touches a surface ±b
+                        y = min((e[f"{m}.dte_min_m"], e[f"{m}.dte_max_m"]),
+                                key=lambda v: min(abs(v - b), abs(v + b)))
                     marker = {"grazing": "v", "fold": "s", "period-doubling": "D", "neimark-sacker": "*"}.get(e["type"], "o")
                     ax.plot(e["value"], float(y) * 1e6, marker=marker, ls="none", color="k", ms=4)
             ax.set_ylabel(f"{m}: δ extremes (µm)")
         axes[-1].set_xlabel(f"speed of {speed_body} (rpm)" if speed_body else "speed (rpm)")
         handles = [Line2D([], [], color="0.3", ls=_STABLE_LS, label="stable"),
                    Line2D([], [], color="0.3", ls=_UNSTABLE_LS, label="unstable")]
+        if backlash_m:
+            handles.append(Line2D([], [], color="0.45", ls=":", label="±b"))
         handles += [Line2D([], [], color="k", marker=mk, ls="none", label=lab) for mk, lab in
                     (("v", "grazing"), ("s", "fold"), ("D", "period doubling"), ("*", "Neimark–Sacker"))]
         fig.legend(handles=handles, loc="outside right upper", alignment="left")
