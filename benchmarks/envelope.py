@@ -1,14 +1,15 @@
 """Benchmark of the envelope study (issue 21): 10 000 tolerance samples of the pair, and one
 10-minute turbulent run of the pair; then, side by side in the same run, the two-stage train
-(config/two_stage.yaml): tolerance samples one by one and a 60-s turbulent run. Measures and prints;
-asserts nothing.
+(config/two_stage.yaml): tolerance samples one by one and a 60-s turbulent run, and a 20-s turbulent
+run of the NREL 5-MW drivetrain (config/wind_turbine.yaml, 13 meshes, knots a whole number of steps
+apart). Measures and prints; asserts nothing.
 
 Run:  python benchmarks/envelope.py [--samples 10000] [--workers 2] [--skip-tolerances] [--train-samples 64]
 
 The pair's tolerance samples are split over ``--workers`` processes (as the pipeline's chunks are;
 the issue's target is for 2 cores); the wall time includes starting them.
 Last line (machine-readable): ``tolerance_samples=<n> tolerance_s=<s> turbulent_600s_run_s=<s>
-train_tolerance_ms=<ms per sample> train_turbulent_60s_run_s=<s>``
+train_tolerance_ms=<ms per sample> train_turbulent_60s_run_s=<s> wind_turbine_turbulent_20s_run_s=<s>``
 """
 from __future__ import annotations
 
@@ -72,8 +73,10 @@ def main() -> None:
     print(f"10-min turbulent run at {row['wind_m_s']:g} m/s (exact piecewise-linear torque): {tur_s:.2f} s (issue target <= 10 s); "
           f"back fraction {out[0]['fraction_back']:.3g}, impacts/s back {out[0]['impacts_per_s_back']:.3g}")
     train_ms, train_tur_s = _train(args.train_samples)
+    wt_s = _wind_turbine()
     print(f"tolerance_samples={args.samples} tolerance_s={tol_s:.3f} turbulent_600s_run_s={tur_s:.3f} "
-          f"train_tolerance_ms={train_ms:.2f} train_turbulent_60s_run_s={train_tur_s:.3f}")
+          f"train_tolerance_ms={train_ms:.2f} train_turbulent_60s_run_s={train_tur_s:.3f} "
+          f"wind_turbine_turbulent_20s_run_s={wt_s:.3f}")
 
 
 def _train(n: int) -> tuple[float, float]:
@@ -105,6 +108,28 @@ def _train(n: int) -> tuple[float, float]:
     print(f"two-stage train: {n} tolerance samples, {ms:.1f} ms each (one process); 60-s turbulent run at 8 m/s: "
           f"{tur_s:.2f} s; back-contact fractions {fractions}")
     return ms, tur_s
+
+
+def _wind_turbine(duration_s: float = 20.0) -> float:
+    """Seconds for a turbulent run of the NREL 5-MW drivetrain at 6 m/s (class B), its start state
+    (the long-window steady state at the first knot's torque) included, as the pipeline's job has it."""
+    from gearstudy import config as C
+
+    cfg = C.load_config(REPO / "config" / "wind_turbine.yaml")
+    cfg["train"] = str(REPO / cfg["train"])
+    cfg["turbulence"] = {"duration_s": duration_s, "wind_m_s": [6.0], "seed": 3, "turbulence_class": "B"}
+    C.validate(cfg, REPO / "workflow" / "schemas" / "train.schema.yaml")
+    cfg["train_spec"] = C.read_train_file(cfg["train"])
+    table = es.bin_table(cfg)
+    row = table[table["wind_m_s"] == 6.0].iloc[0].to_dict()
+    es.turbulent_bin({**cfg, "turbulence": {**cfg["turbulence"], "duration_s": 1.0}}, row)  # its compiled code warm
+    t0 = time.perf_counter()
+    out = es.turbulent_bin(cfg, row)
+    wt_s = time.perf_counter() - t0
+    worst = max(out, key=lambda r: r["fraction_free"])
+    print(f"NREL 5-MW drivetrain: {duration_s:g}-s turbulent run at 6 m/s: {wt_s:.2f} s ({wt_s / duration_s:.2f} s per "
+          f"simulated s); most free: {worst['mesh']} {worst['fraction_free']:.3g} of the time")
+    return wt_s
 
 
 if __name__ == "__main__":

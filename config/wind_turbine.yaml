@@ -46,8 +46,15 @@ envelope:
   speed_ratio: 1.0               # the speed body is the rotor
   torque_at_rated_N_m: null      # the train file's torques are the rated load (4.18 MN·m at the rotor)
   chunk_bins: 12
-# No `turbulence`: a turbulent run tabulates all 3^M contact regions (13 meshes here) and needs knots a
-# whole fundamental period apart (T0 = 165 s here); the pair and small trains have it.
+
+turbulence:                      # 10-minute runs (the drivetrain's 13 meshes: about 150 s of CPU each)
+  turbulence_class: B            # the reference turbine's design class (IEC 61400-1 class I B, I_ref 0.14)
+  hub_height_m: 90.0             # NREL/TP-500-38060 Table 1-1
+  duration_s: 600.0
+  dt_s: 0.1                      # knots a whole number of steps apart (T0 = 94-165 s is longer)
+  seed: 21
+  wind_m_s: [6.0, 10.0]          # below rated: where the stages lose contact, and near rated
+  chunk_bins: 1
 
 tolerances:
   # ASSUMPTION: the sun-planet backlash of each intermediate-stage planet scatters by ±15 µm about the

@@ -58,7 +58,6 @@ TOLERANCE_DEFAULTS = {
 }
 TOLERANCE_PARAMETERS = ("backlash_m", "er", "cm", "km_var")   # a train's: <mesh>.<one of these>
 PHYSICAL_BOUNDS = {"backlash_m": (0.0, None), "er": (0.0, None), "cm": (0.0, None), "km_var": (0.0, None)}
-MAX_RAMP_MESHES = 6   # a turbulent run tabulates all 3^M contact regions (gearstudy.turbulent): 729 at 6
 
 
 def _merged(defaults: dict, given) -> dict:
@@ -361,14 +360,10 @@ def check(config: dict) -> None:
             if rpm > 0:
                 system_at(config, rpm, tq)
     tur = turbulence_section(config)
-    if tur and is_train(config):
-        train = study_train(config)
-        if len(train.meshes) > MAX_RAMP_MESHES or train.long_period:
-            raise InputError(f"turbulence: a turbulent run needs a train of at most {MAX_RAMP_MESHES} meshes "
-                             f"(it tabulates all 3^M contact regions) and a fundamental period short enough for "
-                             f"shooting; this train has {len(train.meshes)} meshes"
-                             + (f" and {train.long_period_text()}" if train.long_period else "")
-                             + ": remove the `turbulence` section")
+    if tur and is_train(config) and any(m.smooth for m in study_train(config).meshes):
+        raise InputError("turbulence: a turbulent run of a train with a smooth stiffness wave (km_harmonics) is "
+                         "not supported (its steps are Magnus exponentials): give its meshes km_var, or remove "
+                         "the `turbulence` section")
     if tur:
         _number("turbulence.duration_s", tur["duration_s"], 1.0)
         _number("turbulence.dt_s", tur["dt_s"], 0.0, low_open=True)

@@ -29,7 +29,6 @@ Long stages print ``label: done/total, rate /s`` progress lines on stderr.
 """
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
@@ -195,18 +194,18 @@ def turbulent_input(config, row: dict) -> dict:
     quasi-static rotor torque (the controller's steady state at the instantaneous wind) and the
     applied torques of the pair or train at the knots (``knots``, one column per
     :func:`gearstudy.turbulent.applied_torques`; the envelope's mapping,
-    :func:`gearstudy.envelope_config.system_at`), ``T1`` the input torque. Knots are a whole number
-    of fundamental periods apart (the pair: mesh periods; ``turbulence.dt_s`` rounded to it); the
-    series is periodic over its record, so a last knot returns to the first."""
-    from . import model, wind
+    :func:`gearstudy.envelope_config.system_at`), ``T1`` the input torque. Knots are
+    ``turbulence.dt_s`` rounded to a whole number of fundamental periods (the pair: mesh periods),
+    or of steps where T0 is longer (:func:`gearstudy.turbulent.knot_spacing`); the series is
+    periodic over its record, so a last knot returns to the first."""
+    from . import turbulent, wind
 
     tur = ec.turbulence_section(config)
     env = ec.envelope_section(config)
     turbine = ec.envelope_model(env)
     system = ec.system_at(config, row["rotor_rpm"], row["rotor_torque_N_m"])
-    period_s = model.as_system(system).train.fundamental_period_s
-    knot_periods = max(1, int(round(float(tur["dt_s"]) / period_s)))
-    dt = knot_periods * period_s
+    spacing = turbulent.knot_spacing(system, float(tur["dt_s"]), int(_solver(config).get("samples_per_period", 32)))
+    dt = spacing["dt_s"]
     seed = turbulence_seed(config, row["bin"])
     t, v = wind.kaimal_wind_series(row["wind_m_s"], turbulence_class=tur["turbulence_class"],
                                    hub_height_m=float(tur["hub_height_m"]), dt_s=dt,
@@ -217,7 +216,8 @@ def turbulent_input(config, row: dict) -> dict:
     knots = ec.torque_knots(config, torque)
     t1 = knots[:, _input_column(config)]
     return {"system": system, "seed": seed, "t_s": np.append(t, t[-1] + dt), "wind_m_s": np.append(v, v[0]),
-            "rotor_torque_N_m": torque, "knots": knots, "T1": t1, "knot_periods": knot_periods, "knot_dt_s": dt}
+            "rotor_torque_N_m": torque, "knots": knots, "T1": t1, "knot_periods": spacing.get("knot_periods"),
+            "knot_steps": spacing.get("knot_steps"), "knot_dt_s": dt}
 
 
 def _input_column(config) -> int:
@@ -249,7 +249,7 @@ def turbulent_bin(config, row: dict, *, series: bool = False):
     system, knots, t1 = inp["system"], inp["knots"], inp["T1"]
     N = int(_solver(config).get("samples_per_period", 32))
     x0 = simulate(turbulent.with_torques(system, knots[0]), **{**_solver(config), "lyapunov": False}).final_state
-    res = turbulent.run(system, knots, inp["knot_periods"], x0, samples_per_period=N)
+    res = turbulent.run(system, knots, inp["knot_periods"], x0, samples_per_period=N, knot_steps=inp["knot_steps"])
     sigma = float(np.std(inp["wind_m_s"][:-1]))
     rows = []
     for j, m in enumerate(res["meshes"]):

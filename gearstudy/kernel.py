@@ -64,12 +64,14 @@ _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, 
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, POW3, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
-VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0 = range(5)  # Data.vec[slot, ·]
+VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2 = range(7)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
 HV_G, HV_X = 0, 1                                    # Data.hvec[slot, ·, h]: ĝ_h, x̂_h
-PR_DC, PR_DV, PR_VC, PR_VV = range(4)                # Data.proj[slot, ·, j]
+PR_DC, PR_DV, PR_VC, PR_VV, PR_DA, PR_VA = range(6)  # Data.proj[slot, ·, j]
 HP_D, HP_V = 0, 1                                    # Data.hproj[slot, ·, h, j]
 MP_D, MP_V = 0, 1                                    # Data.mproj[slot, ·, j, mode]
+RAMP_S, RAMP_W, RAMP_Z = 0, 1, 2                     # Data.ramp[slot, ·]
+TQ_0, TQ_T, TQ_RATE = 0, 1, 2                        # Data.torques[·]
 TABULATE_LIMIT = 1 << 22   # phases and mesh errors tabulated per sample up to N·(H + M) entries
 
 
@@ -85,8 +87,9 @@ class Data(NamedTuple):
     n_stages: int          # 3^M: system key = stage code·3^M + contact code
     tabulated: int         # 1: wave and err hold every sample (else computed from the integer phase)
     any_waved: int         # 1: some mesh has a stiffness wave
-    ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_XV·τ + harmonics, τ from
-                           #   the call's first step (VEC_XC is rebased to τ at every piece start); 0: as built
+    ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_P1·τ + VEC_P2·τ² + harmonics,
+                           #   τ from the call's first step (VEC_XC, VEC_XV are rebased to τ at every piece
+                           #   start: the value and slope there); 0: as built
     harm: np.ndarray       # (H,) harmonic multiples p_h of the fundamental
     mesh: np.ndarray       # (M + K, 8) row j < M, mesh j: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1),
                            #   OMEGA (rad/s), AMPLITUDE (m: e_r + Σ e_n, the error's scale), LAG (the stiffness
@@ -103,19 +106,25 @@ class Data(NamedTuple):
     err: np.ndarray        # (N+1, M, 2) e_j, ė_j at the samples (tabulated)
     hash: np.ndarray       # (2, cap) open addressing: system key (−1: empty), its slot
     mat: np.ndarray        # (S, 2, nx, nx) SYS_A: system matrix, SYS_EXP: exp(A h)
-    vec: np.ndarray        # (S, 5, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
-                           #   VEC_XV·s + Re Σ_h x̂_h e^{i p_h ω0 t} (VEC_XV ≠ 0 only for a free flight without
-                           #   restoring force: the secular drift, s from the piece start); VEC_WEIGHT: 1 for a
-                           #   real mode, 2 for a conjugate pair (Re of one member, doubled); VEC_P0: the
-                           #   ramp's constant part at τ = 0 (read only when ramped)
+    vec: np.ndarray        # (S, 7, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
+                           #   VEC_XV·s + VEC_P2·s² + Re Σ_h x̂_h e^{i p_h ω0 t} (VEC_XV ≠ 0 only for a free
+                           #   flight without restoring force: the secular drift, s from the piece start; VEC_P2
+                           #   ≠ 0 only for such a flight under a torque ramp); VEC_WEIGHT: 1 for a real mode, 2
+                           #   for a conjugate pair (Re of one member, doubled); VEC_P0, VEC_P1: the ramp's
+                           #   constant and linear parts at τ = 0 (read only when ramped)
     lam: np.ndarray        # (S, nx) eigenvalues of A (complex)
     modal: np.ndarray      # (S, 2, nx, nx) MODAL_V: eigenvectors (columns), MODAL_VINV: their inverse
     modes: np.ndarray      # (S, nx + 1) number of representative modes (one per real eigenvalue or
                            #   conjugate pair), then their eigenvalue indices
     hvec: np.ndarray       # (S, 2, H, nx) HV_G: harmonic forcing ĝ_h, HV_X: x̂_h (complex)
-    proj: np.ndarray       # (S, 4, M) cd_j·xc, cd_j·xv, cv_j·xc, cv_j·xv
+    proj: np.ndarray       # (S, 6, M) cd_j·xc, cd_j·xv, cv_j·xc, cv_j·xv, cd_j·p2, cv_j·p2
     hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex), less mesh j's te_harmonics terms at h
     mproj: np.ndarray      # (S, 2, M, nx) cd_j·V, cv_j·V (complex)
+    ramp: np.ndarray       # (S, 3, nx, q) RAMP_S, RAMP_W, RAMP_Z of a torque ramp's q torques (q = 0 without)
+    ramp0: np.ndarray      # (S, 2, nx) x_c0, x_v0: the particular solution the system was built with
+    torques: np.ndarray    # (3, q) TQ_0: the torques the tables were built with, TQ_T: the block's at τ = 0,
+                           #   TQ_RATE: its Ṫ (per s)
+    stamp: np.ndarray      # (S,) 1 where VEC_P0..P2 are the current block's (set when the loop meets the slot)
 
 
 class Flow(NamedTuple):
@@ -190,6 +199,7 @@ class Tables:
         self.N, self.h, self.nx, self.M = N, s.train.fundamental_period_s / N, nx, M
         self._keys = {}
         self._drifts = []  # per slot: a free flight whose particular solution drifts
+        self.ramp = None   # a TorqueRamp (torque_ramp): every system built gets its ramp tables
         self._structure = s.structure
         self._errors0 = None
         harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
@@ -201,10 +211,12 @@ class Tables:
             tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any() or mesh_i[:, RADIX].any()), ramped=0, harm=harm, mesh=mesh,
             mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
-            mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 5, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
+            mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 7, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
             modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 1), dtype=np.int64),
-            hvec=np.zeros((cap, 2, H, nx), dtype=np.complex128), proj=np.zeros((cap, 4, M)),
-            hproj=np.zeros((cap, 2, H, M), dtype=np.complex128), mproj=np.zeros((cap, 2, M, nx), dtype=np.complex128))
+            hvec=np.zeros((cap, 2, H, nx), dtype=np.complex128), proj=np.zeros((cap, 6, M)),
+            hproj=np.zeros((cap, 2, H, M), dtype=np.complex128), mproj=np.zeros((cap, 2, M, nx), dtype=np.complex128),
+            ramp=np.zeros((cap, 3, nx, 0)), ramp0=np.zeros((cap, 2, nx)), torques=np.zeros((3, 0)),
+            stamp=np.zeros(cap, dtype=np.int64))
 
     # ---- per-case facts the callers use
 
@@ -303,6 +315,8 @@ class Tables:
         self._keys[key] = slot
         self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
         _insert(d.hash, key, slot)
+        if self.ramp is not None:
+            self.ramp.add(self, slot)
 
     def magnus_system(self, code: int, stage: int):
         """(A, g, ĝ) of the system of a step whose stage code holds smooth stiffness waves: the
@@ -325,7 +339,7 @@ class Tables:
         d = self.data
         cap = 2 * d.mat.shape[0]
         grown = {}
-        for name in ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj"):
+        for name in ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj", "ramp", "ramp0", "stamp"):
             old = getattr(d, name)
             new = np.zeros((cap,) + old.shape[1:], dtype=old.dtype)
             new[:len(old)] = old
@@ -700,6 +714,8 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
         vec[slot, VEC_XC, i] = xc[i]
         vec[slot, VEC_XV, i] = xv[i]
         vec[slot, VEC_P0, i] = xc[i]
+        vec[slot, VEC_P1, i] = xv[i]
+        vec[slot, VEC_P2, i] = 0.0
     shifted = np.empty((n, n), dtype=np.complex128)
     xh = np.empty(n, dtype=np.complex128)
     for hh in range(H):
@@ -720,6 +736,7 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
             vc += cv[j, i] * xc[i]
             vv += cv[j, i] * xv[i]
         proj[slot, PR_DC, j], proj[slot, PR_DV, j], proj[slot, PR_VC, j], proj[slot, PR_VV, j] = dc, dv, vc, vv
+        proj[slot, PR_DA, j], proj[slot, PR_VA, j] = 0.0, 0.0
         for hh in range(H):
             dh = vh = 0j
             for i in range(n):
@@ -747,16 +764,17 @@ _NO_SAMPLES = np.zeros((0, 0))
 NO_TANGENT = np.zeros((0, 0))
 
 
-def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record):
+def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record, steps=None):
     nx = len(x)
+    nsteps = periods * tab.N if steps is None else int(steps)
     poincare = np.zeros((periods, nx))
     cum_log = np.zeros((periods, nx))
-    samples = np.zeros((periods * tab.N, nx)) if record else np.zeros((0, nx))
+    samples = np.zeros((nsteps, nx)) if record else np.zeros((0, nx))
     stats = np.zeros((tab.M, 7))
     stats[:, 2], stats[:, 3] = np.inf, -np.inf
     i = 0
     while True:
-        code, status, i, key = _run(tab.data, x, n0, code, periods * tab.N, i, Y, log_r, qr_every, record,
+        code, status, i, key = _run(tab.data, x, n0, code, nsteps, i, Y, log_r, qr_every, record,
                                     samples, poincare, cum_log, stats)
         if status != MISSING:
             return code, status, poincare, cum_log, samples, stats
@@ -786,11 +804,12 @@ def benettin(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: 
 
 
 def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: np.ndarray = NO_TANGENT,
-                  log_r: np.ndarray | None = None, qr_every: int = 0) -> Window:
+                  log_r: np.ndarray | None = None, qr_every: int = 0, steps: int | None = None) -> Window:
     """Advance x (in place) over a window, recording samples, exact extremes and contacts; with a
-    tangent basis Y (nx × p) also advance it as :func:`benettin` does."""
+    tangent basis Y (nx × p) also advance it as :func:`benettin` does.  ``steps``: a window of that
+    many steps instead (periods = 0: no Poincaré points)."""
     log_r = np.zeros(len(x)) if log_r is None else log_r
-    code, status, poincare, _, samples, stats = _call(tab, x, n0, region, periods, Y, log_r, qr_every, True)
+    code, status, poincare, _, samples, stats = _call(tab, x, n0, region, periods, Y, log_r, qr_every, True, steps)
     return Window(code, status, samples, poincare, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
                   stats[:, 2].copy(), stats[:, 3].copy(), stats[:, 4:7] > 0)
 
@@ -934,8 +953,8 @@ def _modal_coeffs(d, slot, x, ang, z):
 @_compiled_only
 def _delta_at(d, slot, jm, z, ang, s):
     """(δ, δ̇) of mesh jm at offset s from a piece start with modal coefficients z and angles ang."""
-    dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * s
-    vv = d.proj[slot, PR_VC, jm] + d.proj[slot, PR_VV, jm] * s
+    dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * s + d.proj[slot, PR_DA, jm] * (s * s)
+    vv = d.proj[slot, PR_VC, jm] + d.proj[slot, PR_VV, jm] * s + d.proj[slot, PR_VA, jm] * (s * s)
     for hh in range(d.harm.shape[0]):
         a = ang[hh] + d.harm[hh] * d.omega0 * s
         c, sn = math.cos(a), math.sin(a)
@@ -962,8 +981,8 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
     M = d.cd.shape[0]
     H = d.harm.shape[0]
     for j in range(M):
-        dout[j] = d.proj[slot, PR_DC, j] + d.proj[slot, PR_DV, j] * s
-        vout[j] = d.proj[slot, PR_VC, j] + d.proj[slot, PR_VV, j] * s
+        dout[j] = d.proj[slot, PR_DC, j] + d.proj[slot, PR_DV, j] * s + d.proj[slot, PR_DA, j] * (s * s)
+        vout[j] = d.proj[slot, PR_VC, j] + d.proj[slot, PR_VV, j] * s + d.proj[slot, PR_VA, j] * (s * s)
     for hh in range(H):
         a = ang[hh] + d.harm[hh] * d.omega0 * s
         c, sn = math.cos(a), math.sin(a)
@@ -991,7 +1010,7 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
     nx = out.shape[0]
     p = Y.shape[1]
     for i in range(nx):
-        out[i] = d.vec[slot, VEC_XC, i] + d.vec[slot, VEC_XV, i] * s
+        out[i] = d.vec[slot, VEC_XC, i] + d.vec[slot, VEC_XV, i] * s + d.vec[slot, VEC_P2, i] * (s * s)
     for hh in range(d.harm.shape[0]):
         a = ang[hh] + d.harm[hh] * d.omega0 * s
         c, sn = math.cos(a), math.sin(a)
@@ -1286,19 +1305,24 @@ def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
 
 
 @_compiled_only
-def _rebase(d, tau):
-    """A torque ramp: every system's constant particular part at τ, VEC_XC = VEC_P0 + VEC_XV·τ, and its
-    δ, δ̇ projections (the modal form restarts its particular solution at a piece start)."""
+def _rebase(d, slot, tau):
+    """A torque ramp: the particular solution of the system in ``slot`` restarted at τ (the modal form
+    restarts it at every piece start): VEC_XC = P0 + P1 τ + P2 τ², VEC_XV = P1 + 2 P2 τ, and their
+    δ, δ̇ projections."""
     nx = d.cd.shape[1]
-    for slot in range(d.vec.shape[0]):
+    for i in range(nx):
+        p1, p2 = d.vec[slot, VEC_P1, i], d.vec[slot, VEC_P2, i]
+        d.vec[slot, VEC_XC, i] = d.vec[slot, VEC_P0, i] + p1 * tau + p2 * (tau * tau)
+        d.vec[slot, VEC_XV, i] = p1 + 2.0 * p2 * tau
+    for j in range(d.cd.shape[0]):
+        dc = dv = vc = vv = 0.0
         for i in range(nx):
-            d.vec[slot, VEC_XC, i] = d.vec[slot, VEC_P0, i] + d.vec[slot, VEC_XV, i] * tau
-        for j in range(d.cd.shape[0]):
-            dc = vc = 0.0
-            for i in range(nx):
-                dc += d.cd[j, i] * d.vec[slot, VEC_XC, i]
-                vc += d.cv[j, i] * d.vec[slot, VEC_XC, i]
-            d.proj[slot, PR_DC, j], d.proj[slot, PR_VC, j] = dc, vc
+            dc += d.cd[j, i] * d.vec[slot, VEC_XC, i]
+            dv += d.cd[j, i] * d.vec[slot, VEC_XV, i]
+            vc += d.cv[j, i] * d.vec[slot, VEC_XC, i]
+            vv += d.cv[j, i] * d.vec[slot, VEC_XV, i]
+        d.proj[slot, PR_DC, j], d.proj[slot, PR_DV, j] = dc, dv
+        d.proj[slot, PR_VC, j], d.proj[slot, PR_VV, j] = vc, vv
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -1336,7 +1360,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
         for hh in range(H):
             ang[hh] = ang0[hh] + d.harm[hh] * d.omega0 * s
         if d.ramped:  # the ramp's particular solution restarted at this piece's start
-            _rebase(d, tau0 + s)
+            _rebase(d, slot, tau0 + s)
         _modal_coeffs(d, slot, xs, ang, z)
         _deltas_at(d, slot, z, ang, end - s, d_end, v_end)
         sc, jc, nr, thr = -1.0, -1, 0, 0.0
@@ -1367,6 +1391,8 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             if slot < 0:
                 missing = key
                 break
+            if d.ramped:
+                _ramp_slot(d, slot)
             cur_key = key
             on_mesh, on_sign = np.int64(-1), np.int64(0)  # typed, not literal: one compiled _first_crossing
         else:
@@ -1382,6 +1408,8 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             if slot < 0:
                 missing = key
                 break
+            if d.ramped:
+                _ramp_slot(d, slot)
             cur_key = key
             if record:
                 if nr == DRIVE:
@@ -1448,6 +1476,8 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     xp0 = np.empty(nx)
     xp1 = np.empty(nx)
     xcl = np.empty(nx)
+    xvl = np.empty(nx)
+    xql = np.empty(nx)
     zt = np.empty(Y.shape[1], dtype=np.complex128)
     Ytmp = np.empty(Y.shape)
     Ysave = np.empty(Y.shape)
@@ -1471,6 +1501,8 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     ev_bit = np.empty(2 * M, dtype=np.int64)
     for j in range(M):
         state[j] = (code // d.mesh_i[j, POW3]) % 3
+    flags = record and samples.shape[1] > nx  # the torque-ramp driver's per-step contact states
+    back0 = np.empty(M)
     jp = (n0 + i0) // N - n0 // N   # period ends passed before step i0
     cur_key = -1
     slot = -1
@@ -1487,9 +1519,14 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
             slot = _find(d.hash, key)
             if slot < 0:
                 return code, MISSING, i, key
+            if d.ramped:
+                _ramp_slot(d, slot)
             cur_key = key
         for a in range(nx):
             x_start[a] = x[a]
+        if flags:
+            for j in range(M):
+                back0[j] = stats[j, 1]
         # fast path: the whole step inside one linear system.  The step end's phases and x_p
         # are the next step's start (computed once).
         for hh in range(H):
@@ -1504,10 +1541,14 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
         else:
             _phases(d, k + 1, wave1, err1)
         Phi, xc, xv, xh = d.mat[slot, SYS_EXP], d.vec[slot, VEC_XC], d.vec[slot, VEC_XV], d.hvec[slot, HV_X]
-        if d.ramped:  # torque ramp: x_p's constant part at this step's start (no reuse of the last step's end)
+        if d.ramped:  # torque ramp: x_p and its slope at this step's start (no reuse of the last step's end)
+            tau = i * h
             for a in range(nx):
-                xcl[a] = d.vec[slot, VEC_P0, a] + xv[a] * (i * h)
-            xc = xcl
+                p1, p2 = d.vec[slot, VEC_P1, a], d.vec[slot, VEC_P2, a]
+                xcl[a] = d.vec[slot, VEC_P0, a] + p1 * tau + p2 * (tau * tau)
+                xvl[a] = p1 + 2.0 * p2 * tau
+                xql[a] = p2 * (h * h)
+            xc, xv = xcl, xvl
             xp_slot = -1
         if xp_slot == slot:
             for a in range(nx):
@@ -1525,6 +1566,8 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
         xp_slot = slot
         for a in range(nx):
             acc = xp1[a] + xv[a] * h
+            if d.ramped:
+                acc += xql[a]
             for bb in range(nx):
                 acc += Phi[a, bb] * (x[bb] - xp0[bb])
             xn[a] = acc
@@ -1566,6 +1609,9 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
             have_z = False
             for j in range(M):
                 stats[j, 4 + state[j]] = 1.0
+                if flags:  # back contact at the step end or entered during it; the region at the step start
+                    samples[i, nx + j] = 1.0 if state[j] == BACK or stats[j, 1] != back0[j] else 0.0
+                    samples[i, nx + M + j] = _region(d0[j], d.mesh[j, BACKLASH])
                 stats[j, 2] = min(stats[j, 2], d1[j])
                 stats[j, 3] = max(stats[j, 3], d1[j])
                 # exact interior extremum: δ̇ changes sign within a single-system step
@@ -1574,7 +1620,7 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
                         for hh in range(H):
                             ang0[hh] = 2.0 * math.pi * ((d.harm[hh] * k) % N) / N
                         if d.ramped:
-                            _rebase(d, i * h)
+                            _rebase(d, slot, i * h)
                         _modal_coeffs(d, slot, x_start, ang0, z)
                         have_z = True
                     _extremum(d, slot, j, z, ang0, h, v0[j], stats)
@@ -1604,7 +1650,8 @@ def loop_helpers(data: Data) -> list:
     v, c, m = types.float64[::1], types.complex128[::1], types.float64[:, ::1]
     return [(_deltas_at, (D, i, c, v, f, v, v)), (_delta_at, (D, i, i, c, v, f)),
             (_propagate_modal, (D, i, c, v, f, v, m, m, c, types.boolean)), (_root, (D, i, i, c, v, f, f, f, f, f)),
-            (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, f)), (_modal_coeffs, (D, i, v, v, c)),
+            (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, i, f)), (_ramp_slot, (D, i)),
+            (_modal_coeffs, (D, i, v, v, c)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
             (_copy2, (m, m)), (_find, (typeof(data.hash), i))]
 
@@ -1613,167 +1660,235 @@ def loop_helpers(data: Data) -> list:
 #
 # Input torques T (q of them) linear in time within a piece, T(τ) = T_a + Ṫ τ, enter the forcing
 # affinely, g(T) = g(T0) + G (T − T0) (they do not enter A).  Per system the exact particular
-# solution of that forcing is affine as well: x_p(τ) = p0 + p1 τ (+ the harmonics) with
-# A p1 + G Ṫ = 0 and A p0 + g(T_a) = p1, i.e. p1 = S Ṫ and p0 = x_c(T_a) + W Ṫ, S = −A⁻¹G (the
-# rest state's sensitivity to the torques), W = A⁻¹S (the lag behind the quasi-static rest
-# state per unit Ṫ).  p1 goes in VEC_XV (the linear-in-s term the loop already carries) and p0
-# in VEC_P0; with Data.ramped the loop restarts x_p at τ at every step and piece start instead of
-# reusing the translation-invariant drift form.  The saltation matrix needs only differences of
-# the systems' forcing, which the torques do not change, so VEC_G is left as built.
+# solution of that forcing is a polynomial in τ (+ the harmonics): in modal coordinates a mode with
+# λ ≠ 0 follows the ramp with an affine lag, a zero mode (a free flight: a body or planet with no
+# restoring force) integrates it.  With A⁺ the inverse of A on its nonzero modes and Π the
+# projector on the zero ones, S = −A⁺G (the rest state's sensitivity to the torques), W = A⁺S (the
+# lag per unit Ṫ) and Z = ΠG (the torques' share that accelerates a free flight):
+#
+#     x_p(τ) = p0 + p1 τ + p2 τ²,   p0 = x_c(T_a) + W Ṫ,   p1 = x_v(T_a) + S Ṫ,   p2 = Z Ṫ / 2,
+#
+# x_c(T_a) = x_c0 + S (T_a − T0), x_v(T_a) = x_v0 + Z (T_a − T0) (x_c0, x_v0: the particular
+# solution the system was built with, x_v0 ≠ 0 only for a drifting free flight); then
+# A p0 + g(T_a) = p1, A p1 + G Ṫ = 2 p2 and A p2 = 0.  Without a zero mode A⁺ = A⁻¹, Z = 0 and
+# x_p is affine.  They go in VEC_P0, VEC_P1, VEC_P2; with Data.ramped the loop restarts x_p at τ at
+# every step and piece start instead of reusing the translation-invariant drift form.  The
+# saltation matrix needs only differences of the systems' forcing, which the torques do not
+# change, so VEC_G is left as built.  The tables grow as the run meets new contact regions
+# (Tables._build calls TorqueRamp.add): a train of many meshes visits a few of its 3^M regions.
 
 class TorqueRamp(NamedTuple):
-    """Per built system (slot) what set_torque_ramp needs; q input torques."""
+    """What a torque ramp's tables were prepared with (the per-slot tables are in Data.ramp)."""
 
-    S: np.ndarray    # (slots, nx, q) −A⁻¹G
-    W: np.ndarray    # (slots, nx, q) A⁻¹S
-    xc0: np.ndarray  # (slots, nx) rest states at the torques T0 the tables were built with
-    T0: np.ndarray   # (q,)
+    G: np.ndarray    # (nx, q) ∂g/∂T of the integrated state
+    T0: np.ndarray   # (q,) the torques the tables were built with
+
+    def add(self, tab: "Tables", slot: int) -> None:
+        """Tabulate S, W, Z, x_c0, x_v0 of the system just built in ``slot`` (its particular
+        solution is set when the loop meets it)."""
+        d = tab.data
+        A = d.mat[slot, SYS_A]
+        lam = d.lam[slot]
+        zero = lam == 0.0
+        if zero.any():  # a free flight: A⁺ and Π from its modal form
+            V, Vinv = d.modal[slot, MODAL_V], d.modal[slot, MODAL_VINV]
+            inv = np.where(zero, 0.0, 1.0 / np.where(zero, 1.0, lam))
+            Gm = Vinv @ self.G
+            d.ramp[slot, RAMP_S] = -(V @ (inv[:, None] * Gm)).real
+            d.ramp[slot, RAMP_W] = -(V @ ((inv * inv)[:, None] * Gm)).real
+            d.ramp[slot, RAMP_Z] = (V @ (zero[:, None] * Gm)).real
+        else:
+            d.ramp[slot, RAMP_S] = S = -np.linalg.solve(A, self.G)
+            d.ramp[slot, RAMP_W] = np.linalg.solve(A, S)
+            d.ramp[slot, RAMP_Z] = 0.0
+        d.ramp0[slot, 0], d.ramp0[slot, 1] = d.vec[slot, VEC_XC], d.vec[slot, VEC_XV]
+        d.stamp[slot] = 0
 
 
 def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
-    """Prepare tab for torque ramps: build every system (all contact codes and stiffness stages:
-    the loop must not meet a missing one), switch ``data.ramped`` on, and tabulate S, W, x_c.
-    G (nx, q): ∂g/∂T of the integrated state; T0: the torques the tables were built with."""
-    M = tab.M
+    """Prepare tab for torque ramps: switch ``data.ramped`` on and tabulate S, W, Z, x_c, x_v of the
+    systems built so far and of every system built from now on.  G (nx, q): ∂g/∂T of the integrated
+    state; T0: the torques the tables were built with."""
     if tab.data.mesh_i[:, RADIX].any():
         raise InputError("a torque ramp (turbulent wind) with a smooth stiffness wave (km_harmonics) is not "
-                         "supported: it would build one system per sample of the period for every contact region "
-                         "up front; give the mesh km_var (the rectangular wave) instead")
-    waved = [j for j in range(M) if tab.data.mesh_i[j, WAVED]]
-    stages = sorted({sum(1 << waved[b] for b in range(len(waved)) if (m >> b) & 1) for m in range(1 << len(waved))})
-    for stage in stages:
-        for code in range(3 ** M):
-            tab.ensure(tab.key(code, stage))
-    if any(tab._drifts):
-        raise InputError("a torque ramp on a free flight without restoring force (a drifting particular solution) "
-                         "is not supported: a train with a spring to ground, or damped shafts")
-    tab.data = tab.data._replace(ramped=1)
-    d = tab.data
+                         "supported: its step systems are Magnus exponentials, whose forcing is not the torques' "
+                         "G; give the mesh km_var (the rectangular wave) instead")
+    if tab.ramp is not None:
+        raise RuntimeError("torque_ramp: these tables already carry a ramp")
     G = np.ascontiguousarray(G, dtype=float)
-    n = d.vec.shape[0]
-    S = np.zeros((n, tab.nx, G.shape[1]))
-    W = np.zeros_like(S)
+    ramp = TorqueRamp(G, np.asarray(T0, dtype=float).copy())
+    d = tab.data
+    q, cap = G.shape[1], d.mat.shape[0]
+    torques = np.zeros((3, q))
+    torques[TQ_0] = torques[TQ_T] = ramp.T0
+    tab.data = d._replace(ramped=1, ramp=np.zeros((cap, 3, tab.nx, q)), torques=torques)
+    tab.ramp = ramp
     for slot in range(len(tab._keys)):
-        A = d.mat[slot, SYS_A]
-        S[slot] = -np.linalg.solve(A, G)
-        W[slot] = np.linalg.solve(A, S[slot])
-    xc0 = d.vec[:, VEC_XC].copy()
-    return TorqueRamp(S, W, xc0, np.asarray(T0, dtype=float).copy())
+        ramp.add(tab, slot)
+    return ramp
 
 
 def set_torque_ramp(tab: Tables, ramp: TorqueRamp, T, Tdot) -> None:
     """The next call's torques: T at its first step (τ = 0), rising at Tdot (per s)."""
-    _set_ramp(tab.data, ramp.S, ramp.W, ramp.xc0, ramp.T0, np.asarray(T, dtype=float), np.asarray(Tdot, dtype=float))
+    d = tab.data
+    d.torques[TQ_T], d.torques[TQ_RATE] = np.asarray(T, dtype=float), np.asarray(Tdot, dtype=float)
+    d.stamp[:] = 0
 
 
-@njit(cache=True, error_model="numpy")
-def _set_ramp(d, S, W, xc0, T0, T, Tdot):
+@_compiled_only
+def _ramp_slot(d, slot):
+    """The particular solution of the system in ``slot`` for the current block's torques (once per
+    block and slot: only the systems a block meets are set)."""
+    if d.stamp[slot] == 1:
+        return
+    d.stamp[slot] = 1
     nx = d.cd.shape[1]
-    q = T0.shape[0]
-    for slot in range(S.shape[0]):
+    q = d.torques.shape[1]
+    for i in range(nx):
+        p0, p1, p2 = d.ramp0[slot, 0, i], d.ramp0[slot, 1, i], 0.0
+        for c in range(q):
+            dT, rate = d.torques[TQ_T, c] - d.torques[TQ_0, c], d.torques[TQ_RATE, c]
+            p0 += d.ramp[slot, RAMP_S, i, c] * dT + d.ramp[slot, RAMP_W, i, c] * rate
+            p1 += d.ramp[slot, RAMP_S, i, c] * rate + d.ramp[slot, RAMP_Z, i, c] * dT
+            p2 += 0.5 * d.ramp[slot, RAMP_Z, i, c] * rate
+        d.vec[slot, VEC_P0, i] = p0
+        d.vec[slot, VEC_P1, i] = p1
+        d.vec[slot, VEC_P2, i] = p2
+    for j in range(d.cd.shape[0]):
+        da = va = 0.0
         for i in range(nx):
-            p0 = xc0[slot, i]
-            p1 = 0.0
-            for c in range(q):
-                p0 += S[slot, i, c] * (T[c] - T0[c]) + W[slot, i, c] * Tdot[c]
-                p1 += S[slot, i, c] * Tdot[c]
-            d.vec[slot, VEC_P0, i] = p0
-            d.vec[slot, VEC_XV, i] = p1
-        for j in range(d.cd.shape[0]):
-            dv = vv = 0.0
-            for i in range(nx):
-                dv += d.cd[j, i] * d.vec[slot, VEC_XV, i]
-                vv += d.cv[j, i] * d.vec[slot, VEC_XV, i]
-            d.proj[slot, PR_DV, j], d.proj[slot, PR_VV, j] = dv, vv
-    _rebase(d, 0.0)
+            da += d.cd[j, i] * d.vec[slot, VEC_P2, i]
+            va += d.cv[j, i] * d.vec[slot, VEC_P2, i]
+        d.proj[slot, PR_DA, j], d.proj[slot, PR_VA, j] = da, va
 
 
 class RampRun(NamedTuple):
-    """Result of ramp_run; per mesh (M,) unless stated."""
+    """Result of ramp_run; per mesh (M,) unless stated.  A mesh's *periods* are its own mesh periods
+    (of T0/P_j, P_j mesh periods in T0; the pair's: T0)."""
 
     region: int
     status: int
-    periods: int               # fundamental periods done
+    steps: int                 # steps done
     counts: np.ndarray         # (M, 3) sample instants in BACK, FREE, DRIVE
     onsets_drive: np.ndarray
     onsets_back: np.ndarray
     dte_min_m: np.ndarray
     dte_max_m: np.ndarray
-    back_periods: np.ndarray   # periods with a back-flank contact (a sample in it, or an entry)
+    periods: np.ndarray        # mesh periods begun
+    back_periods: np.ndarray   # mesh periods with a back-flank contact (a step ending in it, or an entry)
     longest_back_run: np.ndarray   # the longest run of consecutive such periods
-    knot_back_periods: np.ndarray  # (pieces, M) the same per piece between knots
+    knot_periods: np.ndarray       # (pieces, M) mesh periods begun in each piece between knots
+    knot_back_periods: np.ndarray  # (pieces, M) those of them with a back-flank contact
     knot_dte_min_m: np.ndarray     # (pieces, M)
     knot_dte_max_m: np.ndarray     # (pieces, M)
 
 
-def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.ndarray, knot_periods: int) -> RampRun:
+def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.ndarray, knot_steps: int,
+             knot_s: float) -> RampRun:
     """Advance x (in place) from t = 0 through the torques ``knots`` (K, q), given every
-    ``knot_periods`` fundamental periods and linear in between (exact: module notes above), in one
-    compiled call; statistics of the contact states per mesh."""
+    ``knot_steps`` steps (``knot_s`` seconds) and linear in between (exact: module notes above);
+    statistics of the contact states per mesh.  The particular solution restarts at every piece
+    between knots and, within one, at every fundamental period when a piece is whole periods long.
+    Compiled, except that a system met for the first time is built here and the run resumes."""
     knots = np.ascontiguousarray(knots, dtype=float)
-    K, M = knots.shape[0], tab.M
-    err = np.ascontiguousarray(tab.sample_errors()[:, :, 0])
+    K, M, N = knots.shape[0], tab.M, tab.N
+    knot_steps = int(knot_steps)
+    block = N if knot_steps % N == 0 else knot_steps
+    samples = np.zeros((block, tab.nx + 2 * M))  # x, then per step and mesh: back flag, region (_run's flags)
     counts = np.zeros((M, 3))
     stats = np.zeros((M, 7))
     stats[:, 2], stats[:, 3] = np.inf, -np.inf
-    per = np.zeros((M, 3), dtype=np.int64)   # back periods, current run, longest run
+    per = np.zeros((M, 6), dtype=np.int64)   # periods, back periods, current run, longest run, period, its piece
+    per[:, 4] = -1
+    flag = np.zeros(M)
+    kp = np.zeros((K - 1, M), dtype=np.int64)
     kb = np.zeros((K - 1, M), dtype=np.int64)
     kmin = np.full((K - 1, M), np.inf)
     kmax = np.full((K - 1, M), -np.inf)
-    code, status, done = _ramp_run(tab.data, x, int(code), ramp.S, ramp.W, ramp.xc0, ramp.T0, knots, int(knot_periods),
-                                   err, counts, stats, per, kb, kmin, kmax)
-    return RampRun(int(code), int(status), int(done), counts, stats[:, 0].astype(np.int64),
-                   stats[:, 1].astype(np.int64), kmin.min(axis=0), kmax.max(axis=0), per[:, 0].copy(),
-                   per[:, 2].copy(), kb, kmin, kmax)
+    pos = np.zeros(3, dtype=np.int64)        # piece, block start in it, step in the block
+    while True:
+        code, status, missing = _ramp_run(tab.data, x, int(code), knots, knot_steps, block, float(knot_s), pos,
+                                          samples, counts, stats, per, flag, kp, kb, kmin, kmax)
+        if status != MISSING:
+            break
+        tab.ensure(int(missing))
+    done = int(pos[0]) * knot_steps + int(pos[1]) + int(pos[2])
+    return RampRun(int(code), int(status), done, counts, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
+                   kmin.min(axis=0), kmax.max(axis=0), per[:, 0].copy(), per[:, 1].copy(), per[:, 3].copy(), kp, kb,
+                   kmin, kmax)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _close_period(per, flag, kp, kb, j):
+    """Mesh j's current period ends: count it (in the piece it began in) and its back-flank contact."""
+    if per[j, 4] < 0:
+        return
+    piece = per[j, 5]
+    per[j, 0] += 1
+    kp[piece, j] += 1
+    if flag[j] > 0.0:
+        per[j, 1] += 1
+        per[j, 2] += 1
+        per[j, 3] = max(per[j, 3], per[j, 2])
+        kb[piece, j] += 1
+    else:
+        per[j, 2] = 0
 
 
 @njit(cache=True, error_model="numpy")
-def _ramp_run(d, x, code, S, W, xc0, T0, knots, knot_periods, err, counts, stats, per, kb, kmin, kmax):
-    """One _run call per fundamental period (its torques restarted at the period's start)."""
+def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts, stats, per, flag, kp, kb, kmin,
+              kmax):
+    """One _run call per block (a fundamental period, or the piece between knots), from ``pos``;
+    returns (code, status, missing key): on MISSING pos holds the step to resume at."""
     N = d.N
     nx = x.shape[0]
     M = d.cd.shape[0]
-    q = T0.shape[0]
-    T = np.empty(q)
-    Tdot = np.empty(q)
-    samples = np.empty((N, nx))
+    q = d.torques.shape[1]
     poincare = np.empty((1, nx))
     cum = np.empty((1, nx))
     log_r = np.zeros(nx)
     no = np.zeros((0, 0))
-    zero = np.int64(knot_periods - knot_periods)  # runtime values, not literals (one compiled _run)
-    record = knot_periods > 0
-    period_s = N * d.h
-    done = 0
-    for kn in range(knots.shape[0] - 1):
-        for c in range(q):
-            Tdot[c] = (knots[kn + 1, c] - knots[kn, c]) / (knot_periods * period_s)
-        for p in range(knot_periods):
+    zero = np.int64(knot_steps - knot_steps)  # runtime values, not literals (one compiled _run)
+    record = knot_steps > 0
+    while pos[0] < knots.shape[0] - 1:
+        kn, off = pos[0], pos[1]
+        steps = min(block, knot_steps - off)
+        n0 = np.int64(kn) * knot_steps + off
+        if pos[2] == 0:  # a block starts: the ramp restarts (τ = 0) at its torques
             for c in range(q):
-                T[c] = knots[kn, c] + (knots[kn + 1, c] - knots[kn, c]) * (p / knot_periods)
-            _set_ramp(d, S, W, xc0, T0, T, Tdot)
+                d.torques[TQ_RATE, c] = (knots[kn + 1, c] - knots[kn, c]) / knot_s
+                d.torques[TQ_T, c] = knots[kn, c] + (knots[kn + 1, c] - knots[kn, c]) * (off / knot_steps)
+            for slot in range(d.stamp.shape[0]):
+                d.stamp[slot] = 0
             for j in range(M):
                 stats[j, 4], stats[j, 5], stats[j, 6] = 0.0, 0.0, 0.0
                 stats[j, 2], stats[j, 3] = np.inf, -np.inf
-            code, status, _, _ = _run(d, x, np.int64(done) * N, code, N + zero, zero, no, log_r, zero, record, samples,
-                                      poincare, cum, stats)
-            if status != OK:
-                return code, status, done
-            done += 1
+        code, status, i, missing = _run(d, x, n0, code, steps + zero, pos[2], no, log_r, zero, record, samples,
+                                        poincare, cum, stats)
+        if status == MISSING:
+            pos[2] = i
+            return code, status, missing
+        if status != OK:
+            pos[2] = i
+            return code, status, -1
+        for i in range(steps):
+            k = n0 + i
             for j in range(M):
-                b = d.mesh[j, BACKLASH]
-                for i in range(N):
-                    delta = -err[i, j]
-                    for a in range(nx):
-                        delta += d.cd[j, a] * samples[i, a]
-                    counts[j, _region(delta, b)] += 1.0
-                kmin[kn, j] = min(kmin[kn, j], stats[j, 2])
-                kmax[kn, j] = max(kmax[kn, j], stats[j, 3])
-                if stats[j, 4] > 0.0:  # a back-flank contact in this period
-                    per[j, 0] += 1
-                    per[j, 1] += 1
-                    per[j, 2] = max(per[j, 2], per[j, 1])
-                    kb[kn, j] += 1
-                else:
-                    per[j, 1] = 0
-    return code, OK, done
+                counts[j, np.int64(samples[i, nx + M + j])] += 1.0
+                P = d.mesh_i[j, PERIODS]
+                if per[j, 4] < 0 or k * P >= (per[j, 4] + 1) * N:  # mesh j's next period begins
+                    _close_period(per, flag, kp, kb, j)
+                    per[j, 4], per[j, 5], flag[j] = (k * P) // N, kn, 0.0
+                flag[j] = max(flag[j], samples[i, nx + j])
+        for j in range(M):
+            kmin[kn, j] = min(kmin[kn, j], stats[j, 2])
+            kmax[kn, j] = max(kmax[kn, j], stats[j, 3])
+        pos[2] = 0
+        pos[1] = off + steps
+        if pos[1] == knot_steps:
+            pos[0] += 1
+            pos[1] = 0
+    for j in range(M):
+        _close_period(per, flag, kp, kb, j)
+        per[j, 4] = -1
+    return code, OK, -1

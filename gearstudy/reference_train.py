@@ -84,6 +84,7 @@ class TrainModel:
         self.T = np.zeros(n)
         for b, v in (spec.get("torques") or {}).items():
             self.T[ix[b]] += float(v)
+        self.ramp = None   # (knot times, knot torque vectors): T(t) linear between knots (torque_run)
         self.always = spec.get("mesh_damping", "always") == "always"
         ms = spec["meshes"]
         self.m = len(ms)
@@ -188,9 +189,16 @@ class TrainModel:
                 k[j] -= self.km[j] * amplitude * math.cos(2 * math.pi * order * (self.mesh_hz[j] * t - self.lag[j]) + phase)
         return k
 
+    def torque(self, t):
+        """The applied torques at t: constant, or linear between the knots of a ramp."""
+        if self.ramp is None:
+            return self.T
+        tk, Tk = self.ramp
+        return np.array([np.interp(t, tk, Tk[:, i]) for i in range(self.n)])
+
     def switch_times(self, t0, t1):
-        """Stiffness-stage changes in (t0, t1)."""
-        out = []
+        """Stiffness-stage changes in (t0, t1), and a ramp's knots (the right-hand side's kinks)."""
+        out = [float(t) for t in self.ramp[0] if t0 < t < t1] if self.ramp is not None else []
         for j in np.flatnonzero(self.kv > 0):
             f = self.mesh_hz[j]
             for frac in (self.lag[j], self.lag[j] + self.eps[j] - 1.0):
@@ -212,14 +220,14 @@ class TrainModel:
 
         def f(t, y):
             e_dyn, ed = self.e_dynamic(t)
-            force = self.T + c.T @ (off + k * e_dyn + d * ed)
+            force = self.torque(t) + c.T @ (off + k * e_dyn + d * ed)
             acc = self.Minv * (force - K @ y[:n] - C @ y[n:])
             return np.concatenate([y[n:], acc])
 
         def f_smooth(t, y):  # the stiffness at t itself
             e_dyn, ed = self.e_dynamic(t)
             kt = self.stiffness(t) * (states != GAP)
-            force = self.T + c.T @ (kt * (self.em + states * self.b) + kt * e_dyn + d * ed)
+            force = self.torque(t) + c.T @ (kt * (self.em + states * self.b) + kt * e_dyn + d * ed)
             acc = self.Minv * (force - (self.K0 + (c.T * kt) @ c) @ y[:n] - C @ y[n:])
             return np.concatenate([y[n:], acc])
         return f_smooth if self.smooth else f
@@ -406,6 +414,29 @@ def run(spec: dict, *, y0=None, t0: float = 0.0, transient_periods: int, window_
         e, _ = model.e(out.t[:, None])
         out.dte = Y[:, :model.n] @ model.c.T - e
     return out
+
+
+def torque_run(spec: dict, y0, knot_t_s, knots: dict, t_eval, rtol: float = RTOL) -> SimpleNamespace:
+    """From y0 at knot_t_s[0] to knot_t_s[-1] with the torques of the bodies in ``knots``
+    ({body: values at knot_t_s}) linear in time between the knots (the other bodies keep the
+    file's torques).  Returns t_s (= t_eval), dte_m (samples × meshes) at t_eval, the exact δ
+    extremes dte_min_m, dte_max_m and contact onsets drive, back per mesh, y_end."""
+    model = TrainModel(spec)
+    tk = np.asarray(knot_t_s, dtype=float)
+    Tk = np.tile(model.T, (len(tk), 1))
+    for body, values in knots.items():
+        Tk[:, model.names.index(body)] = np.asarray(values, dtype=float)
+    model.ramp = (tk, Tk)
+    rec = {"min": np.full(model.m, np.inf), "max": np.full(model.m, -np.inf), "drive": np.zeros(model.m, int),
+           "back": np.zeros(model.m, int), "visited": [set() for _ in range(model.m)]}
+    y = np.array(y0, dtype=float)
+    for j in range(model.m):
+        _extreme(rec, j, model.delta(tk[0], y)[0][j])
+    t_eval = np.asarray(t_eval, dtype=float)
+    y, _, samples = advance(model, y, float(tk[0]), float(tk[-1]), t_eval=t_eval, rtol=rtol, record=rec)
+    e, _ = model.e(t_eval[:, None])
+    return SimpleNamespace(t_s=t_eval, dte_m=samples[:, :model.n] @ model.c.T - e, dte_min_m=rec["min"],
+                           dte_max_m=rec["max"], drive=rec["drive"], back=rec["back"], y_end=y)
 
 
 def crosscheck(spec: dict, res, periods: int = 1) -> np.ndarray:

@@ -43,6 +43,7 @@ SLOW_TESTS = (
     "tests/test_te_harmonics.py::test_shipped_two_stage_with_harmonics_matches_the_reference",  # ~5 s reference
     "tests/test_te_harmonics.py::test_shipped_planetary_train_with_harmonics_matches_the_reference",  # ~10 s reference
     "tests/test_smooth_stiffness.py::test_phased_planetary_stage_with_smooth_stiffness_against_the_reference",  # ~17 s
+    "tests/test_torque_ramp.py::test_free_planets_under_a_ramp_are_the_reference",  # ~11 s reference
 )
 SLURM_MODULES = ("tests/slurm/",)
 

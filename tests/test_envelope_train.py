@@ -128,7 +128,21 @@ def test_bad_train_tolerances_raise_one_line_naming_the_key(sections, message):
         ec.check(cfg)
 
 
-def test_a_turbulent_run_of_the_13_mesh_drivetrain_is_refused_before_any_job():
-    cfg = _train_config("wind_turbine.yaml", envelope={"speed_ratio": 1.0}, turbulence={"wind_m_s": [8.0]})
-    with pytest.raises(InputError, match=r"turbulence: a turbulent run needs a train of at most 6 meshes .* 13 meshes"):
-        ec.check(cfg)
+def test_a_turbulent_run_of_the_13_mesh_drivetrain():
+    """The NREL 5-MW (13 meshes, T0 = 165 s at 4 m/s): knots 0.1 s apart are a whole number of steps,
+    the regions are built as the run meets them; 2 s of class-B turbulence at 4 m/s, where every
+    stage loses contact."""
+    cfg = _train_config("wind_turbine.yaml", envelope={"speed_ratio": 1.0},
+                        turbulence={"wind_m_s": [4.0], "duration_s": 2.0, "dt_s": 0.1, "turbulence_class": "B"})
+    ec.check(cfg)
+    table = es.bin_table(cfg).set_index("bin")
+    (i,) = ec.turbulence_bins(cfg)
+    inp = es.turbulent_input(cfg, {"bin": i, **table.loc[i].to_dict()})
+    assert inp["knot_periods"] is None and inp["knot_steps"] > 1000
+    assert inp["knot_dt_s"] == pytest.approx(0.1, rel=1e-3)
+    rows = es.turbulent_bin(cfg, {"bin": i, **table.loc[i].to_dict()})
+    assert len(rows) == 13 and {r["status"] for r in rows} == {"ok"}
+    for r in rows:
+        assert r["fraction_back"] + r["fraction_free"] + r["fraction_drive"] == pytest.approx(1.0, abs=1e-12)
+    assert max(r["fraction_free"] for r in rows) > 0.1
+    assert min(r["impacts_per_s_drive"] for r in rows if r["mesh"].startswith("ps2")) > 0

@@ -155,13 +155,14 @@ def _turbulence(tur, cfg) -> tuple[list[dict], str]:
             f"seeded by the seed shown: a rerun is bit-identical), the quasi-static rotor torque of the controller at "
             f"the instantaneous wind (rotor inertia ignored: it overstates the torque fluctuation above ≈ 0.02 Hz), and "
             f"the {w['system']}'s torques scaled as above, given at knots ≈ {fmt_num(t['dt_s'])} s apart (whole "
-            f"{w['period']}) "
-            f"and linear in time between them. The propagation is exact for that piecewise-linear torque (a linear "
-            f"ramp has an exact affine particular solution per contact region; checked against the independent DOP853 "
-            f"integrator to 1e-11 of the DTE range). The mesh frequencies are held at the bin's mean speed (only the "
+            f"{w['period']}, or whole solver steps where the fundamental period is longer) "
+            f"and linear in time between them. The propagation is exact for that piecewise-linear torque (per contact "
+            f"region an exact particular solution, polynomial in time: quadratic where a free flight has no restoring "
+            f"force; checked against the independent DOP853 integrators to 1e-11 of the DTE range for the pair, 2e-7 "
+            f"for a train on dampers only). The mesh frequencies are held at the bin's mean speed (only the "
             f"torque varies). The run starts on the steady orbit at the first knot's torque; no shooting, no Floquet. "
             f"Columns: fraction of the sample instants in back / free / drive contact, contact onsets per second on each "
-            f"flank, and the longest run of consecutive {w['period']} with a back-flank contact.")
+            f"flank, and the longest run of consecutive mesh periods (each mesh's own) with a back-flank contact.")
     return rows, text
 
 
