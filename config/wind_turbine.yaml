@@ -47,13 +47,14 @@ envelope:
   torque_at_rated_N_m: null      # the train file's torques are the rated load (4.18 MN·m at the rotor)
   chunk_bins: 12
 
-turbulence:                      # 10-minute runs (the drivetrain's 13 meshes: about 150 s of CPU each)
+turbulence:                      # a 10-minute run (the drivetrain's 13 meshes: about 130 s of CPU at 6 m/s)
   turbulence_class: B            # the reference turbine's design class (IEC 61400-1 class I B, I_ref 0.14)
   hub_height_m: 90.0             # NREL/TP-500-38060 Table 1-1
   duration_s: 600.0
   dt_s: 0.1                      # knots a whole number of steps apart (T0 = 94-165 s is longer)
   seed: 21
-  wind_m_s: [6.0, 10.0]          # below rated: where the stages lose contact, and near rated
+  wind_m_s: [6.0]                # below rated, where the stages lose contact (10 m/s: 155 s, contact losses
+                                 # 0.1-0.3 % of the time, no back flank)
   chunk_bins: 1
 
 tolerances:

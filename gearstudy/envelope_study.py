@@ -249,7 +249,17 @@ def turbulent_bin(config, row: dict, *, series: bool = False):
     system, knots, t1 = inp["system"], inp["knots"], inp["T1"]
     N = int(_solver(config).get("samples_per_period", 32))
     x0 = simulate(turbulent.with_torques(system, knots[0]), **{**_solver(config), "lyapunov": False}).final_state
-    res = turbulent.run(system, knots, inp["knot_periods"], x0, samples_per_period=N, knot_steps=inp["knot_steps"])
+    start = last = time.perf_counter()
+
+    def report(done_s: float, total_s: float) -> None:  # a line every 10 s of a long run
+        nonlocal last
+        now = time.perf_counter()
+        if now - last >= 10.0:
+            last = now
+            print(f"turbulent bin {row['bin']} ({row['wind_m_s']:g} m/s): {done_s:.0f}/{total_s:.0f} s simulated, "
+                  f"{done_s / (now - start):.3g} simulated s per s", file=sys.stderr, flush=True)
+    res = turbulent.run(system, knots, inp["knot_periods"], x0, samples_per_period=N, knot_steps=inp["knot_steps"],
+                        progress=report)
     sigma = float(np.std(inp["wind_m_s"][:-1]))
     rows = []
     for j, m in enumerate(res["meshes"]):

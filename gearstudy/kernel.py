@@ -1783,13 +1783,17 @@ class RampRun(NamedTuple):
     knot_dte_max_m: np.ndarray     # (pieces, M)
 
 
+RAMP_CALL_STEPS = 1 << 20   # the compiled driver hands back this often (progress lines: ~5 s of a 5-MW run)
+
+
 def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.ndarray, knot_steps: int,
-             knot_s: float) -> RampRun:
+             knot_s: float, progress=None) -> RampRun:
     """Advance x (in place) from t = 0 through the torques ``knots`` (K, q), given every
     ``knot_steps`` steps (``knot_s`` seconds) and linear in between (exact: module notes above);
     statistics of the contact states per mesh.  The particular solution restarts at every piece
     between knots and, within one, at every fundamental period when a piece is whole periods long.
-    Compiled, except that a system met for the first time is built here and the run resumes."""
+    Compiled, except that a system met for the first time is built here and the run resumes;
+    ``progress(steps done, steps planned)`` is called about every RAMP_CALL_STEPS steps."""
     knots = np.ascontiguousarray(knots, dtype=float)
     K, M, N = knots.shape[0], tab.M, tab.N
     knot_steps = int(knot_steps)
@@ -1808,9 +1812,13 @@ def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.
     pos = np.zeros(3, dtype=np.int64)        # piece, block start in it, step in the block
     while True:
         code, status, missing = _ramp_run(tab.data, x, int(code), knots, knot_steps, block, float(knot_s), pos,
-                                          samples, counts, stats, per, flag, kp, kb, kmin, kmax)
+                                          samples, counts, stats, per, flag, kp, kb, kmin, kmax, RAMP_CALL_STEPS)
         if status != MISSING:
             break
+        if missing < 0:  # handed back after RAMP_CALL_STEPS
+            if progress is not None:
+                progress(int(pos[0]) * knot_steps + int(pos[1]), (K - 1) * knot_steps)
+            continue
         tab.ensure(int(missing))
     done = int(pos[0]) * knot_steps + int(pos[1]) + int(pos[2])
     return RampRun(int(code), int(status), done, counts, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
@@ -1837,9 +1845,10 @@ def _close_period(per, flag, kp, kb, j):
 
 @njit(cache=True, error_model="numpy")
 def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts, stats, per, flag, kp, kb, kmin,
-              kmax):
+              kmax, call_steps):
     """One _run call per block (a fundamental period, or the piece between knots), from ``pos``;
-    returns (code, status, missing key): on MISSING pos holds the step to resume at."""
+    returns (code, status, missing key): on MISSING pos holds the step to resume at (missing −1:
+    handed back after ``call_steps`` steps, at a block start)."""
     N = d.N
     nx = x.shape[0]
     M = d.cd.shape[0]
@@ -1850,7 +1859,10 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
     no = np.zeros((0, 0))
     zero = np.int64(knot_steps - knot_steps)  # runtime values, not literals (one compiled _run)
     record = knot_steps > 0
+    done = 0
     while pos[0] < knots.shape[0] - 1:
+        if done >= call_steps:
+            return code, MISSING, -1
         kn, off = pos[0], pos[1]
         steps = min(block, knot_steps - off)
         n0 = np.int64(kn) * knot_steps + off
@@ -1884,6 +1896,7 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
             kmin[kn, j] = min(kmin[kn, j], stats[j, 2])
             kmax[kn, j] = max(kmax[kn, j], stats[j, 3])
         pos[2] = 0
+        done += steps
         pos[1] = off + steps
         if pos[1] == knot_steps:
             pos[0] += 1

@@ -126,12 +126,13 @@ def _ramp_tables(system, samples_per_period):
 
 
 def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int = 32,
-        knot_steps: int | None = None) -> dict:
+        knot_steps: int | None = None, progress=None) -> dict:
     """Run a pair or train with its applied torques given at knots ``knot_periods`` fundamental
     periods (or ``knot_steps`` steps) apart and linear between them (exact; module docstring), from
     state ``x0`` at t = 0, over len(knots) − 1 pieces. ``knots`` (K, q): one column per
     :func:`applied_torques`. ``samples_per_period``: samples per period of the fastest mesh, as the
-    solver option (the contact-state fractions are over these instants)."""
+    solver option (the contact-state fractions are over these instants). ``progress(seconds done,
+    seconds planned)``: called every few seconds of a long run."""
     knots = _check(system, knots)
     start = time.perf_counter()
     s = model.as_system(system)
@@ -139,7 +140,8 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
     ks, knot_s = _steps(tab, knot_periods, knot_steps)
     x = np.array(x0, dtype=float).copy()
     try:
-        res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, ks, knot_s)
+        tell = None if progress is None else (lambda done, total: progress(done * tab.h, total * tab.h))
+        res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, ks, knot_s, tell)
         status = "ok" if res.status == kernel.OK else kernel.STATUS_MESSAGES.get(res.status, f"status {res.status}")
     except InputError as exc:  # a region met mid-run that has no modal form: the run stops there
         if "free flight" not in str(exc):
