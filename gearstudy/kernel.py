@@ -1202,24 +1202,16 @@ def _extremum(d, slot, jm, z, ang, length, v_start, stats):
 @_compiled_only
 def _matmul_into(A, Y, tmp):
     """Y ← A Y (explicit loops: BLAS call overhead dominates at this size)."""
-    n, p = Y.shape
-    for i in range(n):
-        for k in range(p):
-            acc = 0.0
-            for j in range(n):
-                acc += A[i, j] * Y[j, k]
-            tmp[i, k] = acc
-    for i in range(n):
-        for k in range(p):
-            Y[i, k] = tmp[i, k]
+    _product(A, Y, tmp)
+    _copy2(tmp, Y)
 
 
 @_compiled_only
 def _product(A, B, out):
-    """out ← A B (square, small)."""
-    n = A.shape[0]
+    """out ← A B (A square and small, B n × p)."""
+    n, p = B.shape
     for a in range(n):
-        for c in range(n):
+        for c in range(p):
             acc = 0.0
             for q in range(n):
                 acc += A[a, q] * B[q, c]
