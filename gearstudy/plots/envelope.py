@@ -3,6 +3,8 @@ hours-per-year bars, impact rate over wind speed, Sobol' index bars. Tables only
 (:func:`gearstudy.plots.style.style`), saved with :func:`gearstudy.plots.save`."""
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pandas as pd
 
@@ -90,57 +92,81 @@ def _hours_stacked(hours, meshes, regimes):
 
 def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
     """Impacts per second on each flank over wind speed: steady state per bin (steps over the bin),
-    turbulent runs (markers). Meshes whose curves are equal share one line (identical planets), and
-    flanks without any impact are left out (the title counts them)."""
+    turbulent runs (markers). Meshes whose steady curves are equal share a colour and one legend
+    entry (identical planets; their turbulent runs, which differ, are each a marker), the flank is
+    the line style and marker, and flanks without any impact are left out (the title counts them)."""
+    from matplotlib.lines import Line2D
+
     from ..train import mesh_group_label
 
     meshes = list(dict.fromkeys(bins["mesh"]))
     on = bins[bins["regime"] != PARKED]
     tu = (turbulence[turbulence["status"] == "ok"] if turbulence is not None and len(turbulence)
           and "impacts_per_s_drive" in turbulence else None)
+    flanks = ("drive", "back")
 
-    def curve(mesh, col):
-        steady = tuple(on[on["mesh"] == mesh][col].round(9))
-        turb = tuple(tu[tu["mesh"] == mesh][col].round(9)) if tu is not None else ()
-        return steady, turb
-    lines, quiet = [], 0
-    for flank in ("drive", "back"):
+    def steady(mesh):
+        return tuple(tuple(on[on["mesh"] == mesh][f"impacts_per_s_{f}"].round(9)) for f in flanks)
+
+    def hits(mesh, flank):
         col = f"impacts_per_s_{flank}"
-        groups: dict = {}
-        for m in meshes:
-            groups.setdefault(curve(m, col), []).append(m)
-        for (steady, turb), names in groups.items():
-            if len(meshes) > 1 and not any(v > 0 for v in steady + turb):
-                quiet += len(names)
-                continue
-            lines.append((mesh_group_label(names, meshes), flank, names[0]))
-    palette = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
+        turb = tu[tu["mesh"] == mesh][col] if tu is not None else pd.Series(dtype=float)
+        return bool((on[on["mesh"] == mesh][col] > 0).any() or (turb > 0).any())
+    # a colour per mesh law (the planets of one stage's sun or ring mesh differ a little by their
+    # phasing), laws whose steady curves are all equal merged (identical stages, meshes never hit)
+    laws: dict = {}
+    for m in meshes:
+        laws.setdefault(re.sub(r"-p\d+$", "", m), []).append(m)
+    groups: dict = {}
+    for law, names in laws.items():
+        curves = {steady(m) for m in names}
+        groups.setdefault(curves.pop() if len(curves) == 1 else law, []).extend(names)
+    groups = list(groups.values())
+    quiet = sum(not hits(m, f) for m in meshes for f in flanks) if len(meshes) > 1 else 0
+    palette = ["#0072B2", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#D55E00"]
+    flank_color = {"drive": "#0072B2", "back": "#D55E00"}
+    style_of = {"drive": ("-", "o"), "back": ("--", "s")}
     with style():
         fig = new_figure(figsize=(6.5, 3.2), layout="constrained")
         ax = fig.add_subplot()
-        labels = list(dict.fromkeys(label for label, _, _ in lines))
-        for label, flank, first in lines:
-            df = on[on["mesh"] == first]
-            col = f"impacts_per_s_{flank}"
-            # one mesh: a colour per flank; several: a colour per mesh (group), the back flank dashed
-            color = (("#0072B2" if flank == "drive" else "#D55E00") if len(meshes) == 1
-                     else palette[labels.index(label) % len(palette)])
-            ls = "-" if flank == "drive" or len(meshes) == 1 else "--"
-            ax.plot(df["wind_m_s"], df[col], ls, drawstyle="steps-mid", color=color, lw=1.2,
-                    label=f"{label}, {flank} flank, steady")
-            if tu is not None:
-                t = tu[tu["mesh"] == first]
-                ax.plot(t["wind_m_s"], t[col], "o" if flank == "drive" else "s", color=color, ms=4, mfc="none",
-                        label=f"{label}, {flank} flank, turbulent run")
+        handles = []
+        for g, names in enumerate(groups):
+            drawn = False
+            for flank in flanks:
+                if not any(hits(m, flank) for m in names):
+                    continue
+                col = f"impacts_per_s_{flank}"
+                # one mesh: a colour per flank; several: a colour per group of meshes
+                color = flank_color[flank] if len(meshes) == 1 else palette[g % len(palette)]
+                line, marker = style_of[flank]
+                for m in dict.fromkeys(names, None) if len({steady(n) for n in names}) > 1 else names[:1]:
+                    df = on[on["mesh"] == m]
+                    ax.plot(df["wind_m_s"], df[col], line, drawstyle="steps-mid", color=color, lw=1.0)
+                for m in names if tu is not None else ():
+                    t = tu[tu["mesh"] == m]
+                    ax.plot(t["wind_m_s"], t[col], marker, color=color, ms=4, mfc="none", ls="none")
+                if len(meshes) == 1:
+                    handles.append(Line2D([], [], color=color, ls=line, marker=marker if tu is not None else None,
+                                          mfc="none", label=f"{flank} flank"))
+                drawn = True
+            if drawn and len(meshes) > 1:
+                handles.append(Line2D([], [], color=palette[g % len(palette)], lw=2,
+                                      label=mesh_group_label(names, meshes)))
+        if handles and len(meshes) > 1:  # the flank and the kind of run, once
+            handles += [Line2D([], [], color="0.3", ls=style_of[f][0], marker=style_of[f][1] if tu is not None
+                               else None, mfc="none", label=f"{f} flank") for f in flanks]
         ax.set_xlabel("wind speed at hub (m/s)")
         ax.set_ylabel("impacts per second")
         if quiet:
             ax.set_title(f"not drawn: {quiet} of {2 * len(meshes)} mesh flanks without impacts at any wind speed",
                          fontsize=8)
-        if lines and len(meshes) == 1:
-            ax.legend(fontsize=7, frameon=False)
-        elif lines:  # several meshes: below the axes, clear of the curves
-            fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=7, frameon=False)
+        if handles:
+            note = "lines: steady state per bin" + ("; markers: turbulent runs" if tu is not None else "")
+            if len(meshes) == 1:
+                ax.legend(handles=handles, fontsize=7, frameon=False, title=note, title_fontsize=7)
+            else:  # below the axes, clear of the curves
+                fig.legend(handles=handles, loc="outside lower center", ncol=min(4, len(handles)), fontsize=7,
+                           frameon=False, title=note, title_fontsize=7)
     return fig
 
 
