@@ -128,27 +128,31 @@ def check_te_harmonics(where: str, terms) -> None:
         check_number(f"{w}.phase_rad", phase_rad, unit="rad")
 
 
-def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
-    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked (order,
-    amplitude, phase) terms, sorted by order (one train however the file orders them)."""
+def _parse_terms(where: str, spec, keys, missing, check) -> tuple[tuple[int, float, float], ...]:
+    """A list of {order, amplitude, phase_rad} mappings (``keys``: their names, ``missing``: the
+    allowed values the missing-key error names for the first two) as checked (order, amplitude,
+    phase) terms, sorted by order (one train however the file orders them)."""
     if not isinstance(spec, list):
-        raise InputError(f"{where} must be a list of mappings {{{', '.join(TE_HARMONIC_KEYS)}}}, "
-                         f"got {type(spec).__name__}")
+        raise InputError(f"{where} must be a list of mappings {{{', '.join(keys)}}}, got {type(spec).__name__}")
     terms = []
     for i, entry in enumerate(spec):
         w = f"{where}[{i}]"
         if not isinstance(entry, dict):
-            raise InputError(f"{w} must be a mapping {{{', '.join(TE_HARMONIC_KEYS)}}}, got {type(entry).__name__}")
-        unknown = sorted(set(entry) - set(TE_HARMONIC_KEYS), key=str)
+            raise InputError(f"{w} must be a mapping {{{', '.join(keys)}}}, got {type(entry).__name__}")
+        unknown = sorted(set(entry) - set(keys), key=str)
         if unknown:
-            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(TE_HARMONIC_KEYS)}")
-        for key, text in (("order", "a whole number >= 2"), ("amplitude_m", ">= 0 m")):
+            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(keys)}")
+        for key, text in zip(keys[:2], missing):
             if key not in entry:
                 raise InputError(f"{w}.{key}: missing ({text})")
-        terms.append((_as_number(entry["order"]), _as_number(entry["amplitude_m"]),
-                      _as_number(entry.get("phase_rad", 0.0))))
-    check_te_harmonics(where, terms)
+        terms.append((_as_number(entry[keys[0]]), _as_number(entry[keys[1]]), _as_number(entry.get(keys[2], 0.0))))
+    check(where, terms)
     return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+
+
+def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
+    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked terms, sorted by order."""
+    return _parse_terms(where, spec, TE_HARMONIC_KEYS, ("a whole number >= 2", ">= 0 m"), check_te_harmonics)
 
 
 def check_km_harmonics(where: str, terms) -> None:
@@ -171,24 +175,7 @@ def check_km_harmonics(where: str, terms) -> None:
 
 def parse_km_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
     """A mesh's ``km_harmonics`` list of {order, amplitude, phase_rad} as checked terms, sorted by order."""
-    if not isinstance(spec, list):
-        raise InputError(f"{where} must be a list of mappings {{{', '.join(KM_HARMONIC_KEYS)}}}, "
-                         f"got {type(spec).__name__}")
-    terms = []
-    for i, entry in enumerate(spec):
-        w = f"{where}[{i}]"
-        if not isinstance(entry, dict):
-            raise InputError(f"{w} must be a mapping {{{', '.join(KM_HARMONIC_KEYS)}}}, got {type(entry).__name__}")
-        unknown = sorted(set(entry) - set(KM_HARMONIC_KEYS), key=str)
-        if unknown:
-            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(KM_HARMONIC_KEYS)}")
-        for key, text in (("order", "a whole number >= 1"), ("amplitude", ">= 0 and < 1")):
-            if key not in entry:
-                raise InputError(f"{w}.{key}: missing ({text})")
-        terms.append((_as_number(entry["order"]), _as_number(entry["amplitude"]),
-                      _as_number(entry.get("phase_rad", 0.0))))
-    check_km_harmonics(where, terms)
-    return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+    return _parse_terms(where, spec, KM_HARMONIC_KEYS, ("a whole number >= 1", ">= 0 and < 1"), check_km_harmonics)
 
 
 def km_harmonics_as_list(terms) -> list[dict]:
