@@ -63,14 +63,13 @@ _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, POW3, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
-SYS_A, SYS_EXP = 0, 1                                # Data.mat[slot, ·]: A, exp(A h)
-VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2 = range(7)  # Data.vec[slot, ·]
+SYS_A, SYS_EXP, RAMP_S, RAMP_W, RAMP_Z = range(5)   # Data.mat[slot, ·]: A, exp(A h); a torque ramp's S, W, Z
+VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2, VEC_XC0, VEC_XV0 = range(9)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
 HV_G, HV_X = 0, 1                                    # Data.hvec[slot, ·, h]: ĝ_h, x̂_h
 PR_DC, PR_DV, PR_VC, PR_VV, PR_DA, PR_VA = range(6)  # Data.proj[slot, ·, j]
 HP_D, HP_V = 0, 1                                    # Data.hproj[slot, ·, h, j]
 MP_D, MP_V = 0, 1                                    # Data.mproj[slot, ·, j, mode]
-RAMP_S, RAMP_W, RAMP_Z = 0, 1, 2                     # Data.ramp[slot, ·]
 TQ_0, TQ_T, TQ_RATE = 0, 1, 2                        # Data.torques[·]
 TABULATE_LIMIT = 1 << 22   # phases and mesh errors tabulated per sample up to N·(H + M) entries
 
@@ -105,26 +104,27 @@ class Data(NamedTuple):
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
     err: np.ndarray        # (N+1, M, 2) e_j, ė_j at the samples (tabulated)
     hash: np.ndarray       # (2, cap) open addressing: system key (−1: empty), its slot
-    mat: np.ndarray        # (S, 2, nx, nx) SYS_A: system matrix, SYS_EXP: exp(A h)
-    vec: np.ndarray        # (S, 7, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
+    mat: np.ndarray        # (S, 2, nx, nx) SYS_A: system matrix, SYS_EXP: exp(A h); with a torque ramp (S, 5, nx,
+                           #   nx), RAMP_S, RAMP_W, RAMP_Z in the first q columns (q torques: torque_ramp)
+    vec: np.ndarray        # (S, 9, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
                            #   VEC_XV·s + VEC_P2·s² + Re Σ_h x̂_h e^{i p_h ω0 t} (VEC_XV ≠ 0 only for a free
                            #   flight without restoring force: the secular drift, s from the piece start; VEC_P2
                            #   ≠ 0 only for such a flight under a torque ramp); VEC_WEIGHT: 1 for a real mode, 2
                            #   for a conjugate pair (Re of one member, doubled); VEC_P0, VEC_P1: the ramp's
-                           #   constant and linear parts at τ = 0 (read only when ramped)
+                           #   constant and linear parts at τ = 0 (read only when ramped); VEC_XC0, VEC_XV0:
+                           #   VEC_XC, VEC_XV as built (a ramp's x_c0, x_v0)
     lam: np.ndarray        # (S, nx) eigenvalues of A (complex)
     modal: np.ndarray      # (S, 2, nx, nx) MODAL_V: eigenvectors (columns), MODAL_VINV: their inverse
-    modes: np.ndarray      # (S, nx + 1) number of representative modes (one per real eigenvalue or
-                           #   conjugate pair), then their eigenvalue indices
+    modes: np.ndarray      # (S, nx + 2) number of representative modes (one per real eigenvalue or
+                           #   conjugate pair), then their eigenvalue indices; last (MODES_STAMP): 1 where
+                           #   VEC_P0..P2 are the current torque-ramp block's (set when the loop meets the slot)
     hvec: np.ndarray       # (S, 2, H, nx) HV_G: harmonic forcing ĝ_h, HV_X: x̂_h (complex)
     proj: np.ndarray       # (S, 6, M) cd_j·xc, cd_j·xv, cv_j·xc, cv_j·xv, cd_j·p2, cv_j·p2
     hproj: np.ndarray      # (S, 2, H, M) cd_j·x̂_h, cv_j·x̂_h (complex), less mesh j's te_harmonics terms at h
     mproj: np.ndarray      # (S, 2, M, nx) cd_j·V, cv_j·V (complex)
-    ramp: np.ndarray       # (S, 3, nx, q) RAMP_S, RAMP_W, RAMP_Z of a torque ramp's q torques (q = 0 without)
-    ramp0: np.ndarray      # (S, 2, nx) x_c0, x_v0: the particular solution the system was built with
-    torques: np.ndarray    # (3, q) TQ_0: the torques the tables were built with, TQ_T: the block's at τ = 0,
-                           #   TQ_RATE: its Ṫ (per s)
-    stamp: np.ndarray      # (S,) 1 where VEC_P0..P2 are the current block's (set when the loop meets the slot)
+    torques: np.ndarray    # (3, q) a torque ramp's TQ_0: the torques the tables were built with, TQ_T: the
+                           #   block's at τ = 0, TQ_RATE: its Ṫ (per s); q = 0 without.  Ramp tables ride in
+                           #   mat, vec and modes: each array of Data costs every compiled call (cold start)
 
 
 class Flow(NamedTuple):
@@ -211,12 +211,11 @@ class Tables:
             tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any() or mesh_i[:, RADIX].any()), ramped=0, harm=harm, mesh=mesh,
             mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
-            mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 7, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
-            modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 1), dtype=np.int64),
+            mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 9, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
+            modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 2), dtype=np.int64),
             hvec=np.zeros((cap, 2, H, nx), dtype=np.complex128), proj=np.zeros((cap, 6, M)),
             hproj=np.zeros((cap, 2, H, M), dtype=np.complex128), mproj=np.zeros((cap, 2, M, nx), dtype=np.complex128),
-            ramp=np.zeros((cap, 3, nx, 0)), ramp0=np.zeros((cap, 2, nx)), torques=np.zeros((3, 0)),
-            stamp=np.zeros(cap, dtype=np.int64))
+            torques=np.zeros((3, 0)))
 
     # ---- per-case facts the callers use
 
@@ -339,7 +338,7 @@ class Tables:
         d = self.data
         cap = 2 * d.mat.shape[0]
         grown = {}
-        for name in ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj", "ramp", "ramp0", "stamp"):
+        for name in ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj"):
             old = getattr(d, name)
             new = np.zeros((cap,) + old.shape[1:], dtype=old.dtype)
             new[:len(old)] = old
@@ -716,6 +715,8 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
         vec[slot, VEC_P0, i] = xc[i]
         vec[slot, VEC_P1, i] = xv[i]
         vec[slot, VEC_P2, i] = 0.0
+        vec[slot, VEC_XC0, i] = xc[i]
+        vec[slot, VEC_XV0, i] = xv[i]
     shifted = np.empty((n, n), dtype=np.complex128)
     xh = np.empty(n, dtype=np.complex128)
     for hh in range(H):
@@ -1686,15 +1687,16 @@ class TorqueRamp(NamedTuple):
             V, Vinv = d.modal[slot, MODAL_V], d.modal[slot, MODAL_VINV]
             inv = np.where(zero, 0.0, 1.0 / np.where(zero, 1.0, lam))
             Gm = Vinv @ self.G
-            d.ramp[slot, RAMP_S] = -(V @ (inv[:, None] * Gm)).real
-            d.ramp[slot, RAMP_W] = -(V @ ((inv * inv)[:, None] * Gm)).real
-            d.ramp[slot, RAMP_Z] = (V @ (zero[:, None] * Gm)).real
+            S = -(V @ (inv[:, None] * Gm)).real
+            W = -(V @ ((inv * inv)[:, None] * Gm)).real
+            Z = (V @ (zero[:, None] * Gm)).real
         else:
-            d.ramp[slot, RAMP_S] = S = -np.linalg.solve(A, self.G)
-            d.ramp[slot, RAMP_W] = np.linalg.solve(A, S)
-            d.ramp[slot, RAMP_Z] = 0.0
-        d.ramp0[slot, 0], d.ramp0[slot, 1] = d.vec[slot, VEC_XC], d.vec[slot, VEC_XV]
-        d.stamp[slot] = 0
+            S = -np.linalg.solve(A, self.G)
+            W = np.linalg.solve(A, S)
+            Z = np.zeros_like(S)
+        q = self.G.shape[1]
+        d.mat[slot, RAMP_S, :, :q], d.mat[slot, RAMP_W, :, :q], d.mat[slot, RAMP_Z, :, :q] = S, W, Z
+        d.modes[slot, -1] = 0
 
 
 def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
@@ -1711,9 +1713,13 @@ def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
     ramp = TorqueRamp(G, np.asarray(T0, dtype=float).copy())
     d = tab.data
     q, cap = G.shape[1], d.mat.shape[0]
+    if q > tab.nx:
+        raise InputError(f"a torque ramp on {q} torques: allowed at most {tab.nx} (the state's size)")
     torques = np.zeros((3, q))
     torques[TQ_0] = torques[TQ_T] = ramp.T0
-    tab.data = d._replace(ramped=1, ramp=np.zeros((cap, 3, tab.nx, q)), torques=torques)
+    mat = np.zeros((cap, 5, tab.nx, tab.nx))
+    mat[:, :2] = d.mat
+    tab.data = d._replace(ramped=1, mat=mat, torques=torques)
     tab.ramp = ramp
     for slot in range(len(tab._keys)):
         ramp.add(tab, slot)
@@ -1724,25 +1730,26 @@ def set_torque_ramp(tab: Tables, ramp: TorqueRamp, T, Tdot) -> None:
     """The next call's torques: T at its first step (τ = 0), rising at Tdot (per s)."""
     d = tab.data
     d.torques[TQ_T], d.torques[TQ_RATE] = np.asarray(T, dtype=float), np.asarray(Tdot, dtype=float)
-    d.stamp[:] = 0
+    d.modes[:, -1] = 0
 
 
 @_compiled_only
 def _ramp_slot(d, slot):
     """The particular solution of the system in ``slot`` for the current block's torques (once per
     block and slot: only the systems a block meets are set)."""
-    if d.stamp[slot] == 1:
+    stamp = d.modes.shape[1] - 1
+    if d.modes[slot, stamp] == 1:
         return
-    d.stamp[slot] = 1
+    d.modes[slot, stamp] = 1
     nx = d.cd.shape[1]
     q = d.torques.shape[1]
     for i in range(nx):
-        p0, p1, p2 = d.ramp0[slot, 0, i], d.ramp0[slot, 1, i], 0.0
+        p0, p1, p2 = d.vec[slot, VEC_XC0, i], d.vec[slot, VEC_XV0, i], 0.0
         for c in range(q):
             dT, rate = d.torques[TQ_T, c] - d.torques[TQ_0, c], d.torques[TQ_RATE, c]
-            p0 += d.ramp[slot, RAMP_S, i, c] * dT + d.ramp[slot, RAMP_W, i, c] * rate
-            p1 += d.ramp[slot, RAMP_S, i, c] * rate + d.ramp[slot, RAMP_Z, i, c] * dT
-            p2 += 0.5 * d.ramp[slot, RAMP_Z, i, c] * rate
+            p0 += d.mat[slot, RAMP_S, i, c] * dT + d.mat[slot, RAMP_W, i, c] * rate
+            p1 += d.mat[slot, RAMP_S, i, c] * rate + d.mat[slot, RAMP_Z, i, c] * dT
+            p2 += 0.5 * d.mat[slot, RAMP_Z, i, c] * rate
         d.vec[slot, VEC_P0, i] = p0
         d.vec[slot, VEC_P1, i] = p1
         d.vec[slot, VEC_P2, i] = p2
@@ -1862,8 +1869,8 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
             for c in range(q):
                 d.torques[TQ_RATE, c] = (knots[kn + 1, c] - knots[kn, c]) / knot_s
                 d.torques[TQ_T, c] = knots[kn, c] + (knots[kn + 1, c] - knots[kn, c]) * (off / knot_steps)
-            for slot in range(d.stamp.shape[0]):
-                d.stamp[slot] = 0
+            for slot in range(d.modes.shape[0]):
+                d.modes[slot, d.modes.shape[1] - 1] = 0
             for j in range(M):
                 stats[j, 4], stats[j, 5], stats[j, 6] = 0.0, 0.0, 0.0
                 stats[j, 2], stats[j, 3] = np.inf, -np.inf

@@ -43,7 +43,7 @@ def _window_and_reference(train, knots, knot_steps):
 
 def _drift_slots(tab) -> int:
     n = len(tab._keys)
-    return int((np.abs(tab.data.ramp[:n, kernel.RAMP_Z]).max(axis=(1, 2)) > 0).sum())
+    return int((np.abs(tab.data.mat[:n, kernel.RAMP_Z]).max(axis=(1, 2)) > 0).sum())
 
 
 def test_a_free_shaft_pair_ramped_through_its_free_flights_is_the_reference():
