@@ -1,10 +1,10 @@
 """MkDocs hooks (mkdocs.yml `hooks:`): pages generated when the site is built, never hand-copied.
 
 - ``index.md``: the README (links into ``docs/`` made relative).
-- ``config_reference.md``: from the schemas' descriptions and defaults (:mod:`gearstudy.schema_doc`).
+- ``config_reference.md``: from the schemas' descriptions and defaults (:mod:`gearstudy.config.schema_doc`).
 - ``<!-- cli-help: COMMAND -->`` in a page: replaced by ``gearstudy COMMAND --help``.
 - ``<!-- include-yaml: PATH -->``: the file PATH of the repository as a YAML code block.
-- ``<!-- train-mesh-keys -->``: the train file's mesh keys from ``gearstudy.train.MESH_SPEC``.
+- ``<!-- train-mesh-keys -->``: the train file's mesh keys from ``gearstudy.gearbox.train.MESH_SPEC``.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ INCLUDE = re.compile(r"<!-- include-yaml: ([A-Za-z0-9_./-]+) -->")
 
 
 def on_files(files, config):
-    from gearstudy.schema_doc import config_reference_markdown
+    from gearstudy.config.schema_doc import config_reference_markdown
 
     files.append(File.generated(config, "config_reference.md", content=config_reference_markdown(ROOT)))
     # the site's front page is the README, its links made relative to docs/
@@ -54,7 +54,7 @@ def _cli_help(command: str) -> str:
 
 
 def _mesh_keys() -> str:
-    from gearstudy.train import MESH_SPEC, range_text
+    from gearstudy.gearbox.train import MESH_SPEC, range_text
 
     lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|",
              "| `name` | - | required | a name without `.`, not a body's | the mesh's name (`--set NAME.KEY=…`) |",

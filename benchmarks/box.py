@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 
-from gearstudy.params import sample_physical_box
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import sample_physical_box
 
 
 def main() -> None:

@@ -23,8 +23,8 @@ from pathlib import Path  # noqa: E402
 
 import yaml  # noqa: E402
 
-from gearstudy import envelope_study as es  # noqa: E402
-from gearstudy import tolerances as T  # noqa: E402
+from gearstudy.loads import tolerances as T  # noqa: E402
+from gearstudy.stages import envelope as es  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -82,7 +82,7 @@ def main() -> None:
 def _train(n: int) -> tuple[float, float]:
     """The two-stage train at the 8 m/s point of a 124:1 envelope: ms per tolerance sample (one
     process), seconds for a 60-s turbulent run."""
-    from gearstudy import config as C
+    from gearstudy.config import study as C
 
     cfg = C.load_config(REPO / "config" / "two_stage.yaml")
     cfg["train"] = str(REPO / cfg["train"])
@@ -113,7 +113,7 @@ def _train(n: int) -> tuple[float, float]:
 def _wind_turbine(duration_s: float = 20.0) -> float:
     """Seconds for a turbulent run of the NREL 5-MW drivetrain at 6 m/s (class B), its start state
     (the long-window steady state at the first knot's torque) included, as the pipeline's job has it."""
-    from gearstudy import config as C
+    from gearstudy.config import study as C
 
     cfg = C.load_config(REPO / "config" / "wind_turbine.yaml")
     cfg["train"] = str(REPO / cfg["train"])

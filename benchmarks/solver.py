@@ -32,7 +32,7 @@ What is measured
    mesh periods): the median wall time of one ``gearstudy case --train FILE --json`` run
    in-process (``gearstudy.cli.main``, stdout captured: the file read, simulate with the CLI's
    default options, the summary, natural frequencies, Poincaré points, the sanity panel, the
-   JSON text), numba and Python caches warm.  Side by side, scipy: gearstudy.reference_train
+   JSON text), numba and Python caches warm.  Side by side, scipy: gearstudy.reference.train
    (``solve_ivp`` DOP853 per contact state with located contact events: about as fast here as
    plain solve_ivp on the non-smooth right-hand side, and its error is controlled) from rest (the static
    equilibrium) to the first whole fundamental period after gearstudy's ``transient_s`` (when
@@ -81,10 +81,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from gearstudy import model  # noqa: E402
-from gearstudy.bifurcation import apply_param, sweep  # noqa: E402
-from gearstudy.params import GearPair  # noqa: E402
-from gearstudy.solver import simulate  # noqa: E402
+from gearstudy.analysis.bifurcation import apply_param, sweep  # noqa: E402
+from gearstudy.dynamics.solver import simulate  # noqa: E402
+from gearstudy.gearbox import model  # noqa: E402
+from gearstudy.gearbox.params import GearPair  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 STATE_SCALE = np.array([1e-5, 1e-5, 1e-2, 1e-2])
@@ -93,7 +93,7 @@ FIGURE_BACKLASH = (("Fig. 2", 2.0e-5), ("Fig. 3", 3.2e-5), ("Fig. 4", 8.8e-5))
 
 def load_reference():
     """The independent event-located DOP853 integrator (shares no code with the kernel)."""
-    from gearstudy import reference
+    from gearstudy.reference import pair as reference
 
     return reference
 
@@ -339,12 +339,12 @@ def main(argv=None):
           f"{srow['med'] / gs_med:.1f}x median; target 5000x: {'MET' if speedup >= 5000 else 'NOT met'}")
     if srow["samp"] > gs_samp:
         print(f"  note: its sampled-DTE error {srow['samp']:.2e} is worse than gearstudy's {gs_samp:.2e}")
-    # rhs cost: gearstudy.model.rhs instead of the scalar rhs above
+    # rhs cost: gearstudy.gearbox.model.rhs instead of the scalar rhs above
     f_rhs, _ = make_rhs(pair)
     x_test = model.static_equilibrium(pair)
     us_own = min(timeit.repeat(lambda: f_rhs(0.1, x_test), number=2000, repeat=3)) / 2000
     us_mod = min(timeit.repeat(lambda: model.rhs(pair, 0.1, x_test), number=2000, repeat=3)) / 2000
-    print(f"  rhs cost: scalar rhs {us_own * 1e6:.2f} us/call, gearstudy.model.rhs {us_mod * 1e6:.2f} us/call;"
+    print(f"  rhs cost: scalar rhs {us_own * 1e6:.2f} us/call, gearstudy.gearbox.model.rhs {us_mod * 1e6:.2f} us/call;"
           f" with model.rhs the selected run would take ~{srow['t'] + srow['nfev'] * (us_mod - us_own):.2f} s")
     fastest = min(rows.values(), key=lambda r: r["t"])
     print(f"  fastest scipy run at any accuracy: {fastest['t']:.2f} s (ext error {fastest['ext']:.1e})"
@@ -402,8 +402,8 @@ def main(argv=None):
 COLD_CASE = """
 import time
 t0 = time.perf_counter()
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.dynamics.solver import simulate
 simulate(GearPair())
 t1 = time.perf_counter()
 simulate(GearPair())
@@ -466,8 +466,8 @@ def planetary_benchmark(repeats: int = 5) -> dict:
     the study's solver options; target ≤ 200 ms).  Medians of ``repeats`` warm runs."""
     import yaml
 
-    from gearstudy.config import load_config, solver_options, study_train
-    from gearstudy.train import train_from_mapping
+    from gearstudy.config.study import load_config, solver_options, study_train
+    from gearstudy.gearbox.train import train_from_mapping
 
     stage = train_from_mapping(yaml.safe_load(PLANETARY_ONLY), source="planetary stage")
     cfg = load_config(REPO / "config" / "wind_turbine.yaml")
@@ -565,8 +565,8 @@ def train_benchmark(quick: bool, reps: int) -> dict:
     """Part 8: the two-stage train, gearstudy's CLI case against scipy from rest (see the docstring)."""
     import json
 
-    from gearstudy import reference_train
-    from gearstudy.train import load_train
+    from gearstudy.gearbox.train import load_train
+    from gearstudy.reference import train as reference_train
 
     train = load_train(TRAIN_FILE).with_value("speed_rpm", TRAIN_RPM)
     T0 = train.fundamental_period_s
@@ -592,14 +592,14 @@ def train_benchmark(quick: bool, reps: int) -> dict:
     # gearstudy's own accuracy: the reference from the window's first state over one T0
     if quick:
         gs_err = math.nan
-        print("gearstudy error vs gearstudy.reference_train: skipped (--quick)")
+        print("gearstudy error vs gearstudy.reference.train: skipped (--quick)")
     else:
         t0 = time.perf_counter()
         y_start = np.concatenate([res.angles_rad[0], res.rates_rad_s[0]])
         ref = reference_train.run(train.as_dict(), y0=y_start, t0=float(res.t_s[0]), transient_periods=0,
                                   window_periods=res.period)
         gs_err = float(np.max(np.maximum(np.abs(ref.dte_min - lo_gs), np.abs(ref.dte_max - hi_gs)) / span))
-        print(f"gearstudy error vs gearstudy.reference_train (same start state, {res.period} T0, "
+        print(f"gearstudy error vs gearstudy.reference.train (same start state, {res.period} T0, "
               f"{time.perf_counter() - t0:.1f} s): ext={gs_err:.2e}")
     target = max(float(np.max(tol_m / span)), 0.0 if math.isnan(gs_err) else gs_err)
 
@@ -621,12 +621,12 @@ def train_benchmark(quick: bool, reps: int) -> dict:
         reference_from_rest(1e-8, short - 1)
         el = time.perf_counter() - t0
         scipy_row = dict(rtol=1e-8, t=el * (n_settle + 1) / short, ext=math.nan, met=False)
-        print(f"scipy (gearstudy.reference_train: solve_ivp DOP853, event-located) from rest, rtol=1e-8: --quick: "
+        print(f"scipy (gearstudy.reference.train: solve_ivp DOP853, event-located) from rest, rtol=1e-8: --quick: "
               f"shortened to {short} of {n_settle + 1} T0 ({el:.2f} s), the full-interval time extrapolated to "
               f"{scipy_row['t']:.2f} s; accuracy not measured; plain solve_ivp skipped")
         times = [scipy_row["t"]]
     else:
-        print(f"scipy (gearstudy.reference_train: solve_ivp DOP853 per contact state, contact events located) from "
+        print(f"scipy (gearstudy.reference.train: solve_ivp DOP853 per contact state, contact events located) from "
               f"rest (static equilibrium) over [0, {(n_settle + 1) * T0:.6g}] s ({n_settle} T0 of transient + 1 T0 "
               f"window, {(n_settle + 1) * train.harmonics[0]} {train.meshes[0].name} periods); target ext <= "
               f"{target:.2e} (the orbit's accuracy)")
@@ -687,7 +687,7 @@ def per_case_times(count):
     """Wall time of simulate for a fixed sample of the default study's grid and speed cases."""
     import yaml
 
-    from gearstudy.config import axis, base_pair, speed_axis
+    from gearstudy.config.study import axis, base_pair, speed_axis
 
     config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     pair0 = base_pair(config)

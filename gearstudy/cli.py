@@ -1,6 +1,6 @@
 """`gearstudy …` command line: thin wrappers over the package (one line of error on bad input).
 
-Exit status: 0 ok, 2 bad input (an :class:`~gearstudy.errors.InputError`: one line
+Exit status: 0 ok, 2 bad input (an :class:`~gearstudy.core.errors.InputError`: one line
 ``gearstudy: error: …`` on stderr naming the key and its allowed range), 3 numerical failure;
 anything else is a bug and shows its traceback (exit 1).
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from gearstudy.core.errors import InputError
 
 TABLE_SUFFIXES = (".parquet", ".csv")
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
@@ -101,7 +101,7 @@ def _output_path(text: str | None, option: str, suffixes) -> Path | None:
 
 
 def _overrides(args) -> dict:
-    from .params import parse_override
+    from gearstudy.gearbox.params import parse_override
 
     values = dict(parse_override(text) for text in args.set)
     if args.backlash is not None:
@@ -114,14 +114,14 @@ def _overrides(args) -> dict:
 
 
 def _pair(args):
-    from .params import GearPair
+    from gearstudy.gearbox.params import GearPair
 
     return GearPair().replace(**_overrides(args))
 
 
 def _train(args):
     """The train of --train FILE with --set <mesh>.<key>=V / <body>.inertia=V, --speed-rpm, --mesh-damping."""
-    from .train import load_train, parse_override
+    from gearstudy.gearbox.train import load_train, parse_override
 
     if args.backlash is not None:
         raise InputError("--backlash is the pair's: for a train give --set <mesh>.backlash_m=VALUE")
@@ -139,8 +139,8 @@ def _train(args):
 
 def _dimensionless_pair(args):
     """(pair, the given (ζ, F, ε, Ω)) for --dimensionless, or (None, None)."""
-    from .nondim import from_dimensionless
-    from .params import GearPair
+    from gearstudy.gearbox.nondim import from_dimensionless
+    from gearstudy.gearbox.params import GearPair
 
     if getattr(args, "dimensionless", None) is None:
         return None, None
@@ -158,7 +158,7 @@ def _dimensionless_pair(args):
 
 
 def _solver_options(args):
-    from .solver import SolverOptions
+    from gearstudy.dynamics.solver import SolverOptions
 
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(SolverOptions)
               if getattr(args, f.name, None) is not None}
@@ -187,8 +187,8 @@ def _jsonable(obj):
 
 def _check_phase(phase: float, pair, samples_per_period: int | None) -> None:
     """The Poincaré phase lies on the sample grid (checked before the simulation)."""
-    from . import kernel
-    from .solver import SolverOptions
+    from gearstudy.dynamics import kernel
+    from gearstudy.dynamics.solver import SolverOptions
 
     requested = samples_per_period or SolverOptions().samples_per_period
     N = kernel.samples_per_period_for(pair, requested)
@@ -202,7 +202,8 @@ def _case_figure(pair, res, phase, path: Path) -> None:
     """The paper's three-panel case figure (Figs. 2–4) of this case, as the figure-case stage draws it."""
     import pandas as pd
 
-    from . import plots, spectra
+    from gearstudy import plots
+    from gearstudy.analysis import spectra
 
     ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s})
     dt = res.t_s[1] - res.t_s[0]
@@ -219,11 +220,11 @@ def _case_figure(pair, res, phase, path: Path) -> None:
 def cmd_case(args) -> int:
     if args.train:
         return _train_case(args)
-    from . import model
-    from .nondim import dimensionless
-    from .sanity import format_panel, sanity_panel
-    from .solver import SolverOptions, simulate
-    from .tables import case_row
+    from gearstudy.analysis.sanity import format_panel, sanity_panel
+    from gearstudy.analysis.tables import case_row
+    from gearstudy.dynamics.solver import SolverOptions, simulate
+    from gearstudy.gearbox import model
+    from gearstudy.gearbox.nondim import dimensionless
 
     timeseries = _output_path(args.timeseries, "--timeseries", TABLE_SUFFIXES)
     plot = _output_path(args.plot, "--plot", PLOT_SUFFIXES)
@@ -285,7 +286,7 @@ def _case_outputs(args, out, res, timeseries, table, plot, draw) -> bool:
     """The outputs of `gearstudy case` (pair or train): a numerical failure is reported (JSON or a
     line, then the error on stderr: True, exit 3) and writes nothing; otherwise the time series,
     the figure and the JSON object."""
-    from .tables import write_table
+    from gearstudy.analysis.tables import write_table
 
     if res.status == "failed":
         print(json.dumps(_jsonable(out), allow_nan=False) if args.json else f"failed: {res.message}")
@@ -302,9 +303,9 @@ def _case_outputs(args, out, res, timeseries, table, plot, draw) -> bool:
 
 def _train_case(args) -> int:
     """`gearstudy case --train FILE …`: one train case (the JSON contract of issue 19)."""
-    from . import model
-    from .sanity import format_train_panel, train_panel
-    from .solver import SolverOptions, simulate
+    from gearstudy.analysis.sanity import format_train_panel, train_panel
+    from gearstudy.dynamics.solver import SolverOptions, simulate
+    from gearstudy.gearbox import model
 
     timeseries = _output_path(args.timeseries, "--timeseries", TABLE_SUFFIXES)
     plot = _output_path(args.plot, "--plot", PLOT_SUFFIXES)
@@ -352,9 +353,9 @@ def _train_case(args) -> int:
 
 def _train_case_figure(system, res, phase, path: Path) -> None:
     """The three-panel case figure, one row per mesh (as the train study's figure-case stage draws it)."""
-    from . import plots
-    from .train import group_meshes
-    from .train_study import case_tables
+    from gearstudy import plots
+    from gearstudy.gearbox.train import group_meshes
+    from gearstudy.stages.train import case_tables
 
     tables = case_tables(system, res, phase)
     title = (f"{system.train.source}: {res.motion}, "
@@ -366,8 +367,8 @@ def _train_case_figure(system, res, phase, path: Path) -> None:
 
 
 def cmd_sweep(args) -> int:
-    from .bifurcation import sweep
-    from .tables import write_table
+    from gearstudy.analysis.bifurcation import sweep
+    from gearstudy.analysis.tables import write_table
 
     out = _output_path(args.out, "--out", TABLE_SUFFIXES)
     if not (args.points >= 2):
@@ -384,7 +385,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_continue(args) -> int:
-    from .continuation import continue_study, to_json
+    from gearstudy.analysis.continuation import continue_study, to_json
 
     system = _train(args) if args.train else _pair(args)
     param = "backlash_m" if args.param == "backlash" and not args.train else args.param
@@ -404,7 +405,7 @@ def cmd_continue(args) -> int:
 
 
 def cmd_nondim(args) -> int:
-    from .nondim import DESCRIPTIONS, dimensionless
+    from gearstudy.gearbox.nondim import DESCRIPTIONS, dimensionless
 
     if args.train:
         raise InputError("--train: the dimensionless form is the pair's (a single mesh); use gearstudy case --train")
@@ -440,7 +441,7 @@ def cmd_nondim(args) -> int:
 
 
 def cmd_dictionary(args) -> int:
-    from .tables import data_dictionary_markdown, write_text
+    from gearstudy.analysis.tables import data_dictionary_markdown, write_text
 
     text = data_dictionary_markdown()
     if args.out is None:
@@ -452,7 +453,7 @@ def cmd_dictionary(args) -> int:
 
 
 def cmd_stage(args) -> int:
-    from . import study
+    from gearstudy.stages import pair as study
 
     inputs, outputs = {}, {}
     for key, *paths in args.input:
@@ -468,7 +469,7 @@ def cmd_stage(args) -> int:
 
 def _parameter_help() -> str:
     """Every parameter key with unit, default, allowed range and source (from params.SPEC)."""
-    from .params import MESH_DAMPING, SPEC, _range_text
+    from gearstudy.gearbox.params import MESH_DAMPING, SPEC, _range_text
 
     lines = ["parameters (--set KEY=VALUE; SI units):",
              f"  {'KEY':<14}{'unit':<11}{'default':<10}{'allowed':<22}description (source)"]
@@ -495,7 +496,7 @@ def main(argv=None) -> int:
                        "--set then takes <mesh>.<key>=VALUE and <body>.inertia=VALUE")
 
     def solver_options(p):
-        from .solver import SolverOptions
+        from gearstudy.dynamics.solver import SolverOptions
 
         g = p.add_argument_group("solver options (default: SolverOptions)")
         for f in dataclasses.fields(SolverOptions):
@@ -513,7 +514,7 @@ def main(argv=None) -> int:
         p.add_argument("--dimensionless", metavar="ZETA,F,EPS,OMEGA",
                        help=f"{what}: the free-shaft pair (kt = ct = 0) with mesh damping ratio ζ, mean load "
                             "F = F_m/(k_m b), excitation ε = e_r/b and frequency ratio Ω = ω/ω_n "
-                            "(gearstudy.nondim.from_dimensionless; sets cm, backlash, er, speed; inertias, radii, "
+                            "(gearstudy.gearbox.nondim.from_dimensionless; sets cm, backlash, er, speed; inertias, radii, "
                             "k_m, torques from the other options)")
 
     p = sub.add_parser("case", help="simulate one case and print its steady state", epilog=epilog,
@@ -553,7 +554,7 @@ def main(argv=None) -> int:
                        "period doublings, Neimark-Sacker points, grazing", epilog=epilog,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     pair_options(p)
-    from .continuation import CONTINUATION_PARAMS
+    from gearstudy.analysis.continuation import CONTINUATION_PARAMS
     p.add_argument("--param", required=True, help="pair: " + ", ".join(CONTINUATION_PARAMS) + "; train: speed_rpm, "
                    "<mesh>.<key>, <body>.inertia")
     p.add_argument("--from", dest="start", type=float, required=True)

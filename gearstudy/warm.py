@@ -27,17 +27,17 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     helper = subprocess.Popen([sys.executable, "-c", "from gearstudy.warm import helper; helper()"],
                               stdout=subprocess.PIPE, text=True)
-    from . import kernel
-    from .params import GearPair
-    from .solver import simulate
+    from gearstudy.dynamics import kernel
+    from gearstudy.dynamics.solver import simulate
+    from gearstudy.gearbox.params import GearPair
 
     tab = compile_newton_step()
     ready = helper.stdout.readline().strip() == LOOP_HELPERS_DONE  # else the loop compiles them itself
     compile_loop(tab)
     res = simulate(GearPair())
     if not args.no_ramp:
-        # the torque-ramp driver of the turbulent runs (gearstudy.turbulent; its own compiled functions)
-        from . import turbulent
+        # the torque-ramp driver of the turbulent runs (gearstudy.loads.turbulent; its own compiled functions)
+        from gearstudy.loads import turbulent
 
         pair = GearPair()
         turbulent.run(pair, [[pair.T1, pair.T2]] * 2, 1, res.final_state)
@@ -55,8 +55,8 @@ def main(argv=None) -> int:
 
 def helper() -> None:
     """The helper process: the loop's helpers, a line on stdout, then the tables' builders."""
-    from . import kernel
-    from .params import GearPair
+    from gearstudy.dynamics import kernel
+    from gearstudy.gearbox.params import GearPair
 
     tab = kernel.Tables(GearPair(), 32)
     for fn, signature in kernel.loop_helpers(tab.data):
@@ -69,15 +69,15 @@ def compile_newton_step():
     """Tables with no system built yet, the contact code and the Newton step around the loop."""
     import numpy as np
 
-    from . import kernel
-    from .lyapunov import qr_reorthonormalize
-    from .params import GearPair
+    from gearstudy.dynamics import kernel
+    from gearstudy.dynamics.lyapunov import qr_reorthonormalize
+    from gearstudy.gearbox.params import GearPair
 
     tab = kernel.Tables(GearPair(), 32)
     x = np.zeros(tab.nx)
     kernel._code_of(tab.data, x, 0)
     kernel._newton_step(x, x.copy(), np.eye(tab.nx), np.ones(tab.nx), 1.0, 1.0, np.inf, np.empty(tab.nx))
-    qr_reorthonormalize(np.eye(tab.nx), np.zeros(tab.nx))  # the loop's QR step (gearstudy.lyapunov)
+    qr_reorthonormalize(np.eye(tab.nx), np.zeros(tab.nx))  # the loop's QR step (gearstudy.dynamics.lyapunov)
     return tab
 
 
@@ -86,7 +86,8 @@ def compile_loop(tab) -> None:
     system at once: by then the helper may have cached the builders)."""
     import numpy as np
 
-    from . import kernel, model
+    from gearstudy.dynamics import kernel
+    from gearstudy.gearbox import model
 
     kernel.propagate(tab, np.zeros(tab.nx), 0, model.all_contact(tab.system), 1)
 

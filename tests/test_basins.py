@@ -2,12 +2,12 @@
 import numpy as np
 import pytest
 
-from gearstudy import basins as B
-from gearstudy import continuation as C
-from gearstudy import model, reference
-from gearstudy.nondim import from_dimensionless
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.analysis import basins as B, continuation as C
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.nondim import from_dimensionless
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as reference
 
 # the softening free-shaft pair at a speed inside its hysteresis loop (folds ≈ 124.8, 155.9 rpm)
 PAIR = from_dimensionless(0.05, 0.1, 0.1, 1.0).replace(speed_rpm=140.0)

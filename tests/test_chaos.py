@@ -22,10 +22,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from gearstudy import reference as R
-from gearstudy.nondim import from_dimensionless
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.nondim import from_dimensionless
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as R
 
 ZETA, LOAD = 0.05, 0.1
 
@@ -80,7 +80,7 @@ def test_chaotic_lle_benettin_vs_long_two_trajectories(chaotic):
 
 
 def test_chaotic_lle_sign_by_nolds_on_a_long_dte_series(chaotic):
-    from gearstudy.lyapunov import nolds_lle
+    from gearstudy.dynamics.lyapunov import nolds_lle
 
     pair, _ = chaotic
     r = simulate(pair, repeat_orbit=False, window_periods=1000)

@@ -2,7 +2,7 @@
 backlash: no jump, no coexisting orbits" on hand-built branch and bifurcation tables."""
 import pandas as pd
 
-from gearstudy.claims import coexistence, continuation_claim
+from gearstudy.analysis.claims import coexistence, continuation_claim
 
 
 def _branch(run, branch, values, dmax, dmin, stable, backlash=2e-5, window=0):

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearstudy import claims
+from gearstudy.analysis import claims
 
 pytestmark = pytest.mark.filterwarnings("ignore:An input array is constant")
 
@@ -133,9 +133,9 @@ def test_report_verdicts_equal_claims_json(tmp_path):
     import html as _html
 
     import yaml
+    from test_report import write_fake_results
 
     from gearstudy import report
-    from test_report import write_fake_results
 
     res = write_fake_results(tmp_path / "results")
     cases = pd.read_parquet(res / "cases.parquet")

@@ -55,8 +55,9 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from gearstudy import cli, model  # noqa: E402
-from gearstudy.params import SPEC, GearPair  # noqa: E402
+from gearstudy import cli
+from gearstudy.gearbox import model  # noqa: E402
+from gearstudy.gearbox.params import SPEC, GearPair  # noqa: E402
 
 N = 32  # default samples per mesh period of the paper's pair at 1500 rpm
 
@@ -248,7 +249,7 @@ def test_text_output_shows_the_sanity_panel(capsys):
 
 
 def test_nondim_both_ways(capsys):
-    from gearstudy.nondim import dimensionless
+    from gearstudy.gearbox.nondim import dimensionless
 
     rc, text, err = main(capsys, "nondim", "--json", "--set", "kt1=0", "--set", "kt2=0")
     assert rc == 0, err
@@ -280,7 +281,7 @@ def test_case_from_a_published_dimensionless_case(capsys):
 
 
 def test_numerical_failure_exits_3(capsys, monkeypatch):
-    from gearstudy import solver
+    from gearstudy.dynamics import solver
 
     monkeypatch.setattr(solver, "simulate",
                         lambda pair, opts=None, x0=None: solver._failed_result(pair, 32, 0.1, "state diverged"))
@@ -290,7 +291,7 @@ def test_numerical_failure_exits_3(capsys, monkeypatch):
 
 
 def test_dictionary_command(capsys, tmp_path):
-    from gearstudy.tables import data_dictionary_markdown
+    from gearstudy.analysis.tables import data_dictionary_markdown
 
     rc, text, _ = main(capsys, "dictionary")
     assert rc == 0 and text == data_dictionary_markdown()
@@ -301,7 +302,7 @@ def test_dictionary_command(capsys, tmp_path):
 def test_continue_json_contract():
     """`gearstudy continue` on the softening free-shaft pair: branches with stable and unstable points,
     the swept parameter under its own name, located folds."""
-    from gearstudy.nondim import from_dimensionless
+    from gearstudy.gearbox.nondim import from_dimensionless
 
     pair = from_dimensionless(0.05, 0.1, 0.1, 1.0)
     sets = [f"--set={k}={getattr(pair, k)!r}" for k in ("kt1", "kt2", "ct1", "ct2", "cm", "er")]

@@ -12,11 +12,12 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from gearstudy import continuation as C
-from gearstudy import kernel, model
-from gearstudy.bifurcation import sweep
-from gearstudy.nondim import from_dimensionless
-from gearstudy.solver import simulate
+from gearstudy.analysis import continuation as C
+from gearstudy.analysis.bifurcation import sweep
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.nondim import from_dimensionless
 
 BASE = from_dimensionless(0.05, 0.1, 0.1, 1.0)
 
@@ -158,9 +159,9 @@ def test_neimark_sacker_of_the_lightly_damped_paper_pair():
     """With all damping scaled down, the paper pair's period-1 orbit (650 rpm, b = 41.5 µm) loses
     stability through a complex pair: located where the reference's own Floquet multipliers cross
     the unit circle, with a torus (quasi-periodic response) just beyond."""
-    from gearstudy import reference
-    from gearstudy.bifurcation import apply_param
-    from gearstudy.params import GearPair
+    from gearstudy.analysis.bifurcation import apply_param
+    from gearstudy.gearbox.params import GearPair
+    from gearstudy.reference import pair as reference
 
     base = GearPair(speed_rpm=650.2607252339848, backlash_m=4.1489744850676745e-05, er=4.282357143957393e-05,
                     km=8436806.033373363)
@@ -179,7 +180,7 @@ def test_neimark_sacker_of_the_lightly_damped_paper_pair():
 
 
 def test_merge_branches_drops_a_retraced_branch_and_repeated_events():
-    from gearstudy.continuation import Bifurcation, Branch, MeshPoint, Point, merge_branches
+    from gearstudy.analysis.continuation import Bifurcation, Branch, MeshPoint, Point, merge_branches
 
     def pt(p, hi, lo):
         mesh = MeshPoint("mesh", dte_min_m=lo, dte_max_m=hi, regime="no-impact", impacts={"drive": 0.0, "back": 0.0})

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from gearstudy import schema_doc
+from gearstudy.config import schema_doc
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")

@@ -1,18 +1,17 @@
-"""The envelope study's stages (gearstudy.envelope_study): hours, one-bin envelope, turbulence seeds."""
+"""The envelope study's stages (gearstudy.stages.envelope): hours, one-bin envelope, turbulence seeds."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
-from gearstudy import envelope_config as ec
-from gearstudy import envelope_study as es
-from gearstudy.errors import InputError
-from gearstudy.solver import simulate
-from gearstudy.wind import HOURS_PER_YEAR
-
-from pathlib import Path
+from gearstudy.config import envelope as ec
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics.solver import simulate
+from gearstudy.loads.wind import HOURS_PER_YEAR
+from gearstudy.stages import envelope as es
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +43,7 @@ def test_one_bin_table_envelope_equals_the_single_case():
     assert len(bins) == 1
     rows = es.simulate_bin(cfg, bins.iloc[0].to_dict())
     pair = ec.base_pair(cfg) if hasattr(ec, "base_pair") else None
-    from gearstudy.config import base_pair, solver_options
+    from gearstudy.config.study import base_pair, solver_options
 
     pair = base_pair(cfg).replace(speed_rpm=970.0, T1=50.0, T2=150.0)
     res = simulate(pair, **solver_options(cfg))
@@ -80,12 +79,18 @@ def test_bad_sections_raise_one_line_naming_the_key(sections, message):
         ec.check(cfg)
 
 
-# ---------------------------------------------------------------- the exact torque ramp (gearstudy.turbulent)
+# ---------------------------------------------------------------- the exact torque ramp (gearstudy.loads.turbulent)
 
-from gearstudy import kernel, reference as R, turbulent, wind  # noqa: E402
-from gearstudy import tolerances as T  # noqa: E402
-from gearstudy.params import GearPair  # noqa: E402
 from scipy.linalg import expm  # noqa: E402
+
+from gearstudy.dynamics import kernel
+from gearstudy.gearbox.params import GearPair  # noqa: E402
+from gearstudy.loads import (  # noqa: E402
+    tolerances as T,  # noqa: E402
+    turbulent,
+    wind,
+)
+from gearstudy.reference import pair as R
 
 RAMP_PAIR = GearPair(speed_rpm=777.0, T1=36.0, T2=108.0)   # the 7 m/s point of config/envelope.yaml: double-sided
 

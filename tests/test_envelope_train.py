@@ -9,14 +9,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearstudy import config as C
-from gearstudy import envelope_config as ec
-from gearstudy import envelope_study as es
-from gearstudy import turbulent
-from gearstudy.errors import InputError
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
-from gearstudy.train import pair_train
+from gearstudy.config import envelope as ec, study as C
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import pair_train
+from gearstudy.loads import turbulent
+from gearstudy.stages import envelope as es
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gearstudy import reference as R
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as R
 
 
 def _p(pair: GearPair) -> dict:

@@ -1,6 +1,6 @@
 """Free shafts (kt1 = kt2 = 0), verified against things the package did not produce (issue 12).
 
-Oracles: the independent DOP853 event-located integrator (``gearstudy.reference``: the SDOF
+Oracles: the independent DOP853 event-located integrator (``gearstudy.reference.pair``: the SDOF
 gear pair m_e δ̈ + c_m δ̇ + k_m f(δ) = F_m − m_e ë on its own region matrices, physical and
 dimensionless, and eq. (6) itself for ct > 0), the closed-form harmonic response of the
 linear oscillator written here, the trace of the reduced system written here, and the
@@ -20,11 +20,11 @@ import math
 import numpy as np
 import pytest
 
-from gearstudy import model
-from gearstudy import reference as R
-from gearstudy.nondim import dimensionless, from_dimensionless
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.nondim import dimensionless, from_dimensionless
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as R
 
 ZETA, LOAD = 0.05, 0.1
 # name: (ε = e_r/b, Ω, regime, motion, impacts per period (drive, back))

@@ -1,4 +1,4 @@
-"""Gear-pair geometry and ISO 6336-1 Method B mesh stiffness (gearstudy.geometry), checked
+"""Gear-pair geometry and ISO 6336-1 Method B mesh stiffness (gearstudy.gearbox.geometry), checked
 against things the module did not compute.
 
 Oracles:
@@ -12,7 +12,7 @@ Oracles:
   transcribed in gfsReboucas/Drivetrain (MATISO_6336.m, example_01): z_n1 = 18.905,
   z_n2 = 114.543, c'_th = 17.85584, c' = 12.37047, c_γα = 17.46485 N/(mm·µm);
 * the Method B formulas written out term by term for two other pairs with profile shift;
-* the package's own stiffness wave (gearstudy.model.mesh_stiffness_N_m) averaged over a mesh
+* the package's own stiffness wave (gearstudy.gearbox.model.mesh_stiffness_N_m) averaged over a mesh
   period.
 """
 from __future__ import annotations
@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from gearstudy.geometry import face_width_for_km, km_from_geometry, mesh_parameters
-from gearstudy.model import mesh_stiffness_N_m
-from gearstudy.params import GearPair
+from gearstudy.gearbox.geometry import face_width_for_km, km_from_geometry, mesh_parameters
+from gearstudy.gearbox.model import mesh_stiffness_N_m
+from gearstudy.gearbox.params import GearPair
 
 PAPER = dict(z1=25, z2=98, module_m=6.5e-3)
 
@@ -293,7 +293,7 @@ def test_the_module_imports_only_the_standard_library():
     import ast
     import pathlib
 
-    import gearstudy.geometry as geometry
+    import gearstudy.gearbox.geometry as geometry
     tree = ast.parse(pathlib.Path(geometry.__file__).read_text())
     imported = {alias.name.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.Import)
                 for alias in node.names}

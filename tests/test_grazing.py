@@ -9,9 +9,9 @@ solution); extremes and impacts agree with the reference integrated from the sam
 import numpy as np
 import pytest
 
-from gearstudy import reference
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as reference
 
 PAPER = GearPair()
 DRIVE = reference.grazing_backlash({k: v for k, v in PAPER.as_dict().items() if k != "mesh_damping"})

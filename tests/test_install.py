@@ -30,7 +30,7 @@ def test_wheel_renders_the_report_outside_the_checkout(tmp_path):
                    timeout=300, capture_output=True)
     res = write_fake_results(tmp_path / "run" / "results")
     env = {**os.environ, "PYTHONPATH": str(site)}
-    where = subprocess.run([sys.executable, "-c", "import gearstudy.config as c, gearstudy.report as r; "
+    where = subprocess.run([sys.executable, "-c", "import gearstudy.config.study as c, gearstudy.report as r; "
                             "print(r.__file__); print(c.report_files()['template'])"],
                            cwd=tmp_path / "run", env=env, capture_output=True, text=True, check=True)
     assert all(line.startswith(str(site)) for line in where.stdout.split()), where.stdout

@@ -1,4 +1,4 @@
-"""The results layout (gearstudy.layout): one place for the paths of the rules, the benchmark list
+"""The results layout (gearstudy.config.layout): one place for the paths of the rules, the benchmark list
 and the report inputs; no path built twice; every figure in one figures job."""
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from gearstudy import config as cfgmod
-from gearstudy.layout import FIGURE_GROUPS, Layout, figure_group
+from gearstudy.config import study as cfgmod
+from gearstudy.config.layout import FIGURE_GROUPS, Layout, figure_group
 from gearstudy.report.load import ReportInputs
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -75,7 +75,7 @@ def test_every_figure_is_in_exactly_one_figures_job(study):
 
 
 def test_report_inputs_are_the_fields_of_ReportInputs():
-    from gearstudy.layout import ARRAY_KINDS
+    from gearstudy.config.layout import ARRAY_KINDS
 
     layout = Layout(_merged())
     fields = {f.name for f in dataclasses.fields(ReportInputs)}

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from gearstudy import model
-from gearstudy.lyapunov import floquet_exponents, nolds_lle
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.lyapunov import floquet_exponents, nolds_lle
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
 
 # one case per regime (and the period-2 case), classified independently in tests/regression
 CASES = {
@@ -75,7 +75,7 @@ def test_weighted_average_removes_the_rotation_bias():
     that is not a whole number of rotations: the exponent is λ, which a plain average (or a slope
     fit) misses by ~a/T; the bump-weighted average (Das & Yorke) gets it to ~2e-9 (measured). Its batch-means
     error is conservative here (the rotation still moves batches shorter than a rotation) but covers it."""
-    from gearstudy.lyapunov import fit_exponents
+    from gearstudy.dynamics.lyapunov import fit_exponents
 
     t = np.linspace(0.0, 40.37, 8001)
     lam = np.array([-7.0, 0.5, -30.0])
@@ -92,7 +92,7 @@ def test_weighted_average_removes_the_rotation_bias():
 def test_lle_and_multipliers_agree_with_the_reference_variational_equations(results, name):
     """The package's multipliers and LLE come from its own tangent kernel; the oracle integrates
     the variational equations with the independent DOP853 reference along the same orbit."""
-    from gearstudy import reference as R
+    from gearstudy.reference import pair as R
 
     pair, res = results[name]
     x0 = [res.theta1_rad[0], res.theta2_rad[0], res.dtheta1_rad_s[0], res.dtheta2_rad_s[0]]
@@ -110,7 +110,7 @@ def test_lle_and_multipliers_agree_with_the_reference_variational_equations(resu
 def test_floquet_multipliers_against_finite_differences(mesh_damping):
     """Monodromy from the tangent kernel vs central differences of the Poincaré map; with
     contact-only damping the vector field jumps at δ = ±b, so this also checks the saltation."""
-    from gearstudy import kernel
+    from gearstudy.dynamics import kernel
 
     pair = GearPair(backlash_m=2e-5, mesh_damping=mesh_damping)  # all four |μ| > 0.05: FD resolves them
     res = simulate(pair)
@@ -150,7 +150,7 @@ def test_nolds_cross_check_units_and_determinism():
 def test_contact_only_damping_multipliers_against_the_reference(kw):
     """The vector field jumps at δ = ±b (c_m only in contact): the kernel's saltation matrices
     against the reference's own (variational DOP853 with its saltation at each switch)."""
-    from gearstudy import reference as R
+    from gearstudy.reference import pair as R
 
     pair = GearPair(mesh_damping="contact", **kw)
     res = simulate(pair)
@@ -167,7 +167,7 @@ def test_contact_only_damping_multipliers_against_the_reference(kw):
     assert res.lle_per_s == pytest.approx(ref.lle_per_s, rel=1e-6)
     # the multipliers come out the same with and without the saltation matrices (similar
     # monodromies): the matrix itself must agree, in metres on the line of action
-    from gearstudy import kernel
+    from gearstudy.dynamics import kernel
 
     tab = kernel.build_tables(pair, res.samples_per_period)
     n0 = int(round(res.t_s[0] / tab.h))

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from gearstudy.lyapunov import fit_exponents
+from gearstudy.dynamics.lyapunov import fit_exponents
 
 
 def _ar1(rng, n, phi, mean, sigma):
@@ -69,8 +69,8 @@ def test_chaotic_free_shaft_pair_lle_error_covers_a_long_run():
     The estimates have heavier tails than a normal law: 96 starts (not 24, whose coverage moved
     by ±10 % with any rounding change in the kernel) measured 54–67 % within 1σ and 85–96 % within
     2σ for two seeds."""
-    from gearstudy.nondim import from_dimensionless
-    from gearstudy.solver import simulate
+    from gearstudy.dynamics.solver import simulate
+    from gearstudy.gearbox.nondim import from_dimensionless
 
     pair = from_dimensionless(0.05, 0.1, 0.2, 1.3)
     long = simulate(pair, lyapunov_max_s=350.0, lyapunov_rtol=1e-9)  # ~40 000 mesh periods

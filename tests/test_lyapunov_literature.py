@@ -1,6 +1,6 @@
 """Literature checks of the generic QR (Benettin) Lyapunov machinery.
 
-The generic path ``gearstudy.lyapunov.lyapunov_spectrum`` is checked against
+The generic path ``gearstudy.dynamics.lyapunov.lyapunov_spectrum`` is checked against
 published spectra of two chaotic flows (not against itself):
 
 * Lorenz (sigma=10, rho=28, beta=8/3): 0.9056, 0, -14.5723
@@ -43,11 +43,7 @@ from numba import njit
 
 sys.path.insert(0, os.path.abspath(os.path.join(os.path.dirname(__file__), os.pardir)))
 
-from gearstudy.lyapunov import (  # noqa: E402
-    LyapunovResult,
-    lyapunov_spectrum,
-    qr_reorthonormalize,
-)
+from gearstudy.dynamics.lyapunov import LyapunovResult, lyapunov_spectrum, qr_reorthonormalize
 
 # ----------------------------------------------------------------------------
 # Systems

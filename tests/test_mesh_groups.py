@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearstudy.spectra import cross_excitation
-from gearstudy.train import group_meshes, load_train, mesh_group_label
+from gearstudy.analysis.spectra import cross_excitation
+from gearstudy.gearbox.train import group_meshes, load_train, mesh_group_label
 
 ROOT = Path(__file__).resolve().parents[1]
 

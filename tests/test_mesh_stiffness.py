@@ -1,6 +1,6 @@
 """Rectangular mesh-stiffness wave (issue 12), verified against things the package did not produce.
 
-Oracles: the independent DOP853 reference (``gearstudy.reference``, extended to the wave:
+Oracles: the independent DOP853 reference (``gearstudy.reference.pair``, extended to the wave:
 stage switches as integration stops) from the same start state, in every regime and for both
 mesh-damping laws; the monodromy of the linear time-periodic system (b = 0) as a product of
 two matrix exponentials written here (scipy.linalg.expm), whose largest |μ| locates the
@@ -20,10 +20,10 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
-from gearstudy import reference as R
-from gearstudy.nondim import from_dimensionless
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.nondim import from_dimensionless
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference import pair as R
 
 
 def _p(pair: GearPair) -> dict:

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from gearstudy import model
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
 
 
 def test_static_equilibrium_matches_the_algebraic_solution():
@@ -77,7 +77,7 @@ def test_cached_modal_forms_give_the_tables_of_a_fresh_computation():
     """The eigen-decompositions are cached on the system matrix: a pair that differs only in
     backlash or speed (same A) reuses them; the tables must equal an uncached build exactly,
     and a different damping must not hit the cache."""
-    from gearstudy import kernel
+    from gearstudy.dynamics import kernel
 
     base = GearPair(backlash_m=2e-5, speed_rpm=1500.0)
     variants = [base.replace(backlash_m=8.8e-5), base.replace(speed_rpm=700.0), base.replace(cm=2 * base.cm)]

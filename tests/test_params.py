@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from gearstudy.params import GearPair, SPEC, parse_override
+from gearstudy.gearbox.params import SPEC, GearPair, parse_override
 
 
 def test_defaults_are_the_papers_values():

@@ -3,7 +3,7 @@
 Oracles written here, not produced by the package: Lin & Parker's (1999) purely rotational model
 (M and K in u = r·θ coordinates, ring fixed) and its eigen-analysis; the planet modes' closed form;
 the kinematics of Willis' equation; Parker & Lin's (2004) phases worked out by hand for the tooth
-numbers used; and the independent reference integrator (gearstudy.reference_train) on train
+numbers used; and the independent reference integrator (gearstudy.reference.train) on train
 mappings whose lines of action are written out here.
 """
 from __future__ import annotations
@@ -14,10 +14,11 @@ import pathlib
 import numpy as np
 import pytest
 
-from gearstudy import model, reference_train
-from gearstudy.errors import InputError
-from gearstudy.solver import simulate
-from gearstudy.train import load_train, train_from_mapping
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.train import load_train, train_from_mapping
+from gearstudy.reference import train as reference_train
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 COS20 = math.cos(math.radians(20.0))
@@ -134,7 +135,7 @@ def test_kinematics_by_willis():
 def test_rigid_rotation_deflects_no_mesh():
     """Sun, ring and carrier all bodies: a rigid turn of the whole stage leaves every δ at zero
     (the carrier's coefficient is −(rb_s + rb_p) and −(rb_r − rb_p), exactly)."""
-    from gearstudy.planetary import stage_from_mapping
+    from gearstudy.gearbox.planetary import stage_from_mapping
 
     stage = stage_from_mapping(_stage(ring__body="ring", ring__rb=98 * RB_S / 22 * 1.01), "stage")
     for planet in stage.planet_names:

@@ -16,7 +16,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from gearstudy import plots
-from gearstudy.spectra import amplitude_spectrum
+from gearstudy.analysis.spectra import amplitude_spectrum
 
 MESH_HZ = 625.0
 SPP = 128

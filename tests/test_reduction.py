@@ -1,20 +1,21 @@
-"""The reduced model of one stage (gearstudy.reduction), for continuing a train whose T0 is too
+"""The reduced model of one stage (gearstudy.gearbox.reduction), for continuing a train whose T0 is too
 long for shooting: checked against the energy and power of the rigid motion, against the full
 train's modes, and against the full 5-MW drivetrain's long-window response."""
 from __future__ import annotations
 
 import copy
+
 import numpy as np
 import pytest
-
-from gearstudy import model, sanity
-from gearstudy.config import check_config, load_config, resonance_windows, solver_options
-from gearstudy.errors import InputError
-from gearstudy.reduction import stage_model
-from gearstudy.solver import simulate
-from gearstudy.train import load_train
-
 from test_wind_turbine import ROOT, TRAIN
+
+from gearstudy.analysis import sanity
+from gearstudy.config.study import check_config, load_config, resonance_windows, solver_options
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.reduction import stage_model
+from gearstudy.gearbox.train import load_train
 
 STAGES = ("ps1", "ps2", "hss")
 

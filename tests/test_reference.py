@@ -16,8 +16,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-
-from gearstudy import reference as R  # noqa: E402
+from gearstudy.reference import pair as R  # noqa: E402
 
 
 def _q(**kw):

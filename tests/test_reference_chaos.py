@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from gearstudy import reference as R
+from gearstudy.reference import pair as R
 
 CHAOS = dict(zeta=0.05, F=0.1, er_over_b=0.25, Omega=1.3)
 T = 2 * math.pi / CHAOS["Omega"]

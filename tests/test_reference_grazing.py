@@ -18,7 +18,7 @@ import math
 import numpy as np
 import pytest
 
-from gearstudy import reference as R
+from gearstudy.reference import pair as R
 
 TIGHT, LOOSE = 1e-12, 1e-10
 
@@ -193,8 +193,8 @@ _PKG_SCRIPT = r"""
 import json, sys, time
 import numpy as np
 from gearstudy import reference
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.dynamics.solver import simulate
 spec = json.loads(sys.argv[1])
 pair = GearPair(backlash_m=spec["b"], **spec["pair"])
 r = simulate(pair)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from gearstudy import reference as R
+from gearstudy.reference import pair as R
 
 
 def _q(**kw):

@@ -231,7 +231,7 @@ def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=Tru
     ]
     (res / "claims.json").write_text(json.dumps(claims, indent=1, ensure_ascii=False), encoding="utf-8")
 
-    # provenance.json and config.resolved.yaml as gearstudy.study.stage_report writes them
+    # provenance.json and config.resolved.yaml as gearstudy.stages.pair.stage_report writes them
     prov = dict(
         git_commit="71caf0a0123456789abcdef0123456789abcdef0", git_dirty=True,
         packages={"gearstudy": "0.1.0", "numpy": "2.1.0", "scipy": "1.14.1", "numba": "0.60.0",
@@ -256,7 +256,7 @@ def write_fake_results(root, *, title=SCRIPT_TITLE, omit_figures=(), figures=Tru
     (res / "config.resolved.yaml").write_text(yaml.safe_dump(config, allow_unicode=True, sort_keys=True),
                                               encoding="utf-8")
     # the pair's sanity panel and resonances, as the pipeline's `sanity` stage writes them
-    from gearstudy.study import stage_sanity
+    from gearstudy.stages.pair import stage_sanity
 
     stage_sanity(config, [res / "sanity.json"])
 
@@ -552,7 +552,7 @@ def _text(html: str) -> str:
 
 
 def test_paper_pair_is_a_reproduction_and_cites_the_title(built):
-    from gearstudy.config import PAPER
+    from gearstudy.config.study import PAPER
 
     html = built["html"]
     text = _text(html)
@@ -689,7 +689,8 @@ def test_report_solves_no_eigenproblem_while_rendering(tmp_path, monkeypatch):
                                              "basins": {"Omega": 0.66, "points": 10}}}}
     res = write_fake_results(tmp_path / "results", figures=False, extra_config=extra)
     _write_orbit_tables(res)
-    from gearstudy import model, sanity
+    from gearstudy.analysis import sanity
+    from gearstudy.gearbox import model
 
     def forbidden(*args, **kwargs):
         raise AssertionError("eigenvalues computed while rendering")

@@ -2,16 +2,16 @@
 
 A seeded sample of the box of issue 11 (damping 0.05–2× on ct1, ct2, cm; 60–3000 rpm;
 b = 0–120 µm; e_r = 10–80 µm; k_m = 3–9·10⁶ N/m).  Every case must be classified; each
-periodic orbit is re-integrated by `gearstudy.reference` (DOP853, event-located) from the
+periodic orbit is re-integrated by `gearstudy.reference.pair` (DOP853, event-located) from the
 orbit's own state: it must close after k periods and give the same regime, impacts and
 DTE extremes, and its reference Floquet multipliers must say it is stable.
 """
 import numpy as np
 import pytest
 
-from gearstudy import reference
-from gearstudy.params import sample_physical_box
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import sample_physical_box
+from gearstudy.reference import pair as reference
 
 PAIRS = sample_physical_box(48, seed=11)
 

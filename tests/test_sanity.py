@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from gearstudy import model
-from gearstudy.params import GearPair
-from gearstudy.sanity import format_panel, modes, sanity_panel
+from gearstudy.analysis.sanity import format_panel, modes, sanity_panel
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
 
 
 def test_paper_pair_frequencies_and_warnings():
@@ -98,7 +98,7 @@ def test_no_contact_case_note_uses_the_result():
 
 def test_free_shafts_with_shaft_damping_turn_steadily():
     """The mean mesh force of the simulated response equals the steady-rotation balance."""
-    from gearstudy.solver import simulate
+    from gearstudy.dynamics.solver import simulate
 
     pair = GearPair().replace(kt1=0.0, kt2=0.0, backlash_m=1e-4)
     load = sanity_panel(pair)["static_load"]

@@ -9,14 +9,15 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-
-from gearstudy import kernel, model, reference_train
-from gearstudy.errors import InputError
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
-from gearstudy.train import as_train, load_train, train_from_mapping
-
 from test_wind_turbine import ROOT
+
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import as_train, load_train, train_from_mapping
+from gearstudy.reference import train as reference_train
 
 TERMS = ((1, 0.2, 0.3), (2, 0.05, 0.0))   # k_1 = 0.2 at ψ_1 = 0.3 rad, k_2 = 0.05
 

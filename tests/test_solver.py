@@ -5,9 +5,9 @@ import time
 import numpy as np
 import pytest
 
-from gearstudy.params import GearPair
-from gearstudy.reference import crosscheck, reference_run
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import GearPair
+from gearstudy.reference.pair import crosscheck, reference_run
 
 # one case per regime; low speeds keep the reference integration short
 REGIME_CASES = {
@@ -68,7 +68,7 @@ def test_forced_divergence_is_reported_failed(monkeypatch):
     # linear part unstable, as a numerical blow-up would
     import dataclasses
 
-    from gearstudy import train as train_module
+    from gearstudy.gearbox import train as train_module
 
     good = train_module.pair_train(GearPair(backlash_m=2e-5))
     monkeypatch.setattr(train_module, "_validate", lambda t: None)
@@ -106,7 +106,7 @@ def test_solver_options_are_validated():
 def test_trajectory_from_rest_approaches_the_shot_orbit_at_the_floquet_rate():
     """Integrated from rest, the response reaches the orbit Newton found: its distance shrinks at the
     largest Floquet exponent and is at the settling tolerance at the predicted transient_s."""
-    from gearstudy.solver import approach_history
+    from gearstudy.dynamics.solver import approach_history
 
     pair = GearPair(backlash_m=2e-5)
     res = simulate(pair)

@@ -2,10 +2,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gearstudy.spectra import (
-    amplitude_spectrum,
-    harmonic_amplitudes,
-)
+from gearstudy.analysis.spectra import amplitude_spectrum, harmonic_amplitudes
 
 MESH_HZ = 625.0
 SPP = 64  # samples per mesh period

@@ -1,4 +1,4 @@
-"""Study configuration (gearstudy.config) and the study-level checks of issue 14: numbers written with
+"""Study configuration (gearstudy.config.study) and the study-level checks of issue 14: numbers written with
 YAML 1.1 exponents, sections switched off, the paper's pair decided by computing, and the Lyapunov
 sum against the orbit-averaged trace under contact-only mesh damping."""
 import json
@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
-from gearstudy import config as cfgmod
-from gearstudy.config import read_schema
-from gearstudy.spectra import contact_fraction
-from gearstudy.study import mean_trace_per_s
+from gearstudy.analysis.spectra import contact_fraction
+from gearstudy.config import study as cfgmod
+from gearstudy.config.study import read_schema
+from gearstudy.stages.pair import mean_trace_per_s
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = read_schema(ROOT / "workflow/schemas/config.schema.yaml")
@@ -94,7 +94,7 @@ def test_literature_config_switches_off_the_paper_sections_and_maps_nondim():
     cfgmod.check_config(config)
     assert all(cfgmod.section(config, k) is None for k in ("grid", "speed", "bifurcation"))
     assert cfgmod.grid_chunks(config) == 0 and not cfgmod.claims_wanted(config)
-    from gearstudy.nondim import dimensionless
+    from gearstudy.gearbox.nondim import dimensionless
 
     for Om in (0.5, 1.0, 2.0):
         nd = dimensionless(cfgmod.literature_pair(config, Om))
@@ -121,7 +121,7 @@ def test_contact_fraction_interpolates_crossings():
 def test_lyapunov_sum_equals_the_orbit_averaged_trace_with_contact_only_damping():
     """Issue 14: with mesh_damping: contact the trace differs between contact and gap; the spectrum sum
     equals its time average over the orbit, not GearPair.trace_per_s() (the in-contact value)."""
-    from gearstudy.solver import simulate
+    from gearstudy.dynamics.solver import simulate
 
     config = _merged("own_pair_test.yaml")
     pair = cfgmod.base_pair(config).replace(speed_rpm=4000.0, backlash_m=30e-6)
@@ -191,7 +191,7 @@ def test_literature_config_continues_the_classic_pair_with_basins():
     assert cfgmod.section(config, "continuation") is None and cfgmod.section(config, "atlas") is None
     lc = cfgmod.literature_continuation(config)
     assert lc["Omega"]["from"] < lc["basins"]["Omega"] < lc["Omega"]["to"]
-    from gearstudy.nondim import dimensionless
+    from gearstudy.gearbox.nondim import dimensionless
 
     nd = dimensionless(cfgmod.literature_continuation_pair(config, 0.66))
     assert nd["er_over_b"] == pytest.approx(0.1) and nd["Omega"] == pytest.approx(0.66)
@@ -203,7 +203,7 @@ def test_solver_section_has_one_source_of_bounds_and_defaults():
     every pair study: the one place of the pair defaults) gives SolverOptions' defaults."""
     import dataclasses
 
-    from gearstudy.solver import SolverOptions
+    from gearstudy.dynamics.solver import SolverOptions
 
     props = SCHEMA["properties"]["solver"]["properties"]
     bound_words = ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
@@ -229,7 +229,7 @@ def test_continuation_defaults_come_from_the_config_not_the_code():
     pair (required by the schema); the stages read the key and carry no default of their own."""
     import inspect
 
-    from gearstudy import study
+    from gearstudy.stages import pair as study
 
     config = _merged()
     assert {"seed_points", "max_period"} <= set(config["continuation"])

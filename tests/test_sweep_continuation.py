@@ -10,8 +10,8 @@ would give the same answer in both directions.
 import numpy as np
 import pytest
 
-from gearstudy.bifurcation import sweep
-from gearstudy.nondim import from_dimensionless
+from gearstudy.analysis.bifurcation import sweep
+from gearstudy.gearbox.nondim import from_dimensionless
 
 ZETA, F, EPS = 0.05, 0.1, 0.1
 OMEGAS = np.array([0.6, 0.65, 0.7, 0.8])

@@ -5,7 +5,7 @@ import stat
 import pandas as pd
 import pytest
 
-from gearstudy.tables import atomic_write, write_table, write_text
+from gearstudy.analysis.tables import atomic_write, write_table, write_text
 
 
 @pytest.fixture
@@ -51,7 +51,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from gearstudy import tables  # noqa: E402
+from gearstudy.analysis import tables  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -74,7 +74,7 @@ TINY = {
 @pytest.fixture(scope="module")
 def stage_outputs(tmp_path_factory):
     """{output: DataFrame} as the stages write them, for the tiny study."""
-    from gearstudy import study
+    from gearstudy.stages import pair as study
 
     d = tmp_path_factory.mktemp("stages")
     cfg = d / "tiny.yaml"
@@ -104,7 +104,7 @@ def test_docs_data_dictionary_is_current():
 def test_every_column_the_stages_write_is_documented(stage_outputs):
     for output, df in stage_outputs.items():
         missing = sorted(set(df.columns) - tables.documented(output))
-        assert not missing, f"{output}: undocumented columns {missing} (add them to gearstudy.tables.COLUMNS)"
+        assert not missing, f"{output}: undocumented columns {missing} (add them to gearstudy.analysis.tables.COLUMNS)"
 
 
 def test_every_case_json_key_is_documented(capsys):
@@ -123,8 +123,8 @@ def test_every_case_json_key_is_documented(capsys):
 
 
 def test_case_timeseries_columns_are_documented():
-    from gearstudy.params import GearPair
-    from gearstudy.solver import simulate
+    from gearstudy.dynamics.solver import simulate
+    from gearstudy.gearbox.params import GearPair
 
     pair = GearPair()
     res = simulate(pair, window_periods=2, lyapunov=False)
@@ -147,7 +147,7 @@ def test_documented_names_carry_units():
               "T1", "T2", "T1_mean", "T1_std", "T1_min", "T1_max",
               # per flank: the unit before the flank (impacts_per_s_drive)
               "impacts_per_s_drive", "impacts_per_s_back",
-              # the threshold fit's names (gearstudy.tolerances.backlash_threshold), in metres
+              # the threshold fit's names (gearstudy.loads.tolerances.backlash_threshold), in metres
               "b_star", "b_median", "spread"}
     for name, unit, meaning, where in tables.dictionary():
         assert meaning and where and set(where) <= set(tables.OUTPUTS), name
@@ -163,8 +163,8 @@ def test_documented_names_carry_units():
 
 
 def test_case_row_adds_columns_and_keeps_the_old_ones_first():
-    from gearstudy.params import GearPair
-    from gearstudy.solver import simulate
+    from gearstudy.dynamics.solver import simulate
+    from gearstudy.gearbox.params import GearPair
 
     pair = GearPair().replace(km_var=0.2)
     res = simulate(pair, window_periods=4, lyapunov=False)
@@ -205,8 +205,9 @@ def _train_names(names, meshes, bodies):
 
 def test_every_train_column_and_json_key_is_documented(tmp_path, capsys):
     """The train study's stages and `case --train --json` write only documented names."""
-    from gearstudy import cli, study
-    from gearstudy.train import load_train
+    from gearstudy import cli
+    from gearstudy.gearbox.train import load_train
+    from gearstudy.stages import pair as study
 
     train_file = ROOT / "config" / "trains" / "two_stage.yaml"
     train = load_train(train_file)
@@ -234,9 +235,9 @@ def test_every_train_column_and_json_key_is_documented(tmp_path, capsys):
 def test_every_envelope_column_is_documented():
     """The envelope study's tables (bins, hours, turbulence and its series, the tolerance design and
     its summary) of a one-bin pair study write only documented names."""
-    from gearstudy import envelope_config as ec
-    from gearstudy import envelope_study as es
-    from gearstudy import tolerances as T
+    from gearstudy.config import envelope as ec
+    from gearstudy.loads import tolerances as T
+    from gearstudy.stages import envelope as es
 
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
     cfg["envelope"] = {"table": {"wind_m_s": [6.5, 7.5], "rotor_rpm": [8.0, 8.0], "torque_N_m": [1.5e6, 1.5e6]},

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
-
-from gearstudy import kernel, model
-from gearstudy.config import load_config, solver_options, study_train
-from gearstudy.lyapunov import qr_reorthonormalize
-from gearstudy.nondim import from_dimensionless
-from gearstudy.solver import simulate
-
 from test_wind_turbine import ROOT
+
+from gearstudy.config.study import load_config, solver_options, study_train
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.lyapunov import qr_reorthonormalize
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.nondim import from_dimensionless
 
 
 @pytest.fixture(scope="module")

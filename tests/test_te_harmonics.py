@@ -1,7 +1,7 @@
 """Transmission-error harmonics per mesh (``te_harmonics``, Kahraman & Singh 1991):
 e(t) = e_m + e_r sin(ω t + φ) + Σ_n e_n sin(n ω t + φ_n).
 
-Oracles: the independent reference integrator (gearstudy.reference_train, which evaluates the
+Oracles: the independent reference integrator (gearstudy.reference.train, which evaluates the
 harmonics from the train mapping itself) on trains with impacts and without, the planet phasing
 n·γ written out here; the frequency-domain solution of the linear train (b = 0, or every mesh
 always in contact: each harmonic n ω_j from (K − (nω)² M + i nω C) X = F, written here); zero
@@ -19,13 +19,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
-from gearstudy import cli, kernel, model, reference_train
-from gearstudy.errors import InputError
-from gearstudy.solver import simulate
-from gearstudy.train import load_train, train_from_mapping
 from test_planetary import _hand_expanded, _stage, _train_spec
 from test_train_reference import _kinds, _two_stage, compare_with_reference, free_train, stage2_double_sided
+
+from gearstudy import cli
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.train import load_train, train_from_mapping
+from gearstudy.reference import train as reference_train
 
 ROOT = Path(__file__).resolve().parents[1]
 TWO_STAGE = ROOT / "config" / "trains" / "two_stage.yaml"

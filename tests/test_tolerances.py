@@ -1,4 +1,4 @@
-"""Manufacturing tolerances (gearstudy.tolerances), checked against values the module does not compute:
+"""Manufacturing tolerances (gearstudy.loads.tolerances), checked against values the module does not compute:
 closed-form probabilities, moments and Sobol' indices, derived here with the standard library."""
 import json
 import math
@@ -8,7 +8,7 @@ from statistics import NormalDist
 import numpy as np
 import pytest
 
-from gearstudy import tolerances as T
+from gearstudy.loads import tolerances as T
 
 PHI = NormalDist().cdf          # standard normal CDF (stdlib: independent of scipy)
 Z95 = NormalDist().inv_cdf(0.95)  # one-sided 95 % point, 1.645

@@ -1,7 +1,7 @@
 """Torque ramps through free flights, with knots closer than T0, on trains of any size (issue 21).
 
-Oracles: the independent references (``gearstudy.reference``'s eq. (6) with the ramp on its
-right-hand side; ``gearstudy.reference_train.torque_run``: DOP853 with the torques linear between
+Oracles: the independent references (``gearstudy.reference.pair``'s eq. (6) with the ramp on its
+right-hand side; ``gearstudy.reference.train.torque_run``: DOP853 with the torques linear between
 knots), the same input split at its midpoints (the piecewise-polynomial particular solution is
 exact, so splitting a piece changes nothing but rounding), and the plain propagation.
 
@@ -18,14 +18,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
-
-from gearstudy import kernel, model, reference_train, turbulent
-from gearstudy import reference as R
-from gearstudy.nondim import from_dimensionless
-from gearstudy.solver import simulate
-from gearstudy.train import train_from_mapping
 from test_envelope_train import ROOT
 from test_train_reference import free_train
+
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.nondim import from_dimensionless
+from gearstudy.gearbox.train import train_from_mapping
+from gearstudy.loads import turbulent
+from gearstudy.reference import pair as R, train as reference_train
 
 
 def _window_and_reference(train, knots, knot_steps):

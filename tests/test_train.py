@@ -13,11 +13,12 @@ import textwrap
 import numpy as np
 import pytest
 
-from gearstudy import kernel, model
-from gearstudy.errors import InputError
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
-from gearstudy.train import Body, Mesh, Shaft, Train, load_train, train_from_mapping
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import Body, Mesh, Shaft, Train, load_train, train_from_mapping
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 TWO_STAGE = ROOT / "config" / "trains" / "two_stage.yaml"

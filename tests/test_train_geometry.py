@@ -1,7 +1,7 @@
 """Geometry blocks in train files (issue 20 part 2), against calculations written out here:
 the base radius r_b = z m cos α / 2 by hand, the transverse contact ratio of standard gears in
 closed form, and ISO 6336-1 Method B c′ from the C1..C9 constants term by term (not through
-gearstudy.geometry, which the train code uses)."""
+gearstudy.gearbox.geometry, which the train code uses)."""
 from __future__ import annotations
 
 import copy
@@ -10,10 +10,10 @@ import math
 import pytest
 import yaml
 
-from gearstudy import sanity
-from gearstudy.errors import InputError
-from gearstudy.params import GearPair
-from gearstudy.train import pair_train, train_from_mapping
+from gearstudy.analysis import sanity
+from gearstudy.core.errors import InputError
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import pair_train, train_from_mapping
 
 C = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)  # mm·µm/N
 

@@ -1,4 +1,4 @@
-"""Gear trains against the independent reference integrator (gearstudy.reference_train).
+"""Gear trains against the independent reference integrator (gearstudy.reference.train).
 
 For every case gearstudy finds the steady state (shooting), then the reference (region-wise,
 event-located DOP853 at rtol 1e-12, sharing no code with the kernel) integrates from the
@@ -25,10 +25,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearstudy import model, reference_train
-from gearstudy.params import GearPair
-from gearstudy.solver import simulate
-from gearstudy.train import load_train, train_from_mapping
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import load_train, train_from_mapping
+from gearstudy.reference import train as reference_train
 
 ROOT = Path(__file__).resolve().parents[1]
 TWO_STAGE = ROOT / "config" / "trains" / "two_stage.yaml"

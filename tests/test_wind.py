@@ -1,12 +1,12 @@
-"""gearstudy.wind against closed forms and published numbers the module does not compute itself."""
+"""gearstudy.loads.wind against closed forms and published numbers the module does not compute itself."""
 import math
 
 import numpy as np
 import pytest
 from scipy import integrate
 
-from gearstudy import wind
-from gearstudy.wind import NREL_5MW, Turbine
+from gearstudy.loads import wind
+from gearstudy.loads.wind import NREL_5MW, Turbine
 
 RHO = 1.225
 EULER_GAMMA = 0.5772156649015329

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 import yaml
 
-from gearstudy import reference_train
-from gearstudy.solver import simulate
-from gearstudy.train import MAX_HARMONIC, load_train, train_from_mapping
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.train import MAX_HARMONIC, load_train, train_from_mapping
+from gearstudy.reference import train as reference_train
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "config" / "trains" / "wind_turbine.yaml"
@@ -64,7 +64,7 @@ def test_fundamental_period_too_long_for_shooting(train):
 
 
 def test_every_mesh_is_statically_loaded_on_its_drive_flank(train):
-    from gearstudy import sanity
+    from gearstudy.analysis import sanity
 
     panel = sanity.train_panel(train)
     assert {r["flank"] for r in panel["static_load"]} == {"drive"}
@@ -119,7 +119,8 @@ def test_long_window_fallback_agrees_with_the_reference_integrator():
 def test_identical_planets_at_low_torque_are_simulated_not_failed(train):
     """The planets' repeated eigenvalues: numpy's complex eigensolver split a degenerate pair so
     that no conjugate partner matched, and every low-torque case of the drivetrain failed."""
-    from gearstudy import kernel, model
+    from gearstudy.dynamics import kernel
+    from gearstudy.gearbox import model
 
     low = train.with_value("rotor.torque", -2.0e5).with_value("generator.torque", 2061.9).with_value(
         "speed_rpm", 8.0)
@@ -140,7 +141,8 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
     real eigenvalue (−0.0399 1/s) that LAPACK returns with an imaginary part of rounding size
     (1.2e-13, above 1e-12 of the eigenvalue, far below the matrix's scale): it was taken for half a
     conjugate pair and dropped, and the propagation blew up (every bin below 5 m/s failed)."""
-    from gearstudy import kernel, model
+    from gearstudy.dynamics import kernel
+    from gearstudy.gearbox import model
 
     k = 1.0e5 / 4180074.4
     low = train.with_value("rotor.torque", -4180074.4 * k).with_value("generator.torque", 43093.5505 * k).with_value(

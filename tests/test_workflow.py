@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from gearstudy.config import axis, speed_axis
+from gearstudy.config.study import axis, speed_axis
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -276,7 +276,7 @@ def test_own_pair_study_has_its_own_directories_and_provenance(own_pair):
 
 
 def test_own_pair_report_is_not_written_for_the_paper(own_pair):
-    from gearstudy.config import PAPER
+    from gearstudy.config.study import PAPER
 
     workdir, _ = own_pair
     text = _report_text(workdir / "report/output/own_pair/report.html")

@@ -68,7 +68,7 @@ def test_train_tables_have_a_row_per_case_and_mesh(train_run):
         ok = df[df["status"] == "ok"]
         assert len(ok) and set(ok["regime"]) <= REGIMES, table
     fc = pd.read_parquet(res / "figure_cases.parquet")
-    assert (fc["xcheck_dte_error"] < 1e-6).all()  # against gearstudy.reference_train
+    assert (fc["xcheck_dte_error"] < 1e-6).all()  # against gearstudy.reference.train
     assert json.loads((res / "provenance.json").read_text())["git_commit"]
 
 

@@ -1,7 +1,7 @@
 """Matplotlib figures for gearstudy: one function per figure type, each returning a Figure.
 
 Every function reads tidy tables (pandas DataFrames with the column names of
-``gearstudy.tables.CASE_COLUMNS`` and the sweep/figure-case tables) and never runs the solver. Figures are built with
+``gearstudy.analysis.tables.CASE_COLUMNS`` and the sweep/figure-case tables) and never runs the solver. Figures are built with
 :class:`matplotlib.figure.Figure` directly on an Agg canvas of their own (no pyplot state, nothing to close).
 
 The house style is applied by a context (``with style():``, :func:`gearstudy.plots.style.style`, a
@@ -22,7 +22,7 @@ Modules, one per family of figures (everything public is re-exported here, so ``
 - :mod:`.sweeps`: :func:`speed_regimes`, :func:`bifurcation`, :func:`amplitude_vs_backlash`,
   :func:`convergence`, :func:`km_var_cases`;
 - :mod:`.orbits`: continued periodic orbits, :func:`frequency_response`, :func:`regime_atlas`
-  (the table :func:`gearstudy.claims.three_states` it draws is re-exported);
+  (the table :func:`gearstudy.analysis.claims.three_states` it draws is re-exported);
 - :mod:`.literature`: :func:`literature_omega`, :func:`literature_portrait`, :func:`literature_km_var`,
   :func:`literature_continuation`, :func:`literature_basins`;
 - :mod:`.train`: the figures of a gear-train study, one row or panel per mesh (:func:`train_case`, …);
@@ -34,18 +34,29 @@ The submodules ``style`` and ``saving`` are not named after the functions re-exp
 
 from __future__ import annotations
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .case import figure_case
-from .train import (train_atlas, train_bifurcation, train_case, train_frequency_response, train_regime_maps,
-                    train_speed_regimes)
-from .helpers import _as_list  # noqa: F401  (read back by tests/test_tables.py)
-from .literature import (literature_basins, literature_continuation, literature_km_var, literature_omega,
-                         literature_portrait)
-from .maps import lle_map, motion_map, regime_map
-from .orbits import BIFURCATION_MARKERS, frequency_response, regime_atlas, three_states
-from .saving import save
-from .style import NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS, new_figure
-from .sweeps import amplitude_vs_backlash, bifurcation, convergence, km_var_cases, speed_regimes
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.case import figure_case
+from gearstudy.plots.helpers import _as_list  # noqa: F401  (read back by tests/test_tables.py)
+from gearstudy.plots.literature import (
+    literature_basins,
+    literature_continuation,
+    literature_km_var,
+    literature_omega,
+    literature_portrait,
+)
+from gearstudy.plots.maps import lle_map, motion_map, regime_map
+from gearstudy.plots.orbits import BIFURCATION_MARKERS, frequency_response, regime_atlas, three_states
+from gearstudy.plots.saving import save
+from gearstudy.plots.style import NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS, new_figure
+from gearstudy.plots.sweeps import amplitude_vs_backlash, bifurcation, convergence, km_var_cases, speed_regimes
+from gearstudy.plots.train import (
+    train_atlas,
+    train_bifurcation,
+    train_case,
+    train_frequency_response,
+    train_regime_maps,
+    train_speed_regimes,
+)
 
 __all__ = [
     "REGIMES",

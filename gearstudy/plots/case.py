@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from .helpers import _pad_xlim, _pad_ylim, _require
-from .style import _WIDTH_IN, new_figure, style
+from gearstudy.plots.helpers import _pad_xlim, _pad_ylim, _require
+from gearstudy.plots.style import _WIDTH_IN, new_figure, style
 
 
 def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame, backlash_m: float,

@@ -8,8 +8,8 @@ import re
 import numpy as np
 import pandas as pd
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .style import NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.style import NOT_OK_COLOR, REGIME_COLORS, new_figure, style
 
 PARKED = "parked/idling"
 _COLORS = {**REGIME_COLORS, "unclassified": NOT_OK_COLOR, PARKED: "#FFFFFF"}
@@ -97,7 +97,7 @@ def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
     the line style and marker, and flanks without any impact are left out (the title counts them)."""
     from matplotlib.lines import Line2D
 
-    from ..train import mesh_group_label
+    from gearstudy.gearbox.train import mesh_group_label
 
     meshes = list(dict.fromkeys(bins["mesh"]))
     on = bins[bins["regime"] != PARKED]
@@ -234,7 +234,7 @@ def turbulence_series(series: pd.DataFrame | None, bins: pd.DataFrame | None = N
         mesh = series["mesh"].iloc[0]
         b = None
         if config is not None:
-            from ..config import base_pair, is_train, study_train
+            from gearstudy.config.study import base_pair, is_train, study_train
 
             b = study_train(config).mesh(mesh).backlash_m if is_train(config) else base_pair(config).backlash_m
         runs = list(dict.fromkeys(series["bin"]))

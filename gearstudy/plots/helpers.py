@@ -11,9 +11,8 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .style import _NOT_OK_HATCH, NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS
-
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.style import _NOT_OK_HATCH, NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS
 
 # axis labels and display scale per column name
 _COLUMN_AXES = {

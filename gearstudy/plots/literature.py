@@ -11,10 +11,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .helpers import _as_list, _fmt, _grid, _ok_mask, _pad_ylim, _require
-from .orbits import _bifurcation_handles, _draw_bifurcations, _draw_branches
-from .style import _DOWN_COLOR, _UP_COLOR, _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.helpers import _as_list, _fmt, _grid, _ok_mask, _pad_ylim, _require
+from gearstudy.plots.orbits import _bifurcation_handles, _draw_bifurcations, _draw_branches
+from gearstudy.plots.style import _DOWN_COLOR, _UP_COLOR, _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
 
 _KMVAR_COLORS = ["#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"]
 
@@ -146,7 +146,7 @@ def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, 
     folds (two stable orbits) shaded, the Ω of the basin plot dotted."""
     _require(branches, ["branch", "period", "point", "value", "stable", "dte_min_m", "dte_max_m", "backlash_m"],
              "literature_continuation")
-    from ..claims import coexistence
+    from gearstudy.analysis.claims import coexistence
 
     b = float(branches["backlash_m"].iloc[0])
     with style():

@@ -12,12 +12,19 @@ from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize, TwoSlopeN
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .helpers import _fmt, _grid, _not_ok_patch, _ok_mask, _regime_codes, _require
-from .style import (_CHAOS_COLOR, _NOT_OK_HATCH, _PERIOD_COLORS, _QUASI_COLOR, _WIDTH_IN, NOT_OK_COLOR,
-                    REGIME_COLORS, new_figure, style)
-
-
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.helpers import _fmt, _grid, _not_ok_patch, _ok_mask, _regime_codes, _require
+from gearstudy.plots.style import (
+    _CHAOS_COLOR,
+    _NOT_OK_HATCH,
+    _PERIOD_COLORS,
+    _QUASI_COLOR,
+    _WIDTH_IN,
+    NOT_OK_COLOR,
+    REGIME_COLORS,
+    new_figure,
+    style,
+)
 
 # --------------------------------------------------------------------------------------------
 # grid axes and cells

@@ -10,10 +10,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..claims import three_states
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .helpers import _axis, _edges, _fmt, _grid, _regime_codes, _require
-from .style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.analysis.claims import three_states
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.helpers import _axis, _edges, _fmt, _grid, _regime_codes, _require
+from gearstudy.plots.style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
 
 #: Marker per bifurcation type (continuation tables), in legend order.
 BIFURCATION_MARKERS = {

@@ -10,13 +10,30 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..vocabulary import REGIME_LABELS, REGIMES
-from .helpers import (_as_list, _axis, _distinct, _edges, _fmt, _ok_mask, _pad_ylim, _regime_codes,
-                      _regime_handles, _require)
-from .style import (_DOWN_COLOR, _NOT_OK_HATCH, _UP_COLOR, _WIDTH_IN, NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS,
-                    new_figure, style)
-
-
+from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
+from gearstudy.plots.helpers import (
+    _as_list,
+    _axis,
+    _distinct,
+    _edges,
+    _fmt,
+    _ok_mask,
+    _pad_ylim,
+    _regime_codes,
+    _regime_handles,
+    _require,
+)
+from gearstudy.plots.style import (
+    _DOWN_COLOR,
+    _NOT_OK_HATCH,
+    _UP_COLOR,
+    _WIDTH_IN,
+    NOT_OK_COLOR,
+    NOT_OK_LABEL,
+    REGIME_COLORS,
+    new_figure,
+    style,
+)
 
 # --------------------------------------------------------------------------------------------
 # speed sweep

@@ -1,5 +1,5 @@
 """Figures of a gear-train study: one row (or panel) per mesh, from the per-mesh tables of
-:mod:`gearstudy.train_study` (column ``mesh``)."""
+:mod:`gearstudy.stages.train` (column ``mesh``)."""
 
 from __future__ import annotations
 
@@ -10,11 +10,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from ..spectra import frequency_groups
-from ..train import mesh_group_label
-from ..vocabulary import REGIMES
-from .helpers import _axis, _edges, _looks_log, _ok_mask, _regime_codes, _regime_handles, _require
-from .style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.analysis.spectra import frequency_groups
+from gearstudy.core.vocabulary import REGIMES
+from gearstudy.gearbox.train import mesh_group_label
+from gearstudy.plots.helpers import _axis, _edges, _looks_log, _ok_mask, _regime_codes, _regime_handles, _require
+from gearstudy.plots.style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
 
 _MESH_COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442")
 _STABLE_LS, _UNSTABLE_LS = "-", "--"
@@ -197,7 +197,7 @@ def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figur
     """A continuation sweep: the stroboscopic δ of every mesh against the swept parameter, up and
     down (each point starts from the previous point's state), the mesh's regime as a strip."""
     _require(sweep, ["mesh", "value", "direction", "poincare_dte_m", "regime", "sweep"], "train_bifurcation")
-    from .helpers import _as_list
+    from gearstudy.plots.helpers import _as_list
 
     meshes = _meshes(sweep)
     param = str(sweep["sweep"].iloc[0])

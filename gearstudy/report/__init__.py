@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import render
-from .context import build_context
-from .format import fmt_duration, fmt_num, fmt_pm
-from .load import ReportInputs, load_results
-from .render import STYLESHEET, TEMPLATE, render_html, render_pdf
+from gearstudy.report import render
+from gearstudy.report.context import build_context
+from gearstudy.report.format import fmt_duration, fmt_num, fmt_pm
+from gearstudy.report.load import ReportInputs, load_results
+from gearstudy.report.render import STYLESHEET, TEMPLATE, render_html, render_pdf
 
 __all__ = ["ReportInputs", "build_report", "build_context", "render_html", "render_pdf", "load_results",
            "fmt_num", "fmt_pm", "fmt_duration", "main", "TEMPLATE", "STYLESHEET"]

@@ -1,5 +1,5 @@
 import sys
 
-from . import main
+from gearstudy.report import main
 
 sys.exit(main())

@@ -3,7 +3,7 @@ literature study (the free-shaft gear pair over the frequency ratio Ω, km_var o
 
 Every number comes from the tables of the run (``km_var_cases.parquet``, ``literature/*.parquet``)
 or from the config (the dimensionless parameters and their physical mapping through
-:mod:`gearstudy.nondim`).
+:mod:`gearstudy.gearbox.nondim`).
 """
 from __future__ import annotations
 
@@ -12,10 +12,20 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..config import literature_pair
-from ..nondim import dimensionless
-from .format import DASH, as_text, fmt_axis, fmt_num, fmt_pm, fmt_range, intervals, ok_mask, regime_label
-from .load import embed_figure
+from gearstudy.config.study import literature_pair
+from gearstudy.gearbox.nondim import dimensionless
+from gearstudy.report.format import (
+    DASH,
+    as_text,
+    fmt_axis,
+    fmt_num,
+    fmt_pm,
+    fmt_range,
+    intervals,
+    ok_mask,
+    regime_label,
+)
+from gearstudy.report.load import embed_figure
 
 
 def _intervals(df, x, label_fn, unit_col, max_runs=14) -> str:

@@ -3,7 +3,7 @@
 :func:`build_context` turns the output of :func:`gearstudy.report.load.load_results` into the
 strings the template shows (the template holds only words and layout). Missing or undefined values
 (NaN, status not ok) become "—" with a note, never "nan". The backlash-trend sentence uses the
-same rule as the claims test (:func:`gearstudy.claims.backlash_trend`), so the text cannot
+same rule as the claims test (:func:`gearstudy.analysis.claims.backlash_trend`), so the text cannot
 contradict ``claims.json``.
 """
 from __future__ import annotations
@@ -16,17 +16,41 @@ import numpy as np
 import pandas as pd
 from markupsafe import Markup
 
-from ..claims import TREND, backlash_trend, trend_of
-from ..config import PAPER, claims_mode, paper_study
-from ..params import SPEC
-from .format import (AXES, AXIS_TEXT, DASH, HOLDS_CLASS, HOLDS_LABELS, NBSP, REGIME_ABBR, REGIME_LABELS,
-                     REGIMES, SYMBOL_HTML, as_text, finite, fmt_axis, fmt_count, fmt_duration, fmt_int,
-                     fmt_num, fmt_pct, fmt_pm, fmt_range, intervals, ok_mask, ordinal, regime_label, rel_diff)
-from .beyond import km_var_context, literature_context
-from .envelope import envelope_context
-from .load import case_slug, embed_figure, figure_number
-from .orbits import orbits_context
-from .sanity_view import sanity_context
+from gearstudy.analysis.claims import TREND, backlash_trend, trend_of
+from gearstudy.config.study import PAPER, claims_mode, paper_study
+from gearstudy.gearbox.params import SPEC
+from gearstudy.report.beyond import km_var_context, literature_context
+from gearstudy.report.envelope import envelope_context
+from gearstudy.report.format import (
+    AXES,
+    AXIS_TEXT,
+    DASH,
+    HOLDS_CLASS,
+    HOLDS_LABELS,
+    NBSP,
+    REGIME_ABBR,
+    REGIME_LABELS,
+    REGIMES,
+    SYMBOL_HTML,
+    as_text,
+    finite,
+    fmt_axis,
+    fmt_count,
+    fmt_duration,
+    fmt_int,
+    fmt_num,
+    fmt_pct,
+    fmt_pm,
+    fmt_range,
+    intervals,
+    ok_mask,
+    ordinal,
+    regime_label,
+    rel_diff,
+)
+from gearstudy.report.load import case_slug, embed_figure, figure_number
+from gearstudy.report.orbits import orbits_context
+from gearstudy.report.sanity_view import sanity_context
 
 
 def _damping_axis(cases: pd.DataFrame, config: dict) -> str:
@@ -405,7 +429,7 @@ TREND_WORDS = {"increases": "increases with backlash", "decreases": "decreases w
 
 def _trend_sentence(cases, axis, config) -> str | None:
     """The backlash trend of the DTE amplitude at the configured damping, judged by the rule of
-    the claims test (:func:`gearstudy.claims.trend_of` on Spearman ρ), with its tally."""
+    the claims test (:func:`gearstudy.analysis.claims.trend_of` on Spearman ρ), with its tally."""
     rho = backlash_trend(cases, axis)
     if rho.empty:
         return None

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from ..envelope_config import envelope_section, tolerance_section, turbulence_section
-from .format import fmt_num
-from .load import embed_figure
+from gearstudy.config.envelope import envelope_section, tolerance_section, turbulence_section
+from gearstudy.report.format import fmt_num
+from gearstudy.report.load import embed_figure
 
 FIGURES = {"envelope_regimes": "Regime strip over wind speed", "envelope_hours": "Hours per year in each regime",
            "envelope_impacts": "Impact rate over wind speed", "tolerance_sobol": "Sobol' indices",
@@ -18,8 +18,8 @@ def _words(cfg: dict) -> dict:
     train's speed body and input body."""
     from markupsafe import Markup
 
-    from ..config import is_train, study_train
-    from ..envelope_config import input_torque_body
+    from gearstudy.config.envelope import input_torque_body
+    from gearstudy.config.study import is_train, study_train
 
     if not is_train(cfg):
         return {"system": "pair", "speed_html": Markup("<var>n</var><sub>1</sub>"),
@@ -38,7 +38,7 @@ def _assumptions(cfg: dict, bins) -> list[str]:
     climate = (f"IEC 61400-1 wind class {c['iec_class']} (Rayleigh)" if "iec_class" in c
                else f"Weibull k = {c['weibull']['shape']:g}, A = {c['weibull']['scale_m_s']:g} m/s")
     envelope = ("a tabulated envelope (wind → rotor speed, rotor torque, linear between rows)" if env.get("table")
-                else "the NREL 5-MW reference turbine's variable-speed controller (gearstudy.wind.NREL_5MW: "
+                else "the NREL 5-MW reference turbine's variable-speed controller (gearstudy.loads.wind.NREL_5MW: "
                      "regions 1.5, 2, 2.5 and 3, Heier C_p curve rescaled to C_p,max 0.482 at λ 7.55)")
     t1 = bins.loc[bins["rotor_torque_N_m"].idxmax()]
     if w["system"] == "pair":
@@ -82,7 +82,7 @@ def _bins_rows(bins) -> list[dict]:
 
 
 def _train_bins_rows(bins) -> list[dict]:
-    from ..train import group_meshes, mesh_group_label
+    from gearstudy.gearbox.train import group_meshes, mesh_group_label
 
     rows = []
     for _, df in bins.groupby("bin", sort=True):
@@ -106,7 +106,7 @@ def _train_bins_rows(bins) -> list[dict]:
 def _by_group(df, columns):
     """(label, rows of the group's first mesh) for the meshes whose rows are equal in ``columns``
     (identical planets: one group, ``ps1.* (6 meshes)``), in the table's order."""
-    from ..train import group_meshes
+    from gearstudy.gearbox.train import group_meshes
 
     frames = {m: d for m, d in df.groupby("mesh", sort=False)}
     key = {m: tuple(map(tuple, d[columns].to_numpy().tolist())) for m, d in frames.items()}
@@ -193,8 +193,8 @@ def _parameter_text(name: str, spec: dict) -> str:
 def _tolerance_reading(cfg, tol) -> str:
     """How to read the regimes of the paper's pair: its shafts are sprung to ground, so the mesh can
     carry none of the torque (a backlash larger than the free mesh deflection plus the TE swing)."""
-    from ..envelope_study import tolerance_system
-    from ..params import GearPair
+    from gearstudy.gearbox.params import GearPair
+    from gearstudy.stages.envelope import tolerance_system
 
     try:
         p = tolerance_system(cfg)

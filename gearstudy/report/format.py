@@ -14,7 +14,8 @@ from markupsafe import Markup
 DASH = "—"
 NBSP = "\u00a0"  # inside numbers ("2.54 × 10⁵") and between number and unit
 
-from ..vocabulary import REGIME_ABBR, REGIME_LABELS, REGIMES  # noqa: F401  (re-exported)
+from gearstudy.core.vocabulary import REGIME_ABBR, REGIME_LABELS, REGIMES  # noqa: F401  (re-exported)
+
 HOLDS_LABELS = {"yes": "holds", "no": "does not hold", "partly": "holds partly", "n/a": "not decidable"}
 HOLDS_CLASS = {"yes": "yes", "no": "no", "partly": "partly", "n/a": "na"}
 

@@ -37,7 +37,7 @@ SWEEP_ORDER = ("backlash_m", "cm", "speed_rpm")
 
 @dataclass(frozen=True)
 class ReportInputs:
-    """Every file the report reads, by name (the names of :meth:`gearstudy.layout.Layout.report_inputs`).
+    """Every file the report reads, by name (the names of :meth:`gearstudy.config.layout.Layout.report_inputs`).
     ``sweeps``: ``<name>.parquet`` per bifurcation sweep; ``arrays``: ``<slug>_<kind>.parquet`` per
     figure case; ``figures``: ``<name>.svg|png``."""
 
@@ -73,7 +73,7 @@ class ReportInputs:
     def from_named(cls, named: dict) -> "ReportInputs":
         """From {name: [paths]} (the `report` rule's named inputs, or a layout's); the figure-case
         arrays come as one list per kind (timeseries, spectrum, ...) or as ``arrays``."""
-        from ..layout import ARRAY_KINDS
+        from gearstudy.config.layout import ARRAY_KINDS
 
         def one(key):
             paths = list(named.get(key) or ())
@@ -90,10 +90,10 @@ class ReportInputs:
 
     @classmethod
     def from_results_dir(cls, results_dir) -> "ReportInputs":
-        """The files of a results directory in the pipeline's layout (:mod:`gearstudy.layout`, for
+        """The files of a results directory in the pipeline's layout (:mod:`gearstudy.config.layout`, for
         the study of its config.resolved.yaml; optional files only if present)."""
-        from ..config import normalize_numbers
-        from ..layout import Layout
+        from gearstudy.config.layout import Layout
+        from gearstudy.config.study import normalize_numbers
 
         res = Path(results_dir)
         config = normalize_numbers(yaml.safe_load((res / "config.resolved.yaml").read_text(encoding="utf-8")) or {})

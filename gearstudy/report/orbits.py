@@ -11,10 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..claims import coexistence
-from ..claims import three_states
-from .format import DASH, REGIME_LABELS, fmt_num, fmt_pct
-from .load import embed_figure
+from gearstudy.analysis.claims import coexistence, three_states
+from gearstudy.report.format import DASH, REGIME_LABELS, fmt_num, fmt_pct
+from gearstudy.report.load import embed_figure
 
 TYPES = (("fold", "fold", "folds"), ("period-doubling", "period doubling", "period doublings"),
          ("neimark-sacker", "Neimark–Sacker point", "Neimark–Sacker points"), ("grazing", "grazing", "grazings"))

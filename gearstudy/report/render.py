@@ -13,15 +13,14 @@ import logging
 from pathlib import Path
 
 import jinja2
+import yaml
 from markupsafe import Markup
 
-import yaml
-
-from ..config import is_train
-from ..tables import atomic_write
-from .context import build_context
-from .format import fmt_num
-from .load import ReportInputs, load_results
+from gearstudy.analysis.tables import atomic_write
+from gearstudy.config.study import is_train
+from gearstudy.report.context import build_context
+from gearstudy.report.format import fmt_num
+from gearstudy.report.load import ReportInputs, load_results
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 TEMPLATE = TEMPLATES / "template.html.j2"
@@ -90,7 +89,7 @@ def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None) -
     inputs.check()
     config = yaml.safe_load(Path(inputs.config).read_text(encoding="utf-8")) or {}
     if is_train(config):
-        from .train import build_train_context, load_train_results
+        from gearstudy.report.train import build_train_context, load_train_results
 
         context, template = build_train_context(load_train_results(inputs, config)), template or TRAIN_TEMPLATE
     else:

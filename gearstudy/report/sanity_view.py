@@ -1,12 +1,12 @@
 """The report's sanity panel: what a reader should know about the gear pair before trusting a result.
 
-The numbers come from :func:`gearstudy.sanity.sanity_panel` (the same panel as the CLI's JSON),
-computed by the pipeline's `sanity` stage (``results/sanity.json``, :func:`gearstudy.study.stage_sanity`);
+The numbers come from :func:`gearstudy.analysis.sanity.sanity_panel` (the same panel as the CLI's JSON),
+computed by the pipeline's `sanity` stage (``results/sanity.json``, :func:`gearstudy.stages.pair.stage_sanity`);
 this module only formats them: the report solves no eigenproblem while rendering.
 """
 from __future__ import annotations
 
-from .format import DASH, fmt_num, fmt_pct
+from gearstudy.report.format import DASH, fmt_num, fmt_pct
 
 
 def _freqs(values) -> str:
@@ -44,4 +44,4 @@ def sanity_context(sanity: dict | None) -> dict:
     ]
     return {"rows": rows, "warnings": list(panel["warnings"]), "notes": list(panel["notes"]),
             "geometry_ok": bool(geo["ok"]), "mesh_damping_always": sanity["mesh_damping"] == "always",
-            "source": "gearstudy.sanity.sanity_panel"}
+            "source": "gearstudy.analysis.sanity.sanity_panel"}

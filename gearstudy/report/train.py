@@ -15,16 +15,31 @@ import math
 import numpy as np
 import pandas as pd
 
-from .. import model, sanity
-from ..config import figure_train, resonance_windows, study_train, train_figures
-from ..reduction import stage_model
-from ..spectra import cross_excitation
-from ..train import group_meshes, mesh_group_label
-from .context import _provenance, _toc
-from .format import (AXES, DASH, as_text, finite, fmt_axis, fmt_count, fmt_duration, fmt_int, fmt_num, fmt_pct,
-                     fmt_pm, intervals, ok_mask, regime_label)
-from .envelope import envelope_context
-from .load import _envelope, _orbits, _read_table, embed_figure
+from gearstudy.analysis import sanity
+from gearstudy.analysis.spectra import cross_excitation
+from gearstudy.config.study import figure_train, resonance_windows, study_train, train_figures
+from gearstudy.gearbox import model
+from gearstudy.gearbox.reduction import stage_model
+from gearstudy.gearbox.train import group_meshes, mesh_group_label
+from gearstudy.report.context import _provenance, _toc
+from gearstudy.report.envelope import envelope_context
+from gearstudy.report.format import (
+    AXES,
+    DASH,
+    as_text,
+    finite,
+    fmt_axis,
+    fmt_count,
+    fmt_duration,
+    fmt_int,
+    fmt_num,
+    fmt_pct,
+    fmt_pm,
+    intervals,
+    ok_mask,
+    regime_label,
+)
+from gearstudy.report.load import _envelope, _orbits, _read_table, embed_figure
 
 TRAIN_COLUMNS = (
     "case_id", "mesh", "mesh_hz", "speed_rpm", "fundamental_hz", "status", "regime", "motion", "period",

@@ -54,7 +54,7 @@ import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-from gearstudy import reference as R  # noqa: E402
+from gearstudy.reference import pair as R  # noqa: E402
 
 COLUMNS = [
     "case_id", "backlash_m", "speed_rpm", "overrides", "expected_regime",

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from gearstudy.params import GearPair, parse_override
-from gearstudy.solver import simulate
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox.params import GearPair, parse_override
 
 HERE = Path(__file__).resolve().parent
 ROWS = list(csv.DictReader(open(HERE / "regimes.csv", newline="")))

@@ -1,6 +1,6 @@
 # Tidy tables from the chunks, and the paper's claims tested against them (only for the paper's
-# pair, or when `report: {claims: always}` asks; see gearstudy.config.claims_wanted).
-# Paths: gearstudy.layout. The tables are registered for `snakemake --report` (captions in
+# pair, or when `report: {claims: always}` asks; see gearstudy.config.study.claims_wanted).
+# Paths: gearstudy.config.layout. The tables are registered for `snakemake --report` (captions in
 # workflow/report/).
 TABLE_INPUTS = {"cases": [LAYOUT.grid_chunk(c) for c in LAYOUT.grid_chunks],
                 "speed": [LAYOUT.speed_chunk(c) for c in LAYOUT.speed_chunks],

@@ -3,7 +3,7 @@ import json
 
 from snakemake.exceptions import WorkflowError
 
-from gearstudy import config as study_config
+from gearstudy.config import study as study_config
 
 # YAML 1.1 reads 1e5 and 1.0e5 as strings: numbers they are (free-text keys excepted)
 _normalized = study_config.normalize_numbers(dict(config))
@@ -23,16 +23,16 @@ try:
         config["train_spec"] = study_config.read_train_file(config["train"])
     study_config.check_config(config)
     if config.get("envelope") or config.get("tolerances") or config.get("turbulence"):
-        from gearstudy import envelope_config
+        from gearstudy.config import envelope as envelope_config
 
         envelope_config.check(config)
 except ValueError as exc:
     raise WorkflowError(f"config error: {exc}")
 
-# Every path comes from gearstudy.layout (the one results layout, also read by the report and
+# Every path comes from gearstudy.config.layout (the one results layout, also read by the report and
 # ReportInputs.from_results_dir); per-study output directories come from the config key `output`,
 # so results, report and logs of one study never mix with another's.
-from gearstudy.layout import ARRAY_KINDS, FIGURE_GROUP_SECTIONS, Layout
+from gearstudy.config.layout import ARRAY_KINDS, FIGURE_GROUP_SECTIONS, Layout
 
 LAYOUT = Layout(config)
 R, L = LAYOUT.results, LAYOUT.logs
@@ -43,7 +43,7 @@ REPORT_INPUTS = LAYOUT.report_inputs()            # every file the report reads,
 FIGURES = LAYOUT.figure_names
 SWEEPS = LAYOUT.sweeps
 CONT_RUNS = LAYOUT.continuation_runs
-FIGURE_GROUPS = LAYOUT.figure_groups()           # the figures jobs (gearstudy.layout.FIGURE_GROUPS)
+FIGURE_GROUPS = LAYOUT.figure_groups()           # the figures jobs (gearstudy.config.layout.FIGURE_GROUPS)
 
 
 def named_args(flag, named):

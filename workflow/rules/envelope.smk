@@ -1,9 +1,9 @@
 # Operating envelope, turbulent wind and manufacturing tolerances (issue 21), for a pair or train study
 # with `envelope:` / `turbulence:` / `tolerances:` sections (the Snakefile includes this file only then).
 # Chunked jobs: bins of the envelope, bins of the turbulent runs, rows of the tolerance designs; the
-# stages are gearstudy.envelope_study (`gearstudy stage NAME`).
-from gearstudy import envelope_config as env_config
-from gearstudy import envelope_study as env_study
+# stages are gearstudy.stages.envelope (`gearstudy stage NAME`).
+from gearstudy.config import envelope as env_config
+from gearstudy.stages import envelope as env_study
 
 E = f"{R}/envelope"
 HAS_ENVELOPE = bool(env_config.envelope_section(config))

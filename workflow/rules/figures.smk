@@ -1,6 +1,6 @@
 # Figures read tables only (PNG for a quick look and the PDF, SVG for the HTML report); the list of
-# figures is gearstudy.config.figure_registry, split into one job per family
-# (gearstudy.layout.FIGURE_GROUPS: the figure cases, the maps, the orbits, the literature pair), each
+# figures is gearstudy.config.study.figure_registry, split into one job per family
+# (gearstudy.config.layout.FIGURE_GROUPS: the figure cases, the maps, the orbits, the literature pair), each
 # with only its own inputs, so the two cores share the drawing and a family starts as soon as its
 # tables exist. Every figure is registered for `snakemake --report` (captions in workflow/report/).
 

@@ -2,7 +2,7 @@
 # continued backlash (one job per backlash, both windows), merged into tidy branch and bifurcation
 # tables; the regime atlas over speed x backlash (chunks of backlash rows); the literature pair
 # continued in Omega and the basins of its coexisting orbits. Sections switched off have no jobs.
-# Paths: gearstudy.layout; several outputs go to the stage by name (--output KEY PATH...).
+# Paths: gearstudy.config.layout; several outputs go to the stage by name (--output KEY PATH...).
 
 
 rule continuation:

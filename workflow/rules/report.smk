@@ -1,5 +1,5 @@
 # Provenance (kept out of the data files), then one template, two outputs: a self-contained HTML
-# file and an A4 PDF. The report's inputs are gearstudy.layout.Layout.report_inputs, by name.
+# file and an A4 PDF. The report's inputs are gearstudy.config.layout.Layout.report_inputs, by name.
 
 
 rule provenance:

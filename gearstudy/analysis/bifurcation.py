@@ -1,0 +1,70 @@
+"""Continuation sweeps: stroboscopic δ against a swept parameter, up and down.
+
+Each point starts from the final state of the previous point, so a sweep follows one
+attractor until it disappears; running the sweep in both directions exposes jumps and
+coexisting responses (hysteresis).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from gearstudy.analysis.tables import case_row, train_rows
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics.solver import simulate
+from gearstudy.gearbox import model
+from gearstudy.gearbox.params import GearPair
+from gearstudy.gearbox.train import Train
+
+SWEEP_PARAMS = ("backlash_m", "cm", "speed_rpm", "damping_scale")
+DIRECTIONS = ("up", "down", "both")
+
+
+def apply_param(system, name: str, value: float):
+    """The pair (or train) with one parameter set.  A pair: a swept parameter, damping_scale scales
+    ct1, ct2 and cm of `pair`; a train: speed_rpm, <mesh>.<key> or <body>.inertia (Train.with_value)."""
+    if isinstance(system, Train):
+        return system.with_value(name, value)
+    if name == "damping_scale":
+        return system.replace(ct1=system.ct1 * value, ct2=system.ct2 * value, cm=system.cm * value)
+    if name not in SWEEP_PARAMS:
+        raise InputError(f"sweep parameter {name!r} is not supported: allowed {', '.join(SWEEP_PARAMS)}")
+    return system.replace(**{name: value})
+
+
+def sweep(system, param: str, values, direction: str = "both", progress=None,
+          **simulate_kw) -> pd.DataFrame:
+    """Tidy table, one row per point per direction (a train: per point, direction and mesh), with
+    `poincare_dte_m` (list per row)."""
+    if direction not in DIRECTIONS:
+        raise InputError(f"direction {direction!r}: allowed one of {', '.join(DIRECTIONS)}")
+    values = np.asarray(values, dtype=float)
+    if values.ndim != 1 or len(values) < 2 or not np.all(np.diff(values) > 0):
+        raise InputError("sweep values must be at least 2 increasing numbers (use --from < --to)")
+    apply_param(system, param, float(values[0]))  # validates the name and the range early
+    apply_param(system, param, float(values[-1]))
+    rows = []
+    runs = {"up": values, "down": values[::-1]}
+    for name in (("up", "down") if direction == "both" else (direction,)):
+        state = None
+        for i, value in enumerate(runs[name]):
+            p = apply_param(system, param, float(value))
+            res = simulate(p, x0=state, **simulate_kw)
+            if res.status != "failed":
+                state = res.final_state
+            labels = dict(sweep=param, value=float(value), direction=name, point=i)
+            if isinstance(system, Train):  # one row per mesh, its stroboscopic δ
+                strobe = model.stroboscopic_dtes(p, res.poincare)[0]
+                for j, row in enumerate(train_rows(p, res, **labels)):
+                    row["poincare_dte_m"] = strobe[:, j].tolist()
+                    rows.append(row)
+            else:
+                strobe = model.stroboscopic_dte(p, res.poincare)[0]
+                row = case_row(p, res, **labels)
+                row["damping_scale"] = float(value) if param == "damping_scale" else 1.0
+                row["poincare_dte_m"] = strobe.tolist()
+                rows.append(row)
+            if progress:
+                progress(i + 1 + (len(values) if name == "down" and direction == "both" else 0),
+                         len(values) * (2 if direction == "both" else 1))
+    return pd.DataFrame(rows)

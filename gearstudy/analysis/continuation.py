@@ -1,0 +1,596 @@
+"""Pseudo-arclength continuation of periodic orbits of the stroboscopic map.
+
+A period-k orbit is a zero of F(x, p) = P^k(x; p) − x, P the stroboscopic (mesh-period)
+map of the exact propagator, p one scalar parameter.  The unknowns Y = (x·s/u_ref, p/p_ref)
+(s: the state scale in metres on the line of action, u_ref = max(e_r, b), p_ref the range
+continued) are followed along the branch by predictor (tangent) and corrector (Newton on
+F = 0 and the arclength condition), with adaptive steps, through folds and in both
+directions.  F_x = M − I comes from the monodromy matrix M (saltation included); F_p is
+a central difference in p.
+
+Along a branch every point carries its Floquet multipliers (stable: all |μ| < 1) and its
+exact DTE extremes.  Between points, a change of sign of a test function is located by
+bisection along the step (re-corrected at each trial) to LOCATE_TOL of the step:
+
+* ``fold``: dp/ds changes sign (a real multiplier passes +1);
+* ``period-doubling``: a real multiplier passes −1 (branch switching onto the 2k branch);
+* ``neimark-sacker``: a complex pair leaves or enters the unit circle;
+* ``grazing``: an extremum of δ touches ±b (δ_min − b, δ_min + b or δ_max − b changes sign):
+  the regime changes there and the map is not smooth; the branch goes on past it.
+
+The loop knows nothing of gears beyond ``_Orbit``: a problem object with residual,
+Jacobians, multipliers and extremes (cf. BifurcationKit's ShootingProblem, COCO's
+hybrid toolbox).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from gearstudy.analysis.bifurcation import apply_param
+from gearstudy.core.errors import InputError
+from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import classify_regime
+from gearstudy.gearbox import model
+from gearstudy.gearbox.train import Train
+
+CONTINUATION_PARAMS = ("speed_rpm", "backlash_m", "cm", "damping_scale", "er", "T1", "T2", "km", "km_var", "em")
+NEWTON_TOL = 1e-10       # corrector: |F| / u_ref and |ΔY|
+NEWTON_MAX_ITER = 12
+DS_START, DS_MIN, DS_MAX = 0.01, 1e-7, 0.05  # arclength steps in units of the scaled (x, p)
+MAX_TURN_RAD = 0.15      # a step may turn the tangent by at most this: curvature sets the step
+LOCATE_TOL = 1e-6        # bisection stops at this fraction of the step
+FD_REL = 1e-6            # relative step of the central difference in p
+
+
+@dataclasses.dataclass(frozen=True)
+class MeshPoint:
+    """One mesh's extremes, regime and contact onsets per mesh period on a branch point."""
+
+    name: str
+    dte_min_m: float
+    dte_max_m: float
+    regime: str
+    impacts: dict
+
+
+@dataclasses.dataclass
+class Point:
+    param: float
+    x: np.ndarray
+    stable: bool
+    multipliers: np.ndarray
+    meshes: tuple          # MeshPoint per mesh (the pair: one)
+
+    # the pair's scalars: its single mesh (mesh 0 of a train)
+    dte_min_m = property(lambda self: self.meshes[0].dte_min_m)
+    dte_max_m = property(lambda self: self.meshes[0].dte_max_m)
+    regime = property(lambda self: self.meshes[0].regime)
+    impacts = property(lambda self: self.meshes[0].impacts)
+
+
+@dataclasses.dataclass
+class Branch:
+    id: int
+    period: int
+    points: list
+
+
+@dataclasses.dataclass
+class Bifurcation:
+    type: str
+    param: float
+    branch: int
+    tolerance: float   # half-width of the located bracket in the parameter
+    multipliers: np.ndarray
+    point: Point
+    mesh: str | None = None   # grazing: the mesh whose δ touches ±b
+
+
+class _Orbit:
+    """P^k(x; p) − x of one pair (or train) family, in scaled unknowns."""
+
+    def __init__(self, family, param: str, k: int, p_ref: float, samples_per_period: int = 32):
+        check_param(family, param)
+        self.family, self.param, self.k, self.p_ref = family, param, k, p_ref
+        self.spp = samples_per_period
+        base = model.as_system(family)
+        self.scale = model.state_scale_m(base)
+        a = base.mesh_arrays
+        self.u_ref = max(float(a["amplitude"].max()), float(a["b"].max()), 1e-6)  # e_r + Σ e_n: the error's scale
+        self._cache = {}
+
+    def member(self, p: float):
+        """The pair (or train) at parameter value p."""
+        return apply_param(self.family, self.param, float(p))
+
+    def tables(self, p: float):
+        key = float(p)
+        if key not in self._cache:
+            if len(self._cache) > 8:
+                self._cache.clear()
+            system = model.as_system(self.member(key))
+            self._cache[key] = kernel.build_tables(system, kernel.samples_per_period_for(system, self.spp))
+        return self._cache[key]
+
+    def x_of(self, Y):
+        return Y[:-1] * self.u_ref / self.scale
+
+    def Y_of(self, x, p):
+        return np.concatenate([x * self.scale / self.u_ref, [p / self.p_ref]])
+
+    def _map(self, x, p, jacobian):
+        tab = self.tables(p)
+        x_end = x.copy()
+        flow = (kernel.monodromy if jacobian else kernel.propagate)(tab, x_end, 0, tab.code_at(x, 0), self.k)
+        if flow.status:
+            raise ArithmeticError(kernel.STATUS_MESSAGES[flow.status])
+        return x_end, flow
+
+    def residual(self, Y, jacobian=True, parameter_derivative=True):
+        """G(Y) = (P^k(x) − x)·s/u_ref and, with jacobian, [G_x, G_p] (n × n+1) and M.
+        G_p is a forward difference (one more map evaluation), or None if not asked for."""
+        x, p = self.x_of(Y), Y[-1] * self.p_ref
+        x_end, flow = self._map(x, p, jacobian)
+        G = (x_end - x) * self.scale / self.u_ref
+        if not jacobian:
+            return G, None, None
+        S = self.scale / self.u_ref
+        Gx = (flow.jacobian - np.eye(len(x))) * S[:, None] / S[None, :]
+        Gp = np.full(len(x), np.nan)
+        if parameter_derivative:
+            hp = FD_REL * max(abs(p), self.p_ref)
+            plus, _ = self._map(x, p + hp, False)
+            Gp = (plus - x_end) * S / hp * self.p_ref
+        return G, np.column_stack([Gx, Gp]), flow.jacobian
+
+    def describe(self, Y, M) -> Point:
+        x, p = self.x_of(Y), Y[-1] * self.p_ref
+        mu = np.linalg.eigvals(M)
+        mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+        tab = self.tables(p)
+        win = kernel.record_window(tab, x.copy(), 0, tab.code_at(x, 0), self.k)
+        periods = self.k * tab.system.mesh_arrays["p"]
+        meshes = tuple(MeshPoint(name=name, dte_min_m=float(win.dte_min_m[j]), dte_max_m=float(win.dte_max_m[j]),
+                                 regime=classify_regime(win.visited[j]),
+                                 impacts={"drive": float(win.onsets_drive[j] / periods[j]),
+                                          "back": float(win.onsets_back[j] / periods[j])})
+                       for j, name in enumerate(tab.system.train.mesh_names))
+        return Point(param=float(p), x=x.copy(), stable=bool(np.max(np.abs(mu)) < 1.0), multipliers=mu,
+                     meshes=meshes)
+
+    def margins(self, point: Point):
+        """Test functions of grazing, three per mesh: δ_min − b, δ_min + b, δ_max − b (zero: an
+        extremum on a surface)."""
+        b = self.tables(point.param).b
+        return np.array([v for m, bj in zip(point.meshes, b)
+                         for v in (m.dte_min_m - bj, m.dte_min_m + bj, m.dte_max_m - bj)])
+
+
+def check_param(family, param: str) -> None:
+    """A continuation parameter of this pair (CONTINUATION_PARAMS) or train (speed_rpm,
+    <mesh>.<key>, <body>.inertia), or InputError naming the allowed ones."""
+    if isinstance(family, Train):
+        if param not in family.parameter_keys():
+            raise InputError(f"continuation parameter {param!r}: allowed speed_rpm, <mesh>.<key> (mesh "
+                             f"{', '.join(family.mesh_names)}), <body>.inertia (body {', '.join(family.body_names)})")
+    elif param not in CONTINUATION_PARAMS:
+        raise InputError(f"continuation parameter {param!r}: allowed {', '.join(CONTINUATION_PARAMS)}")
+
+
+def _tangent(GY, previous=None):
+    _, _, Vt = np.linalg.svd(GY)
+    t = Vt[-1]
+    if previous is not None and t @ previous < 0:
+        t = -t
+    return t / np.linalg.norm(t)
+
+
+def _correct(orbit: _Orbit, Y_pred, t, reach=math.inf):
+    """Newton on [G(Y); t·(Y − Y_pred)] = 0, G_p kept from the first iteration (chord in p:
+    each fresh G_p costs a rebuild of the tables); (Y, GY, M) with a fresh GY, or None (also
+    when the corrector wanders further than `reach` from the predictor: another branch)."""
+    Y = Y_pred.copy()
+    Gp = None
+    for _ in range(NEWTON_MAX_ITER):
+        try:
+            G, GY, M = orbit.residual(Y, parameter_derivative=Gp is None)
+        except (ArithmeticError, ValueError):  # diverged, or a parameter out of its range
+            return None
+        if Gp is None:
+            Gp = GY[:, -1].copy()
+        GY[:, -1] = Gp
+        H = np.concatenate([G, [t @ (Y - Y_pred)]])
+        J = np.vstack([GY, t])
+        try:
+            dY = np.linalg.solve(J, -H)
+        except np.linalg.LinAlgError:
+            return None
+        Y = Y + dY
+        if not np.all(np.isfinite(Y)) or np.linalg.norm(Y - Y_pred) > reach:
+            return None
+        if np.max(np.abs(dY)) < NEWTON_TOL and np.max(np.abs(G)) < 1e3 * NEWTON_TOL:
+            try:
+                G, GY, M = orbit.residual(Y)
+            except (ArithmeticError, ValueError):
+                return None
+            return Y, GY, M
+    return None
+
+
+def _unstable_count(mu):
+    return int(np.sum(np.abs(mu) > 1.0))
+
+
+def _events(orbit, a: Point, b: Point, ta, tb):
+    """Test-function sign changes between consecutive points a, b: [(type, index)]."""
+    found = []
+    if ta[-1] * tb[-1] < 0:
+        found.append(("fold", None))
+    ua, ub = _unstable_count(a.multipliers), _unstable_count(b.multipliers)
+    if ua != ub and not found:
+        found.append(("stability", max(ua, ub) - 1))
+    ma, mb = orbit.margins(a), orbit.margins(b)
+    for i in np.flatnonzero(np.sign(ma) != np.sign(mb)):
+        found.append(("grazing", int(i)))
+    return found
+
+
+def _test_value(orbit, kind, index, Y, GY, M, t_ref, point):
+    if kind == "fold":
+        return _tangent(GY, t_ref)[-1]
+    if kind == "stability":
+        mu = np.sort(np.abs(np.linalg.eigvals(M)))[::-1]
+        return mu[index] - 1.0
+    return orbit.margins(point)[index]
+
+
+def _locate(orbit, kind, index, Ya, ta, ds, Yb, branch_id):
+    """Bisection along the step from Ya (tangent ta) of length ds for the zero of a test function."""
+    def at(s):
+        res = _correct(orbit, Ya + s * ta, ta, reach=ds)
+        if res is None:
+            return None
+        Y, GY, M = res
+        pt = orbit.describe(Y, M)
+        return Y, GY, M, pt, _test_value(orbit, kind, index, Y, GY, M, ta, pt)
+
+    lo, hi = 0.0, ds
+    first = at(lo)
+    last = at(hi)
+    if first is None or last is None:
+        return None
+    f_lo, f_hi = first[4], last[4]
+    best = first if abs(f_lo) < abs(f_hi) else last
+    while hi - lo > LOCATE_TOL * ds:
+        mid = 0.5 * (lo + hi)
+        m = at(mid)
+        if m is None:
+            break
+        if np.sign(m[4]) == np.sign(f_lo):
+            lo, f_lo = mid, m[4]
+        else:
+            hi, f_hi = mid, m[4]
+        best = m
+    Y, GY, M, pt, _ = best
+    mu = pt.multipliers
+    if kind == "stability":
+        crossing = mu[int(np.argmin(np.abs(np.abs(mu) - 1.0)))]
+        if abs(crossing.imag) > 1e-6 * abs(crossing):
+            kind = "neimark-sacker"
+        else:
+            kind = "period-doubling" if crossing.real < 0 else "fold"
+    tol_p = abs(ta[-1]) * (hi - lo) * orbit.p_ref + 1e-15
+    mesh = pt.meshes[index // 3].name if kind == "grazing" else None
+    return Bifurcation(type=kind, param=pt.param, branch=branch_id, tolerance=tol_p, multipliers=mu, point=pt,
+                       mesh=mesh)
+
+
+def continue_branch(orbit: _Orbit, x0, p0, p_min, p_max, branch_id=0, direction=1.0, max_points=400,
+                    ds_max=DS_MAX):
+    """One branch from the orbit (x0, p0) in one direction until p leaves [p_min, p_max].
+    ds_max: the largest step (scaled arclength; p alone moves ≤ ds_max·(p_max − p_min)).
+    Returns (points, bifurcations, tangents)."""
+    Y = orbit.Y_of(np.asarray(x0, float), p0)
+    res = _correct(orbit, Y, np.concatenate([np.zeros(len(Y) - 1), [1.0]]))  # fix p: solve for x
+    if res is None:
+        raise ArithmeticError(f"no period-{orbit.k} orbit near the seed at {orbit.param} = {p0:g}")
+    Y, GY, M = res
+    t = _tangent(GY)
+    if t[-1] * direction < 0:
+        t = -t
+    points, tangents, events = [orbit.describe(Y, M)], [t], []
+    ds = DS_START
+    while len(points) < max_points:
+        step = _correct(orbit, Y + ds * t, t, reach=2 * ds)
+        if step is None:
+            ds *= 0.5
+            if ds < DS_MIN:
+                break
+            continue
+        Yn, GYn, Mn = step
+        tn = _tangent(GYn, t)
+        turn = math.acos(min(1.0, abs(float(t @ tn))))
+        if turn > MAX_TURN_RAD and ds > DS_MIN:
+            ds *= 0.5
+            continue
+        pt = orbit.describe(Yn, Mn)
+        for kind, index in _events(orbit, points[-1], pt, t, tn):
+            ev = _locate(orbit, kind, index, Y, t, ds, Yn, branch_id)
+            if ev is not None:
+                events.append(ev)
+        Y, t = Yn, tn
+        points.append(pt)
+        tangents.append(tn)
+        if not (p_min <= pt.param <= p_max):
+            break
+        if turn < 0.25 * MAX_TURN_RAD:
+            ds = min(ds_max, ds * 1.5)
+    return points, events, tangents
+
+
+def switch_period_doubling(orbit: _Orbit, ev: Bifurcation):
+    """Seed of the period-2k branch at a period-doubling point: (x, p) or None."""
+    mu, _ = np.linalg.eig(_monodromy_at(orbit, ev.point.x, ev.point.param))
+    M = _monodromy_at(orbit, ev.point.x, ev.point.param)
+    w, V = np.linalg.eig(M)
+    j = int(np.argmin(np.abs(w + 1.0)))
+    v = np.real(V[:, j])
+    v = v / np.max(np.abs(v * orbit.scale)) * orbit.u_ref
+    doubled = _Orbit(orbit.family, orbit.param, 2 * orbit.k, orbit.p_ref, orbit.spp)
+    for sign_p in (1.0, -1.0):
+        for amp in (1e-2, 1e-3):
+            p = ev.param + sign_p * 1e-3 * orbit.p_ref
+            x = ev.point.x + amp * v
+            Y = doubled.Y_of(x, p)
+            res = _correct(doubled, Y, np.concatenate([np.zeros(len(Y) - 1), [1.0]]))
+            if res is None:
+                continue
+            xs = doubled.x_of(res[0])
+            once, _ = orbit._map(xs, p, False)
+            if np.max(np.abs((once - xs) * orbit.scale)) > 1e-6 * orbit.u_ref:  # truly period 2k
+                return xs, p
+    return None
+
+
+def _monodromy_at(orbit, x, p):
+    return orbit._map(np.asarray(x, float).copy(), p, True)[1].jacobian
+
+
+def _section_points(family, param, x, p, k, p_ref, samples_per_period=32):
+    """The k section points x, P(x), …, P^{k−1}(x) of a period-k orbit."""
+    one = _Orbit(family, param, 1, p_ref, samples_per_period)
+    points = [np.asarray(x, float)]
+    for _ in range(k - 1):
+        try:
+            points.append(one._map(points[-1].copy(), p, False)[0])
+        except ArithmeticError:
+            break
+    return points
+
+
+def _on_branch(orbit, branches, x, p, period):
+    """Is the orbit through (x, p) on a branch already followed?  The branch's orbit at p is
+    re-solved by Newton from its interpolated points (interpolation alone errs on curved
+    branches) and compared with x."""
+    fix_p = np.concatenate([np.zeros(len(x)), [1.0]])
+    for br in branches:
+        if br.period != period:
+            continue
+        for a, b in zip(br.points[:-1], br.points[1:]):
+            lo, hi = sorted((a.param, b.param))
+            if not (lo - 1e-9 * orbit.p_ref <= p <= hi + 1e-9 * orbit.p_ref):
+                continue
+            w = 0.0 if hi == lo else (p - a.param) / (b.param - a.param)
+            xi = a.x + w * (b.x - a.x)
+            if np.max(np.abs((xi - x) * orbit.scale)) < 1e-3 * orbit.u_ref:
+                return True
+            solved = _correct(orbit, orbit.Y_of(xi, p), fix_p)
+            if solved is not None and np.max(np.abs((orbit.x_of(solved[0]) - x) * orbit.scale)) < 1e-6 * orbit.u_ref:
+                return True
+    return False
+
+
+def find_branches(family, param: str, p_from: float, p_to: float, seeds=(), *,
+                  max_period: int = 4, switch_branches: bool = True, max_points: int = 400,
+                  samples_per_period: int = 32, ds_max: float = DS_MAX):
+    """Continue every seed (x, p, period) in both directions over [p_from, p_to], switch onto
+    period-doubled branches, merge branches that retrace one another (:func:`merge_branches`).
+    Returns (branches, bifurcations)."""
+    if not p_from < p_to:
+        raise InputError(f"--from {p_from:g} must be smaller than --to {p_to:g}")
+    p_ref = p_to - p_from
+    branches, events = [], []
+    queue = [(np.asarray(x, float), float(p), int(k)) for x, p, k in seeds]
+    while queue:
+        x, p, k = queue.pop(0)
+        if k > max_period:
+            continue
+        orbit = _Orbit(family, param, k, p_ref, samples_per_period)
+        if any(_on_branch(orbit, branches, xj, p, k)
+               for xj in _section_points(family, param, x, p, k, p_ref, samples_per_period)):
+            continue  # the same orbit, perhaps seen from another of its k section points
+        bid = len(branches)
+        pts, evs = [], []
+        for direction in (-1.0, 1.0):
+            try:
+                p_pts, p_evs, _ = continue_branch(orbit, x, p, p_from, p_to, bid, direction, max_points, ds_max)
+            except ArithmeticError:
+                continue
+            pts = (p_pts[::-1] + pts[1:]) if direction < 0 else (pts + p_pts[1:])
+            evs += p_evs
+        if not pts:
+            continue
+        branches.append(Branch(id=bid, period=k, points=pts))
+        events += evs
+        if switch_branches:
+            for ev in evs:
+                if ev.type == "period-doubling":
+                    seed = switch_period_doubling(orbit, ev)
+                    if seed is not None:
+                        queue.append((seed[0], seed[1], 2 * k))
+    # a period-2k branch born at a doubling turns back there (the pitchfork of P^2k, both
+    # halves the same orbit seen from its other section point): not a fold
+    births = [e for e in events if e.type == "period-doubling"]
+    period = {br.id: br.period for br in branches}
+    events = [e for e in events if not (e.type == "fold" and any(
+        period[e.branch] == 2 * period[d.branch] and abs(e.param - d.param) <= 1e-4 * p_ref for d in births))]
+    events.sort(key=lambda e: (e.branch, e.param))
+    return merge_branches(branches, events)
+
+
+def _same_branch(a: Branch, b: Branch, scale: float, p_range: float, tol: float = 5e-3) -> bool:
+    """Does branch ``b`` retrace branch ``a``? Same period, and ≥ 90 % of b's points lie within
+    ``tol`` of a's polyline in (parameter / range, every mesh's δ_min and δ_max / scale): the
+    chords of a continued branch stay within ~1e-3 of the curve, distinct orbits lie far apart."""
+    if a.period != b.period or len(a.points) < 2:
+        return False
+
+    def coords(p):
+        return [p.param / p_range] + [v / scale for m in p.meshes for v in (m.dte_min_m, m.dte_max_m)]
+
+    A = np.array([coords(p) for p in a.points])
+    seg0, d = A[:-1], np.diff(A, axis=0)
+    dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    hits = 0
+    for q in b.points:
+        y = np.array(coords(q))
+        w = np.clip(np.einsum("ij,ij->i", y - seg0, d) / dd, 0.0, 1.0)
+        dist = np.min(np.linalg.norm(seg0 + w[:, None] * d - y, axis=1))
+        hits += dist < tol
+    return hits >= 0.9 * len(b.points)
+
+
+def merge_branches(branches, events):
+    """The branches with one that retraces an earlier one (the same orbit continued from another
+    seed) dropped with its events, and repeated events (same type, branch and parameter to 1e-9
+    of the range) kept once."""
+    if not branches:
+        return [], []
+    scale = max(max(abs(m.dte_max_m), abs(m.dte_min_m)) for br in branches for p in br.points
+                for m in p.meshes) or 1.0
+    span = max(p.param for br in branches for p in br.points) - min(p.param for br in branches for p in br.points)
+    kept = []
+    for br in branches:
+        if not any(_same_branch(k, br, scale, span or 1.0) for k in kept):
+            kept.append(br)
+    ids = {br.id for br in kept}
+    seen, out = set(), []
+    for ev in events:
+        key = (ev.type, ev.branch, round(ev.param / (1e-9 * (span or 1.0))))
+        if ev.branch in ids and key not in seen:
+            seen.add(key)
+            out.append(ev)
+    return kept, out
+
+
+def seeds_from_simulation(family, param: str, values, starts=None, **solver_options):
+    """Periodic steady states (x, p, period) found by simulate at the given parameter values,
+    from the static equilibrium and from the final states of an up and a down sweep."""
+    from gearstudy.dynamics.solver import simulate
+
+    seeds = []
+    for order in (values, values[::-1]):
+        state = None
+        for v in order:
+            member = apply_param(family, param, float(v))
+            for x0 in [state] + list(starts or []):
+                res = simulate(member, x0=x0, **solver_options)
+                if res.period and res.status == "ok":
+                    seeds.append((np.asarray(res.final_state, float), float(v), res.period))
+                if x0 is state and res.status != "failed":
+                    state = res.final_state
+    return seeds
+
+
+def continue_study(family, param: str, p_from: float, p_to: float, *, seed_points: int = 6,
+                   max_period: int = 4, ds_max: float = DS_MAX, **solver_options):
+    """Seeds from brute-force up and down sweeps at `seed_points` values, every seed continued
+    (with the solver's samples per period), duplicates merged, period doublings switched:
+    (branches, bifurcations)."""
+    if param == "backlash" and not isinstance(family, Train):
+        param = "backlash_m"
+    check_param(family, param)
+    if not p_from < p_to:
+        raise InputError(f"--from {p_from:g} must be smaller than --to {p_to:g}")
+    apply_param(family, param, p_from)  # validates the range early, naming the key
+    apply_param(family, param, p_to)
+    seeds = seeds_from_simulation(family, param, np.linspace(p_from, p_to, seed_points), **solver_options)
+    spp = int(solver_options.get("samples_per_period", 32))
+    return find_branches(family, param, p_from, p_to, seeds, max_period=max_period, ds_max=ds_max,
+                         samples_per_period=spp)
+
+
+def _multipliers(mu) -> list:
+    return [[float(m.real), float(m.imag)] for m in mu]
+
+
+def to_json(param: str, branches, events, train: bool = False) -> dict:
+    """The `gearstudy continue --json` object; for a train each point and bifurcation carries
+    `meshes` (name, regime, dte_min, dte_max) instead of the pair's scalars, and a grazing names
+    its mesh."""
+    def meshes(pt):
+        return [{"name": m.name, "regime": m.regime, "dte_min": m.dte_min_m, "dte_max": m.dte_max_m,
+                 "impacts_per_period": m.impacts} for m in pt.meshes]
+
+    def point(pt):
+        out = {param: pt.param, "stable": pt.stable}
+        if train:
+            out["meshes"] = meshes(pt)
+        else:
+            out.update(dte_min=pt.dte_min_m, dte_max=pt.dte_max_m, regime=pt.regime, impacts_per_period=pt.impacts)
+        out["multipliers"] = _multipliers(pt.multipliers)
+        return out
+
+    def bifurcation(ev):
+        out = {"type": ev.type, param: ev.param, "branch": ev.branch, "tolerance": ev.tolerance}
+        if train:
+            out.update(mesh=ev.mesh, meshes=meshes(ev.point))
+        else:
+            out.update(dte_min=ev.point.dte_min_m, dte_max=ev.point.dte_max_m)
+        out["multipliers"] = _multipliers(ev.multipliers)
+        return out
+
+    return {"param": param,
+            "branches": [{"id": br.id, "period": br.period, "points": [point(p) for p in br.points]} for br in branches],
+            "bifurcations": [bifurcation(ev) for ev in events]}
+
+
+def _mu_abs(mu) -> float:
+    mu = np.asarray(mu)
+    return float(np.max(np.abs(mu))) if mu.size else math.nan
+
+
+def branch_rows(branches, events, param: str, value_of=lambda p: p, mesh_columns: bool = False, **labels):
+    """Tidy rows: one per branch point, one per bifurcation. ``value_of`` maps the continued
+    parameter to the value tabulated (e.g. speed → Ω); ``labels`` go into every row.  The pair's
+    columns (δ extremes, regime, impacts) are those of mesh 0; a train (or with mesh_columns any
+    system, as a train study's tables have them) adds ``<mesh>.…`` columns."""
+    period = {br.id: br.period for br in branches}
+    points, bifs = [], []
+
+    def per_mesh(pt):
+        if len(pt.meshes) == 1 and not mesh_columns:
+            return {}
+        return {f"{m.name}.{key}": value for m in pt.meshes for key, value in (
+            ("dte_min_m", m.dte_min_m), ("dte_max_m", m.dte_max_m), ("regime", m.regime),
+            ("impacts_drive", float(m.impacts["drive"])), ("impacts_back", float(m.impacts["back"])))}
+
+    for br in branches:
+        for i, pt in enumerate(br.points):
+            points.append({**labels, "branch": br.id, "period": br.period, "point": i, "param": param,
+                           "value": float(value_of(pt.param)), "stable": bool(pt.stable),
+                           "dte_min_m": pt.dte_min_m, "dte_max_m": pt.dte_max_m, "regime": pt.regime,
+                           "mu_max_abs": _mu_abs(pt.multipliers),
+                           "unstable_multipliers": int(np.sum(np.abs(pt.multipliers) > 1.0)),
+                           "impacts_drive": float(pt.impacts["drive"]), "impacts_back": float(pt.impacts["back"]),
+                           "section_state": [float(v) for v in pt.x], **per_mesh(pt)})
+    for ev in events:
+        bifs.append({**labels, "branch": ev.branch, "period": period.get(ev.branch, 0), "type": ev.type,
+                     "param": param, "value": float(value_of(ev.param)),
+                     "tolerance": float(abs(value_of(ev.param + ev.tolerance) - value_of(ev.param))),
+                     "dte_min_m": ev.point.dte_min_m, "dte_max_m": ev.point.dte_max_m, "regime": ev.point.regime,
+                     "mu_max_abs": _mu_abs(ev.multipliers), "mesh": ev.mesh or "", **per_mesh(ev.point)})
+    return points, bifs

@@ -1,0 +1,397 @@
+"""The `envelope`, `turbulence` and `tolerances` sections of a pair or train study: defaults,
+checks the schema cannot express, chunk counts, and the pair or train at an operating point.
+
+Kept free of pandas/scipy/numba (numpy only, through :mod:`gearstudy.loads.wind`), so that building the
+Snakemake DAG stays fast. Every check raises a one-line :class:`~gearstudy.core.errors.InputError`
+naming the key and the allowed range.
+
+Mapping of the turbine's envelope onto the pair (the assumption every envelope study makes; the
+report states it): the pair's input speed is ``n1 = speed_ratio × rotor speed`` (rpm), and its
+torques scale with the rotor torque, ``T1 = torque_at_rated_N_m × T_rotor / T_rated`` with
+``T2 = T1 × (T2/T1 of the study's pair)`` (the study's torque ratio kept). The pair is the paper's
+small model stage, so the load is scaled to its own rated value, not the turbine's.
+
+A train study (``train:``) maps the same way onto its train file: the speed body turns at
+``speed_ratio × rotor speed`` and every applied torque of the file scales with T_rotor/T_rated, so
+the file's torques are the rated load (``torque_at_rated_N_m``, if given, rescales them so that the
+input body carries that torque: :func:`input_torque_body`). A drivetrain whose speed body is the
+rotor and whose file holds the rated torques (config/wind_turbine.yaml) takes ``speed_ratio: 1``
+and no rescaling: the envelope then reaches it unscaled. Its toleranced parameters are per mesh,
+``<mesh>.<key>``.
+"""
+from __future__ import annotations
+
+import math
+
+from gearstudy.core.errors import InputError
+
+ENVELOPE_DEFAULTS = {
+    "turbine": "nrel_5mw",          # the standard controller of gearstudy.loads.wind.NREL_5MW
+    "table": None,                  # or {wind_m_s: [...], rotor_rpm: [...], torque_N_m: [...]}
+    "climate": {"iec_class": "II"},  # or {weibull: {shape: k, scale_m_s: A}}
+    "bin_width_m_s": 1.0,
+    "availability": 1.0,
+    "cut_in_m_s": None,             # default: the turbine's (a table: its first wind speed)
+    "cut_out_m_s": None,            # default: the turbine's (a table: just above its last)
+    "speed_ratio": 97.0,            # pair input rpm per rotor rpm
+    "torque_at_rated_N_m": None,    # pair T1 at the rotor's rated torque (default: the study's T1)
+    "chunk_bins": 8,
+}
+TURBULENCE_DEFAULTS = {
+    "turbulence_class": "A",
+    "hub_height_m": 90.0,
+    "duration_s": 600.0,
+    "dt_s": 0.1,
+    "seed": 1,
+    "wind_m_s": None,               # bins to run (bin centres, m/s); None: every operating bin
+    "chunk_bins": 4,
+}
+TOLERANCE_DEFAULTS = {
+    "parameters": None,             # {name: {dist: ..., fields}}; names: backlash_m, er, cm, km_var
+    "samples": 4096,
+    "seed": 1,
+    "chunk": 1024,
+    "wind_m_s": None,               # operating point: None = the study's own pair, else a bin centre
+    "level": 0.95,
+    "n_boot": 200,
+    "sobol": {"n_base": 256, "n_resamples": 500},
+}
+TOLERANCE_PARAMETERS = ("backlash_m", "er", "cm", "km_var")   # a train's: <mesh>.<one of these>
+PHYSICAL_BOUNDS = {"backlash_m": (0.0, None), "er": (0.0, None), "cm": (0.0, None), "km_var": (0.0, None)}
+
+
+def _merged(defaults: dict, given) -> dict:
+    out = dict(defaults)
+    out.update({k: v for k, v in (given or {}).items()})
+    return out
+
+
+def envelope_section(config: dict) -> dict | None:
+    s = config.get("envelope")
+    return _merged(ENVELOPE_DEFAULTS, s) if s else None
+
+
+def turbulence_section(config: dict) -> dict | None:
+    s = config.get("turbulence")
+    return _merged(TURBULENCE_DEFAULTS, s) if s else None
+
+
+def tolerance_section(config: dict) -> dict | None:
+    s = config.get("tolerances")
+    if not s:
+        return None
+    out = _merged(TOLERANCE_DEFAULTS, s)
+    if "sobol" in s and s["sobol"]:
+        out["sobol"] = _merged(TOLERANCE_DEFAULTS["sobol"], s["sobol"])
+    return out
+
+
+def has_envelope_study(config: dict) -> bool:
+    return bool(config.get("envelope") or config.get("tolerances"))
+
+
+def _number(key, value, low=None, high=None, low_open=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(f"{key} = {value!r}: allowed a finite number")
+    if low is not None and (value < low or (low_open and value == low)):
+        raise InputError(f"{key} = {value!r} is out of range: allowed {'>' if low_open else '>='} {low:g}"
+                         + (f" and <= {high:g}" if high is not None else ""))
+    if high is not None and value > high:
+        raise InputError(f"{key} = {value!r} is out of range: allowed <= {high:g}")
+    return float(value)
+
+
+# ---------------------------------------------------------------- envelope objects
+
+def climate(env: dict):
+    from gearstudy.loads import wind
+
+    c = env["climate"] or {}
+    if "iec_class" in c:
+        return wind.iec_wind_class(c["iec_class"])
+    if "weibull" in c:
+        w = c["weibull"]
+        return wind.Weibull(_number("envelope.climate.weibull.shape", w.get("shape"), 0.0, low_open=True),
+                            _number("envelope.climate.weibull.scale_m_s", w.get("scale_m_s"), 0.0, low_open=True))
+    raise InputError(f"envelope.climate = {c!r}: allowed {{iec_class: I|II|III}} or {{weibull: {{shape, scale_m_s}}}}")
+
+
+def envelope_model(env: dict):
+    """The operating envelope: the standard controller of the named turbine or a table."""
+    from gearstudy.loads import wind
+
+    if env.get("table"):
+        t = env["table"]
+        try:
+            return wind.TableEnvelope(t["wind_m_s"], t["rotor_rpm"], t["torque_N_m"])
+        except KeyError as exc:
+            raise InputError(f"envelope.table.{exc.args[0]} is missing: a table needs wind_m_s, rotor_rpm, "
+                             "torque_N_m") from None
+        except InputError as exc:
+            raise InputError(f"envelope.table: {exc}") from None
+    if str(env["turbine"]).lower() != "nrel_5mw":
+        raise InputError(f"envelope.turbine = {env['turbine']!r}: allowed nrel_5mw (or give envelope.table)")
+    return wind.NREL_5MW
+
+
+def rated_torque_N_m(env: dict) -> float:
+    """The rotor torque that maps onto ``torque_at_rated_N_m``: the turbine's rated torque, or
+    the largest torque of a table."""
+    model = envelope_model(env)
+    if env.get("table"):
+        return float(max(model.torque_N_m))
+    return float(model.rated_torque_N_m)
+
+
+def operating_range(env: dict) -> tuple[float, float]:
+    model = envelope_model(env)
+    if env.get("table"):
+        lo, hi = float(model.wind_m_s[0]), float(model.wind_m_s[-1]) + 1e-9
+    else:
+        lo, hi = model.cut_in_m_s, model.cut_out_m_s
+    lo = lo if env.get("cut_in_m_s") is None else _number("envelope.cut_in_m_s", env["cut_in_m_s"], 0.0)
+    hi = hi if env.get("cut_out_m_s") is None else _number("envelope.cut_out_m_s", env["cut_out_m_s"], 0.0)
+    if not lo < hi:
+        raise InputError(f"envelope.cut_in_m_s = {lo:g}: allowed < cut_out_m_s (= {hi:g})")
+    return lo, hi
+
+
+def bins(env: dict):
+    from gearstudy.loads import wind
+
+    lo, hi = operating_range(env)
+    return wind.wind_bins(climate(env), lo, hi,
+                          _number("envelope.bin_width_m_s", env["bin_width_m_s"], 0.0, low_open=True),
+                          _number("envelope.availability", env["availability"], 0.0, 1.0))
+
+
+def n_bins(config: dict) -> int:
+    env = envelope_section(config)
+    return len(bins(env).centre_m_s) if env else 0
+
+
+def envelope_chunks(config: dict) -> int:
+    env = envelope_section(config)
+    return math.ceil(n_bins(config) / int(env["chunk_bins"])) if env else 0
+
+
+def turbulence_bins(config: dict) -> list[int]:
+    """Indices of the bins with a turbulent run (``turbulence.wind_m_s``: bin centres)."""
+    tur = turbulence_section(config)
+    env = envelope_section(config)
+    if not tur or not env:
+        return []
+    centres = [float(c) for c in bins(env).centre_m_s]
+    if tur.get("wind_m_s") is None:
+        return list(range(len(centres)))
+    out = []
+    for v in tur["wind_m_s"]:
+        hits = [i for i, c in enumerate(centres) if math.isclose(c, float(v), abs_tol=1e-9)]
+        if not hits:
+            raise InputError(f"turbulence.wind_m_s = {v!r} is not a bin centre: allowed "
+                             + ", ".join(f"{c:g}" for c in centres))
+        out.append(hits[0])
+    return sorted(set(out))
+
+
+def turbulence_chunks(config: dict) -> int:
+    tur = turbulence_section(config)
+    return math.ceil(len(turbulence_bins(config)) / int(tur["chunk_bins"])) if tur else 0
+
+
+def power_of_two(n: int) -> int:
+    return 1 << (int(n) - 1).bit_length()
+
+
+def tolerance_parameters(config: dict) -> tuple[str, ...]:
+    """The parameters a tolerance may name: the pair's, or ``<mesh>.<key>`` for each mesh of a train."""
+    from gearstudy.config.study import is_train, study_train
+
+    if not is_train(config):
+        return TOLERANCE_PARAMETERS
+    return tuple(f"{m}.{k}" for m in study_train(config).mesh_names for k in TOLERANCE_PARAMETERS)
+
+
+def _allowed_text(config: dict) -> str:
+    from gearstudy.config.study import is_train
+
+    if not is_train(config):
+        return ", ".join(TOLERANCE_PARAMETERS)
+    return f"<mesh>.<key> with key {', '.join(TOLERANCE_PARAMETERS)} (e.g. {tolerance_parameters(config)[0]})"
+
+
+def tolerance_field(name: str) -> str:
+    """backlash_m of ``backlash_m`` or ``stage2.backlash_m``."""
+    return name.rpartition(".")[2]
+
+
+def tolerance_bounds(config: dict) -> dict:
+    """Physical bounds of each parameter a tolerance may name."""
+    return {name: PHYSICAL_BOUNDS[tolerance_field(name)] for name in tolerance_parameters(config)}
+
+
+def tolerance_names(config: dict) -> list[str]:
+    tol = tolerance_section(config)
+    return sorted(tol["parameters"]) if tol and tol.get("parameters") else []
+
+
+def tolerance_rows(config: dict, kind: str) -> int:
+    """Model runs of the Monte Carlo design (``mc``) or the Sobol' design (``sobol``: N·(d + 2))."""
+    tol = tolerance_section(config)
+    if not tol:
+        return 0
+    if kind == "mc":
+        return power_of_two(int(tol["samples"]))
+    if not tol.get("sobol"):
+        return 0
+    return power_of_two(int(tol["sobol"]["n_base"])) * (len(tolerance_names(config)) + 2)
+
+
+def tolerance_chunks(config: dict, kind: str) -> int:
+    tol = tolerance_section(config)
+    return math.ceil(tolerance_rows(config, kind) / int(tol["chunk"])) if tol else 0
+
+
+# ---------------------------------------------------------------- the pair or train at an operating point
+
+def _torque_map(config: dict, pair):
+    env = envelope_section(config)
+    t_rated = rated_torque_N_m(env)
+    t1_rated = float(env["torque_at_rated_N_m"]) if env.get("torque_at_rated_N_m") is not None else pair.T1
+    ratio = pair.T2 / pair.T1 if pair.T1 != 0 else 1.0
+    return t1_rated, t_rated, ratio
+
+
+def pair_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
+    """The study's pair at an operating point of the envelope (module docstring)."""
+    from gearstudy.config.study import base_pair
+
+    env = envelope_section(config)
+    pair = base_pair(config)
+    t1_rated, t_rated, ratio = _torque_map(config, pair)
+    t1 = t1_rated * float(rotor_torque_N_m) / t_rated
+    return pair.replace(speed_rpm=float(env["speed_ratio"]) * float(rotor_rpm), T1=t1, T2=t1 * ratio)
+
+
+def pair_torques(config: dict, rotor_torque_N_m):
+    """(T1, T2) arrays of the pair for rotor torques (the mapping of :func:`pair_at`, vectorised:
+    a turbulent series has thousands of knots)."""
+    import numpy as np
+
+    from gearstudy.config.study import base_pair
+
+    t1_rated, t_rated, ratio = _torque_map(config, base_pair(config))
+    t1 = t1_rated * np.asarray(rotor_torque_N_m, dtype=float) / t_rated
+    return t1, t1 * ratio
+
+
+def input_torque_body(train) -> str:
+    """The body whose torque ``torque_at_rated_N_m`` sets: the speed body if the train file gives it a
+    torque, else the body with the largest |torque|."""
+    given = {b: v for b, v in train.torques if v}
+    if not given:
+        raise InputError(f"{train.source}: the train has no applied torque for the envelope to scale")
+    return train.speed_body if train.speed_body in given else max(given, key=lambda b: abs(given[b]))
+
+
+def train_torque_scale(config: dict, train) -> float:
+    """The factor on every torque of the train file at the rotor's rated torque: 1, or what turns
+    the input body's torque into ``torque_at_rated_N_m`` (its sign kept)."""
+    env = envelope_section(config)
+    if env.get("torque_at_rated_N_m") is None:
+        return 1.0
+    given = dict(train.torques)[input_torque_body(train)]
+    return float(env["torque_at_rated_N_m"]) / abs(given)
+
+
+def train_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
+    """The study's train at an operating point: the speed body at ``speed_ratio`` × rotor speed, every
+    applied torque of the train file scaled by T_rotor/T_rated (× :func:`train_torque_scale`), so
+    the train's torque balance is kept."""
+    import dataclasses
+
+    from gearstudy.config.study import study_train
+
+    env = envelope_section(config)
+    train = study_train(config)
+    k = train_torque_scale(config, train) * float(rotor_torque_N_m) / rated_torque_N_m(env)
+    return dataclasses.replace(train, torques=tuple((body, value * k) for body, value in train.torques),
+                               speed_rpm=float(env["speed_ratio"]) * float(rotor_rpm))
+
+
+def system_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
+    """The study's pair (:func:`pair_at`) or train (:func:`train_at`) at an operating point."""
+    from gearstudy.config.study import is_train
+
+    return (train_at if is_train(config) else pair_at)(config, rotor_rpm, rotor_torque_N_m)
+
+
+def torque_knots(config: dict, rotor_torque_N_m):
+    """(K, q): the applied torques (:func:`gearstudy.loads.turbulent.applied_torques`) of the study's
+    system at each rotor torque of a series, by the mapping of :func:`system_at`."""
+    import numpy as np
+
+    from gearstudy.config.study import is_train, study_train
+
+    tq = np.asarray(rotor_torque_N_m, dtype=float)
+    if not is_train(config):
+        return np.column_stack(pair_torques(config, tq))
+    train = study_train(config)
+    k = train_torque_scale(config, train) / rated_torque_N_m(envelope_section(config))
+    return np.outer(tq * k, [v for _, v in train.torques])
+
+
+def check(config: dict) -> None:
+    """Physical checks of the three sections (the schema checks types and simple ranges)."""
+    from gearstudy.config.study import is_train, study_train
+
+    if not has_envelope_study(config) and not config.get("turbulence"):
+        return
+    env = envelope_section(config)
+    if config.get("turbulence") and not env:
+        raise InputError("turbulence: needs an `envelope` section (the bins it runs in)")
+    if env:
+        b = bins(env)
+        _number("envelope.speed_ratio", env["speed_ratio"], 0.0, low_open=True)
+        if int(env["chunk_bins"]) < 1:
+            raise InputError(f"envelope.chunk_bins = {env['chunk_bins']!r}: allowed >= 1")
+        op = envelope_model(env).operating(b.centre_m_s)
+        for v, rpm, tq in zip(b.centre_m_s, op.rotor_rpm, op.torque_N_m):
+            if rpm > 0:
+                system_at(config, rpm, tq)
+    tur = turbulence_section(config)
+    if tur and is_train(config) and any(m.smooth for m in study_train(config).meshes):
+        raise InputError("turbulence: a turbulent run of a train with a smooth stiffness wave (km_harmonics) is "
+                         "not supported (its steps are Magnus exponentials): give its meshes km_var, or remove "
+                         "the `turbulence` section")
+    if tur:
+        _number("turbulence.duration_s", tur["duration_s"], 1.0)
+        _number("turbulence.dt_s", tur["dt_s"], 0.0, low_open=True)
+        if tur["duration_s"] / tur["dt_s"] < 4:
+            raise InputError(f"turbulence.dt_s = {tur['dt_s']!r}: allowed <= duration_s / 4")
+        if str(tur["turbulence_class"]).upper() not in ("A", "B", "C"):
+            raise InputError(f"turbulence.turbulence_class = {tur['turbulence_class']!r}: allowed A, B, C")
+        turbulence_bins(config)
+    tol = tolerance_section(config)
+    if tol:
+        from gearstudy.loads.tolerances import parse_spec
+
+        params = tol.get("parameters")
+        allowed = tolerance_parameters(config)
+        if not params:
+            raise InputError("tolerances.parameters: allowed a non-empty mapping of "
+                             f"{_allowed_text(config)} to {{dist: ..., ...}}")
+        for name in params:
+            if name not in allowed:
+                raise InputError(f"tolerances.parameters.{name}: allowed {_allowed_text(config)}")
+        parse_spec(params, tolerance_bounds(config), prefix="tolerances.parameters")
+        if not 0 < float(tol["level"]) < 1:
+            raise InputError(f"tolerances.level = {tol['level']!r} is out of range: allowed 0 < level < 1")
+        if tol.get("wind_m_s") is not None:
+            if not env:
+                raise InputError("tolerances.wind_m_s: needs an `envelope` section (or leave it null: the "
+                                 "study's own pair)")
+            op = envelope_model(env).operating([float(tol["wind_m_s"])])
+            if not op.rotor_rpm[0] > 0:
+                raise InputError(f"tolerances.wind_m_s = {tol['wind_m_s']!r}: the turbine is parked there: "
+                                 "allowed a wind speed in the operating range")

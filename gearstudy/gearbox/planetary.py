@@ -1,0 +1,420 @@
+"""Planetary stages (torsional model, Lin & Parker 1999; Kahraman 1994) as ordinary meshes of a train.
+
+A stage has a sun, a ring, a carrier and N identical planets.  Sun, ring and carrier are bodies of
+the train (declared under ``bodies``) or ``ground``; the planets are bodies created by the stage
+(``<stage>.p1`` …, polar inertia I_p, no shafts), and their mass m_p rides on the carrier at the pin
+radius r_c: N·m_p·r_c² joins the carrier's inertia.  Each planet has a sun–planet and a ring–planet
+mesh (``<stage>.sun-p1``, ``<stage>.ring-p1`` …): 2N ordinary meshes of the train, each with its own
+backlash, contact states and classification.
+
+Signs of the deflections (the derivation, once)
+-----------------------------------------------
+All angles of a stage (θ_s, θ_r, θ_c and the planets' θ_p) are absolute rotations about the nominal
+motion, positive in one common sense (the stage's θ direction; a torque on any of them is + in it).
+In the frame of the carrier the pins are fixed, the sun turns by θ_s − θ_c, the ring by θ_r − θ_c
+and planet p by θ_p − θ_c about its pin.  There each mesh is a pair with fixed centres:
+
+* sun–planet, an external pair: rolling without deflection turns the two in opposite senses,
+  rb_s(θ_s − θ_c) = −rb_p(θ_p − θ_c); the deflection along the line of action is
+
+      δ_sp = rb_s(θ_s − θ_c) + rb_p(θ_p − θ_c) = rb_s θ_s + rb_p θ_p − (rb_s + rb_p) θ_c;
+
+* ring–planet, an internal pair: rolling turns both in the same sense,
+  rb_r(θ_r − θ_c) = rb_p(θ_p − θ_c); the deflection is
+
+      δ_rp = rb_r(θ_r − θ_c) − rb_p(θ_p − θ_c) = rb_r θ_r − rb_p θ_p − (rb_r − rb_p) θ_c.
+
+The carrier enters with the pin radius projected on the line of action, r_c cos α = rb_s + rb_p on
+the sun side and rb_r − rb_p on the ring side (equal when the stage closes; the base radii are used
+so that a rigid rotation of the whole stage deflects no mesh exactly).  In Lin & Parker's
+u = r·θ coordinates these are δ_sp = u_s + u_p − u_c cos α and δ_rp = u_r − u_p − u_c cos α.
+The orientation is chosen so that both meshes of a planet are on their drive flank (δ > b) when
+a positive torque on the sun drives the stage: the planet's equilibrium rb_p F_sp − rb_p F_rp = 0
+gives F_rp = F_sp, and the carrier then carries −(rb_s + rb_r)/rb_s times the sun torque (the
+ratio 1 + z_r/z_s with the ring fixed).  A sun–planet mesh is written driver = sun, driven =
+planet; a ring–planet mesh driver = ring, driven = planet (``internal``).
+
+Kinematics: nominal speeds obey Willis' equation z_s (n_s − n_c) + z_r (n_r − n_c) = 0, a planet
+turns at n_p = n_c − (n_s − n_c) z_s/z_p; the mesh frequency is relative to the carrier,
+f = |n_s − n_c| z_s/60 (= |n_r − n_c| z_r/60).
+
+Mesh phasing (Parker & Lin 2004)
+--------------------------------
+Planet positions ψ_i are measured from planet 1 in the sense in which the sun turns relative to the
+carrier.  A sun tooth that meshes at planet 1 at t = 0 reaches planet i after ψ_i/(Ω_s − Ω_c), and
+the teeth follow one mesh period apart, so the sun–planet mesh of planet i lags planet 1's by
+γ_si = frac(z_s ψ_i/2π) mesh periods; the ring turns the other way relative to the carrier, so
+γ_ri = frac(−z_r ψ_i/2π).  With equally spaced planets and the assembly condition
+(z_s + z_r)/N integer, γ_ri = γ_si.  The ring–planet mesh of a planet lags its sun–planet mesh by
+γ_rs: the sun-side and ring-side pitch points are half a planet turn (z_p/2 pitches) apart and the
+two meshes act on opposite flanks of a planet tooth (half a pitch further for standard teeth with
+zero backlash), so γ_rs = frac((z_p + 1)/2): 0 for an odd, 1/2 for an even planet tooth number
+(pitch-point passage as the reference of both meshes).  A lag γ enters the transmission error as
+e(t) = e_m + e_r sin(ω t + φ − 2πγ), and its harmonic n (``te_harmonics``) as e_n sin(n ω t + φ_n − 2πnγ):
+the same delay γ/f in time.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from fractions import Fraction
+
+from gearstudy.core.errors import InputError
+from gearstudy.gearbox.train import (
+    GROUND,
+    MESH_SPEC,
+    Body,
+    Mesh,
+    apply_geometry,
+    check_number,
+    geometry_as_dict,
+    km_harmonics_as_list,
+    parse_geometry,
+    parse_km_harmonics,
+    parse_te_harmonics,
+    te_harmonics_as_list,
+)
+
+PRESSURE_ANGLE_DEG = 20.0
+# rb/z of sun, ring and planet, and the pin radius against (rb_s + rb_p)/cos α, may differ by this
+GEOMETRY_RTOL = 0.02
+STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_angle_deg", "set")
+MEMBER_KEYS = {"sun": ("body", "z", "rb"), "ring": ("body", "z", "rb"), "carrier": ("body", "r")}
+PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "angles_deg")
+LAW_KEYS = ("km", "cm", "backlash_m", "em", "er", "phi", "km_var", "contact_ratio")
+LAW_FILE_KEYS = LAW_KEYS + ("te_harmonics", "km_harmonics", "geometry")
+LAW_DEFAULTS = {"phi": 0.0, "km_var": 0.0, "contact_ratio": 1.6}
+
+
+@dataclasses.dataclass(frozen=True)
+class MeshLaw:
+    """The mesh law shared by a stage's sun–planet (or ring–planet) meshes."""
+    km: float
+    cm: float
+    backlash_m: float
+    em: float
+    er: float
+    phi: float = 0.0
+    km_var: float = 0.0
+    contact_ratio: float = 1.6
+    te_harmonics: tuple = ()   # (order, amplitude_m, phase_rad) of planet 1's meshes (gearstudy.gearbox.train.Mesh)
+    km_harmonics: tuple = ()   # the smooth stiffness wave (order, amplitude, phase_rad); each planet's lags by its km_lag
+    geometry: tuple = ()   # the law's geometry block (gearstudy.gearbox.train.parse_geometry), () without one
+    derived: tuple = dataclasses.field(default=(), compare=False)  # the law's keys it fixed (km, contact_ratio)
+
+    @property
+    def module_m(self) -> float:
+        return dict(self.geometry)["module_mm"] * 1e-3 if self.geometry else math.nan
+
+
+@dataclasses.dataclass(frozen=True)
+class PlanetaryStage:
+    """One planetary stage (see the module docstring); values checked by :func:`stage_from_mapping`."""
+    name: str
+    sun: str               # body or GROUND
+    ring: str
+    carrier: str
+    z_sun: int
+    z_ring: int
+    z_planet: int
+    rb_sun: float          # base radii (m)
+    rb_ring: float
+    rb_planet: float
+    r_carrier: float       # pin radius (m)
+    n_planets: int
+    planet_inertia: float  # kg·m², about the planet's own axis
+    planet_mass: float     # kg
+    sun_law: MeshLaw
+    ring_law: MeshLaw
+    angles_deg: tuple[float, ...] = ()   # () = equally spaced
+    pressure_angle_deg: float = PRESSURE_ANGLE_DEG
+
+    # ---- names
+
+    @property
+    def members(self) -> tuple[str, str, str]:
+        return self.sun, self.ring, self.carrier
+
+    @property
+    def planet_names(self) -> tuple[str, ...]:
+        return tuple(f"{self.name}.p{i + 1}" for i in range(self.n_planets))
+
+    @property
+    def mesh_names(self) -> tuple[str, ...]:
+        return tuple(f"{self.name}.{side}-p{i + 1}" for side in ("sun", "ring") for i in range(self.n_planets))
+
+    @property
+    def carrier_inertia_added(self) -> float:
+        """N·m_p·r_c²: the planets' mass on the carrier (kg·m²)."""
+        return self.n_planets * self.planet_mass * self.r_carrier ** 2
+
+    # ---- phasing
+
+    @property
+    def equally_spaced(self) -> bool:
+        return not self.angles_deg
+
+    def planet_angles_deg(self) -> tuple[float, ...]:
+        """ψ_i from planet 1 (deg), in the sense in which the sun turns relative to the carrier."""
+        if self.equally_spaced:
+            return tuple(360.0 * i / self.n_planets for i in range(self.n_planets))
+        return tuple(a - self.angles_deg[0] for a in self.angles_deg)
+
+    def _turns(self, i: int):
+        """ψ_i/2π: exact for equal spacing."""
+        if self.equally_spaced:
+            return Fraction(i, self.n_planets)
+        return self.planet_angles_deg()[i] / 360.0
+
+    @staticmethod
+    def _frac(x) -> float:
+        f = x - math.floor(x)
+        if isinstance(f, float) and min(f, 1.0 - f) < 1e-9:
+            return 0.0
+        return float(f)
+
+    @property
+    def ring_sun_phase(self) -> float:
+        """γ_rs: lag of a planet's ring–planet mesh behind its sun–planet mesh (periods)."""
+        return self._frac(Fraction(self.z_planet + 1, 2))
+
+    def sun_phase(self, i: int) -> float:
+        """γ_si = frac(z_s ψ_i/2π), planet i counted from 0."""
+        return self._frac(self.z_sun * self._turns(i))
+
+    def ring_phase(self, i: int) -> float:
+        """γ_ri = frac(−z_r ψ_i/2π)."""
+        return self._frac(-self.z_ring * self._turns(i))
+
+    @property
+    def phasing(self) -> list[dict]:
+        """One row per planet: its angle, the sun–planet lag γ_si, the ring–planet lag γ_ri behind
+        planet 1's ring mesh, γ_rs and the ring–planet mesh's lag behind planet 1's sun mesh
+        (all in mesh periods, in [0, 1))."""
+        rows = []
+        for i, (planet, angle) in enumerate(zip(self.planet_names, self.planet_angles_deg())):
+            gs, gr = self.sun_phase(i), self.ring_phase(i)
+            rows.append({"stage": self.name, "planet": planet, "angle_deg": angle,
+                         "sun_mesh": f"{self.name}.sun-p{i + 1}", "ring_mesh": f"{self.name}.ring-p{i + 1}",
+                         "sun_phase": gs, "ring_phase": gr, "ring_sun_phase": self.ring_sun_phase,
+                         "ring_phase_total": self._frac(gr + self.ring_sun_phase)})
+        return rows
+
+    # ---- the stage as bodies and meshes
+
+    def planets(self) -> tuple[Body, ...]:
+        return tuple(Body(name, self.planet_inertia) for name in self.planet_names)
+
+    def lines(self, planet: str) -> tuple[tuple, tuple]:
+        """(sun–planet, ring–planet) direction vectors as (body, coefficient) pairs."""
+        s, r, c = self.sun, self.ring, self.carrier
+        rs, rr, rp = self.rb_sun, self.rb_ring, self.rb_planet
+        sun = ((s, rs), (planet, rp), (c, -(rs + rp)))
+        ring = ((r, rr), (planet, -rp), (c, -(rr - rp)))
+        return (tuple(t for t in sun if t[0] != GROUND), tuple(t for t in ring if t[0] != GROUND))
+
+    def meshes(self) -> tuple[Mesh, ...]:
+        sun_meshes, ring_meshes = [], []
+        for i, planet in enumerate(self.planet_names):
+            sun_line, ring_line = self.lines(planet)
+            for out, side, law, member, z, rb, line, lag, internal in (
+                    (sun_meshes, "sun", self.sun_law, self.sun, self.z_sun, self.rb_sun, sun_line,
+                     self.sun_phase(i), False),
+                    (ring_meshes, "ring", self.ring_law, self.ring, self.z_ring, self.rb_ring, ring_line,
+                     self._frac(self.ring_phase(i) + self.ring_sun_phase), True)):
+                out.append(Mesh(f"{self.name}.{side}-p{i + 1}", member, planet, z,
+                                self.z_planet, rb, self.rb_planet, law.km, law.cm, law.backlash_m, law.em, law.er,
+                                law.phi - 2.0 * math.pi * lag, law.km_var, law.contact_ratio, law.module_m,
+                                km_lag=lag,  # the stiffness wave follows the same mesh phasing as e(t)
+                                te_harmonics=tuple((n, a, p - 2.0 * math.pi * n * lag) for n, a, p in law.te_harmonics),
+                                km_harmonics=law.km_harmonics,
+                                terms=line, carrier=self.carrier, internal=internal, geometry=law.geometry,
+                                derived=law.derived))
+        return tuple(sun_meshes + ring_meshes)
+
+    def as_dict(self) -> dict:
+        def law(l):
+            d = {k: v for k, v in dataclasses.asdict(l).items()
+                 if k not in ("geometry", "derived", "te_harmonics", "km_harmonics") and k not in l.derived}
+            if l.te_harmonics:
+                d["te_harmonics"] = te_harmonics_as_list(l.te_harmonics)
+            if l.km_harmonics:
+                d["km_harmonics"] = km_harmonics_as_list(l.km_harmonics)
+            if l.geometry:
+                d["geometry"] = geometry_as_dict(l.geometry)
+            return d
+        out = {"name": self.name,
+               "sun": {"body": self.sun, "z": self.z_sun, "rb": self.rb_sun},
+               "ring": {"body": self.ring, "z": self.z_ring, "rb": self.rb_ring},
+               "carrier": {"body": self.carrier, "r": self.r_carrier},
+               "planets": {"n": self.n_planets, "z": self.z_planet, "rb": self.rb_planet,
+                           "inertia": self.planet_inertia, "mass": self.planet_mass},
+               "meshes": {"sun": law(self.sun_law), "ring": law(self.ring_law)}}
+        if self.angles_deg:
+            out["planets"]["angles_deg"] = list(self.angles_deg)
+        if self.pressure_angle_deg != PRESSURE_ANGLE_DEG:
+            out["pressure_angle_deg"] = self.pressure_angle_deg
+        return out
+
+
+# ---------------------------------------------------------------- a stage from a train file
+
+def _known(where: str, entry: dict, allowed) -> None:
+    unknown = sorted(set(entry) - set(allowed), key=str)
+    if unknown:
+        raise InputError(f"{where}.{unknown[0]}: unknown key: allowed {', '.join(allowed)}")
+
+
+def _mapping(where: str, value) -> dict:
+    if not isinstance(value, dict):
+        raise InputError(f"{where} must be a mapping, got {type(value).__name__}")
+    return value
+
+
+def _get(where: str, entry: dict, key: str):
+    if key not in entry:
+        raise InputError(f"{where}.{key}: missing")
+    from gearstudy.gearbox.train import _as_number
+    return _as_number(entry[key])
+
+
+def stage_from_mapping(spec, where: str) -> PlanetaryStage:
+    """A stage from its train-file entry; geometry that does not close, or planets that cannot be
+    assembled, is one InputError naming the key (``where`` names the entry: 'train file x:
+    planetary[0]')."""
+    spec = _mapping(where, spec)
+    _known(where, spec, STAGE_KEYS)
+    name = spec.get("name")
+    if not isinstance(name, str) or not name or "." in name or "-" in name:
+        raise InputError(f"{where}.name = {name!r}: a non-empty name without '.' or '-' is needed")
+    where = f"{where} ({name})"
+    members, numbers = {}, {}
+    for member, keys in MEMBER_KEYS.items():
+        entry = _mapping(f"{where}.{member}", spec.get(member) if member in spec else _missing(where, member))
+        _known(f"{where}.{member}", entry, keys)
+        body = entry.get("body")
+        if not isinstance(body, str) or not body:
+            raise InputError(f"{where}.{member}.body = {body!r}: a body of the train or {GROUND!r} is needed")
+        members[member] = body
+        for key in keys[1:]:
+            k = f"{where}.{member}.{key}"
+            if key == "z":
+                numbers[(member, key)] = check_number(k, _get(f"{where}.{member}", entry, key), 3, True, integer=True)
+            elif key not in entry and _has_geometry(spec):  # from the laws' geometry blocks below
+                numbers[(member, key)] = None
+            else:
+                numbers[(member, key)] = check_number(k, _get(f"{where}.{member}", entry, key), 0.0, False, unit="m")
+    planets = _mapping(f"{where}.planets", spec.get("planets") if "planets" in spec else _missing(where, "planets"))
+    _known(f"{where}.planets", planets, PLANET_KEYS)
+    pw = f"{where}.planets"
+    n = check_number(f"{pw}.n", _get(pw, planets, "n"), 1, True, 64, True, integer=True)
+    z_p = check_number(f"{pw}.z", _get(pw, planets, "z"), 3, True, integer=True)
+    rb_p = (None if "rb" not in planets and _has_geometry(spec)
+            else check_number(f"{pw}.rb", _get(pw, planets, "rb"), 0.0, False, unit="m"))
+    inertia = check_number(f"{pw}.inertia", _get(pw, planets, "inertia"), 0.0, False, unit="kg·m²")
+    mass = check_number(f"{pw}.mass", _get(pw, planets, "mass"), 0.0, True, unit="kg")
+    angles = ()
+    if "angles_deg" in planets:
+        raw = planets["angles_deg"]
+        if not isinstance(raw, list) or len(raw) != n:
+            raise InputError(f"{pw}.angles_deg must be a list of {n} angles (deg, one per planet), got {raw!r}")
+        angles = tuple(check_number(f"{pw}.angles_deg[{i}]", _get(pw, {"a": a}, "a"), 0.0, True, 360.0, False,
+                                    unit="deg") for i, a in enumerate(raw))
+        if len(set(angles)) != n:
+            raise InputError(f"{pw}.angles_deg = {list(angles)}: two planets at one angle")
+    alpha = check_number(f"{where}.pressure_angle_deg", _as(spec.get("pressure_angle_deg", PRESSURE_ANGLE_DEG)),
+                         0.0, False, 45.0, False, unit="deg")
+    laws, centre = {}, None
+    meshes = _mapping(f"{where}.meshes", spec.get("meshes") if "meshes" in spec else _missing(where, "meshes"))
+    _known(f"{where}.meshes", meshes, ("sun", "ring"))
+    z_s, z_r = numbers[("sun", "z")], numbers[("ring", "z")]
+    if z_r != z_s + 2 * z_p:
+        raise InputError(f"{where}.ring.z = {z_r}: the stage does not close: z_ring = z_sun + 2·z_planet = "
+                         f"{z_s + 2 * z_p} is needed")
+    for side in ("sun", "ring"):
+        lw = f"{where}.meshes.{side}"
+        entry = _mapping(lw, meshes.get(side) if side in meshes else _missing(f"{where}.meshes", side))
+        _known(lw, entry, LAW_FILE_KEYS)
+        geometry, derived = (), ()
+        if "geometry" in entry:
+            # the sun–planet mesh: driver the sun; the ring–planet mesh: driver the ring (internal)
+            geometry = parse_geometry(f"{lw}.geometry", entry["geometry"])
+            member = side
+            rb_key = (member, "rb")
+            given = {"z_driver": numbers[(member, "z")], "z_driven": z_p, "rb_driver": numbers[rb_key],
+                     "rb_driven": rb_p, **{k: _as(entry[k]) for k in ("km", "contact_ratio", "km_var") if k in entry}}
+            derived = apply_geometry(lw, given, geometry, internal=side == "ring")
+            numbers[rb_key], rb_p = given["rb_driver"], given["rb_driven"]
+            entry = {**entry, **{k: given[k] for k in ("km", "contact_ratio", "km_var") if k in given}}
+            if side == "sun":
+                from gearstudy.gearbox.train import mesh_geometry
+                centre = mesh_geometry(geometry, z_s, z_p, False, f"{lw}.geometry").centre_distance_m
+        values = {}
+        for key in LAW_KEYS:
+            value = _get(lw, entry, key) if (key in entry or key not in LAW_DEFAULTS) else LAW_DEFAULTS[key]
+            _, unit, _, lower, inclusive, upper, upper_inclusive = MESH_SPEC[key]
+            if key == "km_var":
+                continue
+            values[key] = check_number(f"{lw}.{key}", value, lower, inclusive, upper, upper_inclusive, unit)
+        kv = _get(lw, entry, "km_var") if "km_var" in entry else 0.0
+        values["km_var"] = check_number(f"{lw}.km_var", kv, 0.0, True, 1.0 / (values["contact_ratio"] - 1.0), False)
+        te_harmonics = parse_te_harmonics(f"{lw}.te_harmonics", entry["te_harmonics"]) if "te_harmonics" in entry \
+            else ()
+        km_harmonics = parse_km_harmonics(f"{lw}.km_harmonics", entry["km_harmonics"]) if "km_harmonics" in entry \
+            else ()
+        laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
+                             derived=derived)
+    for key, value in (("sun.rb", numbers[("sun", "rb")]), ("ring.rb", numbers[("ring", "rb")]), ("planets.rb", rb_p)):
+        if value is None:
+            raise InputError(f"{where}.{key}: missing (m; or a geometry block on the {key.split('.')[0].rstrip('s')}'s "
+                             f"meshes, from which it follows)")
+    if numbers[("carrier", "r")] is None:
+        if centre is None:
+            raise InputError(f"{where}.carrier.r: missing (m; or a geometry block on meshes.sun, whose centre "
+                             f"distance it is)")
+        numbers[("carrier", "r")] = centre
+    rb_s, rb_r, r_c = numbers[("sun", "rb")], numbers[("ring", "rb")], numbers[("carrier", "r")]
+    # ---- geometry that closes
+    pitch = rb_s / z_s  # base radius per tooth: the same for gears that mesh
+    for key, rb, z in (("planets.rb", rb_p, z_p), ("ring.rb", rb_r, z_r)):
+        if abs(rb / z / pitch - 1.0) > GEOMETRY_RTOL:
+            raise InputError(f"{where}.{key} = {rb:g} m is out of proportion to the tooth numbers: rb/z must equal "
+                             f"the sun's {pitch:.6g} m within {100 * GEOMETRY_RTOL:g} % (rb = {z * pitch:.6g} m), "
+                             f"got {rb / z:.6g} m")
+    want = (rb_s + rb_p) / math.cos(math.radians(alpha))
+    if abs(r_c / want - 1.0) > GEOMETRY_RTOL:
+        raise InputError(f"{where}.carrier.r = {r_c:g} m: the pin radius must be (rb_sun + rb_planet)/cos α = "
+                         f"{want:.6g} m (α = {alpha:g}°, pressure_angle_deg) within {100 * GEOMETRY_RTOL:g} %")
+    # ---- assembly
+    if not angles and (z_s + z_r) % n:
+        raise InputError(f"{pw}.n = {n}: equally spaced planets cannot be assembled: (z_sun + z_ring)/n = "
+                         f"{z_s + z_r}/{n} is not a whole number (give planets.angles_deg, or change n)")
+    for i, a in enumerate(angles[1:], 1):
+        k = (z_s + z_r) * (a - angles[0]) / 360.0
+        if abs(k - round(k)) > 1e-6:
+            raise InputError(f"{pw}.angles_deg[{i}] = {a:g}: planet {i + 1} cannot be assembled: "
+                             f"(z_sun + z_ring)·ψ/360° = {k:.6g} must be a whole number (ψ from planet 1; "
+                             f"steps of {360.0 / (z_s + z_r):.6g}°)")
+    # ---- members
+    if len({members['sun'], members['ring'], members['carrier']}) != 3:
+        raise InputError(f"{where}: sun, ring and carrier must be three different bodies (at most one {GROUND}), "
+                         f"got {members['sun']}, {members['ring']}, {members['carrier']}")
+    return PlanetaryStage(name=name, sun=members["sun"], ring=members["ring"], carrier=members["carrier"],
+                          z_sun=z_s, z_ring=z_r, z_planet=z_p, rb_sun=rb_s, rb_ring=rb_r, rb_planet=rb_p,
+                          r_carrier=r_c, n_planets=n, planet_inertia=inertia, planet_mass=mass,
+                          sun_law=laws["sun"], ring_law=laws["ring"], angles_deg=angles, pressure_angle_deg=alpha)
+
+
+def _has_geometry(spec) -> bool:
+    """Some law of the stage has a geometry block (member radii may then be left out)."""
+    meshes = spec.get("meshes") if isinstance(spec, dict) else None
+    return isinstance(meshes, dict) and any(isinstance(l, dict) and "geometry" in l for l in meshes.values())
+
+
+def _as(value):
+    from gearstudy.gearbox.train import _as_number
+    return _as_number(value)
+
+
+def _missing(where: str, key: str):
+    raise InputError(f"{where}.{key}: missing")

@@ -1,0 +1,1069 @@
+"""Gear trains: rigid bodies, torsional shafts, backlash meshes and applied torques (SI units).
+
+    M q'' + C q' + K q + Σ_j c_j F_j(t) = T,      q = body angles (vibration about the nominal rotation)
+    F_j = cm_j δ_j' + km_j(t) f_j(δ_j),           δ_j = c_j·q − e_j(t),
+    e_j = em_j + er_j sin(ω_j t + φ_j) + Σ_n e_jn sin(n ω_j t + φ_jn)     (``te_harmonics``, n ≥ 2)
+
+c_j is the mesh's line of action in body coordinates (+rb at the driver, −rb at the driven), f_j the
+dead zone of eq. (5) with the mesh's own backlash, km_j(t) the mesh-stiffness wave of the pair
+(``km_var``, ``contact_ratio``) phase-locked to the mesh.  Nominal speeds follow from ``speed``
+through the train by the tooth numbers (a shaft between two bodies: same speed; a mesh:
+n_driven = n_driver·z_driver/z_driven), ω_j = 2π n_driver z_driver / 60.  The mesh frequencies are
+in rational ratio, so the forcing repeats after the fundamental period T0 = 1/gcd(f_j): mesh j
+runs ``harmonics[j]`` of its periods in T0.
+
+The paper's pair of eq. (6) is the two-body train with both bodies shafted to ground
+(:func:`pair_train`).  A train file (YAML) is read by :func:`load_train`; every bad entry is one
+:class:`~gearstudy.core.errors.InputError` naming its key.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import os
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from gearstudy.core.errors import InputError
+from gearstudy.core.lazy import cached_property
+
+GROUND = "ground"
+MESH_DAMPING = ("always", "contact")
+# the fundamental period may hold at most this many periods of the fastest mesh for shooting over T0;
+# a longer one is simulated over a long window instead (gearstudy.dynamics.solver, "long-window"), up to
+# MAX_LONG_HARMONIC, where the kernel's integer phases p·k (k < N = samples·p) stay within int64
+MAX_HARMONIC = 10_000
+MAX_LONG_HARMONIC = 100_000_000
+
+# mesh key: (default (None: required), unit, description, lower, lower inclusive, upper, upper inclusive)
+MESH_SPEC = {
+    "z_driver": (None, "-", "driver teeth", 1, True, math.inf, True),
+    "z_driven": (None, "-", "driven teeth", 1, True, math.inf, True),
+    "rb_driver": (None, "m", "driver base radius", 0.0, False, math.inf, True),
+    "rb_driven": (None, "m", "driven base radius", 0.0, False, math.inf, True),
+    "km": (None, "N/m", "mean mesh stiffness", 0.0, False, math.inf, True),
+    "cm": (None, "N·s/m", "mesh damping", 0.0, True, math.inf, True),
+    "backlash_m": (None, "m", "backlash b, half-width of the dead zone", 0.0, True, math.inf, True),
+    "em": (None, "m", "mean transmission error", -math.inf, True, math.inf, True),
+    "er": (None, "m", "transmission-error amplitude", 0.0, True, math.inf, True),
+    "phi": (0.0, "rad", "transmission-error phase", -math.inf, True, math.inf, True),
+    "km_var": (0.0, "-", "mesh-stiffness variation (peak-to-peak over k_m)", 0.0, True, math.inf, True),
+    "contact_ratio": (1.6, "-", "contact ratio ε of the stiffness wave", 1.0, False, 2.0, False),
+    "km_lag": (0.0, "mesh periods", "lag of the stiffness wave behind the mesh's phase origin: two tooth pairs while "
+               "(f t − km_lag) mod 1 < ε − 1 (a planetary mesh: its phasing)", 0.0, True, 1.0, False),
+    "module_m": (math.nan, "m", "module (optional: checks the base radii)", 0.0, False, math.inf, True),
+}
+MESH_NUMBERS = tuple(MESH_SPEC)
+MESH_KEYS = ("name", "driver", "driven") + MESH_NUMBERS + ("te_harmonics", "km_harmonics", "geometry")
+# an entry of a mesh's ``te_harmonics`` list (Kahraman & Singh 1991): the transmission error's
+# harmonic ``order`` n ≥ 2 of the mesh frequency (n = 1 is er, phi), e_n sin(n ω t + φ_n)
+TE_HARMONIC_KEYS = ("order", "amplitude_m", "phase_rad")
+# an entry of a mesh's ``km_harmonics`` list (the smooth stiffness of Kahraman & Singh 1991 and most
+# papers since): k(t) = k_m (1 − Σ_n k_n cos(n ω (t − km_lag/f) + ψ_n)), order n ≥ 1, k_n relative to k_m
+KM_HARMONIC_KEYS = ("order", "amplitude", "phase_rad")
+# a mesh's optional ``geometry`` block (issue 20): key -> (default (None: required, ""
+# optional), unit, SI factor, argument of gearstudy.gearbox.geometry.mesh_parameters, lower, inclusive)
+GEOMETRY_SPEC = {
+    "module_mm": (None, "mm", 1e-3, "module_m", 0.0, False),
+    "pressure_angle_deg": (20.0, "deg", 1.0, "pressure_angle_deg", 0.0, False),
+    "face_width_mm": ("", "mm", 1e-3, "face_width_m", 0.0, False),
+    "x_driver": (0.0, "-", 1.0, "x1", -math.inf, True),
+    "x_driven": (0.0, "-", 1.0, "x2", -math.inf, True),
+    "addendum_coef": (1.0, "-", 1.0, "addendum_coef", 0.0, False),
+    "dedendum_coef": (1.25, "-", 1.0, "dedendum_coef", 0.0, False),
+    "youngs_modulus_Pa": (2.06e11, "Pa", 1.0, "youngs_modulus_pa", 0.0, False),
+    "poisson": (0.3, "-", 1.0, "poisson", 0.0, True),
+}
+GEOMETRY_KEYS = tuple(GEOMETRY_SPEC)
+# what a geometry block gives a mesh (with a face width: also km); rb_* typed as well must agree to this
+GEOMETRY_RB_RTOL = 0.01
+INTEGER_KEYS = ("z_driver", "z_driven")
+TRAIN_KEYS = ("bodies", "shafts", "meshes", "planetary", "torques", "speed", "mesh_damping")
+
+
+def range_text(lower: float, inclusive: bool, upper: float = math.inf, upper_inclusive: bool = True,
+               unit: str = "-") -> str:
+    """'>= 0 N/m', '> 1 and < 2': the allowed range of a number, as error messages state it."""
+    if lower == -math.inf and upper == math.inf:
+        text = "any finite number"
+    else:
+        text = f"{'>=' if inclusive else '>'} {lower:g}"
+        if upper != math.inf:
+            text += f" and {'<=' if upper_inclusive else '<'} {upper:g}"
+    return text if unit == "-" else f"{text} {unit}"
+
+
+def check_number(where: str, value, lower: float = -math.inf, inclusive: bool = True, upper: float = math.inf,
+                 upper_inclusive: bool = True, unit: str = "-", integer: bool = False) -> float:
+    """value as a float (int if integer), or InputError naming `where` and the allowed range."""
+    allowed = range_text(lower, inclusive, upper, upper_inclusive, unit)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{where} must be a number ({allowed}), got {value!r}")
+    if not math.isfinite(value):
+        raise InputError(f"{where} must be finite ({allowed}), got {value!r}")
+    if integer and value != int(value):
+        raise InputError(f"{where} must be a whole number ({allowed}), got {value!r}")
+    if value < lower or (value == lower and not inclusive) or value > upper or (value == upper and not upper_inclusive):
+        raise InputError(f"{where} = {value!r} is out of range: allowed {allowed}")
+    return int(value) if integer else float(value)
+
+
+def check_te_harmonics(where: str, terms) -> None:
+    """(order, amplitude_m, phase_rad) terms of ``te_harmonics``: InputError naming the entry's key
+    (``where`` names the list: 'train file x: meshes[1] (stage2).te_harmonics')."""
+    seen = {}
+    for i, (order, amplitude_m, phase_rad) in enumerate(terms):
+        w = f"{where}[{i}]"
+        if order == 1 and not isinstance(order, bool):
+            raise InputError(f"{w}.order = 1: the first harmonic is the mesh's er and phi: allowed a whole number >= 2")
+        check_number(f"{w}.order", order, 2, True, integer=True)
+        if order in seen:
+            raise InputError(f"{w}.order = {order:g}: also the order of [{seen[order]}]: each order once")
+        seen[order] = i
+        check_number(f"{w}.amplitude_m", amplitude_m, 0.0, True, unit="m")
+        check_number(f"{w}.phase_rad", phase_rad, unit="rad")
+
+
+def _parse_terms(where: str, spec, keys, missing, check) -> tuple[tuple[int, float, float], ...]:
+    """A list of {order, amplitude, phase_rad} mappings (``keys``: their names, ``missing``: the
+    allowed values the missing-key error names for the first two) as checked (order, amplitude,
+    phase) terms, sorted by order (one train however the file orders them)."""
+    if not isinstance(spec, list):
+        raise InputError(f"{where} must be a list of mappings {{{', '.join(keys)}}}, got {type(spec).__name__}")
+    terms = []
+    for i, entry in enumerate(spec):
+        w = f"{where}[{i}]"
+        if not isinstance(entry, dict):
+            raise InputError(f"{w} must be a mapping {{{', '.join(keys)}}}, got {type(entry).__name__}")
+        unknown = sorted(set(entry) - set(keys), key=str)
+        if unknown:
+            raise InputError(f"{w}.{unknown[0]}: unknown key: allowed {', '.join(keys)}")
+        for key, text in zip(keys[:2], missing):
+            if key not in entry:
+                raise InputError(f"{w}.{key}: missing ({text})")
+        terms.append((_as_number(entry[keys[0]]), _as_number(entry[keys[1]]), _as_number(entry.get(keys[2], 0.0))))
+    check(where, terms)
+    return tuple(sorted((int(n), float(a), float(p)) for n, a, p in terms))
+
+
+def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
+    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked terms, sorted by order."""
+    return _parse_terms(where, spec, TE_HARMONIC_KEYS, ("a whole number >= 2", ">= 0 m"), check_te_harmonics)
+
+
+def check_km_harmonics(where: str, terms) -> None:
+    """(order, amplitude, phase_rad) terms of ``km_harmonics``: InputError naming the entry's key.
+    Σ amplitude < 1 keeps the stiffness positive at every phase."""
+    seen = {}
+    for i, (order, amplitude, phase_rad) in enumerate(terms):
+        w = f"{where}[{i}]"
+        check_number(f"{w}.order", order, 1, True, integer=True)
+        if order in seen:
+            raise InputError(f"{w}.order = {order:g}: also the order of [{seen[order]}]: each order once")
+        seen[order] = i
+        check_number(f"{w}.amplitude", amplitude, 0.0, True, 1.0, False)
+        check_number(f"{w}.phase_rad", phase_rad, unit="rad")
+    total = sum(a for _, a, _ in terms)
+    if total >= 1.0:
+        raise InputError(f"{where}: the amplitudes sum to {total:g}: allowed a sum < 1 (the stiffness "
+                         f"k_m (1 − Σ k_n cos(…)) must stay positive)")
+
+
+def parse_km_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
+    """A mesh's ``km_harmonics`` list of {order, amplitude, phase_rad} as checked terms, sorted by order."""
+    return _parse_terms(where, spec, KM_HARMONIC_KEYS, ("a whole number >= 1", ">= 0 and < 1"), check_km_harmonics)
+
+
+def km_harmonics_as_list(terms) -> list[dict]:
+    """Parsed km_harmonics as a train file writes them."""
+    return [{"order": n, "amplitude": a, "phase_rad": p} for n, a, p in terms]
+
+
+def te_harmonics_as_list(terms) -> list[dict]:
+    """Parsed te_harmonics as a train file writes them."""
+    return [{"order": n, "amplitude_m": a, "phase_rad": p} for n, a, p in terms]
+
+
+# ---------------------------------------------------------------- geometry blocks (issue 20)
+
+def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
+    """A mesh's ``geometry`` block, checked key by key, defaults filled in (file keys and units;
+    face_width_mm only when given).  ``where`` names the block ('train file x: meshes[0] (s1).geometry')."""
+    if not isinstance(spec, dict):
+        raise InputError(f"{where} must be a mapping of {', '.join(GEOMETRY_KEYS)}, got {type(spec).__name__}")
+    unknown = sorted(set(spec) - set(GEOMETRY_SPEC), key=str)
+    if unknown:
+        raise InputError(f"{where}.{unknown[0]}: unknown geometry key: allowed {', '.join(GEOMETRY_KEYS)}")
+    out = []
+    for key, (default, unit, _, _, lower, inclusive) in GEOMETRY_SPEC.items():
+        if key not in spec:
+            if default is None:
+                raise InputError(f"{where}.{key}: missing ({unit}, {range_text(lower, inclusive)})")
+            if default == "":
+                continue
+            value = default
+        else:
+            value = _as_number(spec[key])
+        upper, upper_inclusive = math.inf, True
+        if key == "pressure_angle_deg":
+            upper, upper_inclusive = 45.0, False
+        elif key == "poisson":
+            upper, upper_inclusive = 0.5, False
+        out.append((key, check_number(f"{where}.{key}", value, lower, inclusive, upper, upper_inclusive, unit)))
+    return tuple(out)
+
+
+def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False, where: str = "geometry",
+                  face_width_m: float | None = None):
+    """gearstudy.gearbox.geometry.MeshGeometry of a parsed geometry block (its face width, or
+    ``face_width_m``, or 1 m when it has none: per-width values only).  Gear 1 is the driver, gear
+    2 the driven, except for an internal (ring–planet) mesh: gear 1 the planet (driven), gear 2
+    the ring (driver), as gearstudy.gearbox.geometry takes them.  Errors name the block's key."""
+    from gearstudy.gearbox.geometry import mesh_parameters
+
+    g = dict(geometry)
+    kwargs = {GEOMETRY_SPEC[k][3]: v * GEOMETRY_SPEC[k][2] for k, v in g.items()}
+    kwargs["face_width_m"] = face_width_m if face_width_m is not None else kwargs.get("face_width_m", 1.0)
+    z1, z2 = (z_driven, z_driver) if internal else (z_driver, z_driven)
+    if internal:
+        kwargs["x1"], kwargs["x2"] = kwargs["x2"], kwargs["x1"]
+    try:
+        return mesh_parameters(z1, z2, internal=internal, **kwargs)
+    except ValueError as exc:
+        text = str(exc)
+        names = {spec[3]: key for key, spec in GEOMETRY_SPEC.items()}
+        if internal:
+            names.update(x1="x_driven", x2="x_driver")
+        for arg, key in sorted(names.items(), key=lambda kv: -len(kv[0])):
+            text = text.replace(f"geometry.{arg} ", f"geometry.{key} ")
+        raise InputError(f"{where}: {text}") from None
+
+
+def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -> tuple:
+    """Fill a mesh's numbers (``values``: rb_driver, rb_driven, contact_ratio, km, km_var as far as
+    given) from its geometry block, in place: base radii z·m·cos α/2 (given ones must agree within
+    1 %), contact_ratio = ε_α, and with a face width km = c_γα·b and km_var from the one- and
+    two-pair levels (a given km_var stays).  Returns the keys it set."""
+    g = mesh_geometry(geometry, values["z_driver"], values["z_driven"], internal, f"{where}.geometry")
+    derived = []
+    rb = {"rb_driver": g.rb2_m if internal else g.rb1_m, "rb_driven": g.rb1_m if internal else g.rb2_m}
+    for key, expected in rb.items():
+        given = values.get(key)
+        if given is None:
+            values[key] = expected
+            derived.append(key)
+        elif isinstance(given, (int, float)) and not isinstance(given, bool) and abs(given / expected - 1.0) > GEOMETRY_RB_RTOL:
+            raise InputError(f"{where}.{key} = {given:g} m disagrees with the geometry block's z·m·cos α/2 = "
+                             f"{expected:.6g} m by {100 * (given / expected - 1.0):+.1f} %: allowed within "
+                             f"{100 * GEOMETRY_RB_RTOL:g} % (or leave {key} out)")
+    if values.get("contact_ratio") is None:
+        if not 1.0 < g.contact_ratio < 2.0:
+            raise InputError(f"{where}.geometry: the contact ratio ε_α = {g.contact_ratio:.4g} is outside the "
+                             f"stiffness wave's 1 < ε < 2: give contact_ratio")
+        values["contact_ratio"] = g.contact_ratio
+        derived.append("contact_ratio")
+    if "face_width_mm" in dict(geometry):
+        if values.get("km") is not None:
+            raise InputError(f"{where}.km: given as well as geometry.face_width_mm, which fixes km = c_γα·b = "
+                             f"{g.km_N_m:.6g} N/m: give one of them")
+        values["km"] = g.km_N_m
+        derived.append("km")
+        if values.get("km_var") is None:
+            values["km_var"] = g.km_var
+            derived.append("km_var")
+    elif values.get("km") is None:
+        raise InputError(f"{where}.km: missing (N/m; or geometry.face_width_mm, from which ISO 6336-1 gives it)")
+    values["module_m"] = dict(geometry)["module_mm"] * 1e-3
+    return tuple(derived)
+
+
+def geometry_as_dict(geometry) -> dict:
+    """A parsed geometry block as a train file writes it (defaults left out)."""
+    return {k: v for k, v in geometry if v != GEOMETRY_SPEC[k][0]}
+
+
+def mesh_group_label(names, universe=None, every: bool = True) -> str:
+    """One label for a set of meshes, exact but short: names that share a dotted prefix (the
+    meshes of one planetary stage) as ``ps1.sun-p{1,2,3}``, or ``ps1.* (6 meshes)`` when they are
+    every mesh of that prefix in ``universe`` (all the meshes talked about); ``every mesh`` when
+    they are the whole universe (and ``every``)."""
+    names = list(names)
+    if len(names) == 1:
+        return names[0]
+    if every and universe is not None and set(names) == set(universe):
+        return "every mesh"
+
+    def stage(n):
+        return n[:n.find(".") + 1] if "." in n else n
+    by_stage: dict[str, list[str]] = {}
+    for n in names:
+        by_stage.setdefault(stage(n), []).append(n)
+    parts = []
+    for prefix, group in by_stage.items():
+        if len(group) == 1 or prefix == group[0]:
+            parts.extend(group)
+        elif universe is not None and len(group) == sum(stage(u) == prefix for u in universe):
+            parts.append(f"{prefix}* ({len(group)} meshes)")
+        else:
+            common = os.path.commonprefix(group)
+            common = common if len(common) > len(prefix) else prefix
+            parts.append(common + "{" + ",".join(g[len(common):] for g in group) + "}")
+    return ", ".join(parts)
+
+
+def group_meshes(pairs) -> list[tuple[str, object]]:
+    """(mesh, value) pairs to (label, value): meshes with equal values merged under one
+    mesh_group_label, in first-seen order (a summary of 13 meshes in a few statements)."""
+    pairs = list(pairs)
+    groups: dict = {}
+    for name, value in pairs:
+        groups.setdefault(value, []).append(name)
+    universe = [name for name, _ in pairs]
+    return [(mesh_group_label(names, universe), value) for value, names in groups.items()]
+
+
+@dataclasses.dataclass(frozen=True)
+class Body:
+    name: str
+    inertia: float        # polar inertia (kg·m²)
+
+
+@dataclasses.dataclass(frozen=True)
+class Shaft:
+    a: str
+    b: str                # a body, or GROUND
+    k: float              # torsional stiffness (N·m/rad)
+    c: float              # torsional damping (N·m·s/rad)
+
+
+@dataclasses.dataclass(frozen=True)
+class Mesh:
+    name: str
+    driver: str
+    driven: str
+    z_driver: int
+    z_driven: int
+    rb_driver: float      # base radii (m)
+    rb_driven: float
+    km: float             # mean mesh stiffness (N/m)
+    cm: float             # mesh damping (N·s/m)
+    backlash_m: float     # half-width of the dead zone (m)
+    em: float             # mean transmission error (m)
+    er: float             # transmission-error amplitude (m)
+    phi: float = 0.0      # transmission-error phase (rad)
+    km_var: float = 0.0   # stiffness wave: peak-to-peak over k_m (0: constant)
+    contact_ratio: float = 1.6
+    module_m: float = math.nan
+    km_lag: float = 0.0   # the stiffness wave's lag in mesh periods (a planetary mesh: its mesh phasing)
+    # harmonics n ≥ 2 of the transmission error as (order n, amplitude (m), phase (rad)), sorted by
+    # order: e += Σ amplitude·sin(n ω t + phase); () for the single harmonic er, phi
+    te_harmonics: tuple[tuple[int, float, float], ...] = ()
+    # the smooth stiffness wave as (order n ≥ 1, amplitude k_n, phase ψ_n (rad)), sorted by order:
+    # k(t) = k_m (1 − Σ k_n cos(n ω (t − km_lag/f) + ψ_n)); () without (km_var: the rectangular wave)
+    km_harmonics: tuple[tuple[int, float, float], ...] = ()
+    # a planetary mesh (see gearstudy.gearbox.planetary): its direction vector and the carrier its
+    # tooth-passing is relative to; empty for a parallel mesh
+    terms: tuple[tuple[str, float], ...] = ()
+    carrier: str = ""
+    internal: bool = False   # ring–planet: the driver (the ring) is an internal gear
+    # the mesh's ``geometry`` block as given (file keys and units, defaults filled in), and the
+    # mesh keys it fixed (rb_driver, rb_driven, contact_ratio, km, km_var); () without one
+    geometry: tuple[tuple[str, float], ...] = ()
+    derived: tuple[str, ...] = dataclasses.field(default=(), compare=False)
+
+    @property
+    def line(self) -> tuple[tuple[str, float], ...]:
+        """c_j as (body, coefficient) pairs: δ = Σ coefficient·θ_body − e.  A parallel mesh:
+        (driver, +rb_driver), (driven, −rb_driven); a planetary mesh: up to three bodies
+        (sun or ring, planet, carrier; a grounded member has no term)."""
+        if self.terms:
+            return self.terms
+        return (self.driver, self.rb_driver), (self.driven, -self.rb_driven)
+
+    @property
+    def smooth(self) -> bool:
+        """The stiffness is the smooth wave of km_harmonics."""
+        return bool(self.km_harmonics)
+
+    def stiffness_factor(self, phase) -> np.ndarray:
+        """k(t)/k_m of the smooth wave at the mesh-phase fraction(s) f t (the lag is applied here)."""
+        u = 2.0 * np.pi * (np.asarray(phase, dtype=float) - self.km_lag)
+        out = np.ones_like(u)
+        for n, a, psi in self.km_harmonics:
+            out = out - a * np.cos(n * u + psi)
+        return out
+
+    def stiffness_factors(self) -> tuple[float, ...]:
+        """k_m multipliers of the wave's stages: two tooth pairs for the mesh-period fraction
+        s < ε − 1, then one; (1,) without the wave.  The mean is k_m."""
+        if self.km_var == 0.0:
+            return (1.0,)
+        eps = self.contact_ratio
+        return 1.0 + self.km_var * (2.0 - eps), 1.0 - self.km_var * (eps - 1.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class Train:
+    """A gear train (see the module docstring); validated on construction."""
+
+    bodies: tuple[Body, ...]
+    shafts: tuple[Shaft, ...]
+    meshes: tuple[Mesh, ...]
+    torques: tuple[tuple[str, float], ...]   # (body, N·m in its θ direction)
+    speed_body: str
+    speed_rpm: float
+    mesh_damping: str = "always"
+    stages: tuple = ()    # planetary stages (gearstudy.gearbox.planetary.PlanetaryStage): their planets and meshes
+    #                       are in bodies and meshes; the stage gives kinematics, carrier mass and phasing
+    source: str = dataclasses.field(default="train", compare=False)  # where it was read: for messages
+    validated: bool = dataclasses.field(default=False, compare=False, repr=False)  # built from checked values
+
+    def __post_init__(self):
+        if not self.validated:
+            _validate(self)
+        object.__setattr__(self, "validated", False)  # a replace() of this train is checked again
+
+    # ---- names and parameters
+
+    @cached_property
+    def index(self) -> dict[str, int]:
+        return {b.name: i for i, b in enumerate(self.bodies)}
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        return tuple(b.name for b in self.bodies)
+
+    @property
+    def mesh_names(self) -> tuple[str, ...]:
+        return tuple(m.name for m in self.meshes)
+
+    def mesh(self, name: str) -> Mesh:
+        for m in self.meshes:
+            if m.name == name:
+                return m
+        raise InputError(f"no mesh named {name!r}: allowed {', '.join(self.mesh_names)}")
+
+    def parameter_keys(self) -> tuple[str, ...]:
+        """Every key :meth:`with_value` accepts: speed_rpm, <mesh>.<key>, <body>.inertia."""
+        return (("speed_rpm",) + tuple(f"{m.name}.{k}" for m in self.meshes for k in MESH_NUMBERS if k != "module_m")
+                + tuple(f"{b.name}.inertia" for b in self.bodies) + tuple(f"{b}.torque" for b, _ in self.torques))
+
+    def value(self, key: str) -> float:
+        if key == "speed_rpm":
+            return self.speed_rpm
+        owner, _, field = key.rpartition(".")
+        if field == "inertia" and owner in self.index:
+            return self.bodies[self.index[owner]].inertia
+        if field == "torque" and owner in self.index:
+            return float(sum(v for b, v in self.torques if b == owner))
+        if owner in self.mesh_names and field in MESH_NUMBERS:
+            return getattr(self.mesh(owner), field)
+        raise InputError(f"unknown train parameter {key!r}: allowed speed_rpm, <mesh>.<key> "
+                         f"(mesh {', '.join(self.mesh_names)}; key {', '.join(MESH_NUMBERS)}), <body>.inertia, <body>.torque "
+                         f"(body {', '.join(self.body_names)})")
+
+    def with_value(self, key: str, value) -> "Train":
+        """The train with one parameter changed (``speed_rpm``, ``stage2.backlash_m``,
+        ``inter.inertia``, or ``mesh_damping``); validated, the key named on error."""
+        if key == "mesh_damping":
+            return dataclasses.replace(self, mesh_damping=value)
+        self.value(key)  # names the key if it is unknown
+        if key == "speed_rpm":
+            return dataclasses.replace(self, speed_rpm=value)
+        owner, _, field = key.rpartition(".")
+        if field == "torque":  # the applied torque on a body (N·m), replacing what the file gives it
+            torques = tuple((b, v) for b, v in self.torques if b != owner) + ((owner, value),)
+            return dataclasses.replace(self, torques=torques)
+        if field == "inertia":
+            bodies = tuple(dataclasses.replace(b, inertia=value) if b.name == owner else b for b in self.bodies)
+            return dataclasses.replace(self, bodies=bodies)
+        meshes = tuple(_set_mesh(m, field, value) if m.name == owner else m for m in self.meshes)
+        return dataclasses.replace(self, meshes=meshes)
+
+    # ---- kinematics
+
+    @property
+    def grounded(self) -> bool:
+        """A spring to ground: a connected train then has no rigid-body rotation."""
+        return any(s.b == GROUND and s.k > 0.0 for s in self.shafts)
+
+    @cached_property
+    def speed_ratios(self) -> tuple[Fraction, ...]:
+        """Nominal speed of every body over the speed body's (exact, from the tooth numbers)."""
+        return _speed_ratios(self)
+
+    @property
+    def speeds_rpm(self) -> np.ndarray:
+        return np.array([float(r) * self.speed_rpm for r in self.speed_ratios])
+
+    def speed_ratio(self, body: str) -> Fraction:
+        """Nominal speed of a body (0 for ground) over the speed body's."""
+        return Fraction(0) if body == GROUND else self.speed_ratios[self.index[body]]
+
+    @cached_property
+    def _teeth_rates(self) -> tuple[Fraction, ...]:
+        """Teeth through each mesh per turn of the speed body (a planetary mesh: relative to its carrier)."""
+        return tuple(abs((Fraction(1) if m.driver == self.speed_body else self.speed_ratio(m.driver))
+                         - (self.speed_ratio(m.carrier) if m.carrier else 0)) * m.z_driver for m in self.meshes)
+
+    @cached_property
+    def _teeth_gcd(self) -> Fraction:
+        return _fraction_gcd(self._teeth_rates)
+
+    @cached_property
+    def harmonics(self) -> tuple[int, ...]:
+        """Mesh periods of each mesh in the fundamental period T0."""
+        if len(self.meshes) == 1:
+            return (1,)
+        return tuple(int(r / self._teeth_gcd) for r in self._teeth_rates)
+
+    @cached_property
+    def fundamental_hz(self) -> float:
+        """1/T0: the gcd of the mesh frequencies."""
+        if len(self.meshes) == 1 and self.meshes[0].driver == self.speed_body:  # the pair: its mesh frequency
+            return self.meshes[0].z_driver * self.speed_rpm / 60.0
+        return float(self._teeth_gcd) * self.speed_rpm / 60.0
+
+    @cached_property
+    def mesh_hz(self) -> np.ndarray:
+        if len(self.meshes) == 1:
+            return np.array([self.fundamental_hz])
+        return np.array([float(r) * self.speed_rpm / 60.0 for r in self._teeth_rates])
+
+    def figure_meshes(self, limit: int = 6) -> tuple[str, ...]:
+        """The meshes a case figure has a row for: every mesh up to ``limit``; beyond, the first of
+        each set with the same mesh frequency and kind (the planets of one sun, of one ring); the
+        tables keep every mesh."""
+        if len(self.meshes) <= limit:
+            return self.mesh_names
+        seen, out = set(), []
+        for m, rate in zip(self.meshes, self._teeth_rates):
+            if (rate, m.internal, m.carrier) not in seen:
+                seen.add((rate, m.internal, m.carrier))
+                out.append(m.name)
+        return tuple(out)
+
+    @cached_property
+    def fundamental_period_s(self) -> float:
+        return 1.0 / self.fundamental_hz
+
+    @property
+    def long_period(self) -> bool:
+        """T0 holds more than MAX_HARMONIC periods of the fastest mesh: too long for shooting over
+        T0; the solver classifies the train from a long window instead."""
+        return max(self.harmonics) > MAX_HARMONIC
+
+    def long_period_text(self) -> str:
+        """Why: 'T0 = 1234 s = 56789 periods of the fastest mesh m exceeds 10000'."""
+        j = max(range(len(self.meshes)), key=lambda i: self.harmonics[i])
+        return (f"T0 = {self.fundamental_period_s:.5g} s = {self.harmonics[j]} periods of the fastest mesh "
+                f"{self.meshes[j].name!r} exceeds {MAX_HARMONIC}")
+
+    # ---- the linear structure
+
+    @cached_property
+    def _matrices(self) -> tuple:
+        """(inertia, K, C, lines, torque) built in one pass."""
+        n, index = len(self.bodies), self.index
+        K, C = np.zeros((n, n)), np.zeros((n, n))
+        for s in self.shafts:
+            i = index[s.a]
+            K[i, i] += s.k
+            C[i, i] += s.c
+            if s.b != GROUND:
+                j = index[s.b]
+                for out, value in ((K, s.k), (C, s.c)):
+                    out[j, j] += value
+                    out[i, j] -= value
+                    out[j, i] -= value
+        L = np.zeros((len(self.meshes), n))
+        for j, m in enumerate(self.meshes):
+            for body, coef in m.line:
+                L[j, index[body]] += coef
+        torque = np.zeros(n)
+        for body, value in self.torques:
+            torque[index[body]] += value
+        inertia = np.array([b.inertia for b in self.bodies])
+        for stage in self.stages:  # the planets' mass rides on the carrier
+            if stage.carrier != GROUND:
+                inertia[index[stage.carrier]] += stage.carrier_inertia_added
+        return inertia, K, C, L, torque
+
+    @property
+    def inertia(self) -> np.ndarray:
+        return self._matrices[0]
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """K of the shafts (N·m/rad)."""
+        return self._matrices[1]
+
+    @property
+    def damping(self) -> np.ndarray:
+        """C of the shafts (N·m·s/rad)."""
+        return self._matrices[2]
+
+    @property
+    def lines(self) -> np.ndarray:
+        """(meshes, bodies): row j is c_j, δ_j = c_j·q − e_j."""
+        return self._matrices[3]
+
+    @property
+    def torque(self) -> np.ndarray:
+        return self._matrices[4]
+
+    @property
+    def phasing(self) -> list[dict]:
+        """The mesh phasing of every planetary stage, one row per planet (PlanetaryStage.phasing)."""
+        return [row for stage in self.stages for row in stage.phasing]
+
+    def as_dict(self, expanded: bool = False) -> dict:
+        """The train as a train file would write it (planetary stages as ``planetary`` entries, a
+        planet or stage mesh changed by :meth:`with_value` in the stage's ``set``).  expanded:
+        the train as the model sees it instead, for :mod:`gearstudy.reference.train`: the planets
+        as bodies, the carriers' inertia with the planets' mass, every stage mesh with its
+        ``line`` {body: coefficient}, ``carrier`` and ``internal``."""
+        own_bodies = {n for st in self.stages for n in st.planet_names}
+        own_meshes = {n for st in self.stages for n in st.mesh_names}
+
+        def mesh_dict(m):
+            d = {k: v for k, v in dataclasses.asdict(m).items() if not (k == "module_m" and math.isnan(v))
+                 and not (k == "km_lag" and v == 0.0)
+                 and k not in ("terms", "carrier", "internal", "geometry", "derived", "te_harmonics", "km_harmonics")}
+            if m.te_harmonics:
+                d["te_harmonics"] = te_harmonics_as_list(m.te_harmonics)
+            if m.km_harmonics:
+                d["km_harmonics"] = km_harmonics_as_list(m.km_harmonics)
+            if m.geometry and not m.terms and not expanded:  # the block, without what it fixes
+                d = {k: v for k, v in d.items() if k not in m.derived and k != "module_m"}
+                d["geometry"] = geometry_as_dict(m.geometry)
+            if m.terms:
+                d.update(line={b: c for b, c in m.terms}, carrier=m.carrier, internal=m.internal)
+            return d
+
+        if expanded:
+            return {
+                "bodies": {b.name: {"inertia": float(i)} for b, i in zip(self.bodies, self.inertia)},
+                "shafts": [{"between": [s.a, s.b], "k": s.k, "c": s.c} for s in self.shafts],
+                "meshes": [mesh_dict(m) for m in self.meshes],
+                "torques": dict(self.torques),
+                "speed": {"body": self.speed_body, "rpm": self.speed_rpm},
+                "mesh_damping": self.mesh_damping,
+            }
+        out = {
+            "bodies": {b.name: {"inertia": b.inertia} for b in self.bodies if b.name not in own_bodies},
+            "shafts": [{"between": [s.a, s.b], "k": s.k, "c": s.c} for s in self.shafts],
+            "meshes": [mesh_dict(m) for m in self.meshes if m.name not in own_meshes],
+            "torques": dict(self.torques),
+            "speed": {"body": self.speed_body, "rpm": self.speed_rpm},
+            "mesh_damping": self.mesh_damping,
+        }
+        if self.stages:
+            bodies = {b.name: b for b in self.bodies}
+            meshes = {m.name: m for m in self.meshes}
+            out["planetary"] = []
+            for st in self.stages:
+                entry, changed = st.as_dict(), {}
+                for b in st.planets():
+                    if bodies[b.name] != b:
+                        changed[f"{b.name.split('.', 1)[1]}.inertia"] = bodies[b.name].inertia
+                for m in st.meshes():
+                    for key in MESH_NUMBERS:
+                        new = getattr(meshes[m.name], key)
+                        if key != "module_m" and new != getattr(m, key):
+                            changed[f"{m.name.split('.', 1)[1]}.{key}"] = new
+                if changed:
+                    entry["set"] = changed
+                out["planetary"].append(entry)
+        return out
+
+
+def _set_mesh(m: Mesh, field: str, value) -> Mesh:
+    """The mesh with one number changed; a number its geometry block fixed is typed from then on
+    (km: the face width is dropped from the block, which then gives only the module)."""
+    derived, geometry = m.derived, m.geometry
+    if field in derived:
+        derived = tuple(k for k in derived if k != field)
+        if field == "km":  # without the face width the block no longer gives km_var either
+            geometry = tuple((k, v) for k, v in geometry if k != "face_width_mm")
+            derived = tuple(k for k in derived if k != "km_var")
+    return dataclasses.replace(m, **{field: value}, geometry=geometry, derived=derived)
+
+
+def _fraction_gcd(values) -> Fraction:
+    num, den = 0, 1
+    for v in values:
+        num = math.gcd(num * v.denominator, v.numerator * den)
+        den = den * v.denominator
+        g = math.gcd(num, den)
+        num, den = num // g, den // g
+    return Fraction(num, den)
+
+
+def _speed_ratios(train: Train) -> tuple[Fraction, ...]:
+    """Through inter-body shafts (same speed), parallel meshes (tooth ratio) and planetary stages
+    (Willis: z_s (n_s − n_c) + z_r (n_r − n_c) = 0 fixes one of sun, ring, carrier from the other
+    two, ground turning at 0; a planet turns at n_c − (n_s − n_c) z_s/z_p), until nothing changes."""
+    index = train.index
+    links = {name: [] for name in index}
+    for s in train.shafts:
+        if s.b != GROUND:
+            links[s.a].append((s.b, Fraction(1), f"shaft between {s.a} and {s.b}"))
+            links[s.b].append((s.a, Fraction(1), f"shaft between {s.a} and {s.b}"))
+    for m in train.meshes:
+        if m.carrier:  # a planetary mesh: its stage's equations
+            continue
+        links[m.driver].append((m.driven, Fraction(m.z_driver, m.z_driven), f"mesh {m.name!r}"))
+        links[m.driven].append((m.driver, Fraction(m.z_driven, m.z_driver), f"mesh {m.name!r}"))
+    ratio = {train.speed_body: Fraction(1), GROUND: Fraction(0)}
+
+    def found(body, r, what):
+        if body not in ratio:
+            ratio[body] = r
+            queue.append(body)
+        elif ratio[body] != r:
+            raise InputError(f"{train.source}: {what} closes a loop whose tooth numbers disagree: body {body!r} "
+                             f"would turn at {float(ratio[body]):g} and {float(r):g} times the speed of "
+                             f"{train.speed_body!r}")
+
+    queue = [train.speed_body]
+    changed = True
+    while changed:
+        while queue:
+            a = queue.pop(0)
+            for b, factor, what in links.get(a, ()):
+                found(b, ratio[a] * factor, what)
+        changed = False
+        for st in train.stages:
+            what = f"planetary stage {st.name!r}"
+            s, r, c = (ratio.get(x) for x in st.members)
+            known = sum(v is not None for v in (s, r, c))
+            if known == 2:
+                if c is None:  # (z_s + z_r) n_c = z_s n_s + z_r n_r
+                    found(st.carrier, (st.z_sun * s + st.z_ring * r) / (st.z_sun + st.z_ring), what)
+                elif s is None:
+                    found(st.sun, c - Fraction(st.z_ring, st.z_sun) * (r - c), what)
+                else:
+                    found(st.ring, c - Fraction(st.z_sun, st.z_ring) * (s - c), what)
+                changed = True
+            elif known == 3:
+                if st.z_sun * (s - c) + st.z_ring * (r - c) != 0:
+                    raise InputError(f"{train.source}: {what}: the speeds of sun, ring and carrier given by the rest "
+                                     f"of the train ({float(s):g}, {float(r):g}, {float(c):g} times the speed of "
+                                     f"{train.speed_body!r}) break z_sun (n_sun − n_carrier) + z_ring (n_ring − "
+                                     f"n_carrier) = 0")
+                for planet in st.planet_names:
+                    if planet not in ratio:
+                        found(planet, c - (s - c) * Fraction(st.z_sun, st.z_planet), what)
+                        changed = True
+    for st in train.stages:
+        unknown = [x for x in st.members if x not in ratio]
+        if unknown:
+            raise InputError(f"{train.source}: planetary stage {st.name!r}: the speeds of "
+                             f"{' and '.join(unknown)} are not fixed: connect one of them to the speed body "
+                             f"{train.speed_body!r} (or make it {GROUND})")
+        if ratio[st.sun] == ratio[st.carrier]:
+            raise InputError(f"{train.source}: planetary stage {st.name!r}: sun and carrier turn together, so no "
+                             f"tooth passes a planet (mesh frequency 0)")
+    missing = [name for name in index if name not in ratio]
+    if missing:
+        raise InputError(f"{train.source}: bodies.{missing[0]} is not connected to the speed body "
+                         f"{train.speed_body!r} through meshes or shafts between bodies")
+    return tuple(ratio[name] for name in index)
+
+
+def _validate(t: Train) -> None:
+    src = t.source
+    names = [b.name for b in t.bodies]
+    if not names:
+        raise InputError(f"{src}: bodies: at least one body is needed")
+    stage_bodies = {n for st in t.stages for n in st.planet_names}
+    stage_meshes = {n for st in t.stages for n in st.mesh_names}
+    for i, b in enumerate(t.bodies):
+        if b.name in stage_bodies:  # a planet, named by its stage
+            check_number(f"{src}: bodies.{b.name}.inertia", b.inertia, 0.0, False, unit="kg·m²")
+            continue
+        if not isinstance(b.name, str) or not b.name or b.name == GROUND or "." in b.name:
+            raise InputError(f"{src}: bodies: name {b.name!r} is not allowed (a non-empty name without '.', "
+                             f"not {GROUND!r})")
+        if b.name in names[:i]:
+            raise InputError(f"{src}: bodies.{b.name} is named twice")
+        check_number(f"{src}: bodies.{b.name}.inertia", b.inertia, 0.0, False, unit="kg·m²")
+    allowed = ", ".join(n for n in names if n not in stage_bodies)
+    missing = stage_bodies - set(names)
+    if missing:
+        raise InputError(f"{src}: planetary: the planet {sorted(missing)[0]!r} is not among the bodies")
+    for i, st in enumerate(t.stages):
+        where = f"{src}: planetary[{i}] ({st.name})"
+        if st.name in names or st.name in [m.name for m in t.meshes] or st.name in [x.name for x in t.stages[:i]]:
+            raise InputError(f"{where}.name: {st.name!r} also names a body, a mesh or another stage")
+        for member, body in zip(("sun", "ring", "carrier"), st.members):
+            if body != GROUND and (body not in names or body in stage_bodies):
+                raise InputError(f"{where}.{member}.body = {body!r} is not a body: allowed {allowed}, {GROUND}")
+    for i, s in enumerate(t.shafts):
+        where = f"{src}: shafts[{i}]"
+        for end in (s.a, s.b):
+            if (end not in names or end in stage_bodies) and end != GROUND:
+                raise InputError(f"{where}.between names {end!r}, which is not a body: allowed {allowed}, {GROUND}")
+        if s.a == s.b or s.a == GROUND:
+            raise InputError(f"{where}.between = [{s.a}, {s.b}]: a shaft joins a body to another body or to "
+                             f"{GROUND} (write the body first)")
+        check_number(f"{where}.k", s.k, 0.0, True, unit="N·m/rad")
+        check_number(f"{where}.c", s.c, 0.0, True, unit="N·m·s/rad")
+    if not t.meshes:
+        raise InputError(f"{src}: meshes: at least one mesh is needed")
+    mesh_names = [m.name for m in t.meshes]
+    for i, m in enumerate(t.meshes):
+        where = f"{src}: meshes[{i}]"
+        if not isinstance(m.name, str) or not m.name or ("." in m.name and m.name not in stage_meshes):
+            raise InputError(f"{where}.name = {m.name!r}: a non-empty name without '.' is needed")
+        where = f"{where} ({m.name})"
+        if m.name in mesh_names[:i]:
+            raise InputError(f"{where}.name: mesh {m.name!r} is named twice")
+        if m.name in names:
+            raise InputError(f"{where}.name: {m.name!r} is also a body name (keys like {m.name}.backlash_m "
+                             f"must name one thing)")
+        if m.terms:
+            for body, _ in m.terms:
+                if body not in names:
+                    raise InputError(f"{where}: its line names {body!r}, which is not a body")
+        for key in ("driver", "driven"):
+            if m.terms and getattr(m, key) == GROUND:
+                continue
+            if getattr(m, key) not in names or (not m.terms and getattr(m, key) in stage_bodies):
+                raise InputError(f"{where}.{key} = {getattr(m, key)!r} is not a body: allowed {allowed}")
+        if m.driver == m.driven:
+            raise InputError(f"{where}: driver and driven are the same body {m.driver!r}")
+        for key in MESH_NUMBERS:
+            _, unit, _, lower, inclusive, upper, upper_inclusive = MESH_SPEC[key]
+            value = getattr(m, key)
+            if key == "module_m" and isinstance(value, float) and math.isnan(value):
+                continue
+            if key == "km_var":
+                upper, upper_inclusive = 1.0 / (m.contact_ratio - 1.0), False
+            check_number(f"{where}.{key}", value, lower, inclusive, upper, upper_inclusive, unit,
+                         integer=key in INTEGER_KEYS)
+        check_te_harmonics(f"{where}.te_harmonics", m.te_harmonics)
+        check_km_harmonics(f"{where}.km_harmonics", m.km_harmonics)
+        if m.km_harmonics and m.km_var > 0.0:
+            raise InputError(f"{where}: km_var (the rectangular stiffness wave) and km_harmonics (the smooth one) "
+                             f"are both given: one stiffness wave per mesh")
+    for body, value in t.torques:
+        if body not in names or body in stage_bodies:
+            raise InputError(f"{src}: torques.{body}: not a body: allowed {allowed}")
+        check_number(f"{src}: torques.{body}", value, unit="N·m")
+    if t.speed_body not in names:
+        raise InputError(f"{src}: speed.body = {t.speed_body!r} is not a body: allowed {allowed}")
+    check_number(f"{src}: speed.rpm", t.speed_rpm, 0.0, False, unit="rpm")
+    if t.mesh_damping not in MESH_DAMPING:
+        raise InputError(f"{src}: mesh_damping = {t.mesh_damping!r}: allowed one of {', '.join(MESH_DAMPING)}")
+    t.speed_ratios  # connectivity and consistent loops
+    if max(t.harmonics) > MAX_LONG_HARMONIC:
+        raise InputError(f"{src}: meshes: the fundamental period holds {max(t.harmonics)} periods of the fastest mesh "
+                         f"(tooth numbers " + ", ".join(f"{m.z_driver}/{m.z_driven}" for m in t.meshes)
+                         + f"): even the long-window fallback allows <= {MAX_LONG_HARMONIC} (its integer phases)")
+
+
+# ---------------------------------------------------------------- train files
+
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml: 10× faster to read
+    """YAML loader that refuses a key given twice in one mapping (PyYAML keeps the last)."""
+
+
+def _unique_mapping(loader, node, deep=False):
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise InputError(f"line {key_node.start_mark.line + 1}: key {key!r} is given twice")
+        seen.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def _as_number(value):
+    """'1e5' and '1.0e5' (strings to YAML 1.1) as numbers."""
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            return value
+        return int(number) if number.is_integer() and value.strip().lstrip("+-").isdigit() else number
+    return value
+
+
+def load_train(path) -> Train:
+    """A train file (YAML, docs/trains.md) as a validated Train."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"train file {str(path)!r} does not exist")
+    try:
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)
+    except InputError as exc:
+        raise InputError(f"train file {path.name}: {exc}") from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"train file {path.name}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    return train_from_mapping(data, source=f"train file {path.name}")
+
+
+def _mapping(src: str, key: str, value, required: bool = True) -> dict:
+    if value is None and not required:
+        return {}
+    if not isinstance(value, dict):
+        raise InputError(f"{src}: {key} must be a mapping, got {type(value).__name__}")
+    return value
+
+
+def _known(src: str, where: str, entry: dict, allowed) -> None:
+    unknown = sorted(set(entry) - set(allowed), key=str)
+    if unknown:
+        raise InputError(f"{src}: {where}.{unknown[0]}: unknown key: allowed {', '.join(allowed)}")
+
+
+def train_from_mapping(data, source: str = "train") -> Train:
+    """A Train from the mapping of a train file (keys as in docs/trains.md)."""
+    src = source
+    data = _mapping(src, "the file", data)
+    _known(src, "train", data, TRAIN_KEYS)
+    for key in ("bodies", "meshes", "speed"):
+        if key not in data and not (key == "meshes" and data.get("planetary")):
+            raise InputError(f"{src}: {key}: missing (required: bodies, meshes or planetary, speed)")
+    bodies = []
+    for name, spec in _mapping(src, "bodies", data["bodies"]).items():
+        spec = _mapping(src, f"bodies.{name}", spec)
+        _known(src, f"bodies.{name}", spec, ("inertia",))
+        if "inertia" not in spec:
+            raise InputError(f"{src}: bodies.{name}.inertia: missing (kg·m², > 0)")
+        bodies.append(Body(str(name), _as_number(spec["inertia"])))
+    shafts = []
+    for i, spec in enumerate(data.get("shafts") or []):
+        spec = _mapping(src, f"shafts[{i}]", spec)
+        _known(src, f"shafts[{i}]", spec, ("between", "k", "c"))
+        ends = spec.get("between")
+        if not (isinstance(ends, list) and len(ends) == 2):
+            raise InputError(f"{src}: shafts[{i}].between must be a list of two names [body, body or {GROUND}], "
+                             f"got {ends!r}")
+        for key in ("k", "c"):
+            if key not in spec:
+                raise InputError(f"{src}: shafts[{i}].{key}: missing")
+        shafts.append(Shaft(str(ends[0]), str(ends[1]), _as_number(spec["k"]), _as_number(spec["c"])))
+    meshes_spec = data.get("meshes")
+    if meshes_spec is None and data.get("planetary"):
+        meshes_spec = []
+    if not isinstance(meshes_spec, list):
+        raise InputError(f"{src}: meshes must be a list of meshes")
+    meshes = []
+    for i, spec in enumerate(meshes_spec):
+        spec = _mapping(src, f"meshes[{i}]", spec)
+        _known(src, f"meshes[{i}]", spec, MESH_KEYS)
+        values, geometry, derived = {}, (), ()
+        where = f"{src}: meshes[{i}]" + (f" ({spec['name']})" if isinstance(spec.get("name"), str) else "")
+        if "geometry" in spec:
+            geometry = parse_geometry(f"{where}.geometry", spec["geometry"])
+            if "module_m" in spec:
+                raise InputError(f"{where}.module_m: given as well as geometry.module_mm: give one of them")
+            given = {k: (_as_number(spec[k]) if k in spec else None) for k in
+                     ("z_driver", "z_driven", "rb_driver", "rb_driven", "contact_ratio", "km", "km_var")}
+            for key in ("z_driver", "z_driven"):
+                if given[key] is None:
+                    raise InputError(f"{where}.{key}: missing")
+                check_number(f"{where}.{key}", given[key], 1, True, integer=True)
+            derived = apply_geometry(where, given, geometry)
+            spec = {**spec, **{k: v for k, v in given.items() if v is not None}}
+        te_harmonics = parse_te_harmonics(f"{where}.te_harmonics", spec["te_harmonics"]) if "te_harmonics" in spec \
+            else ()
+        km_harmonics = parse_km_harmonics(f"{where}.km_harmonics", spec["km_harmonics"]) if "km_harmonics" in spec \
+            else ()
+        for key in MESH_KEYS:
+            if key in ("geometry", "te_harmonics", "km_harmonics"):
+                continue
+            default = MESH_SPEC[key][0] if key in MESH_SPEC else None
+            if key not in spec:
+                if default is None:
+                    raise InputError(f"{src}: meshes[{i}].{key}: missing")
+                values[key] = default
+            else:
+                values[key] = spec[key] if key in ("name", "driver", "driven") else _as_number(spec[key])
+        meshes.append(Mesh(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
+                           derived=derived))
+    stages = []
+    planetary = data.get("planetary") or []
+    if not isinstance(planetary, list):
+        raise InputError(f"{src}: planetary must be a list of stages")
+    if planetary:
+        from gearstudy.gearbox.planetary import stage_from_mapping
+    for i, spec in enumerate(planetary):
+        stage = stage_from_mapping(spec, f"{src}: planetary[{i}]")
+        planets, stage_meshes = list(stage.planets()), list(stage.meshes())
+        for key, value in _mapping(src, f"planetary[{i}] ({stage.name}).set", spec.get("set"), required=False).items():
+            owner, _, field = str(key).rpartition(".")
+            full = f"{stage.name}.{owner}"
+            where = f"{src}: planetary[{i}] ({stage.name}).set.{key}"
+            if field == "inertia" and full in stage.planet_names:
+                planets = [dataclasses.replace(b, inertia=_as_number(value)) if b.name == full else b for b in planets]
+            elif full in stage.mesh_names and field in MESH_NUMBERS and field != "module_m":
+                stage_meshes = [dataclasses.replace(m, **{field: _as_number(value)}) if m.name == full else m
+                                for m in stage_meshes]
+            else:
+                raise InputError(f"{where}: unknown key: allowed <planet>.inertia ({', '.join(n.split('.', 1)[1] for n in stage.planet_names)}) "
+                                 f"and <mesh>.<key> ({', '.join(n.split('.', 1)[1] for n in stage.mesh_names)}; "
+                                 f"key {', '.join(k for k in MESH_NUMBERS if k != 'module_m')})")
+        stages.append(stage)
+        bodies += planets
+        meshes += stage_meshes
+    torques = []
+    for body, value in _mapping(src, "torques", data.get("torques"), required=False).items():
+        torques.append((str(body), _as_number(value)))
+    speed = _mapping(src, "speed", data["speed"])
+    _known(src, "speed", speed, ("body", "rpm"))
+    for key in ("body", "rpm"):
+        if key not in speed:
+            raise InputError(f"{src}: speed.{key}: missing")
+    return Train(bodies=tuple(bodies), shafts=tuple(shafts), meshes=tuple(meshes), torques=tuple(torques),
+                 speed_body=str(speed["body"]), speed_rpm=_as_number(speed["rpm"]),
+                 mesh_damping=data.get("mesh_damping", "always"), stages=tuple(stages), source=src)
+
+
+def parse_override(text: str) -> tuple[str, float | str]:
+    """``KEY=VALUE`` of ``--set`` for a train (``stage2.backlash_m=3e-5``, ``inter.inertia=40``)."""
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(f"override {text!r} must look like KEY=VALUE (<mesh>.<key>, <body>.inertia, speed_rpm)")
+    if key == "mesh_damping":
+        return key, value.strip()
+    try:
+        number = float(value)
+    except ValueError:
+        raise InputError(f"parameter {key!r} must be a number, got {value!r}") from None
+    return key, (int(number) if key.rsplit(".", 1)[-1] in INTEGER_KEYS and number.is_integer() else number)
+
+
+# ---------------------------------------------------------------- the paper's pair as a train
+
+PAIR_BODIES = ("pinion", "gear")
+PAIR_MESH = "mesh"
+
+
+@functools.lru_cache(maxsize=4096)  # a grid builds each pair once; continuation asks again
+def pair_train(pair) -> Train:
+    """Eq. (6) as the two-body train: pinion and gear shafted to ground (kt, ct), one mesh."""
+    return Train(
+        bodies=(Body("pinion", pair.I1), Body("gear", pair.I2)),
+        shafts=(Shaft("pinion", GROUND, pair.kt1, pair.ct1), Shaft("gear", GROUND, pair.kt2, pair.ct2)),
+        meshes=(Mesh(PAIR_MESH, "pinion", "gear", int(pair.z1), int(pair.z2), pair.rb1, pair.rb2, pair.km, pair.cm,
+                     pair.backlash_m, pair.em, pair.er, pair.phi, pair.km_var, pair.contact_ratio, pair.m),),
+        torques=(("pinion", pair.T1), ("gear", -pair.T2)),
+        speed_body="pinion", speed_rpm=pair.speed_rpm, mesh_damping=pair.mesh_damping, source="gear pair",
+        validated=True)  # GearPair checked every value
+
+
+def as_train(system) -> Train:
+    """A Train as it is; a GearPair as its two-body train."""
+    return system if isinstance(system, Train) else pair_train(system)
