@@ -298,10 +298,11 @@ def test_the_module_imports_only_the_standard_library():
     imported = {alias.name.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.Import)
                 for alias in node.names}
     imported |= {node.module.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
-                 and node.level == 0}
-    own = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.level > 0}
+                 and not node.module.startswith("gearstudy")}
+    own = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
+           and node.module.startswith("gearstudy")}
     assert imported <= {"__future__", "dataclasses", "math"}
-    assert own <= {"errors"}  # the package's bad-input error, itself standard library only
+    assert own <= {"gearstudy.core.errors"}  # the package's bad-input error, itself standard library only
 
 
 def test_pointed_tooth_limit_is_where_the_tip_thickness_vanishes():

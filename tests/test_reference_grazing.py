@@ -192,7 +192,7 @@ PKG_TIMEOUT_S = 30.0
 _PKG_SCRIPT = r"""
 import json, sys, time
 import numpy as np
-from gearstudy import reference
+from gearstudy.reference import pair as reference
 from gearstudy.gearbox.params import GearPair
 from gearstudy.dynamics.solver import simulate
 spec = json.loads(sys.argv[1])

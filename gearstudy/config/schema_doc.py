@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMAS = {"pair": "workflow/schemas/config.schema.yaml", "train": "workflow/schemas/train.schema.yaml"}
 PAIR_DEFAULTS = "config/config.yaml"
 MISSING = object()
