@@ -81,9 +81,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from gearstudy.analysis.bifurcation import apply_param, sweep  # noqa: E402
+from gearstudy.analysis.bifurcation import sweep  # noqa: E402
 from gearstudy.dynamics.solver import simulate  # noqa: E402
 from gearstudy.gearbox import model  # noqa: E402
+from gearstudy.gearbox.apply import apply_param  # noqa: E402
 from gearstudy.gearbox.params import GearPair  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
@@ -467,7 +468,7 @@ def planetary_benchmark(repeats: int = 5) -> dict:
     import yaml
 
     from gearstudy.config.study import load_config, solver_options, study_train
-    from gearstudy.gearbox.train import train_from_mapping
+    from gearstudy.gearbox.train_file import train_from_mapping
 
     stage = train_from_mapping(yaml.safe_load(PLANETARY_ONLY), source="planetary stage")
     cfg = load_config(REPO / "config" / "wind_turbine.yaml")
@@ -565,7 +566,7 @@ def train_benchmark(quick: bool, reps: int) -> dict:
     """Part 8: the two-stage train, gearstudy's CLI case against scipy from rest (see the docstring)."""
     import json
 
-    from gearstudy.gearbox.train import load_train
+    from gearstudy.gearbox.train_file import load_train
     from gearstudy.reference import train as reference_train
 
     train = load_train(TRAIN_FILE).with_value("speed_rpm", TRAIN_RPM)

@@ -50,7 +50,8 @@ __getattr__, __dir__, _public = _attach(__name__, submodules=(
     "cli", "warm"), names={
     "core.errors": ["InputError"],
     "gearbox.params": ["GearPair"],
-    "gearbox.train": ["Train", "load_train"],
+    "gearbox.train": ["Train"],
+    "gearbox.train_file": ["load_train"],
     "gearbox.model": ["System"],
     "dynamics.solver": ["SolverOptions", "CaseResult", "simulate"],
     "analysis.bifurcation": ["sweep"],

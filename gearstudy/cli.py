@@ -121,7 +121,7 @@ def _pair(args):
 
 def _train(args):
     """The train of --train FILE with --set <mesh>.<key>=V / <body>.inertia=V, --speed-rpm, --mesh-damping."""
-    from gearstudy.gearbox.train import load_train, parse_override
+    from gearstudy.gearbox.train_file import load_train, parse_override
 
     if args.backlash is not None:
         raise InputError("--backlash is the pair's: for a train give --set <mesh>.backlash_m=VALUE")
@@ -220,8 +220,8 @@ def _case_figure(pair, res, phase, path: Path) -> None:
 def cmd_case(args) -> int:
     if args.train:
         return _train_case(args)
+    from gearstudy.analysis.rows import case_row
     from gearstudy.analysis.sanity import format_panel, sanity_panel
-    from gearstudy.analysis.tables import case_row
     from gearstudy.dynamics.solver import SolverOptions, simulate
     from gearstudy.gearbox import model
     from gearstudy.gearbox.nondim import dimensionless
@@ -286,7 +286,7 @@ def _case_outputs(args, out, res, timeseries, table, plot, draw) -> bool:
     """The outputs of `gearstudy case` (pair or train): a numerical failure is reported (JSON or a
     line, then the error on stderr: True, exit 3) and writes nothing; otherwise the time series,
     the figure and the JSON object."""
-    from gearstudy.analysis.tables import write_table
+    from gearstudy.core.io import write_table
 
     if res.status == "failed":
         print(json.dumps(_jsonable(out), allow_nan=False) if args.json else f"failed: {res.message}")
@@ -368,7 +368,7 @@ def _train_case_figure(system, res, phase, path: Path) -> None:
 
 def cmd_sweep(args) -> int:
     from gearstudy.analysis.bifurcation import sweep
-    from gearstudy.analysis.tables import write_table
+    from gearstudy.core.io import write_table
 
     out = _output_path(args.out, "--out", TABLE_SUFFIXES)
     if not (args.points >= 2):
@@ -441,7 +441,8 @@ def cmd_nondim(args) -> int:
 
 
 def cmd_dictionary(args) -> int:
-    from gearstudy.analysis.tables import data_dictionary_markdown, write_text
+    from gearstudy.config.dictionary import data_dictionary_markdown
+    from gearstudy.core.io import write_text
 
     text = data_dictionary_markdown()
     if args.out is None:
@@ -453,7 +454,7 @@ def cmd_dictionary(args) -> int:
 
 
 def cmd_stage(args) -> int:
-    from gearstudy.stages import pair as study
+    from gearstudy.stages.run import run_stage
 
     inputs, outputs = {}, {}
     for key, *paths in args.input:
@@ -462,19 +463,20 @@ def cmd_stage(args) -> int:
         outputs.setdefault(key, []).extend(paths)
     if not (args.out or outputs):
         raise InputError("stage: give the outputs as --output KEY PATH ... (or --out PATH ...)")
-    study.run_stage(args.stage, args.config, args.out or [p for ps in outputs.values() for p in ps], chunk=args.chunk,
+    run_stage(args.stage, args.config, args.out or [p for ps in outputs.values() for p in ps], chunk=args.chunk,
                     name=args.name, inputs=inputs, outputs=outputs, template=args.template, style=args.style)
     return 0
 
 
 def _parameter_help() -> str:
     """Every parameter key with unit, default, allowed range and source (from params.SPEC)."""
-    from gearstudy.gearbox.params import MESH_DAMPING, SPEC, _range_text
+    from gearstudy.core.checks import range_text
+    from gearstudy.gearbox.params import MESH_DAMPING, SPEC
 
     lines = ["parameters (--set KEY=VALUE; SI units):",
              f"  {'KEY':<14}{'unit':<11}{'default':<10}{'allowed':<22}description (source)"]
     for key, (default, unit, text, source, lower, inclusive, *upper) in SPEC.items():
-        allowed = _range_text(lower, inclusive, *upper) if key != "km_var" else ">= 0 and < 1/(ε − 1)"
+        allowed = range_text(lower, inclusive, *upper) if key != "km_var" else ">= 0 and < 1/(ε − 1)"
         lines.append(f"  {key:<14}{unit:<11}{default:<10g}{allowed:<22}{text} ({source})")
     lines.append(f"  {'mesh_damping':<14}{'-':<11}{'always':<10}{' | '.join(MESH_DAMPING):<22}"
                  "mesh damping law: always (eq. (6)) or only in contact (assumption)")

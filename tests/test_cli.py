@@ -291,7 +291,7 @@ def test_numerical_failure_exits_3(capsys, monkeypatch):
 
 
 def test_dictionary_command(capsys, tmp_path):
-    from gearstudy.analysis.tables import data_dictionary_markdown
+    from gearstudy.config.dictionary import data_dictionary_markdown
 
     rc, text, _ = main(capsys, "dictionary")
     assert rc == 0 and text == data_dictionary_markdown()

@@ -159,7 +159,7 @@ def test_neimark_sacker_of_the_lightly_damped_paper_pair():
     """With all damping scaled down, the paper pair's period-1 orbit (650 rpm, b = 41.5 µm) loses
     stability through a complex pair: located where the reference's own Floquet multipliers cross
     the unit circle, with a torus (quasi-periodic response) just beyond."""
-    from gearstudy.analysis.bifurcation import apply_param
+    from gearstudy.gearbox.apply import apply_param
     from gearstudy.gearbox.params import GearPair
     from gearstudy.reference import pair as reference
 

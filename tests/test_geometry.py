@@ -302,7 +302,8 @@ def test_the_module_imports_only_the_standard_library():
     own = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
            and node.module.startswith("gearstudy")}
     assert imported <= {"__future__", "dataclasses", "math"}
-    assert own <= {"gearstudy.core.errors"}  # the package's bad-input error, itself standard library only
+    # the package's bad-input error and its range checker, themselves standard library only
+    assert own <= {"gearstudy.core.errors", "gearstudy.core.checks"}
 
 
 def test_pointed_tooth_limit_is_where_the_tip_thickness_vanishes():

@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from gearstudy.analysis.spectra import cross_excitation
-from gearstudy.gearbox.train import group_meshes, load_train, mesh_group_label
+from gearstudy.gearbox.train import group_meshes, mesh_group_label
+from gearstudy.gearbox.train_file import load_train
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -17,7 +17,7 @@ import pytest
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
-from gearstudy.gearbox.train import load_train, train_from_mapping
+from gearstudy.gearbox.train_file import load_train, train_from_mapping
 from gearstudy.reference import train as reference_train
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -15,7 +15,7 @@ from gearstudy.core.errors import InputError
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.reduction import stage_model
-from gearstudy.gearbox.train import load_train
+from gearstudy.gearbox.train_file import load_train
 
 STAGES = ("ps1", "ps2", "hss")
 

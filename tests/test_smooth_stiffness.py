@@ -16,7 +16,8 @@ from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.params import GearPair
-from gearstudy.gearbox.train import as_train, load_train, train_from_mapping
+from gearstudy.gearbox.train import as_train
+from gearstudy.gearbox.train_file import load_train, train_from_mapping
 from gearstudy.reference import train as reference_train
 
 TERMS = ((1, 0.2, 0.3), (2, 0.05, 0.0))   # k_1 = 0.2 at ψ_1 = 0.3 rad, k_2 = 0.05

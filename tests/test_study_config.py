@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
+from gearstudy.analysis.rows import mean_trace_per_s
 from gearstudy.analysis.spectra import contact_fraction
 from gearstudy.config import study as cfgmod
 from gearstudy.config.study import read_schema
-from gearstudy.stages.pair import mean_trace_per_s
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = read_schema(ROOT / "workflow/schemas/config.schema.yaml")

@@ -5,7 +5,7 @@ import stat
 import pandas as pd
 import pytest
 
-from gearstudy.analysis.tables import atomic_write, write_table, write_text
+from gearstudy.core.io import atomic_write, write_table, write_text
 
 
 @pytest.fixture
@@ -51,7 +51,8 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from gearstudy.analysis import tables  # noqa: E402
+from gearstudy.analysis import rows  # noqa: E402
+from gearstudy.config import dictionary  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -74,7 +75,7 @@ TINY = {
 @pytest.fixture(scope="module")
 def stage_outputs(tmp_path_factory):
     """{output: DataFrame} as the stages write them, for the tiny study."""
-    from gearstudy.stages import pair as study
+    from gearstudy.stages import run as study
 
     d = tmp_path_factory.mktemp("stages")
     cfg = d / "tiny.yaml"
@@ -97,14 +98,14 @@ def stage_outputs(tmp_path_factory):
 
 def test_docs_data_dictionary_is_current():
     path = ROOT / "docs" / "data_dictionary.md"
-    assert path.read_text(encoding="utf-8") == tables.data_dictionary_markdown(), (
+    assert path.read_text(encoding="utf-8") == dictionary.data_dictionary_markdown(), (
         "regenerate: gearstudy dictionary --out docs/data_dictionary.md")
 
 
 def test_every_column_the_stages_write_is_documented(stage_outputs):
     for output, df in stage_outputs.items():
-        missing = sorted(set(df.columns) - tables.documented(output))
-        assert not missing, f"{output}: undocumented columns {missing} (add them to gearstudy.analysis.tables.COLUMNS)"
+        missing = sorted(set(df.columns) - dictionary.documented(output))
+        assert not missing, f"{output}: undocumented columns {missing} (add them to gearstudy.config.dictionary.COLUMNS)"
 
 
 def test_every_case_json_key_is_documented(capsys):
@@ -115,10 +116,10 @@ def test_every_case_json_key_is_documented(capsys):
                   "--lyapunov-max-s", "1"]):
         assert cli.main(args) == 0
         out = json.loads(capsys.readouterr().out)
-        missing = sorted(tables.json_paths(out) - tables.documented("case_json"))
+        missing = sorted(dictionary.json_paths(out) - dictionary.documented("case_json"))
         assert not missing, f"undocumented case --json keys {missing}"
     assert cli.main(["nondim", "--json", "--dimensionless", "0.05,0.1,0.3,1.0"]) == 0
-    missing = sorted(tables.json_paths(json.loads(capsys.readouterr().out)) - tables.documented("nondim_json"))
+    missing = sorted(dictionary.json_paths(json.loads(capsys.readouterr().out)) - dictionary.documented("nondim_json"))
     assert not missing, f"undocumented nondim --json keys {missing}"
 
 
@@ -128,7 +129,7 @@ def test_case_timeseries_columns_are_documented():
 
     pair = GearPair()
     res = simulate(pair, window_periods=2, lyapunov=False)
-    assert set(res.timeseries(pair).columns) <= tables.documented("case_timeseries")
+    assert set(res.timeseries(pair).columns) <= dictionary.documented("case_timeseries")
 
 
 def test_documented_names_carry_units():
@@ -149,8 +150,8 @@ def test_documented_names_carry_units():
               "impacts_per_s_drive", "impacts_per_s_back",
               # the threshold fit's names (gearstudy.loads.tolerances.backlash_threshold), in metres
               "b_star", "b_median", "spread"}
-    for name, unit, meaning, where in tables.dictionary():
-        assert meaning and where and set(where) <= set(tables.OUTPUTS), name
+    for name, unit, meaning, where in dictionary.dictionary():
+        assert meaning and where and set(where) <= set(dictionary.OUTPUTS), name
         # the unit sits on the leaf, or on its parent for a per-flank or per-name group (impacts_per_s.drive)
         parts = [part.replace("[]", "") for part in name.split(".") if not part.startswith("<")]
         if not parts:  # a placeholder (<parameter>): the unit is the named parameter's
@@ -168,8 +169,8 @@ def test_case_row_adds_columns_and_keeps_the_old_ones_first():
 
     pair = GearPair().replace(km_var=0.2)
     res = simulate(pair, window_periods=4, lyapunov=False)
-    row = tables.case_row(pair, res, case_id="x")
-    assert [c for c in row if c in tables.CASE_COLUMNS and c != "case_id"] == tables.CASE_COLUMNS[1:]
+    row = rows.case_row(pair, res, case_id="x")
+    assert [c for c in row if c in rows.CASE_COLUMNS and c != "case_id"] == rows.CASE_COLUMNS[1:]
     assert row["km_var"] == 0.2 and row["I1_kg_m2"] == pair.I1 and row["cm_N_s_per_m"] == row["cm"]
     assert row["dte_rms_osc_m"] == pytest.approx(np.std(res.dte_m)) and row["dte_rms_osc_m"] < row["dte_rms_m"]
     force = res.mesh_force(pair)
@@ -206,15 +207,15 @@ def _train_names(names, meshes, bodies):
 def test_every_train_column_and_json_key_is_documented(tmp_path, capsys):
     """The train study's stages and `case --train --json` write only documented names."""
     from gearstudy import cli
-    from gearstudy.gearbox.train import load_train
-    from gearstudy.stages import pair as study
+    from gearstudy.gearbox.train_file import load_train
+    from gearstudy.stages import run as study
 
     train_file = ROOT / "config" / "trains" / "two_stage.yaml"
     train = load_train(train_file)
     meshes, bodies = train.mesh_names, [b.name for b in train.bodies]
     assert cli.main(["case", "--train", str(train_file), "--json", "--window-periods", "98"]) == 0
-    keys = _train_names(tables.json_paths(json.loads(capsys.readouterr().out)), meshes, bodies)
-    assert not sorted(keys - tables.documented("train_case_json"))
+    keys = _train_names(dictionary.json_paths(json.loads(capsys.readouterr().out)), meshes, bodies)
+    assert not sorted(keys - dictionary.documented("train_case_json"))
     cfg = yaml.safe_load((ROOT / "config" / "two_stage.yaml").read_text(encoding="utf-8"))
     cfg["train"] = str(train_file)
     cfg["grid"].update({"backlash_m": {"from": 1e-5, "to": 2e-5, "points": 2}, "cm": {"from": 500.0, "to": 500.0,
@@ -229,7 +230,7 @@ def test_every_train_column_and_json_key_is_documented(tmp_path, capsys):
     study.run_stage("figure-case", path, [tmp_path / f"fc_{k}.parquet" for k in kinds], name=name)
     for output, file in (("train_rows", "grid"), ("train_figure_cases", "fc_row")):
         columns = set(pd.read_parquet(tmp_path / f"{file}.parquet").columns)
-        assert not sorted(_train_names(columns, meshes, bodies) - tables.documented(output)), output
+        assert not sorted(_train_names(columns, meshes, bodies) - dictionary.documented(output)), output
 
 
 def test_every_envelope_column_is_documented():
@@ -263,4 +264,4 @@ def test_every_envelope_column_is_documented():
     for output, df in outputs.items():
         names = {c.replace("mesh:", "<mesh>:") for c in df.columns} - {"backlash_m"} | (
             {"<parameter>"} if output == "tolerance_samples" else set())
-        assert len(df) and not sorted(names - tables.documented(output)), output
+        assert len(df) and not sorted(names - dictionary.documented(output)), output

@@ -27,7 +27,7 @@ from gearstudy.core.errors import InputError
 from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
-from gearstudy.gearbox.train import load_train, train_from_mapping
+from gearstudy.gearbox.train_file import load_train, train_from_mapping
 from gearstudy.reference import train as reference_train
 
 ROOT = Path(__file__).resolve().parents[1]

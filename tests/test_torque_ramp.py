@@ -25,7 +25,7 @@ from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.nondim import from_dimensionless
-from gearstudy.gearbox.train import train_from_mapping
+from gearstudy.gearbox.train_file import train_from_mapping
 from gearstudy.loads import turbulent
 from gearstudy.reference import pair as R, train as reference_train
 

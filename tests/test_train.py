@@ -18,7 +18,8 @@ from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.params import GearPair
-from gearstudy.gearbox.train import Body, Mesh, Shaft, Train, load_train, train_from_mapping
+from gearstudy.gearbox.train import Body, Mesh, Shaft, Train
+from gearstudy.gearbox.train_file import load_train, train_from_mapping
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 TWO_STAGE = ROOT / "config" / "trains" / "two_stage.yaml"

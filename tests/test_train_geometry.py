@@ -13,7 +13,8 @@ import yaml
 from gearstudy.analysis import sanity
 from gearstudy.core.errors import InputError
 from gearstudy.gearbox.params import GearPair
-from gearstudy.gearbox.train import pair_train, train_from_mapping
+from gearstudy.gearbox.train import pair_train
+from gearstudy.gearbox.train_file import train_from_mapping
 
 C = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)  # mm·µm/N
 

@@ -12,7 +12,8 @@ import pytest
 import yaml
 
 from gearstudy.dynamics.solver import simulate
-from gearstudy.gearbox.train import MAX_HARMONIC, load_train, train_from_mapping
+from gearstudy.gearbox.train import MAX_HARMONIC
+from gearstudy.gearbox.train_file import load_train, train_from_mapping
 from gearstudy.reference import train as reference_train
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -18,9 +18,10 @@ import dataclasses
 import numpy as np
 import pandas as pd
 
-from gearstudy.analysis.bifurcation import apply_param
+from gearstudy.analysis.rows import grazing_margins
 from gearstudy.dynamics import kernel
 from gearstudy.gearbox import model
+from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.params import GearPair
 
 OTHER = -1  # a start that reached none of the attractors within the allowed time
@@ -94,8 +95,7 @@ def regime_atlas(pair: GearPair, x_param: str, x_values, y_param: str, y_values,
             rows.append({x_param: float(xv), y_param: float(yv), "status": res.status, "regime": res.regime,
                          "motion": res.motion, "period": res.period or 0, "method": res.method,
                          "dte_min_m": res.dte_min_m, "dte_max_m": res.dte_max_m,
-                         "margin_drive_m": res.dte_min_m - b, "margin_back_m": res.dte_min_m + b,
-                         "margin_contact_m": res.dte_max_m - b, "lle_per_s": res.lle_per_s})
+                         **grazing_margins(res.dte_min_m, res.dte_max_m, b), "lle_per_s": res.lle_per_s})
             if progress:
                 progress(len(rows), total)
     return pd.DataFrame(rows)

@@ -9,27 +9,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gearstudy.analysis.tables import case_row, train_rows
+from gearstudy.analysis.rows import case_row, train_rows
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
+from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.params import GearPair
 from gearstudy.gearbox.train import Train
 
-SWEEP_PARAMS = ("backlash_m", "cm", "speed_rpm", "damping_scale")
 DIRECTIONS = ("up", "down", "both")
-
-
-def apply_param(system, name: str, value: float):
-    """The pair (or train) with one parameter set.  A pair: a swept parameter, damping_scale scales
-    ct1, ct2 and cm of `pair`; a train: speed_rpm, <mesh>.<key> or <body>.inertia (Train.with_value)."""
-    if isinstance(system, Train):
-        return system.with_value(name, value)
-    if name == "damping_scale":
-        return system.replace(ct1=system.ct1 * value, ct2=system.ct2 * value, cm=system.cm * value)
-    if name not in SWEEP_PARAMS:
-        raise InputError(f"sweep parameter {name!r} is not supported: allowed {', '.join(SWEEP_PARAMS)}")
-    return system.replace(**{name: value})
 
 
 def sweep(system, param: str, values, direction: str = "both", progress=None,

@@ -29,11 +29,11 @@ import math
 
 import numpy as np
 
-from gearstudy.analysis.bifurcation import apply_param
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import classify_regime
 from gearstudy.gearbox import model
+from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.train import Train
 
 CONTINUATION_PARAMS = ("speed_rpm", "backlash_m", "cm", "damping_scale", "er", "T1", "T2", "km", "km_var", "em")

@@ -425,7 +425,7 @@ def speed_axis(config: dict, spec: dict) -> np.ndarray:
     """Speeds (rpm): the linear axis plus `resonance_points` speeds within ±`resonance_band`
     of each primary resonance (mesh frequency = a contact natural frequency, computed from
     the parameters), which a uniform axis would step over (the peaks are a few rpm wide)."""
-    from gearstudy.gearbox.model import natural_frequencies_hz
+    from gearstudy.gearbox.model import natural_frequencies_hz, resonance_speeds
 
     values = axis(spec)
     count = spec.get("resonance_points", 0)
@@ -454,7 +454,7 @@ def is_train(config: dict) -> bool:
 
 def read_train_file(path) -> dict:
     """A train file's mapping (numbers written 1e5 read as numbers), checked by loading it."""
-    from gearstudy.gearbox.train import load_train
+    from gearstudy.gearbox.train_file import load_train
 
     train = load_train(path)
     return normalize_numbers(train.as_dict())
@@ -464,7 +464,7 @@ def study_train(config: dict):
     """The study's Train: ``train_spec`` (the train file's content, put into the config when the
     workflow loads it, so that editing the file reruns what depends on it) or the file ``train``,
     with ``train_set`` applied (keys as ``gearstudy case --set``)."""
-    from gearstudy.gearbox.train import load_train, train_from_mapping
+    from gearstudy.gearbox.train_file import load_train, train_from_mapping
 
     if config.get("train_spec"):
         train = train_from_mapping(config["train_spec"], source=f"train file {config['train']}")
@@ -489,22 +489,6 @@ def figure_train(config: dict, name: str):
     return train
 
 
-def resonance_speeds(train, harmonics=(1,)) -> list[tuple[float, str]]:
-    """Speeds of the speed body (rpm) at which a mesh frequency (or its harmonic h) equals a
-    natural frequency with every mesh in contact: (speed, label like "stage2 × 1 = 96.3 Hz")."""
-    from gearstudy.gearbox.model import natural_frequencies_hz
-
-    out = []
-    for f_n in natural_frequencies_hz(train):
-        if f_n <= 0:
-            continue
-        for m, f_mesh in zip(train.meshes, train.mesh_hz):
-            for h in harmonics:
-                out.append((train.speed_rpm * f_n / (h * f_mesh), f"{m.name}{'' if h == 1 else f' × {h}'} at "
-                                                                  f"{f_n:.4g} Hz"))
-    return sorted(out)
-
-
 def continuation_model(config: dict, train=None):
     """(the train continued, its speed body's rpm per rpm of the study's): the study's train, or
     with ``continuation.reduce_to`` the reduced model of that stage (:mod:`gearstudy.gearbox.reduction`)."""
@@ -526,6 +510,8 @@ def resonance_windows(config: dict, train=None) -> list[tuple[float, float, str]
     continued, factor = continuation_model(config, train)
     lo_cap, hi_cap = cont["speed_rpm"].get("from", 0.0), cont["speed_rpm"].get("to", math.inf)
     windows = []
+    from gearstudy.gearbox.model import resonance_speeds
+
     for n, label in resonance_speeds(continued, tuple(cont.get("harmonics", (1,)))):
         n /= factor
         lo, hi = max(n * (1 - band), lo_cap), min(n * (1 + band), hi_cap)

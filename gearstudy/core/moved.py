@@ -36,7 +36,6 @@ MOVED = {
     "gearstudy.spectra": "gearstudy.analysis.spectra",
     "gearstudy.sanity": "gearstudy.analysis.sanity",
     "gearstudy.claims": "gearstudy.analysis.claims",
-    "gearstudy.tables": "gearstudy.analysis.tables",
     "gearstudy.wind": "gearstudy.loads.wind",
     "gearstudy.turbulent": "gearstudy.loads.turbulent",
     "gearstudy.tolerances": "gearstudy.loads.tolerances",

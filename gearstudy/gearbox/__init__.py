@@ -2,7 +2,8 @@
 
 - :mod:`.params`: :class:`GearPair`, the paper's pair of eq. (6), each value with its source;
 - :mod:`.geometry`: ISO 6336-1 mesh parameters from the gear geometry (:func:`mesh_parameters`);
-- :mod:`.train`: :class:`Train` of bodies, shafts and backlash meshes; :func:`load_train` reads a train file;
+- :mod:`.train`: :class:`Train` of bodies, shafts and backlash meshes;
+- :mod:`.train_file`: a train file (YAML) or ``--set`` overrides as a validated train (:func:`load_train`);
 - :mod:`.planetary`: planetary stages as ordinary meshes of a train (:class:`PlanetaryStage`);
 - :mod:`.model`: a pair or train as a piecewise-linear :class:`System` (natural frequencies, static load);
 - :mod:`.reduction`: the reduced model of one stage (:func:`stage_model`);
@@ -13,10 +14,11 @@ Imports only :mod:`gearstudy.core`; nothing here is numba-compiled at import.
 from gearstudy.core.lazy import attach
 
 __getattr__, __dir__, __all__ = attach(__name__, submodules=(
-    "params", "geometry", "train", "planetary", "model", "reduction", "nondim"), names={
+    "params", "geometry", "train", "train_file", "planetary", "model", "reduction", "nondim"), names={
     "params": ["GearPair"],
     "geometry": ["MeshGeometry", "mesh_parameters"],
-    "train": ["Body", "Shaft", "Mesh", "Train", "load_train", "train_from_mapping", "as_train"],
+    "train": ["Body", "Shaft", "Mesh", "Train", "as_train"],
+    "train_file": ["load_train", "train_from_mapping"],
     "planetary": ["PlanetaryStage"],
     "model": ["System", "as_system", "natural_frequencies_hz", "static_equilibrium"],
     "reduction": ["stage_model"],

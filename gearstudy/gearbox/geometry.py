@@ -96,6 +96,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from gearstudy.core.checks import check_number
 from gearstudy.core.errors import InputError
 
 __all__ = ["MeshGeometry", "mesh_parameters", "km_from_geometry", "face_width_for_km",
@@ -113,31 +114,17 @@ def _fmt(value) -> str:
     return repr(value) if isinstance(value, (int, bool)) or value is None else f"{value:.6g}"
 
 
-def _range_text(lower, lower_inclusive, upper=math.inf, upper_inclusive=True) -> str:
-    low = "" if lower == -math.inf else f"{'>=' if lower_inclusive else '>'} {_fmt(lower)}"
-    high = "" if upper == math.inf else f"{'<=' if upper_inclusive else '<'} {_fmt(upper)}"
-    return " and ".join(t for t in (low, high) if t) or "any finite number"
-
-
 def _out_of_range(key, value, allowed, unit="", why=""):
+    """The error of a geometry value outside a bound that depends on the other values."""
     unit = f" {unit}" if unit else ""
     why = f" ({why})" if why else ""
-    return ValueError(f"geometry.{key} = {_fmt(value)} is out of range: allowed {allowed}{unit}{why}")
+    return InputError(f"geometry.{key} = {_fmt(value)} is out of range: allowed {allowed}{unit}{why}")
 
 
 def _check(key, value, lower=-math.inf, lower_inclusive=True, upper=math.inf, upper_inclusive=True,
            unit="", integer=False, why=""):
-    allowed = _range_text(lower, lower_inclusive, upper, upper_inclusive)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"geometry.{key} must be a number ({allowed}{' ' + unit if unit else ''}), got {value!r}")
-    if not math.isfinite(value):
-        raise InputError(f"geometry.{key} must be finite ({allowed}{' ' + unit if unit else ''}), got {value!r}")
-    if integer and value != int(value):
-        raise InputError(f"geometry.{key} must be a whole number ({allowed}), got {value!r}")
-    if value < lower or (value == lower and not lower_inclusive) or value > upper or (
-            value == upper and not upper_inclusive):
-        raise _out_of_range(key, value, allowed, unit, why)
-    return value
+    check_number(f"geometry.{key}", value, lower, lower_inclusive, upper, upper_inclusive, unit or "-", integer, why,
+                 show=_fmt)
 
 
 def _inv(angle: float) -> float:

@@ -637,3 +637,17 @@ def mean_trace_per_s(system, contact_fraction) -> float:
     gap = trace_per_s(s, contact_code([FREE] * s.n_meshes))
     return gap + sum(float(f) * (trace_per_s(s, contact_code([DRIVE if k == j else FREE for k in range(s.n_meshes)]))
                                  - gap) for j, f in enumerate(contact_fraction))
+
+
+def resonance_speeds(train, harmonics=(1,)) -> list[tuple[float, str]]:
+    """Speeds of the speed body (rpm) at which a mesh frequency (or its harmonic h) equals a
+    natural frequency with every mesh in contact: (speed, label like "stage2 × 1 = 96.3 Hz")."""
+    out = []
+    for f_n in natural_frequencies_hz(train):
+        if f_n <= 0:
+            continue
+        for m, f_mesh in zip(train.meshes, train.mesh_hz):
+            for h in harmonics:
+                out.append((train.speed_rpm * f_n / (h * f_mesh), f"{m.name}{'' if h == 1 else f' × {h}'} at "
+                                                                  f"{f_n:.4g} Hz"))
+    return sorted(out)

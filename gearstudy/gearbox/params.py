@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from gearstudy.core.checks import range_text
 from gearstudy.core.errors import InputError
 
 # symbol: (default, unit, description, source, lower, lower_inclusive[, upper, upper_inclusive])
@@ -42,13 +43,6 @@ SPEC = {
 SYMBOLS = tuple(SPEC)
 MESH_DAMPING = ("always", "contact")
 INTEGER_KEYS = ("z1", "z2")
-
-
-def _range_text(lower: float, inclusive: bool, upper: float = math.inf, upper_inclusive: bool = True) -> str:
-    if lower == -math.inf and upper == math.inf:
-        return "any finite number"
-    low = f"{'>=' if inclusive else '>'} {lower:g}"
-    return low if upper == math.inf else f"{low} and {'<=' if upper_inclusive else '<'} {upper:g}"
 
 
 def km_var_max(contact_ratio: float) -> float:
@@ -92,7 +86,7 @@ class GearPair:
             if key == "km_var":
                 high, high_inclusive = km_var_max(self.contact_ratio), False
             def allowed():  # the text only when it is needed: a sweep validates thousands of pairs
-                return _range_text(lower, inclusive, high, high_inclusive) + ('' if unit == '-' else f' {unit}')
+                return range_text(lower, inclusive, high, high_inclusive, unit)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"parameter {key!r} must be a number ({allowed()}), got {value!r}")
             if not math.isfinite(value):

@@ -59,6 +59,7 @@ import dataclasses
 import math
 from fractions import Fraction
 
+from gearstudy.core.checks import as_number, check_number
 from gearstudy.core.errors import InputError
 from gearstudy.gearbox.train import (
     GROUND,
@@ -66,7 +67,6 @@ from gearstudy.gearbox.train import (
     Body,
     Mesh,
     apply_geometry,
-    check_number,
     geometry_as_dict,
     km_harmonics_as_list,
     parse_geometry,
@@ -274,8 +274,7 @@ def _mapping(where: str, value) -> dict:
 def _get(where: str, entry: dict, key: str):
     if key not in entry:
         raise InputError(f"{where}.{key}: missing")
-    from gearstudy.gearbox.train import _as_number
-    return _as_number(entry[key])
+    return as_number(entry[key])
 
 
 def stage_from_mapping(spec, where: str) -> PlanetaryStage:
@@ -412,8 +411,7 @@ def _has_geometry(spec) -> bool:
 
 
 def _as(value):
-    from gearstudy.gearbox.train import _as_number
-    return _as_number(value)
+    return as_number(value)
 
 
 def _missing(where: str, key: str):

@@ -22,7 +22,8 @@ from fractions import Fraction
 from typing import NamedTuple
 
 from gearstudy.core.errors import InputError
-from gearstudy.gearbox.train import GROUND, Train, train_from_mapping
+from gearstudy.gearbox.train import GROUND, Train
+from gearstudy.gearbox.train_file import train_from_mapping
 
 
 class Reduced(NamedTuple):

@@ -1,7 +1,7 @@
 """Matplotlib figures for gearstudy: one function per figure type, each returning a Figure.
 
 Every function reads tidy tables (pandas DataFrames with the column names of
-``gearstudy.analysis.tables.CASE_COLUMNS`` and the sweep/figure-case tables) and never runs the solver. Figures are built with
+``gearstudy.analysis.rows.CASE_COLUMNS`` and the sweep/figure-case tables) and never runs the solver. Figures are built with
 :class:`matplotlib.figure.Figure` directly on an Agg canvas of their own (no pyplot state, nothing to close).
 
 The house style is applied by a context (``with style():``, :func:`gearstudy.plots.style.style`, a

@@ -1,5 +1,5 @@
 """Writing figures: byte-reproducible, each file written atomically (a temporary file beside the
-target, then ``os.replace``, through :func:`gearstudy.analysis.tables.atomic_write`, like every output of
+target, then ``os.replace``, through :func:`gearstudy.core.io.atomic_write`, like every output of
 the package)."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from gearstudy.analysis.tables import atomic_write
+from gearstudy.core.io import atomic_write
 from gearstudy.plots.style import style
 
 _METADATA = {
@@ -43,7 +43,7 @@ def save(fig: Figure, path_without_ext, formats=("svg", "png"), dpi: int = 150) 
     Output is byte-reproducible for a given matplotlib version: SVG hash salt "gearstudy",
     text as paths, no date/software metadata, PNG (and raster parts) at ``dpi``. Formats:
     svg, png, pdf. Parent directories are created. Each file is written to a temporary file in
-    its directory and renamed over the target (:func:`gearstudy.analysis.tables.atomic_write`): a reader
+    its directory and renamed over the target (:func:`gearstudy.core.io.atomic_write`): a reader
     never sees a half-written figure, and a failed save leaves the previous file as it was. The
     first save freezes the figure's constrained layout (see :func:`_freeze_layout`), so finish
     editing the figure before it.

@@ -16,8 +16,8 @@ import jinja2
 import yaml
 from markupsafe import Markup
 
-from gearstudy.analysis.tables import atomic_write
 from gearstudy.config.study import is_train
+from gearstudy.core.io import atomic_write
 from gearstudy.report.context import build_context
 from gearstudy.report.format import fmt_num
 from gearstudy.report.load import ReportInputs, load_results

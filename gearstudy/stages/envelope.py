@@ -64,7 +64,7 @@ def _solver(config) -> dict:
 
 
 def _write(df, paths):
-    from gearstudy.analysis.tables import write_table
+    from gearstudy.core.io import write_table
 
     for p in paths:
         write_table(df, p)
@@ -174,9 +174,9 @@ def hours_summary(config, bins_df) -> "pd.DataFrame":
 def stage_envelope_table(config, out, inputs):
     import pandas as pd
 
-    from gearstudy.stages.pair import _files
+    from gearstudy.stages.common import files
 
-    df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
+    df = pd.concat([pd.read_parquet(p) for p in files(inputs, "chunks")], ignore_index=True)
     df = df.sort_values("bin", kind="stable").reset_index(drop=True)  # a bin's meshes in the train's order
     _write(df, out[:2])
     _write(hours_summary(config, df), out[2:4])
@@ -317,15 +317,15 @@ def stage_concat(config, out, inputs, keys=("bin",)):
     series as turbulence_series.parquet (the out path ending so)."""
     import pandas as pd
 
-    from gearstudy.stages.pair import _files
+    from gearstudy.stages.common import files
 
     tables = [p for p in out if not Path(p).stem.endswith("_series")]
-    df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
+    df = pd.concat([pd.read_parquet(p) for p in files(inputs, "chunks")], ignore_index=True)
     df = df.sort_values([k for k in keys if k in df.columns], kind="stable").reset_index(drop=True)  # meshes in order
     _write(df, tables)
     series_out = [p for p in out if Path(p).stem.endswith("_series")]
     if series_out:
-        ser = pd.concat([pd.read_parquet(p) for p in _files(inputs, "series")], ignore_index=True)
+        ser = pd.concat([pd.read_parquet(p) for p in files(inputs, "series")], ignore_index=True)
         ser = ser.sort_values("bin", kind="stable").reset_index(drop=True)  # per bin: mesh by mesh, in time
         _write(ser, series_out)
 
@@ -511,14 +511,3 @@ def figure_names(config) -> list[str]:
     if tol and tol.get("sobol"):
         names.append("tolerance_sobol")
     return names
-
-
-STAGES = {
-    "envelope-bins": lambda c, o, j: stage_envelope_bins(c, o, j["chunk"]),
-    "envelope-table": lambda c, o, j: stage_envelope_table(c, o, j["inputs"]),
-    "turbulence": lambda c, o, j: stage_turbulence(c, o, j["chunk"]),
-    "turbulence-table": lambda c, o, j: stage_concat(c, o, j["inputs"]),
-    "tolerances": lambda c, o, j: stage_tolerances(c, o, j["name"], j["chunk"]),
-    "tolerances-summary": lambda c, o, j: stage_tolerances_summary(c, o, j["inputs"]),
-    "envelope-figures": lambda c, o, j: stage_envelope_figures(c, o, j["inputs"]),
-}

@@ -17,9 +17,17 @@ import pandas as pd
 import yaml
 
 from gearstudy.analysis import spectra
-from gearstudy.analysis.bifurcation import apply_param, sweep
+from gearstudy.analysis.bifurcation import sweep
 from gearstudy.analysis.continuation import branch_rows
-from gearstudy.analysis.tables import CASE_COLUMNS, case_row, write_table, write_text
+from gearstudy.analysis.rows import (
+    case_row,
+    km_var_rows,
+    mean_trace_per_s,
+    ordered,
+    pair_row,
+    pair_rows,
+    sweep_case_ids,
+)
 from gearstudy.config.layout import FIGURE_CASE_FILES, ORBIT_TABLES
 from gearstudy.config.study import (
     axis,
@@ -27,52 +35,32 @@ from gearstudy.config.study import (
     continuation_runs,
     continuation_windows,
     figure_registry,
-    is_train,
     literature_continuation,
     literature_continuation_pair,
     literature_omega_axis,
     literature_pair,
-    load_config,
     section,
     solver_options,
     speed_axis,
     sweeps,
 )
 from gearstudy.core.errors import InputError
+from gearstudy.core.io import write_table, write_text
 from gearstudy.dynamics.solver import approach_history, simulate
 from gearstudy.gearbox import model
-from gearstudy.gearbox.params import GearPair
-
-
-def _progress(label):
-    def report(done, total):
-        if done == total or done % max(1, total // 20) == 0:
-            print(f"{label}: {done}/{total} cases done", file=sys.stderr, flush=True)
-    return report
-
-
-def harmonic_ratio(res, pair: GearPair) -> float:
-    """The δ spectrum's distance from a sinusoid (spectra.harmonic_ratio) of a case's window."""
-    if res.status != "ok" or len(res.dte_m) < 8:
-        return math.nan
-    return spectra.harmonic_ratio(res.dte_m, res.t_s[1] - res.t_s[0], pair.mesh_hz,
-                                  window="rectangular" if res.period else "hann")
-
-
-def mean_trace_per_s(pair: GearPair, contact: float) -> float:
-    """The orbit-averaged trace the Lyapunov sum must equal (model.mean_trace_per_s); under eq. (6)'s
-    mesh damping the trace is the same in every contact state and the pair's closed form gives it
-    (GearPair.trace_per_s(), the value the default study has always reported, to the last bit)."""
-    if pair.mesh_damping == "always" and not pair.free_shafts:
-        return pair.trace_per_s()
-    return model.mean_trace_per_s(pair, [contact]) if math.isfinite(contact) else math.nan
-
-
-def _row(pair, res, **labels):
-    row = case_row(pair, res, **labels)
-    row["harmonic_ratio"] = harmonic_ratio(res, pair)
-    return row
-
+from gearstudy.gearbox.apply import apply_param
+from gearstudy.stages.common import (
+    chunk_of,
+    draw_figures,
+    figure_targets,
+    file,
+    files,
+    frame,
+    named_outputs,
+    plain,
+    progress,
+    simulate_cases,
+)
 
 # ---------------------------------------------------------------- simulation stages
 
@@ -80,35 +68,26 @@ def stage_grid(config, out, chunk):
     """Backlash × damping cases for damping rows [chunk·rows, (chunk+1)·rows)."""
     g = config["grid"]
     pair0 = base_pair(config)
-    damping = axis(g["damping"])[chunk * g["chunk_rows"]:(chunk + 1) * g["chunk_rows"]]
-    backlash = axis(g["backlash_m"])
-    report = _progress(f"grid chunk {chunk}")
-    rows, total = [], len(damping) * len(backlash)
-    for j, d in enumerate(damping):
-        for i, b in enumerate(backlash):
-            pair = apply_param(pair0, g["damping_axis"], float(d)).replace(backlash_m=float(b))
-            res = simulate(pair, **solver_options(config))
-            row = _row(pair, res, case_id=f"grid-b{i:03d}-d{chunk * g['chunk_rows'] + j:03d}")
-            row["damping_scale"] = float(d) if g["damping_axis"] == "damping_scale" else 1.0
-            rows.append(row)
-            report(len(rows), total)
-    write_table(_ordered(pd.DataFrame(rows)), out[0])
+    damping = chunk_of(axis(g["damping"]), chunk, g["chunk_rows"])
+    scaled = g["damping_axis"] == "damping_scale"
+    cases = [(apply_param(pair0, g["damping_axis"], float(d)).replace(backlash_m=float(b)),
+              {"case_id": f"grid-b{i:03d}-d{chunk * g['chunk_rows'] + j:03d}",
+               "damping_scale": float(d) if scaled else 1.0})
+             for j, d in enumerate(damping) for i, b in enumerate(axis(g["backlash_m"]))]
+    rows = simulate_cases(cases, solver_options(config), pair_rows, f"grid chunk {chunk}")
+    write_table(ordered(pd.DataFrame(rows)), out[0])
 
 
 def stage_speed(config, out, chunk):
     """Independent cases (each from static equilibrium) over the speed grid, per figure backlash."""
     s = config["speed"]
-    speeds = speed_axis(config, s)[chunk * s["chunk"]:(chunk + 1) * s["chunk"]]
+    speeds = chunk_of(speed_axis(config, s), chunk, s["chunk"])
     pair0 = base_pair(config)
-    report = _progress(f"speed chunk {chunk}")
-    rows, total = [], len(speeds) * len(config["figures"])
-    for fig in config["figures"]:
-        for i, n in enumerate(speeds):
-            pair = pair0.replace(backlash_m=fig["backlash_m"], speed_rpm=float(n))
-            res = simulate(pair, **solver_options(config))
-            rows.append(_row(pair, res, case_id=f"speed-{fig['name']}-{chunk * s['chunk'] + i:04d}"))
-            report(len(rows), total)
-    write_table(_ordered(pd.DataFrame(rows)), out[0])
+    cases = [(pair0.replace(backlash_m=fig["backlash_m"], speed_rpm=float(n)),
+              {"case_id": f"speed-{fig['name']}-{chunk * s['chunk'] + i:04d}"})
+             for fig in config["figures"] for i, n in enumerate(speeds)]
+    rows = simulate_cases(cases, solver_options(config), pair_rows, f"speed chunk {chunk}")
+    write_table(ordered(pd.DataFrame(rows)), out[0])
 
 
 def stage_bifurcation(config, out, name):
@@ -120,8 +99,8 @@ def stage_bifurcation(config, out, name):
         pair = pair.replace(backlash_m=spec["backlash_m"])
     values = speed_axis(config, spec) if name == "speed_rpm" else axis(spec)
     df = sweep(pair, name, values, spec.get("direction", "both"),
-               progress=_progress(f"bifurcation {name}"), **solver_options(config))
-    df["case_id"] = [f"bif-{name}-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
+               progress=progress(f"bifurcation {name}"), **solver_options(config))
+    df["case_id"] = sweep_case_ids(name, df)
     write_table(df, out[0])
 
 
@@ -148,7 +127,7 @@ def stage_figure_case(config, out, name, outputs=None):
     # the approach from rest to the orbit that shooting found, integrated for the record
     t_conv, distance = approach_history(pair, res)
     conv = pd.DataFrame({"t_s": t_conv, "residual_m": distance})
-    row = _row(pair, res, case_id=name, figure=fig.get("label", name))
+    row = pair_row(pair, res, case_id=name, figure=fig.get("label", name))
     nolds_rate, nolds_n = nolds_lle(res.dte_m, dt, max_samples=config["nolds"]["max_samples"])
     floquet = (floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
                if res.floquet_multipliers is not None else math.nan)
@@ -169,72 +148,18 @@ def stage_figure_case(config, out, name, outputs=None):
 
 # ---------------------------------------------------------------- tables, figures, claims
 
-def _ordered(df: pd.DataFrame) -> pd.DataFrame:
-    first = [c for c in CASE_COLUMNS if c in df.columns]
-    return df[first + [c for c in df.columns if c not in first]]
-
-
 def stage_tables(config, out, inputs):
     """Concatenate chunk files into one sorted table (parquet + csv)."""
-    df = pd.concat([pd.read_parquet(p) for p in _files(inputs, "chunks")], ignore_index=True)
-    df = _ordered(df.sort_values("case_id", kind="stable").reset_index(drop=True))
+    df = pd.concat([pd.read_parquet(p) for p in files(inputs, "chunks")], ignore_index=True)
+    df = ordered(df.sort_values("case_id", kind="stable").reset_index(drop=True))
     for path in out:
         write_table(df, path)
 
 
-def _files(inputs: dict, key: str, count: int | None = None) -> list[Path]:
-    """The files given as ``--input KEY …``; ``count`` checks how many (one per config entry)."""
-    if key not in inputs:
-        raise InputError(f"missing input {key!r} (give it as --input {key} PATH ...)")
-    files = [Path(p) for p in inputs[key]]
-    if count is not None and len(files) != count:
-        raise InputError(f"input {key!r}: expected {count} files, got {len(files)}")
-    return files
-
-
-def named_outputs(out, job_outputs: dict | None, names) -> dict[str, list[Path]]:
-    """The outputs of a stage that writes several products, by name: the rule's ``--output KEY
-    PATH…`` (``job_outputs``), or (a call from Python) a list with one path per name in order."""
-    if job_outputs:
-        missing = [n for n in names if n not in job_outputs]
-        extra = sorted(set(job_outputs) - set(names))
-        if missing or extra:
-            raise InputError(f"outputs: expected {', '.join(names)}; missing {missing}, unknown {extra}")
-        return {n: [Path(p) for p in job_outputs[n]] for n in names}
-    out = [Path(p) for p in out]
-    if len(out) % len(names):
-        raise InputError(f"outputs: expected {len(names)} products ({', '.join(names)}), got {len(out)} files")
-    k = len(out) // len(names)
-    return {n: out[i * k:(i + 1) * k] for i, n in enumerate(names)}
-
-
-def _file(inputs: dict, key: str) -> Path:
-    return _files(inputs, key, 1)[0]
-
-
-def _per_figure_case(config, inputs, key) -> dict[str, Path]:
+def per_figure_case(config, inputs, key) -> dict[str, Path]:
     """Files of one kind per figure case, given in config order (as the rule's expand() lists them)."""
     names = [f["name"] for f in config["figures"]]
-    return dict(zip(names, _files(inputs, key, len(names))))
-
-
-def figure_targets(config, out, outputs=None) -> tuple[dict, dict, dict]:
-    """(registry, {name: base path}, {name: [formats]}) of the figures one figures job draws: the
-    named outputs ``--output NAME PATH.svg PATH.png`` (a group of gearstudy.config.layout.FIGURE_GROUPS),
-    or a list of paths from Python. Every name must be in the registry."""
-    targets: dict = {}
-    if outputs:
-        for name, paths in outputs.items():
-            for path in map(Path, paths):
-                targets.setdefault(name, (path.with_suffix(""), []))[1].append(path.suffix.lstrip("."))
-    else:
-        for path in map(Path, out):
-            targets.setdefault(path.stem, (path.with_suffix(""), []))[1].append(path.suffix.lstrip("."))
-    registry = figure_registry(config)
-    unknown = sorted(set(targets) - set(registry))
-    if unknown or not targets:
-        raise InputError(f"figures: outputs {sorted(targets)} are not figures of the registry {sorted(registry)}")
-    return registry, {n: t[0] for n, t in targets.items()}, {n: t[1] for n, t in targets.items()}
+    return dict(zip(names, files(inputs, key, len(names))))
 
 
 def stage_figures(config, out, inputs, outputs=None):
@@ -242,16 +167,17 @@ def stage_figures(config, out, inputs, outputs=None):
     job draws one group of them, gearstudy.config.layout.FIGURE_GROUPS), from their named inputs."""
     from gearstudy import plots  # matplotlib: only this stage pays for it
 
-    registry, by_name, formats = figure_targets(config, out, outputs)
+    registry = figure_registry(config)
+    by_name, formats = figure_targets(config, out, outputs, registry)
 
     def table(key):
-        return pd.read_parquet(_file(inputs, key)) if key in inputs else None
+        return pd.read_parquet(file(inputs, key)) if key in inputs else None
 
     cases, speed = table("cases"), table("speed")
-    arrays = {kind: _per_figure_case(config, inputs, kind)
+    arrays = {kind: per_figure_case(config, inputs, kind)
               for kind in ("timeseries", "spectrum", "poincare", "convergence") if kind in inputs}
     on = sweeps(config)
-    sweep_files = dict(zip(on, _files(inputs, "sweeps", len(on)))) if on and "sweeps" in inputs else {}
+    sweep_files = dict(zip(on, files(inputs, "sweeps", len(on)))) if on and "sweeps" in inputs else {}
     damping = (section(config, "grid") or {}).get("damping_axis", "cm")
     figures = {f["name"]: f for f in config["figures"]}
 
@@ -266,8 +192,8 @@ def stage_figures(config, out, inputs, outputs=None):
                                  title=f"{f.get('label', name)}: b = {f['backlash_m'] * 1e6:g} µm",
                                  max_phase_points=64 * per_period)
 
-    orbits = {k: pd.read_parquet(_file(inputs, k)) for k in ORBIT_TABLES if k in inputs}
-    lit_orbits = {k: pd.read_parquet(_file(inputs, f"literature_{k}")) for k in ORBIT_TABLES
+    orbits = {k: pd.read_parquet(file(inputs, k)) for k in ORBIT_TABLES if k in inputs}
+    lit_orbits = {k: pd.read_parquet(file(inputs, f"literature_{k}")) for k in ORBIT_TABLES
                   if f"literature_{k}" in inputs}
     lc = literature_continuation(config)
 
@@ -277,8 +203,8 @@ def stage_figures(config, out, inputs, outputs=None):
                                         sweep=speed_sweep)
 
     def literature(kind):
-        files = {Path(p).stem: Path(p) for p in _files(inputs, "literature")}
-        return pd.read_parquet(files[kind])
+        by_stem = {Path(p).stem: Path(p) for p in files(inputs, "literature")}
+        return pd.read_parquet(by_stem[kind])
 
     def portrait(_):
         lit = config["literature"]
@@ -307,11 +233,7 @@ def stage_figures(config, out, inputs, outputs=None):
             basins_Omega=float(lc["basins"]["Omega"]) if (lc or {}).get("basins") else None),
         "literature_basins": lambda _: plots.literature_basins(table("literature_basins")),
     }
-    made = []
-    for name, spec in registry.items():
-        if name in by_name:
-            made.extend(plots.save(draw[spec["kind"]](spec["subject"]), by_name[name], formats=formats[name]))
-    return made
+    return draw_figures(registry, by_name, formats, draw)
 
 
 # ---------------------------------------------------------------- model extensions, literature
@@ -320,18 +242,12 @@ def stage_km_var(config, out):
     """The mesh-stiffness wave at each figure case: km_var = 0 (eq. (6)) and each configured value."""
     pair0 = base_pair(config)
     values = [0.0] + [float(v) for v in config["km_var"]["values"] if float(v) != 0.0]
-    rows = []
-    report = _progress("km_var cases")
-    for fig in config["figures"]:
-        for kv in values:
-            pair = pair0.replace(backlash_m=fig["backlash_m"], km_var=kv)
-            res = simulate(pair, **solver_options(config))
-            row = _row(pair, res, case_id=f"kmvar-{fig['name']}-{kv:g}", figure=fig.get("label", fig["name"]),
-                       figure_name=fig["name"])
-            row.update(km_var=kv, contact_ratio=pair.contact_ratio, dte_range_m=res.dte_max_m - res.dte_min_m)
-            rows.append(row)
-            report(len(rows), len(values) * len(config["figures"]))
-    write_table(_ordered(pd.DataFrame(rows)), out[0])
+    cases = [(pair0.replace(backlash_m=fig["backlash_m"], km_var=kv),
+              {"case_id": f"kmvar-{fig['name']}-{kv:g}", "figure": fig.get("label", fig["name"]),
+               "figure_name": fig["name"]})
+             for fig in config["figures"] for kv in values]
+    rows = simulate_cases(cases, solver_options(config), km_var_rows, "km_var cases")
+    write_table(ordered(pd.DataFrame(rows)), out[0])
 
 
 def stage_literature_omega(config, out):
@@ -346,7 +262,7 @@ def stage_literature_omega(config, out):
     direction = lit["Omega"].get("direction", "both")
     runs = {"up": omegas, "down": omegas[::-1]}
     names = ("up", "down") if direction == "both" else (direction,)
-    report = _progress("literature Omega")
+    report = progress("literature Omega")
     rows = []
     for name in names:
         state = None
@@ -398,33 +314,16 @@ def stage_literature_km_var(config, out):
     """The paper's pair over speed for each km_var of ``literature.km_var`` (independent cases)."""
     spec = config["literature"]["km_var"]
     pair0 = base_pair(config).replace(backlash_m=float(spec["backlash_m"]))
-    speeds = axis(spec["speed_rpm"])
-    values = [float(v) for v in spec["values"]]
-    rows = []
-    report = _progress("literature km_var")
-    for kv in values:
-        for i, n in enumerate(speeds):
-            pair = pair0.replace(km_var=kv, speed_rpm=float(n))
-            res = simulate(pair, **solver_options(config))
-            row = _row(pair, res, case_id=f"lit-kmvar-{kv:g}-{i:04d}")
-            row.update(km_var=kv, dte_range_m=res.dte_max_m - res.dte_min_m)
-            rows.append(row)
-            report(len(rows), len(values) * len(speeds))
-    write_table(_ordered(pd.DataFrame(rows)), out[0])
+    cases = [(pair0.replace(km_var=kv, speed_rpm=float(n)), {"case_id": f"lit-kmvar-{kv:g}-{i:04d}"})
+             for kv in map(float, spec["values"]) for i, n in enumerate(axis(spec["speed_rpm"]))]
+    rows = simulate_cases(cases, solver_options(config), km_var_rows, "literature km_var")
+    write_table(ordered(pd.DataFrame(rows)), out[0])
 
 
 # ---------------------------------------------------------------- periodic orbits: continuation, atlas, basins
 
 BRANCH_KEYS = ["run", "window", "branch", "point"]
 BIFURCATION_KEYS = ["run", "window", "branch", "value"]
-
-
-def _frame(rows, keys, columns):
-    df = pd.DataFrame(rows, columns=None if rows else columns)
-    for c in columns:
-        if c not in df.columns:
-            df[c] = pd.Series(dtype=object)
-    return df.sort_values([k for k in keys if k in df.columns], kind="stable").reset_index(drop=True)
 
 
 BRANCH_COLUMNS = ["run", "window", "backlash_m", "branch", "period", "point", "param", "value", "stable",
@@ -466,8 +365,8 @@ def stage_continuation(config, out, name, outputs=None):
         print(f"continuation {name} window {w} ({lo:.4g}-{hi:.4g} rpm): {len(branches)} branches, "
               f"{len(events)} bifurcations", file=sys.stderr, flush=True)
     out = named_outputs(out, outputs, ORBIT_TABLES)
-    write_table(_frame(points, BRANCH_KEYS, BRANCH_COLUMNS)[BRANCH_COLUMNS], out["branches"][0])
-    write_table(_frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)[BIFURCATION_COLUMNS], out["bifurcations"][0])
+    write_table(frame(points, BRANCH_KEYS, BRANCH_COLUMNS)[BRANCH_COLUMNS], out["branches"][0])
+    write_table(frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)[BIFURCATION_COLUMNS], out["bifurcations"][0])
 
 
 def stage_continuation_tables(config, out, inputs, outputs=None):
@@ -475,7 +374,7 @@ def stage_continuation_tables(config, out, inputs, outputs=None):
     out = named_outputs(out, outputs, ORBIT_TABLES)
     for key, keys in (("branches", BRANCH_KEYS), ("bifurcations", BIFURCATION_KEYS)):
         paths = out[key]
-        frames = [pd.read_parquet(p) for p in _files(inputs, key)]
+        frames = [pd.read_parquet(p) for p in files(inputs, key)]
         df = pd.concat([f for f in frames if len(f)] or frames[:1], ignore_index=True)
         df = df.sort_values(keys, kind="stable").reset_index(drop=True)
         for path in paths:
@@ -501,7 +400,7 @@ def stage_atlas(config, out, chunk):
     backlash = axis(a["backlash_m"])[chunk * rows:(chunk + 1) * rows]
     speeds = atlas_speeds(config)
     df = regime_atlas(base_pair(config), "speed_rpm", speeds, "backlash_m", backlash,
-                      progress=_progress(f"atlas chunk {chunk}"), **solver_options(config))
+                      progress=progress(f"atlas chunk {chunk}"), **solver_options(config))
     ib = np.repeat(np.arange(len(backlash)) + chunk * rows, len(speeds))
     isp = np.tile(np.arange(len(speeds)), len(backlash))
     df.insert(0, "case_id", [f"atlas-b{j:03d}-n{i:04d}" for j, i in zip(ib, isp)])
@@ -530,8 +429,8 @@ def stage_literature_continuation(config, out, outputs=None):
     nd = lc.get("nondim") or config["literature"]["nondim"]
     labels = dict(run="literature", window=0, backlash_m=pair.backlash_m, **{k: float(v) for k, v in nd.items()})
     points, bifs = branch_rows(branches, events, "Omega", to_omega, **labels)
-    bp = _frame(points, BRANCH_KEYS, BRANCH_COLUMNS)
-    bf = _frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)
+    bp = frame(points, BRANCH_KEYS, BRANCH_COLUMNS)
+    bf = frame(bifs, BIFURCATION_KEYS, BIFURCATION_COLUMNS)
     out = named_outputs(out, outputs, ORBIT_TABLES)
     for df, paths in ((bp, out["branches"]), (bf, out["bifurcations"])):
         df["Omega"] = df["value"].astype(float)
@@ -551,7 +450,7 @@ def stage_literature_basins(config, out, inputs):
     spec = lc["basins"]
     om = float(spec["Omega"])
     pair = literature_continuation_pair(config, om)
-    branches = pd.read_parquet(_file(inputs, "branches"))
+    branches = pd.read_parquet(file(inputs, "branches"))
     attractors, info = [], []
     for bid, br in branches.groupby("branch", sort=True):
         br = br.sort_values("point")
@@ -612,32 +511,17 @@ def sanity_document(config) -> dict:
             "continuation_windows_rpm": [list(w) for w in continuation_windows(config)]}
 
 
-def _plain(obj):
-    """numpy scalars and arrays as JSON numbers and lists."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.floating):
-        return float(obj)
-    return obj
-
-
 def stage_sanity(config, out):
-    write_text(json.dumps(_plain(sanity_document(config)), indent=2, sort_keys=True) + "\n", out[0])
+    write_text(json.dumps(plain(sanity_document(config)), indent=2, sort_keys=True) + "\n", out[0])
 
 
 def stage_claims(config, out, inputs):
     from gearstudy.analysis.claims import evaluate
 
-    claims = evaluate(config, cases=_file(inputs, "cases"), speed=_file(inputs, "speed"),
-                      figure_cases=_file(inputs, "figure_cases"),
-                      branches=_file(inputs, "branches") if "branches" in inputs else None,
-                      bifurcations=_file(inputs, "bifurcations") if "bifurcations" in inputs else None)
+    claims = evaluate(config, cases=file(inputs, "cases"), speed=file(inputs, "speed"),
+                      figure_cases=file(inputs, "figure_cases"),
+                      branches=file(inputs, "branches") if "branches" in inputs else None,
+                      bifurcations=file(inputs, "bifurcations") if "bifurcations" in inputs else None)
     write_text(json.dumps(claims, indent=2, allow_nan=False) + "\n", out[0])
 
 
@@ -649,7 +533,7 @@ def stage_provenance(config, out, inputs, outputs=None):
     out = named_outputs(out, outputs, ("config", "provenance"))
     resolved, prov = out["config"][0], out["provenance"][0]
     write_text(yaml.safe_dump(config, sort_keys=True), resolved)
-    record = provenance.collect(config, benchmarks=_files(inputs, "benchmarks"))
+    record = provenance.collect(config, benchmarks=files(inputs, "benchmarks"))
     write_text(json.dumps(record, indent=2, sort_keys=True) + "\n", prov)
 
 
@@ -660,60 +544,3 @@ def stage_report(config, out, inputs, template=None, style=None, outputs=None):
     files = ReportInputs.from_named({k: v for k, v in inputs.items()})
     out = named_outputs(out, outputs, ("html", "pdf"))
     build_report(files, out["html"][0], out["pdf"][0], template=template, style=style)
-
-
-# stage name → its call, from (config, outputs, the job's arguments)
-_STAGES = {
-    "grid": lambda c, o, j: stage_grid(c, o, j["chunk"]),
-    "speed": lambda c, o, j: stage_speed(c, o, j["chunk"]),
-    "bifurcation": lambda c, o, j: stage_bifurcation(c, o, j["name"]),
-    "figure-case": lambda c, o, j: stage_figure_case(c, o, j["name"], j["outputs"]),
-    "km-var": lambda c, o, j: stage_km_var(c, o),
-    "literature-omega": lambda c, o, j: stage_literature_omega(c, o),
-    "literature-portrait": lambda c, o, j: stage_literature_portrait(c, o, j["outputs"]),
-    "literature-km-var": lambda c, o, j: stage_literature_km_var(c, o),
-    "continuation": lambda c, o, j: stage_continuation(c, o, j["name"], j["outputs"]),
-    "continuation-tables": lambda c, o, j: stage_continuation_tables(c, o, j["inputs"], j["outputs"]),
-    "atlas": lambda c, o, j: stage_atlas(c, o, j["chunk"]),
-    "literature-continuation": lambda c, o, j: stage_literature_continuation(c, o, j["outputs"]),
-    "literature-basins": lambda c, o, j: stage_literature_basins(c, o, j["inputs"]),
-    "tables": lambda c, o, j: stage_tables(c, o, j["inputs"]),
-    "figures": lambda c, o, j: stage_figures(c, o, j["inputs"], j["outputs"]),
-    "claims": lambda c, o, j: stage_claims(c, o, j["inputs"]),
-    "sanity": lambda c, o, j: stage_sanity(c, o),
-    "provenance": lambda c, o, j: stage_provenance(c, o, j["inputs"], j["outputs"]),
-    "report": lambda c, o, j: stage_report(c, o, j["inputs"], j["template"], j["style"], j["outputs"]),
-}
-
-
-def _train_stages():
-    from gearstudy.stages import train as ts
-
-    return {
-        "grid": lambda c, o, j: ts.stage_grid(c, o, j["chunk"]),
-        "speed": lambda c, o, j: ts.stage_speed(c, o, j["chunk"]),
-        "bifurcation": lambda c, o, j: ts.stage_bifurcation(c, o, j["name"]),
-        "figure-case": lambda c, o, j: ts.stage_figure_case(c, o, j["name"]),
-        "continuation": lambda c, o, j: ts.stage_continuation(c, o, j["name"]),
-        "atlas": lambda c, o, j: ts.stage_atlas(c, o, j["chunk"]),
-        "figures": lambda c, o, j: ts.stage_figures(c, o, j["inputs"], j["outputs"]),
-    }
-
-
-def run_stage(stage: str, config_path, out, chunk=None, name=None, inputs=None, template=None, style=None,
-              outputs=None):
-    """Run one stage. ``inputs``: {key: [paths]} (the rule's named inputs); ``outputs``: {key: [paths]}
-    (the rule's named outputs, :mod:`gearstudy.config.layout`; ``out`` is all of them in order, for the
-    stages that write one product).  A gear-train study (config key ``train``) runs the train
-    versions of the stages that simulate, draw and report."""
-    from gearstudy.stages.envelope import STAGES as envelope_stages
-
-    if stage not in _STAGES and stage not in envelope_stages:
-        raise InputError(f"unknown stage {stage!r}: allowed {', '.join([*_STAGES, *envelope_stages])}")
-    job = {"chunk": chunk, "name": name, "inputs": inputs or {}, "template": template, "style": style,
-           "outputs": {k: [Path(p) for p in v] for k, v in (outputs or {}).items()}}
-    config = load_config(config_path)
-    stages = {**_STAGES, **_train_stages()} if is_train(config) else _STAGES
-    if stage not in stages:  # the envelope study's stages (issue 21): gearstudy.stages.envelope
-        stages = {**stages, **envelope_stages}
-    stages[stage](config, [Path(p) for p in out], job)

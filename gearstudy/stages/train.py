@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from gearstudy.analysis import sanity, spectra
-from gearstudy.analysis.tables import train_rows, write_table
+from gearstudy.analysis.rows import atlas_rows, case_tables, sweep_case_ids, train_rows
 from gearstudy.config.study import (
     axis,
     continuation_model,
@@ -29,15 +29,10 @@ from gearstudy.config.study import (
     train_figures,
 )
 from gearstudy.core.errors import InputError
+from gearstudy.core.io import write_table
 from gearstudy.dynamics.solver import approach_history, simulate
 from gearstudy.gearbox import model
-
-
-def _progress(label):
-    def report(done, total):
-        if done == total or done % max(1, total // 20) == 0:
-            print(f"{label}: {done}/{total} cases done", file=sys.stderr, flush=True)
-    return report
+from gearstudy.stages.common import chunk_of, draw_figures, figure_targets, file, files, frame, progress, simulate_cases
 
 
 def _figure(config, name):
@@ -52,38 +47,24 @@ def stage_grid(config, out, chunk):
     g = config["grid"]
     train = study_train(config)
     mesh, xk, yk = g["mesh"], g["x"], g["y"]
-    xs = axis(g[xk])
-    ys = axis(g[yk])[chunk * g["chunk_rows"]:(chunk + 1) * g["chunk_rows"]]
-    report = _progress(f"grid chunk {chunk}")
-    rows, done = [], 0
-    for j, yv in enumerate(ys):
-        for i, xv in enumerate(xs):
-            t = train.with_value(f"{mesh}.{yk}", float(yv)).with_value(f"{mesh}.{xk}", float(xv))
-            res = simulate(t, **solver_options(config))
-            rows += train_rows(t, res, case_id=f"grid-x{i:03d}-y{chunk * g['chunk_rows'] + j:03d}",
-                               grid_mesh=mesh, x=float(xv), y=float(yv))
-            done += 1
-            report(done, len(xs) * len(ys))
-    write_table(pd.DataFrame(rows), out[0])
+    ys = chunk_of(axis(g[yk]), chunk, g["chunk_rows"])
+    cases = [(train.with_value(f"{mesh}.{yk}", float(yv)).with_value(f"{mesh}.{xk}", float(xv)),
+              {"case_id": f"grid-x{i:03d}-y{chunk * g['chunk_rows'] + j:03d}", "grid_mesh": mesh, "x": float(xv),
+               "y": float(yv)})
+             for j, yv in enumerate(ys) for i, xv in enumerate(axis(g[xk]))]
+    write_table(pd.DataFrame(simulate_cases(cases, solver_options(config), train_rows, f"grid chunk {chunk}")),
+                out[0])
 
 
 def stage_speed(config, out, chunk):
     """Independent cases over the speed of the speed body, for each figure case."""
     s = config["speed"]
-    speeds = speed_axis(config, s)[chunk * s["chunk"]:(chunk + 1) * s["chunk"]]
-    figs = train_figures(config)
-    report = _progress(f"speed chunk {chunk}")
-    rows, done = [], 0
-    for name, fig in figs.items():
-        base = figure_train(config, name)
-        for i, n in enumerate(speeds):
-            t = base.with_value("speed_rpm", float(n))
-            res = simulate(t, **solver_options(config))
-            rows += train_rows(t, res, case_id=f"speed-{name}-{chunk * s['chunk'] + i:04d}", figure=fig["label"],
-                               figure_name=name)
-            done += 1
-            report(done, len(speeds) * len(figs))
-    write_table(pd.DataFrame(rows), out[0])
+    speeds = chunk_of(speed_axis(config, s), chunk, s["chunk"])
+    cases = [(figure_train(config, name).with_value("speed_rpm", float(n)),
+              {"case_id": f"speed-{name}-{chunk * s['chunk'] + i:04d}", "figure": fig["label"], "figure_name": name})
+             for name, fig in train_figures(config).items() for i, n in enumerate(speeds)]
+    write_table(pd.DataFrame(simulate_cases(cases, solver_options(config), train_rows, f"speed chunk {chunk}")),
+                out[0])
 
 
 def stage_bifurcation(config, out, name):
@@ -94,35 +75,13 @@ def stage_bifurcation(config, out, name):
     spec = sweeps(config)[name]
     values = speed_axis(config, spec) if name == "speed_rpm" else axis(spec)
     df = sweep(study_train(config), name, values, spec.get("direction", "both"),
-               progress=_progress(f"bifurcation {name}"), **solver_options(config))
-    df["case_id"] = [f"bif-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
+               progress=progress(f"bifurcation {name}"), **solver_options(config))
+    df["case_id"] = sweep_case_ids(name, df)
     write_table(df, out[0])
 
 
 def _only(df: pd.DataFrame, meshes) -> pd.DataFrame:
     return df[df["mesh"].isin(list(meshes))]
-
-
-def case_tables(system, res, phase: float = 0.0) -> dict[str, pd.DataFrame]:
-    """The arrays of a train case: the steady window (column groups per body and mesh), the δ
-    spectrum of every mesh (long: mesh, freq_hz, order of that mesh's frequency, amp_m), the
-    stroboscopic points per mesh, and a table of the meshes (name, mesh_hz, backlash_m)."""
-    s = model.as_system(system)
-    ts = res.timeseries(s)
-    dt = res.t_s[1] - res.t_s[0]
-    spec, strobe = [], []
-    delta, rate = res.section_dtes(s, phase)
-    for j, (m, f) in enumerate(zip(s.train.meshes, s.train.mesh_hz)):
-        # a periodic record spans whole orbit periods: the rectangular window gives exact lines
-        one = spectra.amplitude_spectrum(res.dtes_m[:, j], dt, float(f), window="rectangular" if res.period else "hann")
-        one.insert(0, "mesh", m.name)
-        spec.append(one)
-        strobe.append(pd.DataFrame({"mesh": m.name, "point": np.arange(len(delta)), "dte_m": delta[:, j],
-                                    "dte_rate_m_s": rate[:, j]}))
-    meshes = pd.DataFrame({"mesh": list(s.train.mesh_names), "mesh_hz": s.train.mesh_hz,
-                           "backlash_m": [m.backlash_m for m in s.train.meshes]})
-    return {"timeseries": ts, "spectrum": pd.concat(spec, ignore_index=True),
-            "poincare": pd.concat(strobe, ignore_index=True), "meshes": meshes}
 
 
 def stage_figure_case(config, out, name):
@@ -169,7 +128,7 @@ def stage_figure_case(config, out, name):
 def stage_continuation(config, out, name):
     """The figure case ``name`` continued in speed over every resonance window of the train."""
     from gearstudy.analysis.continuation import branch_rows, continue_study
-    from gearstudy.stages.pair import BIFURCATION_KEYS, BRANCH_KEYS, _frame
+    from gearstudy.stages.pair import BIFURCATION_KEYS, BRANCH_KEYS
 
     cont = config["continuation"]
     train = figure_train(config, name)
@@ -191,8 +150,8 @@ def stage_continuation(config, out, name):
         bifs += b
         print(f"continuation {name} window {w} ({lo:.4g}-{hi:.4g} rpm, {label}): {len(branches)} branches, "
               f"{len(events)} bifurcations", file=sys.stderr, flush=True)
-    write_table(_frame(points, BRANCH_KEYS, ["run", "window", "branch", "point"]), out[0])
-    write_table(_frame(bifs, BIFURCATION_KEYS, ["run", "window", "branch", "value"]), out[1])
+    write_table(frame(points, BRANCH_KEYS, ["run", "window", "branch", "point"]), out[0])
+    write_table(frame(bifs, BIFURCATION_KEYS, ["run", "window", "branch", "value"]), out[1])
 
 
 def stage_atlas(config, out, chunk):
@@ -203,41 +162,33 @@ def stage_atlas(config, out, chunk):
     a = config["atlas"]
     mesh = a["mesh"]
     train = study_train(config)
-    backlash = axis(a["backlash_m"])[chunk * a["chunk_rows"]:(chunk + 1) * a["chunk_rows"]]
+    backlash = chunk_of(axis(a["backlash_m"]), chunk, a["chunk_rows"])
     speeds = atlas_speeds(config)
-    report = _progress(f"atlas chunk {chunk}")
-    rows, done = [], 0
-    for j, b in enumerate(backlash):
-        for i, n in enumerate(speeds):
-            t = train.with_value(f"{mesh}.backlash_m", float(b)).with_value("speed_rpm", float(n))
-            res = simulate(t, **solver_options(config))
-            for row in train_rows(t, res, case_id=f"atlas-b{chunk * a['chunk_rows'] + j:03d}-n{i:04d}",
-                                  atlas_mesh=mesh, atlas_backlash_m=float(b)):
-                bm = row["backlash_m"]
-                row.update(margin_drive_m=row["dte_min_m"] - bm, margin_back_m=row["dte_min_m"] + bm,
-                           margin_contact_m=row["dte_max_m"] - bm)
-                rows.append(row)
-            done += 1
-            report(done, len(speeds) * len(backlash))
+    cases = [(train.with_value(f"{mesh}.backlash_m", float(b)).with_value("speed_rpm", float(n)),
+              {"case_id": f"atlas-b{chunk * a['chunk_rows'] + j:03d}-n{i:04d}", "atlas_mesh": mesh,
+               "atlas_backlash_m": float(b)})
+             for j, b in enumerate(backlash) for i, n in enumerate(speeds)]
+    rows = simulate_cases(cases, solver_options(config), atlas_rows, f"atlas chunk {chunk}")
     write_table(pd.DataFrame(rows), out[0])
 
 
 def stage_figures(config, out, inputs, outputs=None):
     """The figures of the train study's registry named by the outputs (one group per job)."""
     from gearstudy import plots
-    from gearstudy.stages.pair import _file, _files, figure_targets
+    from gearstudy.config.study import figure_registry
 
-    registry, by_name, formats = figure_targets(config, out, outputs)
+    registry = figure_registry(config)
+    by_name, formats = figure_targets(config, out, outputs, registry)
 
     def table(key):
-        return pd.read_parquet(_file(inputs, key)) if key in inputs else None
+        return pd.read_parquet(file(inputs, key)) if key in inputs else None
 
     names = list(train_figures(config))
-    arrays = {kind: dict(zip(names, _files(inputs, kind, len(names))))
+    arrays = {kind: dict(zip(names, files(inputs, kind, len(names))))
               for kind in ("timeseries", "spectrum", "poincare", "convergence") if kind in inputs}
-    sweep_files = (dict(zip(sweeps(config), _files(inputs, "sweeps", len(sweeps(config)))))
+    sweep_files = (dict(zip(sweeps(config), files(inputs, "sweeps", len(sweeps(config)))))
                    if sweeps(config) and "sweeps" in inputs else {})
-    orbits = {k: pd.read_parquet(_file(inputs, k)) for k in ("branches", "bifurcations") if k in inputs}
+    orbits = {k: pd.read_parquet(file(inputs, k)) for k in ("branches", "bifurcations") if k in inputs}
     train = study_train(config)
 
     def case(name):
@@ -262,8 +213,4 @@ def stage_figures(config, out, inputs, outputs=None):
                                                    speed_rpm=train.speed_rpm, speed_body=train.speed_body),
         "convergence": lambda _: plots.convergence({n: pd.read_parquet(p) for n, p in arrays["convergence"].items()}),
     }
-    made = []
-    for name, spec in registry.items():
-        if name in by_name:
-            made.extend(plots.save(draw[spec["kind"]](spec["subject"]), by_name[name], formats=formats[name]))
-    return made
+    return draw_figures(registry, by_name, formats, draw)

@@ -1,83 +1,13 @@
-"""Tidy rows and atomic file output (one row per case, stable column order)."""
+"""The data dictionary: every output column and JSON key with its unit, meaning and outputs.
+
+One table for every output column (and every `gearstudy case --json` / `gearstudy nondim --json`
+key): (name, unit, meaning, outputs).  docs/data_dictionary.md is generated from it (`gearstudy
+dictionary --out docs/data_dictionary.md`); tests/config/test_dictionary.py checks that the file is
+current and that every column the stages write and every JSON key is listed here.
+
+Imports nothing of gearstudy at module level (the solver options' field list on first use).
+"""
 from __future__ import annotations
-
-import json
-import math
-import os
-import secrets
-from pathlib import Path
-from typing import TYPE_CHECKING
-
-import numpy as np
-import pandas as pd
-
-if TYPE_CHECKING:  # the report and the figures write files too; they need not import the solver
-    from gearstudy.dynamics.solver import CaseResult
-    from gearstudy.gearbox.params import GearPair
-
-CASE_COLUMNS = [
-    "case_id", "backlash_m", "cm", "damping_scale", "speed_rpm", "mesh_hz", "status", "regime",
-    "motion", "period", "impacts_drive", "impacts_back", "dte_min_m", "dte_max_m", "dte_rms_m",
-    "dte_amp_m", "force_rms_N", "force_max_N", "lle_per_s", "lle_error_per_s", "transient_s",
-]
-
-# Gear parameters recorded in every case row (added after the columns above; backlash_m,
-# speed_rpm and cm are there already): parameter symbol -> column name (units in the name).
-PARAM_COLUMNS = {
-    "z1": "z1", "z2": "z2", "m": "module_m", "I1": "I1_kg_m2", "I2": "I2_kg_m2",
-    "rb1": "rb1_m", "rb2": "rb2_m", "kt1": "kt1_N_m_per_rad", "kt2": "kt2_N_m_per_rad",
-    "ct1": "ct1_N_m_s_per_rad", "ct2": "ct2_N_m_s_per_rad", "cm": "cm_N_s_per_m", "km": "km_N_per_m",
-    "em": "em_m", "er": "er_m", "T1": "T1_N_m", "T2": "T2_N_m", "phi": "phi_rad",
-    "contact_ratio": "contact_ratio", "km_var": "km_var", "mesh_damping": "mesh_damping",
-}
-
-
-def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
-    """One tidy row: the original columns (CASE_COLUMNS, unchanged), then the honest
-    statistics (oscillating RMS, mean, dynamic peak), then the gear parameters."""
-    row = {
-        "backlash_m": pair.backlash_m, "cm": pair.cm, "damping_scale": 1.0,
-        "speed_rpm": pair.speed_rpm, "mesh_hz": pair.mesh_hz, "status": res.status,
-        "regime": res.regime, "motion": res.motion, "period": res.period or 0,
-        "impacts_drive": res.impacts_per_period["drive"], "impacts_back": res.impacts_per_period["back"],
-        "dte_min_m": res.dte_min_m, "dte_max_m": res.dte_max_m, "dte_rms_m": res.dte_rms_m,
-        "dte_amp_m": res.dte_amp_m, "force_rms_N": res.force_rms_N, "force_max_N": res.force_max_N,
-        "lle_per_s": res.lle_per_s, "lle_error_per_s": res.lle_error_per_s,
-        "transient_s": res.transient_s,
-        "dte_mean_m": res.dte_mean_m, "dte_rms_osc_m": res.dte_rms_osc_m,
-        **res.force_stats(pair),
-        "method": res.method, "samples_per_period": res.samples_per_period,
-    }
-    for key, column in PARAM_COLUMNS.items():
-        row[column] = getattr(pair, key)
-    row.update(labels)
-    return row
-
-
-def train_rows(train, res: CaseResult, **labels) -> list[dict]:
-    """Tidy rows of a train case, one per mesh: the case's columns (status, motion, period,
-    exponents, the fundamental frequency, speed of the speed body) and the mesh's (name, mesh
-    frequency, regime, impacts per period of that mesh, δ statistics, force)."""
-    case = {"speed_rpm": train.speed_rpm, "fundamental_hz": res.fundamental_hz, "status": res.status,
-            "motion": res.motion, "period": res.period or 0, "lle_per_s": res.lle_per_s,
-            "lle_error_per_s": res.lle_error_per_s, "transient_s": res.transient_s, "method": res.method,
-            "samples_per_period": res.samples_per_period}
-    rows = []
-    for m, mr in zip(train.meshes, res.meshes):
-        rows.append({**labels, **case, "mesh": m.name, "mesh_hz": mr.mesh_hz, "regime": mr.regime,
-                     "impacts_drive": mr.impacts_per_period["drive"], "impacts_back": mr.impacts_per_period["back"],
-                     "dte_min_m": mr.dte_min_m, "dte_max_m": mr.dte_max_m, "dte_rms_m": mr.dte_rms_m,
-                     "dte_amp_m": mr.dte_amp_m, "force_rms_N": mr.force_rms_N, "force_max_N": mr.force_max_N,
-                     "backlash_m": m.backlash_m, "cm": m.cm, "km_N_per_m": m.km, "er_m": m.er, "em_m": m.em})
-    return rows
-
-
-# ------------------------------------------------------------------ the data dictionary
-#
-# One table for every output column (and every `gearstudy case --json` / `gearstudy nondim
-# --json` key): (name, unit, meaning, outputs).  docs/data_dictionary.md is generated from it
-# (`gearstudy dictionary --out docs/data_dictionary.md`); tests/test_tables.py checks that the
-# file is current and that every column the stages write and every JSON key is listed here.
 
 OUTPUTS = {
     "cases": "`results/cases.parquet` / `.csv`: the backlash × damping grid, one row per case "
@@ -716,7 +646,7 @@ def data_dictionary_markdown() -> str:
     lines = [
         "# Data dictionary",
         "",
-        "Generated from `gearstudy.analysis.tables.COLUMNS` by `gearstudy dictionary --out docs/data_dictionary.md`;",
+        "Generated from `gearstudy.config.dictionary.COLUMNS` by `gearstudy dictionary --out docs/data_dictionary.md`;",
         "do not edit by hand (`tests/test_tables.py` checks that this file is current).",
         "",
         "SI units; names carry their unit (`_m` metres, `_N` newtons, `_s` seconds, `_per_s` 1/s, `_hz`,",
@@ -735,64 +665,3 @@ def data_dictionary_markdown() -> str:
                 lines.append(f"| `{name}` | {unit} | {meaning.replace('|', '∣')} |")
         lines.append("")
     return "\n".join(lines)
-
-
-def atomic_write(path, data) -> Path:
-    """Write ``path`` all at once: to a temporary file beside it, then rename (never half-written).
-
-    ``data`` is ``bytes``, ``str`` (UTF-8) or a function ``write(tmp_path)`` that writes the file
-    (``df.to_parquet``, ``fig.savefig``…). The temporary file is created with mode 0o666 minus the
-    umask (0644 under umask 022), so results stay readable by group and others, as any file
-    ``open()`` creates; ``tempfile.mkstemp`` would leave 0600. The package's only atomic writer.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    while True:
-        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-        try:
-            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-            break
-        except FileExistsError:
-            continue
-    try:
-        if callable(data):
-            data(tmp)
-        else:
-            tmp.write_bytes(data.encode("utf-8") if isinstance(data, str) else bytes(data))
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
-
-
-def write_table(df: pd.DataFrame, path) -> None:
-    """Parquet (or CSV by suffix), written to a temp file and renamed: never half-written."""
-    path = Path(path)
-    if path.suffix == ".csv":
-        atomic_write(path, lambda tmp: csv_ready(df).to_csv(tmp, index=False, float_format="%.10g"))
-    else:
-        atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False))
-
-
-def csv_ready(df: pd.DataFrame) -> pd.DataFrame:
-    """List (and array) columns as JSON arrays (``plots.bifurcation`` and ``json.loads`` read them back)."""
-    flat = df.copy()
-    for column in df.columns:
-        kinds = df[column].map(type)
-        if (kinds.eq(list) | kinds.eq(tuple) | kinds.map(lambda t: issubclass(t, np.ndarray))).any():
-            flat[column] = df[column].map(_json_list)
-    return flat
-
-
-def _json_list(value) -> str:
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return "[]"
-    if any(isinstance(v, str) for v in value):  # a list of messages (the train's sanity warnings)
-        return json.dumps([str(v) for v in value], ensure_ascii=False)
-    values = np.asarray(value, dtype=float).ravel().tolist()
-    return json.dumps([v if math.isfinite(v) else None for v in values], allow_nan=False)
-
-
-def write_text(text: str, path) -> None:
-    atomic_write(path, text)

@@ -1,0 +1,22 @@
+"""Setting one named parameter of a pair or train: what sweeps, grids, atlases and continuation vary.
+
+Imports :mod:`gearstudy.core` and :mod:`gearstudy.gearbox.train`.
+"""
+from __future__ import annotations
+
+from gearstudy.core.errors import InputError
+from gearstudy.gearbox.train import Train
+
+SWEEP_PARAMS = ("backlash_m", "cm", "speed_rpm", "damping_scale")
+
+
+def apply_param(system, name: str, value: float):
+    """The pair (or train) with one parameter set.  A pair: a swept parameter, damping_scale scales
+    ct1, ct2 and cm of `pair`; a train: speed_rpm, <mesh>.<key> or <body>.inertia (Train.with_value)."""
+    if isinstance(system, Train):
+        return system.with_value(name, value)
+    if name == "damping_scale":
+        return system.replace(ct1=system.ct1 * value, ct2=system.ct2 * value, cm=system.cm * value)
+    if name not in SWEEP_PARAMS:
+        raise InputError(f"sweep parameter {name!r} is not supported: allowed {', '.join(SWEEP_PARAMS)}")
+    return system.replace(**{name: value})

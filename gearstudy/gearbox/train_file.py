@@ -1,0 +1,195 @@
+"""Train files: the YAML text of a gear train (docs/trains.md) and ``--set`` overrides, as a
+validated :class:`~gearstudy.gearbox.train.Train`.
+
+Every bad entry is one :class:`~gearstudy.core.errors.InputError` naming its key as the file writes
+it (``train file t.yaml: meshes[1] (stage2).km``).  Imports :mod:`gearstudy.gearbox.train` and
+:mod:`gearstudy.gearbox.planetary` (a stage's mapping), nothing else of the package.
+"""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import yaml
+
+from gearstudy.core.checks import as_number, check_number
+from gearstudy.core.errors import InputError
+from gearstudy.gearbox.planetary import stage_from_mapping
+from gearstudy.gearbox.train import (
+    GROUND,
+    INTEGER_KEYS,
+    MESH_KEYS,
+    MESH_NUMBERS,
+    MESH_SPEC,
+    TRAIN_KEYS,
+    Body,
+    Mesh,
+    Shaft,
+    Train,
+    apply_geometry,
+    parse_geometry,
+    parse_km_harmonics,
+    parse_te_harmonics,
+)
+
+
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml: 10× faster to read
+    """YAML loader that refuses a key given twice in one mapping (PyYAML keeps the last)."""
+
+
+def _unique_mapping(loader, node, deep=False):
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise InputError(f"line {key_node.start_mark.line + 1}: key {key!r} is given twice")
+        seen.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def load_train(path) -> Train:
+    """A train file (YAML, docs/trains.md) as a validated Train."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"train file {str(path)!r} does not exist")
+    try:
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)
+    except InputError as exc:
+        raise InputError(f"train file {path.name}: {exc}") from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"train file {path.name}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    return train_from_mapping(data, source=f"train file {path.name}")
+
+
+def _mapping(src: str, key: str, value, required: bool = True) -> dict:
+    if value is None and not required:
+        return {}
+    if not isinstance(value, dict):
+        raise InputError(f"{src}: {key} must be a mapping, got {type(value).__name__}")
+    return value
+
+
+def _known(src: str, where: str, entry: dict, allowed) -> None:
+    unknown = sorted(set(entry) - set(allowed), key=str)
+    if unknown:
+        raise InputError(f"{src}: {where}.{unknown[0]}: unknown key: allowed {', '.join(allowed)}")
+
+
+def train_from_mapping(data, source: str = "train") -> Train:
+    """A Train from the mapping of a train file (keys as in docs/trains.md)."""
+    src = source
+    data = _mapping(src, "the file", data)
+    _known(src, "train", data, TRAIN_KEYS)
+    for key in ("bodies", "meshes", "speed"):
+        if key not in data and not (key == "meshes" and data.get("planetary")):
+            raise InputError(f"{src}: {key}: missing (required: bodies, meshes or planetary, speed)")
+    bodies = []
+    for name, spec in _mapping(src, "bodies", data["bodies"]).items():
+        spec = _mapping(src, f"bodies.{name}", spec)
+        _known(src, f"bodies.{name}", spec, ("inertia",))
+        if "inertia" not in spec:
+            raise InputError(f"{src}: bodies.{name}.inertia: missing (kg·m², > 0)")
+        bodies.append(Body(str(name), as_number(spec["inertia"])))
+    shafts = []
+    for i, spec in enumerate(data.get("shafts") or []):
+        spec = _mapping(src, f"shafts[{i}]", spec)
+        _known(src, f"shafts[{i}]", spec, ("between", "k", "c"))
+        ends = spec.get("between")
+        if not (isinstance(ends, list) and len(ends) == 2):
+            raise InputError(f"{src}: shafts[{i}].between must be a list of two names [body, body or {GROUND}], "
+                             f"got {ends!r}")
+        for key in ("k", "c"):
+            if key not in spec:
+                raise InputError(f"{src}: shafts[{i}].{key}: missing")
+        shafts.append(Shaft(str(ends[0]), str(ends[1]), as_number(spec["k"]), as_number(spec["c"])))
+    meshes_spec = data.get("meshes")
+    if meshes_spec is None and data.get("planetary"):
+        meshes_spec = []
+    if not isinstance(meshes_spec, list):
+        raise InputError(f"{src}: meshes must be a list of meshes")
+    meshes = []
+    for i, spec in enumerate(meshes_spec):
+        spec = _mapping(src, f"meshes[{i}]", spec)
+        _known(src, f"meshes[{i}]", spec, MESH_KEYS)
+        values, geometry, derived = {}, (), ()
+        where = f"{src}: meshes[{i}]" + (f" ({spec['name']})" if isinstance(spec.get("name"), str) else "")
+        if "geometry" in spec:
+            geometry = parse_geometry(f"{where}.geometry", spec["geometry"])
+            if "module_m" in spec:
+                raise InputError(f"{where}.module_m: given as well as geometry.module_mm: give one of them")
+            given = {k: (as_number(spec[k]) if k in spec else None) for k in
+                     ("z_driver", "z_driven", "rb_driver", "rb_driven", "contact_ratio", "km", "km_var")}
+            for key in ("z_driver", "z_driven"):
+                if given[key] is None:
+                    raise InputError(f"{where}.{key}: missing")
+                check_number(f"{where}.{key}", given[key], 1, True, integer=True)
+            derived = apply_geometry(where, given, geometry)
+            spec = {**spec, **{k: v for k, v in given.items() if v is not None}}
+        te_harmonics = parse_te_harmonics(f"{where}.te_harmonics", spec["te_harmonics"]) if "te_harmonics" in spec \
+            else ()
+        km_harmonics = parse_km_harmonics(f"{where}.km_harmonics", spec["km_harmonics"]) if "km_harmonics" in spec \
+            else ()
+        for key in MESH_KEYS:
+            if key in ("geometry", "te_harmonics", "km_harmonics"):
+                continue
+            default = MESH_SPEC[key][0] if key in MESH_SPEC else None
+            if key not in spec:
+                if default is None:
+                    raise InputError(f"{src}: meshes[{i}].{key}: missing")
+                values[key] = default
+            else:
+                values[key] = spec[key] if key in ("name", "driver", "driven") else as_number(spec[key])
+        meshes.append(Mesh(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
+                           derived=derived))
+    stages = []
+    planetary = data.get("planetary") or []
+    if not isinstance(planetary, list):
+        raise InputError(f"{src}: planetary must be a list of stages")
+    for i, spec in enumerate(planetary):
+        stage = stage_from_mapping(spec, f"{src}: planetary[{i}]")
+        planets, stage_meshes = list(stage.planets()), list(stage.meshes())
+        for key, value in _mapping(src, f"planetary[{i}] ({stage.name}).set", spec.get("set"), required=False).items():
+            owner, _, field = str(key).rpartition(".")
+            full = f"{stage.name}.{owner}"
+            where = f"{src}: planetary[{i}] ({stage.name}).set.{key}"
+            if field == "inertia" and full in stage.planet_names:
+                planets = [dataclasses.replace(b, inertia=as_number(value)) if b.name == full else b for b in planets]
+            elif full in stage.mesh_names and field in MESH_NUMBERS and field != "module_m":
+                stage_meshes = [dataclasses.replace(m, **{field: as_number(value)}) if m.name == full else m
+                                for m in stage_meshes]
+            else:
+                raise InputError(f"{where}: unknown key: allowed <planet>.inertia ({', '.join(n.split('.', 1)[1] for n in stage.planet_names)}) "
+                                 f"and <mesh>.<key> ({', '.join(n.split('.', 1)[1] for n in stage.mesh_names)}; "
+                                 f"key {', '.join(k for k in MESH_NUMBERS if k != 'module_m')})")
+        stages.append(stage)
+        bodies += planets
+        meshes += stage_meshes
+    torques = []
+    for body, value in _mapping(src, "torques", data.get("torques"), required=False).items():
+        torques.append((str(body), as_number(value)))
+    speed = _mapping(src, "speed", data["speed"])
+    _known(src, "speed", speed, ("body", "rpm"))
+    for key in ("body", "rpm"):
+        if key not in speed:
+            raise InputError(f"{src}: speed.{key}: missing")
+    return Train(bodies=tuple(bodies), shafts=tuple(shafts), meshes=tuple(meshes), torques=tuple(torques),
+                 speed_body=str(speed["body"]), speed_rpm=as_number(speed["rpm"]),
+                 mesh_damping=data.get("mesh_damping", "always"), stages=tuple(stages), source=src)
+
+
+def parse_override(text: str) -> tuple[str, float | str]:
+    """``KEY=VALUE`` of ``--set`` for a train (``stage2.backlash_m=3e-5``, ``inter.inertia=40``)."""
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(f"override {text!r} must look like KEY=VALUE (<mesh>.<key>, <body>.inertia, speed_rpm)")
+    if key == "mesh_damping":
+        return key, value.strip()
+    try:
+        number = float(value)
+    except ValueError:
+        raise InputError(f"parameter {key!r} must be a number, got {value!r}") from None
+    return key, (int(number) if key.rsplit(".", 1)[-1] in INTEGER_KEYS and number.is_integer() else number)
