@@ -165,7 +165,7 @@ class Reference:
 
     def __init__(self, R, pair, res, rtol, t_settle):
         q = {k: getattr(pair, k) for k in R.PAPER}
-        N = res.samples_per_period
+        N = res.samples_per_section
         W = len(res.t_s) // N
         t0 = time.perf_counter()
         ref = R.reference_run(q, t_settle, W, N, mesh_damping=pair.mesh_damping,
@@ -231,7 +231,7 @@ def main(argv=None):
     res = simulate(pair)
     if res.status != "ok":
         print(f"WARNING: simulate status {res.status!r}: {res.message}")
-    N = res.samples_per_period
+    N = res.samples_per_section
     W = len(res.t_s) // N
     span_m = res.dte_max_m - res.dte_min_m
     tol_m = 1e-8 * max(pair.er, pair.backlash_m, 1e-6)  # the settling criterion of transient_s
@@ -582,7 +582,7 @@ def train_benchmark(quick: bool, reps: int) -> dict:
         raise RuntimeError(f"train: simulate gave {res.status} {res.motion}: {res.message}")
     summary = json.loads(cli_train_case(TRAIN_FILE, TRAIN_RPM))
     assert [m["regime"] for m in summary["meshes"]] == [m.regime for m in res.meshes]
-    N = res.samples_per_period
+    N = res.samples_per_section
     span = np.array([m.dte_max_m - m.dte_min_m for m in res.meshes])
     lo_gs = np.array([m.dte_min_m for m in res.meshes])
     hi_gs = np.array([m.dte_max_m for m in res.meshes])

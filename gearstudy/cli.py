@@ -191,7 +191,7 @@ def _check_phase(phase: float, pair, samples_per_period: int | None) -> None:
     from gearstudy.dynamics.solver import SolverOptions
 
     requested = samples_per_period or SolverOptions().samples_per_period
-    N = kernel.samples_per_period_for(pair, requested)
+    N = kernel.samples_per_T0_for(pair, requested)
     m = phase * N
     if not (math.isfinite(phase) and 0.0 <= phase < 1.0) or abs(m - round(m)) > 1e-9 * N:
         raise InputError(f"--poincare-phase = {phase!r} is out of range: allowed k/{N} for k = 0..{N - 1} "

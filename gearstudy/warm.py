@@ -58,11 +58,20 @@ def helper() -> None:
     from gearstudy.dynamics import kernel
     from gearstudy.gearbox.params import GearPair
 
-    tab = kernel.Tables(GearPair(), 32)
+    tab = kernel.Tables(GearPair(), default_samples())
     for fn, signature in kernel.loop_helpers(tab.data):
         fn.compile(signature)
     print(LOOP_HELPERS_DONE, flush=True)
-    kernel.build_tables(GearPair(), 32)  # phases, assembly, a system's modal slot
+    kernel.build_tables(GearPair(), default_samples())  # phases, assembly, a system's modal slot
+
+
+def default_samples() -> int:
+    """Samples per T0 of the default pair at the default options: what its first case uses."""
+    from gearstudy.dynamics import kernel
+    from gearstudy.dynamics.solver import SolverOptions
+    from gearstudy.gearbox.params import GearPair
+
+    return kernel.samples_per_T0_for(GearPair(), SolverOptions.samples_per_period)
 
 
 def compile_newton_step():
@@ -73,10 +82,10 @@ def compile_newton_step():
     from gearstudy.dynamics.lyapunov import qr_reorthonormalize
     from gearstudy.gearbox.params import GearPair
 
-    tab = kernel.Tables(GearPair(), 32)
+    tab = kernel.Tables(GearPair(), default_samples())
     x = np.zeros(tab.nx)
-    kernel._code_of(tab.data, x, 0)
-    kernel._newton_step(x, x.copy(), np.eye(tab.nx), np.ones(tab.nx), 1.0, 1.0, np.inf, np.empty(tab.nx))
+    kernel.region_code(tab.data, x, 0)
+    kernel.newton_step(x, x.copy(), np.eye(tab.nx), np.ones(tab.nx), 1.0, 1.0, np.inf, np.empty(tab.nx))
     qr_reorthonormalize(np.eye(tab.nx), np.zeros(tab.nx))  # the loop's QR step (gearstudy.dynamics.lyapunov)
     return tab
 

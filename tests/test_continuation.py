@@ -86,7 +86,7 @@ def test_unstable_points_are_left_by_a_trajectory(structure):
     pt = unstable[len(unstable) // 2]
     assert np.max(np.abs(pt.multipliers)) > 1.0
     pair = BASE.replace(speed_rpm=pt.param)
-    tab = kernel.build_tables(pair, kernel.samples_per_period_for(pair, 32))
+    tab = kernel.build_tables(pair, kernel.samples_per_T0_for(pair, 32))
     scale = model.state_scale_m(pair)
     x = pt.x + 1e-9 * pair.backlash_m / scale  # a tiny push off the orbit
     region = tab.code_at(x, 0)
@@ -130,7 +130,7 @@ def test_grazing_of_the_linear_branch_is_the_closed_form(structure):
 def test_period_doubling_has_a_multiplier_minus_one_by_finite_differences(structure):
     ev = _events(structure, "period-doubling")[0]
     pair = BASE.replace(speed_rpm=ev.param)
-    tab = kernel.build_tables(pair, kernel.samples_per_period_for(pair, 32))
+    tab = kernel.build_tables(pair, kernel.samples_per_T0_for(pair, 32))
     x0 = ev.point.x
 
     def strobe(x):

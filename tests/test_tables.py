@@ -180,14 +180,14 @@ def test_case_row_adds_columns_and_keeps_the_old_ones_first():
 
 
 def test_csv_keeps_list_columns_as_json_arrays(tmp_path):
-    from gearstudy.plots import _as_list
+    from gearstudy.plots import as_list
 
     df = pd.DataFrame({"a": [1.0, 2.0], "p": [[1e-5, 2.5e-5], []], "q": [np.array([1.0, np.nan]), None]})
     write_table(df, tmp_path / "t.csv")
     back = pd.read_csv(tmp_path / "t.csv")
     assert back["p"].map(json.loads).tolist() == [[1e-5, 2.5e-5], []]
     assert back["q"].tolist() == ["[1.0, null]", "[]"]
-    assert np.allclose(_as_list(back["p"][0]), [1e-5, 2.5e-5])
+    assert np.allclose(as_list(back["p"][0]), [1e-5, 2.5e-5])
 
 
 def _train_names(names, meshes, bodies):

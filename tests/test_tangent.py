@@ -22,7 +22,7 @@ def drivetrain():
     cfg = load_config(ROOT / "config" / "wind_turbine.yaml")
     low = study_train(cfg).with_value("rotor.torque", -2.0e5).with_value("generator.torque", 2061.9)
     s = model.system_of(low.with_value("speed_rpm", 8.0))
-    tab = kernel.build_tables(s, kernel.samples_per_period_for(s, solver_options(cfg)["samples_per_period"]))
+    tab = kernel.build_tables(s, kernel.samples_per_T0_for(s, solver_options(cfg)["samples_per_period"]))
     x = model.static_equilibrium(s, tab)
     kernel.propagate(_Sections(tab, 20000), x, 0, tab.code_at(x, 0), 5)  # 0.3 s of transient
     return s, tab, x, 5 * 20000

@@ -189,7 +189,7 @@ def test_errors_at_the_kernels_samples_are_the_formula():
     and model.mesh_errors at t = k·T0/N all equal e_m + e_r sin(ω t + φ) + Σ e_n sin(n ω t + φ_n) written here."""
     t = train_from_mapping(_with(shipped_two_stage()), "t")
     s = model.system_of(t)
-    N = kernel.samples_per_period_for(s, 32)
+    N = kernel.samples_per_T0_for(s, 32)
     tab, computed = kernel.build_tables(s, N), kernel.build_tables(s, N)
     computed.data = computed.data._replace(tabulated=0)  # e from the integer phase at each sample (large N)
     k = np.arange(0, N, 7)

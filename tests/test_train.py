@@ -181,7 +181,7 @@ def test_lyapunov_sum_is_the_trace_and_multipliers_match_finite_differences(two_
     s = model.system_of(t)
     # always-on mesh damping: the trace is the same in every contact state
     assert res.lyapunov_spectrum_per_s.sum() == pytest.approx(model.trace_per_s(s), rel=1e-9)
-    tab = kernel.build_tables(s, res.samples_per_period)
+    tab = kernel.build_tables(s, res.samples_per_section)
     x0 = res.final_state
     M = kernel.monodromy(tab, x0.copy(), 0, tab.code_at(x0), 1).jacobian
     scale = s.state_scale_m

@@ -24,7 +24,7 @@ with rec as events:
     from gearstudy.config.study import load_config, study_train
     from gearstudy.gearbox.params import GearPair
     from gearstudy.dynamics.solver import simulate
-    from gearstudy.gearbox.train import load_train
+    from gearstudy.gearbox.train_file import load_train
     simulate(GearPair())
     simulate(load_train("config/trains/two_stage.yaml"))
     simulate(study_train(load_config("config/wind_turbine.yaml")), samples_per_period=16, long_transient_s=0.01,

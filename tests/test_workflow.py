@@ -1,5 +1,6 @@
 """End to end: the Snakemake workflow on the small config, reruns, and bad configs."""
 import json
+import re
 import os
 import shutil
 import signal
@@ -98,7 +99,7 @@ def test_every_declared_output_exists_and_is_sane(study):
     assert html.stat().st_size > 50_000 and pdf.read_bytes().startswith(b"%PDF")
     assert str(html.relative_to(workdir)) in proc.stdout + proc.stderr  # the last rule prints the paths
     for log in (workdir / "logs").glob("simulate_grid_*.log"):
-        assert "cases done" in log.read_text()
+        assert re.search(r": (\d+)/\1 done, .* /s", log.read_text())  # the progress line of the last case
 
 
 def test_periodic_orbit_outputs(study):

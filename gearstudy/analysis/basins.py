@@ -20,6 +20,7 @@ import pandas as pd
 
 from gearstudy.analysis.rows import grazing_margins
 from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import SolverOptions
 from gearstudy.gearbox import model
 from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.params import GearPair
@@ -43,11 +44,12 @@ def _slice_basis(pair: GearPair):
 
 
 def basins(pair: GearPair, attractors, delta_m, rate_m_s, reference_state, *, max_periods: int = 400,
-           chunk: int = 8, tol_rel: float = 1e-3, samples_per_period: int = 32) -> Basins:
+           chunk: int = 8, tol_rel: float = 1e-3,
+           samples_per_period: int = SolverOptions.samples_per_period) -> Basins:
     """attractors: list of (section points (k, nx) of a stable period-k orbit).  A start has
     reached attractor j when its section point is within tol_rel·max(e_r, b) (metres on the
     line of action) of one of j's section points."""
-    tab = kernel.build_tables(pair, kernel.samples_per_period_for(pair, samples_per_period))
+    tab = kernel.build_tables(pair, kernel.samples_per_T0_for(pair, samples_per_period))
     scale = model.state_scale_m(pair)
     tol = tol_rel * max(pair.er, pair.backlash_m, 1e-6)
     u_d, u_v = _slice_basis(pair)

@@ -31,7 +31,7 @@ import numpy as np
 
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics import kernel
-from gearstudy.dynamics.solver import classify_regime
+from gearstudy.dynamics.solver import SolverOptions, classify_regime
 from gearstudy.gearbox import model
 from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.train import Train
@@ -92,7 +92,8 @@ class Bifurcation:
 class _Orbit:
     """P^k(x; p) − x of one pair (or train) family, in scaled unknowns."""
 
-    def __init__(self, family, param: str, k: int, p_ref: float, samples_per_period: int = 32):
+    def __init__(self, family, param: str, k: int, p_ref: float,
+                 samples_per_period: int = SolverOptions.samples_per_period):
         check_param(family, param)
         self.family, self.param, self.k, self.p_ref = family, param, k, p_ref
         self.spp = samples_per_period
@@ -112,7 +113,7 @@ class _Orbit:
             if len(self._cache) > 8:
                 self._cache.clear()
             system = model.as_system(self.member(key))
-            self._cache[key] = kernel.build_tables(system, kernel.samples_per_period_for(system, self.spp))
+            self._cache[key] = kernel.build_tables(system, kernel.samples_per_T0_for(system, self.spp))
         return self._cache[key]
 
     def x_of(self, Y):
@@ -359,7 +360,7 @@ def _monodromy_at(orbit, x, p):
     return orbit._map(np.asarray(x, float).copy(), p, True)[1].jacobian
 
 
-def _section_points(family, param, x, p, k, p_ref, samples_per_period=32):
+def _section_points(family, param, x, p, k, p_ref, samples_per_period=SolverOptions.samples_per_period):
     """The k section points x, P(x), …, P^{k−1}(x) of a period-k orbit."""
     one = _Orbit(family, param, 1, p_ref, samples_per_period)
     points = [np.asarray(x, float)]
@@ -395,7 +396,7 @@ def _on_branch(orbit, branches, x, p, period):
 
 def find_branches(family, param: str, p_from: float, p_to: float, seeds=(), *,
                   max_period: int = 4, switch_branches: bool = True, max_points: int = 400,
-                  samples_per_period: int = 32, ds_max: float = DS_MAX):
+                  samples_per_period: int = SolverOptions.samples_per_period, ds_max: float = DS_MAX):
     """Continue every seed (x, p, period) in both directions over [p_from, p_to], switch onto
     period-doubled branches, merge branches that retrace one another (:func:`merge_branches`).
     Returns (branches, bifurcations)."""
@@ -518,7 +519,7 @@ def continue_study(family, param: str, p_from: float, p_to: float, *, seed_point
     apply_param(family, param, p_from)  # validates the range early, naming the key
     apply_param(family, param, p_to)
     seeds = seeds_from_simulation(family, param, np.linspace(p_from, p_to, seed_points), **solver_options)
-    spp = int(solver_options.get("samples_per_period", 32))
+    spp = SolverOptions.from_mapping(solver_options).samples_per_period
     return find_branches(family, param, p_from, p_to, seeds, max_period=max_period, ds_max=ds_max,
                          samples_per_period=spp)
 

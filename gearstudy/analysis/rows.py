@@ -61,7 +61,7 @@ def train_rows(train, res: CaseResult, **labels) -> list[dict]:
     case = {"speed_rpm": train.speed_rpm, "fundamental_hz": res.fundamental_hz, "status": res.status,
             "motion": res.motion, "period": res.period or 0, "lle_per_s": res.lle_per_s,
             "lle_error_per_s": res.lle_error_per_s, "transient_s": res.transient_s, "method": res.method,
-            "samples_per_period": res.samples_per_period}
+            "samples_per_period": res.samples_per_period, "samples_per_section": res.samples_per_section}
     rows = []
     for m, mr in zip(train.meshes, res.meshes):
         rows.append({**labels, **case, "mesh": m.name, "mesh_hz": mr.mesh_hz, "regime": mr.regime,

@@ -122,7 +122,8 @@ COLUMNS: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("period", "mesh periods", "period k of a periodic orbit (tables: 0 if not periodic; JSON: null)", _ROW_JSON),
     ("method", "-", "how the steady state was found: shooting (Newton on P^k(x) = x), integration, or empty",
      _ROW_JSON),
-    ("samples_per_period", "-", "sample steps per mesh period of the window (raised for slow meshes)", _ROW_JSON),
+    ("samples_per_period", "-", "sample steps per mesh period of the window (the option samples_per_period, raised "
+     "where the contact modes need more)", _ROW_JSON),
     ("impacts_drive", "1/mesh period", "contact onsets on the drive flank (δ rising through +b) per mesh period",
      _ROW_JSON),
     ("impacts_back", "1/mesh period", "contact onsets on the back flank (δ falling through −b) per mesh period",
@@ -401,7 +402,10 @@ TRAIN_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("motion", "-", "period-k (k fundamental periods), quasi-periodic, chaotic or unclassified", _TRJ),
     ("period", "-", "period in fundamental periods T0 (tables: 0 if not periodic; JSON: null)", _TRJ),
     ("method", "-", "shooting or integration (how the steady state was found)", _TRJ),
-    ("samples_per_period", "-", "sample steps per fundamental period", _TRJ),
+    ("samples_per_period", "-", "sample steps per period of the fastest mesh (the option samples_per_period, raised "
+     "where a fast mode or harmonic needs more; fractional where that raise is not a whole multiple)", _TRJ),
+    ("samples_per_section", "-", "sample steps per stroboscopic period: T0 (the long-window fallback: its section "
+     "period)", _TRJ),
     ("impacts_drive", "1/mesh period", "drive-flank contact onsets per period of this mesh", _TR),
     ("impacts_back", "1/mesh period", "back-flank contact onsets per period of this mesh", _TR),
     ("dte_min_m", "m", "minimum of this mesh's δ over the steady window", _TR),

@@ -395,3 +395,15 @@ def check(config: dict) -> None:
             if not op.rotor_rpm[0] > 0:
                 raise InputError(f"tolerances.wind_m_s = {tol['wind_m_s']!r}: the turbine is parked there: "
                                  "allowed a wind speed in the operating range")
+
+
+def tolerance_system(config):
+    """The pair or train at the tolerance study's operating point (``tolerances.wind_m_s``, else the
+    study's own)."""
+    from gearstudy.config.study import base_pair, is_train, study_train
+
+    tol = tolerance_section(config)
+    if tol.get("wind_m_s") is None:
+        return study_train(config) if is_train(config) else base_pair(config)
+    op = envelope_model(envelope_section(config)).operating([float(tol["wind_m_s"])])
+    return system_at(config, op.rotor_rpm[0], op.torque_N_m[0])

@@ -14,7 +14,7 @@ step; the Python wrapper builds it and resumes there.
 
 Python API (everything a caller needs; the compiled loop ``_run`` stays private):
 
-``build_tables(system, samples_per_period) -> Tables``
+``build_tables(system, samples_per_T0) -> Tables``
     a train's (or pair's) tables for N samples per fundamental period T0;
 ``propagate(tab, x, n0, code, periods) -> Flow``
     advance whole fundamental periods, stroboscopic points included;
@@ -151,8 +151,8 @@ class Window(NamedTuple):
     visited: np.ndarray    # (M, 3) bool: BACK, FREE, DRIVE visited
 
 
-def samples_per_period_for(system, requested: int) -> int:
-    """Samples per fundamental period: `requested` per period of the fastest mesh, but ≥ 16 per
+def samples_per_T0_for(system, samples_per_period: int) -> int:
+    """Samples per fundamental period T0: ``samples_per_period`` per period of the fastest mesh, but ≥ 16 per
     period of the fastest mode and of the fastest transmission-error harmonic, and ≥ SMOOTH_SAMPLES
     per period of a mesh with a smooth stiffness wave.
 
@@ -164,7 +164,7 @@ def samples_per_period_for(system, requested: int) -> int:
     f0 = s.omega0 / (2 * math.pi)
     a = s.mesh_arrays
     # and ≥ 16 per period of the fastest te_harmonics term, which may be faster than every mesh
-    n = max(requested * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0)))
+    n = max(samples_per_period * int(a["p"].max()), math.ceil(16.0 * f_fast / f0), 16 * int(a["te_p"].max(initial=0)))
     smooth = [(m, p) for m, p in zip(s.train.meshes, a["p"].tolist()) if m.smooth]
     if smooth:  # Magnus' error falls as h⁴, the crossings' partial steps' as h²–h³ (docs/trains.md)
         n = max([n, math.ceil(SMOOTH_SAMPLES_PER_MODE * f_fast / f0)]
@@ -191,16 +191,16 @@ class Tables:
     """A system's case data and the linear systems built so far (``data`` is what the compiled
     loop reads; it is replaced when the systems outgrow their arrays)."""
 
-    def __init__(self, system, samples_per_period: int):
+    def __init__(self, system, samples_per_T0: int):
         s = model.as_system(system)
         self.system = s
-        N = int(samples_per_period)
+        N = int(samples_per_T0)
         M, nx, H = s.n_meshes, s.nx, len(s.harmonics)
         self.N, self.h, self.nx, self.M = N, s.train.fundamental_period_s / N, nx, M
         self._keys = {}
         self._drifts = []  # per slot: a free flight whose particular solution drifts
         self.ramp = None   # a TorqueRamp (torque_ramp): every system built gets its ramp tables
-        self._structure = s.structure
+        self.structure = s.structure
         self._errors0 = None
         harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
         self._backlash = mesh[:M, BACKLASH].tolist()
@@ -296,7 +296,7 @@ class Tables:
         if self.data.mesh_i[:, RADIX].any():
             A, g, gh = self.magnus_system(code, stage)
         else:
-            A, g, gh = model._assemble(code, stage, *self._structure)
+            A, g, gh = model.assemble_region(code, stage, *self.structure)
         try:
             lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
         except ArithmeticError as exc:
@@ -326,12 +326,11 @@ class Tables:
         smooth = [j for j in range(M) if d.mesh_i[j, RADIX]]
         systems = []
         for c in MAGNUS_NODES:
-            factors = self._structure[7].copy()
+            factors = self.structure.factors.copy()
             for j in smooth:   # mesh phase (mesh periods) at the node: (p_j k mod N + p_j c)/N
                 p = int(d.mesh_i[j, PERIODS])
                 factors[j, :] = s.train.meshes[j].stiffness_factor(((p * k) % d.N + p * c) / d.N)
-            args = self._structure[:7] + (factors,) + self._structure[8:]
-            systems.append(model._assemble(code, bits, *args))
+            systems.append(model.assemble_region(code, bits, *self.structure._replace(factors=factors)))
         return magnus4(systems, d.harm * d.omega0, d.h)
 
     def _grow(self) -> None:
@@ -379,9 +378,9 @@ def magnus4(systems, omega_h: np.ndarray, h: float):
             np.ascontiguousarray((Z[:n, n + 1::2] - 1j * Z[:n, n + 2::2]).T))
 
 
-def build_tables(system, samples_per_period: int) -> Tables:
+def build_tables(system, samples_per_T0: int) -> Tables:
     """The tables of a GearPair, Train or System with the all-in-contact systems built."""
-    tab = Tables(system, samples_per_period)
+    tab = Tables(system, samples_per_T0)
     tab.ensure(model.all_contact(tab.system))
     return tab
 
@@ -837,10 +836,10 @@ def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop:
     last = np.inf
     for _ in range(max_iter):
         x_end = x.copy()
-        flow = monodromy(tab, x_end, 0, _code_of(tab.data, x, 0), k)
+        flow = monodromy(tab, x_end, 0, region_code(tab.data, x, 0), k)
         if flow.status != OK:
             return None
-        outcome, last = _newton_step(x, x_end, flow.jacobian, scale, tol_stop, tol_accept, last, dx)
+        outcome, last = newton_step(x, x_end, flow.jacobian, scale, tol_stop, tol_accept, last, dx)
         if outcome == _CONVERGED:
             return x, flow.jacobian, np.linalg.eigvals(flow.jacobian)
         if outcome == _FAILED:
@@ -852,7 +851,7 @@ _CONVERGED, _STEPPED, _FAILED = 0, 1, 2
 
 
 @njit(cache=True, error_model="numpy")
-def _newton_step(x, x_end, M, scale, tol_stop, tol_accept, last, dx):
+def newton_step(x, x_end, M, scale, tol_stop, tol_accept, last, dx):
     """Given x_end = P^k(x) and M = ∂P^k/∂x: (_CONVERGED, residual), or x ← x + (I − M)⁻¹(x_end − x)
     and (_STEPPED, residual), or (_FAILED, residual) for a multiplier at +1 or a non-finite step."""
     nx = x.shape[0]
@@ -913,7 +912,7 @@ def _phases(d, k, wave, err):
 
 
 @njit(cache=True, error_model="numpy")
-def _code_of(d, x, k):
+def region_code(d, x, k):
     """Contact code of state x at sample k."""
     wave = np.empty((d.harm.shape[0], 2))
     err = np.empty((d.cd.shape[0], 2))

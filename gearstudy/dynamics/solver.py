@@ -63,7 +63,7 @@ _TINY = np.finfo(float).tiny  # floor of |μ| before the log (an unresolved mult
 class SolverOptions:
     """Options of :func:`simulate` (the config's ``solver`` section)."""
 
-    samples_per_period: int = 32     # sample steps per mesh period (raised for slow meshes)
+    samples_per_period: int = 32     # sample steps per period of the fastest mesh (raised where a fast mode needs more)
     rtol: float = 1e-8               # steady when section points repeat to rtol·max(e_r, b)
     max_transient_s: float = 30.0    # give up (not converged) after this much simulated time
     window_periods: int = 64         # recorded steady window (rounded up to whole orbit periods)
@@ -176,7 +176,7 @@ class CaseResult:
     motion: str
     period: int | None        # in fundamental periods T0 (the pair: mesh periods)
     fundamental_hz: float
-    samples_per_period: int   # samples per fundamental period
+    samples_per_section: int  # sample steps per stroboscopic period: T0 (the long window: its section period)
     transient_s: float        # time until the response is within rtol of the steady state
     method: str               # "shooting", "integration", or "" (not converged / failed)
     meshes: tuple             # MeshResult per mesh, in the train's order
@@ -196,10 +196,19 @@ class CaseResult:
     final_state: np.ndarray
     convergence_m: np.ndarray  # transient: max |P_j − P_{j−k}| per fundamental period (metres)
     notes: tuple = ()          # what a reader must know (the long-window fallback says why it was used)
+    mesh_periods_per_section: int = 1  # periods of the fastest mesh in the stroboscopic period
+
+    @property
+    def samples_per_period(self) -> int | float:
+        """Sample steps per period of the fastest mesh (the option ``samples_per_period``, raised
+        where a fast mode or harmonic needs more; fractional where that raise is not a whole
+        multiple of the meshes' periods in T0)."""
+        n, p = self.samples_per_section, self.mesh_periods_per_section
+        return n // p if n % p == 0 else n / p
 
     @property
     def long_window(self) -> bool:
-        """Classified from a long window (T0 too long for shooting): section period = samples_per_period steps."""
+        """Classified from a long window (T0 too long for shooting): its section period is samples_per_section steps."""
         return self.method.startswith(LONG_WINDOW)
 
     # ---- the pair's scalars and arrays (its single mesh; mesh 0 of a train)
@@ -272,10 +281,10 @@ class CaseResult:
     def section_dtes(self, system, phase: float = 0.0):
         """(δ_j, δ̇_j), arrays (points, meshes), on the Poincaré section t = t0 + (j + phase)·T0 of
         the window (``poincare`` is the raw state).  phase 0: the stroboscopic points of the
-        solver; other phases: on the sample grid, so phase·samples_per_period must be whole."""
+        solver; other phases: on the sample grid, so phase·samples_per_section must be whole."""
         if phase == 0.0 and not self.long_window:
             return model.stroboscopic_dtes(system, self.poincare)
-        N = self.samples_per_period
+        N = self.samples_per_section
         m = phase * N
         if not (0.0 <= phase < 1.0) or abs(m - round(m)) > 1e-9 * N:
             raise InputError(f"Poincaré phase {phase!r}: allowed k/{N} for k = 0..{N - 1} "
@@ -343,6 +352,7 @@ class CaseResult:
             "lyapunov_spectrum": [float(v) for v in self.lyapunov_spectrum_per_s],
             "floquet_multipliers": _multipliers_json(self.floquet_multipliers),
             "final_state": [float(v) for v in self.final_state], "samples_per_period": self.samples_per_period,
+            "samples_per_section": self.samples_per_section,
             "message": self.message, "notes": list(self.notes), "meshes": [m.summary() for m in self.meshes],
         }
 
@@ -397,7 +407,7 @@ class _Case:
 
     def __init__(self, system, opts: SolverOptions):
         self.system, self.opts = model.as_system(system), opts
-        self.N = kernel.samples_per_period_for(self.system, opts.samples_per_period)
+        self.N = kernel.samples_per_T0_for(self.system, opts.samples_per_period)
         self.tab = kernel.build_tables(self.system, self.N)
         self.T = self.system.train.fundamental_period_s
         self.scale = self.system.state_scale_m
@@ -707,7 +717,8 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
         for j, (m, f) in enumerate(zip(s.train.meshes, s.train.mesh_hz.tolist())))
     return CaseResult(
         status=status, motion=motion, period=period, fundamental_hz=s.train.fundamental_hz,
-        samples_per_period=case.N, transient_s=float(st["transient_s"]),
+        samples_per_section=case.N, mesh_periods_per_section=int(max(s.train.harmonics)),
+        transient_s=float(st["transient_s"]),
         method=st["method"] if status == "ok" else "", meshes=meshes,
         lle_per_s=lle, lle_error_per_s=lle_err, lyapunov_spectrum_per_s=exponents,
         floquet_multipliers=floquet,
@@ -738,7 +749,7 @@ def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000
     if res.period is None or res.status != "ok":
         return np.zeros(0), np.zeros(0)
     s = model.as_system(system)
-    tab = kernel.build_tables(s, res.samples_per_period)
+    tab = kernel.build_tables(s, res.samples_per_section)
     scale = model.state_scale_m(s)
     T = s.train.fundamental_period_s
     x = (model.static_equilibrium(s) if x0 is None else np.array(x0, dtype=float)).copy()
@@ -750,7 +761,9 @@ def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000
     return j * T, np.max(np.abs((flow.poincare - orbit) * scale), axis=1)
 
 
-def _failed_result(system, N: int, transient_s: float, message: str) -> CaseResult:
+def _failed_result(system, N: int, transient_s: float, message: str, mesh_periods: int | None = None) -> CaseResult:
+    """A case that failed numerically (``N`` steps per section of ``mesh_periods`` fastest-mesh
+    periods, default T0's): every value NaN, never classified."""
     s = model.as_system(system)
     nx, n = s.nx, len(s.train.bodies)
     nan = np.full(nx, math.nan)
@@ -760,7 +773,8 @@ def _failed_result(system, N: int, transient_s: float, message: str) -> CaseResu
                               force_max_N=math.nan) for m, f in zip(s.train.meshes, s.train.mesh_hz))
     return CaseResult(
         status="failed", motion="unclassified", period=None, fundamental_hz=s.train.fundamental_hz,
-        samples_per_period=N, transient_s=transient_s, method="", meshes=meshes,
+        samples_per_section=N, mesh_periods_per_section=mesh_periods or int(max(s.train.harmonics)),
+        transient_s=transient_s, method="", meshes=meshes,
         lle_per_s=math.nan, lle_error_per_s=math.nan, lyapunov_spectrum_per_s=nan,
         floquet_multipliers=None, benettin_lle_per_s=math.nan, benettin_error_per_s=math.nan,
         message=message, t_s=np.zeros(0), angles_rad=np.zeros((0, n)), rates_rad_s=np.zeros((0, n)),
@@ -797,7 +811,7 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     (T0)" (λ1 < 0): attracted to the response that repeats after T0, whose period is not resolved."""
     train = s.train
     harm = int(max(train.harmonics))
-    N = kernel.samples_per_period_for(s, opts.samples_per_period)     # per true T0
+    N = kernel.samples_per_T0_for(s, opts.samples_per_period)     # per true T0
     tab = kernel.build_tables(s, N)
     f_fast = float(train.mesh_hz.max())
     per_mesh = N // harm                                                # steps per fastest-mesh period
@@ -828,7 +842,8 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     flow = kernel.propagate(view, x, n, code, sections)
     n += sections * steps
     if flow.status or diverged(x, n):
-        return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(flow.status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
+        return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(flow.status, kernel.STATUS_MESSAGES[
+            kernel.DIVERGED]), L)
     code = flow.region
     transient_s = n * tab.h
     # the window, with the Lyapunov tangent along it (QR at every section and whenever the fastest
@@ -849,7 +864,7 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
         sections.append(kernel.record_window(view, x, n, code, 1, Y, log_r, qr_every))
         n += steps
         if sections[-1].status or diverged(x, n):
-            return _failed_result(s, steps, n * tab.h, kernel.STATUS_MESSAGES.get(
+            return _failed_result(s, steps, n * tab.h, mesh_periods=L, message=kernel.STATUS_MESSAGES.get(
                 sections[-1].status, kernel.STATUS_MESSAGES[kernel.DIVERGED]))
         code = sections[-1].region
         if p:
@@ -871,7 +886,7 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
                 flow = kernel.benettin(view, xb, nb, cb, 1, Y, log_r, qr_every)
                 nb += steps
                 if flow.status or diverged(xb, nb):
-                    return _failed_result(s, steps, nb * tab.h, kernel.STATUS_MESSAGES[kernel.DIVERGED])
+                    return _failed_result(s, steps, nb * tab.h, kernel.STATUS_MESSAGES[kernel.DIVERGED], L)
                 qr_reorthonormalize(Y, log_r)
                 cb = flow.region
                 cum.append(log_r.copy())
@@ -911,7 +926,8 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     q, qd = model.body_states(s, win.samples)
     notes = (note.format(window=window_s),)
     return CaseResult(
-        status="ok", motion=motion, period=None, fundamental_hz=train.fundamental_hz, samples_per_period=steps,
+        status="ok", motion=motion, period=None, fundamental_hz=train.fundamental_hz, samples_per_section=steps,
+        mesh_periods_per_section=L,
         transient_s=transient_s, method=method, meshes=tuple(meshes), lle_per_s=lle, lle_error_per_s=lle_err,
         lyapunov_spectrum_per_s=exponents, floquet_multipliers=None, benettin_lle_per_s=lle,
         benettin_error_per_s=lle_err, message=notes[0], t_s=t, angles_rad=q, rates_rad_s=qd, dtes_m=dte,

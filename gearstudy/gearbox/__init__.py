@@ -7,14 +7,15 @@
 - :mod:`.planetary`: planetary stages as ordinary meshes of a train (:class:`PlanetaryStage`);
 - :mod:`.model`: a pair or train as a piecewise-linear :class:`System` (natural frequencies, static load);
 - :mod:`.reduction`: the reduced model of one stage (:func:`stage_model`);
-- :mod:`.nondim`: the dimensionless pair of the literature (:func:`dimensionless`, :func:`from_dimensionless`).
+- :mod:`.nondim`: the dimensionless pair of the literature (:func:`dimensionless`, :func:`from_dimensionless`);
+- :mod:`.apply`: one named parameter of a pair or train set (:func:`apply_param`).
 
 Imports only :mod:`gearstudy.core`; nothing here is numba-compiled at import.
 """
 from gearstudy.core.lazy import attach
 
 __getattr__, __dir__, __all__ = attach(__name__, submodules=(
-    "params", "geometry", "train", "train_file", "planetary", "model", "reduction", "nondim"), names={
+    "params", "geometry", "train", "train_file", "planetary", "model", "reduction", "nondim", "apply"), names={
     "params": ["GearPair"],
     "geometry": ["MeshGeometry", "mesh_parameters"],
     "train": ["Body", "Shaft", "Mesh", "Train", "as_train"],
@@ -23,4 +24,5 @@ __getattr__, __dir__, __all__ = attach(__name__, submodules=(
     "model": ["System", "as_system", "natural_frequencies_hz", "static_equilibrium"],
     "reduction": ["stage_model"],
     "nondim": ["dimensionless", "from_dimensionless"],
+    "apply": ["apply_param"],
 })

@@ -33,6 +33,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import typing
 
 import numpy as np
 
@@ -47,6 +48,32 @@ _NULL_RTOL = 1e-10  # singular values below this fraction of the largest span th
 
 
 # ---------------------------------------------------------------- the linear structure of a train
+
+class Structure(typing.NamedTuple):
+    """The model↔kernel contract: the arrays :func:`assemble_region` builds the system of every
+    contact region and stiffness stage from (after its ``code`` and ``stage``), in its argument order."""
+
+    inv_m: np.ndarray       # (n,) 1/inertia of each body
+    K0: np.ndarray          # (n, n) the shafts' stiffness
+    C0: np.ndarray          # (n, n) the shafts' damping
+    lines: np.ndarray       # (M, n) each mesh's line of action c_j
+    km: np.ndarray          # (M,) mean mesh stiffness
+    cm: np.ndarray          # (M,) mesh damping in contact
+    cm_free: np.ndarray     # (M,) mesh damping across the gap (cm or 0)
+    factors: np.ndarray     # (M, 2) k_m multipliers of the two stiffness stages
+    b: np.ndarray           # (M,) backlash
+    em: np.ndarray          # (M,) mean transmission error
+    er_c: np.ndarray        # (M,) complex transmission-error amplitude e_r e^{iφ}
+    mesh_h: np.ndarray      # (M,) index of each mesh's forcing harmonic
+    omega_h: np.ndarray     # (H,) angular frequency of each harmonic (rad/s)
+    te_mesh: np.ndarray     # (K,) the mesh of each te_harmonics term
+    te_c: np.ndarray        # (K,) its complex amplitude
+    te_h: np.ndarray        # (K,) its harmonic index
+    torque: np.ndarray      # (n,) applied torques
+    T: np.ndarray           # (nx, 2n) reduction to the integrated state
+    S: np.ndarray           # (2n, nx) back from it
+    identity: bool          # T, S are the identity (a grounded train)
+
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class System:
@@ -110,13 +137,13 @@ class System:
         return self.train.mesh_damping == "contact"
 
     @cached_property
-    def structure(self) -> tuple:
-        """The arguments of the compiled assembly after (code, stage)."""
+    def structure(self) -> Structure:
+        """The arrays the compiled assembly builds every region's system from (:func:`assemble_region`)."""
         t, a = self.train, self.mesh_arrays
-        return (1.0 / t.inertia, t.stiffness, t.damping, t.lines, a["km"], a["cm"], a["cm_free"], a["factors"],
-                a["b"], a["em"], a["er"] * np.exp(1j * a["phi"]), self.mesh_harmonic, self.harmonics * self.omega0,
-                a["te_mesh"], a["te_amplitude"] * np.exp(1j * a["te_phase"]), self.te_harmonic,
-                t.torque, self.T, self.S, self.kind == "grounded")
+        return Structure(1.0 / t.inertia, t.stiffness, t.damping, t.lines, a["km"], a["cm"], a["cm_free"], a["factors"],
+                         a["b"], a["em"], a["er"] * np.exp(1j * a["phi"]), self.mesh_harmonic,
+                         self.harmonics * self.omega0, a["te_mesh"], a["te_amplitude"] * np.exp(1j * a["te_phase"]),
+                         self.te_harmonic, t.torque, self.T, self.S, self.kind == "grounded")
 
     @cached_property
     def state_scale_m(self) -> np.ndarray:
@@ -258,7 +285,8 @@ def region_system(system, code: int, stage: int = 0):
 
 
 def assemble(s: System, code: int, stage: int):
-    return _assemble(int(code), int(stage), *s.structure)
+    """(A, g, ĝ) of the region ``code`` (contact states) and ``stage`` (stiffness-wave stages) of ``s``."""
+    return assemble_region(int(code), int(stage), *s.structure)
 
 
 def _njit_on_first_call(**options):
@@ -282,8 +310,8 @@ def _njit_on_first_call(**options):
 
 
 @_njit_on_first_call(cache=True, error_model="numpy")  # compiled: built for every visited system of every case
-def _assemble(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h, te_mesh,
-              te_c, te_h, torque, T, S, identity):
+def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h,
+                    te_mesh, te_c, te_h, torque, T, S, identity):
     """K = K_shafts + Σ k_j c_j c_jᵀ, C = C_shafts + Σ d_j c_j c_jᵀ (k_j = 0 and d_j = c_m or 0 in the
     gap), forcing f = T + Σ c_j (k_j (e_m + σ_j b) + k_j ẽ_j + d_j ė_j) with σ = −1, 0, +1 (back, free,
     drive) and e_j − e_m = Re(−i e_r e^{i(ω_j t + φ)}), ė_j = Re(ω_j e_r e^{i(ω_j t + φ)}), each

@@ -131,6 +131,11 @@ class GearPair:
         mesh = self.cm * (self.rb1**2 / self.I1 + self.rb2**2 / self.I2)
         return -(self.ct1 / self.I1 + self.ct2 / self.I2 + mesh)
 
+    def open_mesh_deflection_m(self) -> float:
+        """Mean δ with the teeth apart, grounded shafts: r_b1 T1/k_t1 + r_b2 T2/k_t2 − e_m (the shaft
+        springs take the torques; a backlash above it plus the TE swing never closes the mesh)."""
+        return self.rb1 * self.T1 / self.kt1 + self.rb2 * self.T2 / self.kt2 - self.em
+
 
 def parse_override(text: str) -> tuple[str, float | str]:
     """Parse ``KEY=VALUE`` (CLI ``--set``) into a validated-later pair."""

@@ -40,6 +40,7 @@ import numpy as np
 
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics import kernel
+from gearstudy.dynamics.solver import SolverOptions
 from gearstudy.gearbox import model
 from gearstudy.gearbox.params import GearPair
 
@@ -105,7 +106,7 @@ def _steps(tab, knot_periods, knot_steps) -> tuple[int, float]:
     return ks, ks * tab.h
 
 
-def knot_spacing(system, dt_s: float, samples_per_period: int = 32) -> dict:
+def knot_spacing(system, dt_s: float, samples_per_period: int = SolverOptions.samples_per_period) -> dict:
     """The knot spacing for a requested ``dt_s``: {"knot_periods": k} (a whole number of fundamental
     periods, at least one) when T0 ≤ dt_s, else {"knot_steps": k} (a whole number of steps, T0 too
     long: the 5-MW's); and "dt_s", the spacing it gives.  Pass the first key on to :func:`run`."""
@@ -114,19 +115,19 @@ def knot_spacing(system, dt_s: float, samples_per_period: int = 32) -> dict:
     if T0 <= dt_s:
         kp = max(1, int(round(float(dt_s) / T0)))
         return {"knot_periods": kp, "dt_s": kp * T0}
-    h = T0 / kernel.samples_per_period_for(s, samples_per_period)
+    h = T0 / kernel.samples_per_T0_for(s, samples_per_period)
     ks = max(1, int(round(float(dt_s) / h)))
     return {"knot_steps": ks, "dt_s": ks * h}
 
 
 def _ramp_tables(system, samples_per_period):
     # per fastest-mesh period as everywhere (the solver option), per fundamental period in the tables
-    tab = kernel.build_tables(system, kernel.samples_per_period_for(model.as_system(system), samples_per_period))
+    tab = kernel.build_tables(system, kernel.samples_per_T0_for(model.as_system(system), samples_per_period))
     ramp = kernel.torque_ramp(tab, torque_inputs(system), [v for _, v in applied_torques(system)])
     return tab, ramp
 
 
-def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int = 32,
+def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int = SolverOptions.samples_per_period,
         knot_steps: int | None = None, progress=None) -> dict:
     """Run a pair or train with its applied torques given at knots ``knot_periods`` fundamental
     periods (or ``knot_steps`` steps) apart and linear between them (exact; module docstring), from
@@ -157,7 +158,7 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
                                              for m in s.train.meshes],
                 "duration_s": nan, "periods": 0, "planned_periods": (knots.shape[0] - 1) * ks / tab.N,
                 "final_state": x, "knot_back_fraction": pieces, "knot_dte_min_m": pieces, "knot_dte_max_m": pieces,
-                "samples_per_period": tab.N, "wall_s": time.perf_counter() - start}
+                "samples_per_T0": tab.N, "wall_s": time.perf_counter() - start}
     periods_in_T0 = tab.data.mesh_i[:tab.M, kernel.PERIODS]
     meshes = []
     for m, mesh in enumerate(s.train.meshes):
@@ -174,10 +175,11 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
             "planned_periods": (knots.shape[0] - 1) * ks // tab.N if ks % tab.N == 0 else (knots.shape[0] - 1) * ks / tab.N,
             "final_state": x, "knot_back_fraction": res.knot_back_periods / np.maximum(res.knot_periods, 1),
             "knot_dte_min_m": res.knot_dte_min_m, "knot_dte_max_m": res.knot_dte_max_m,
-            "samples_per_period": tab.N, "wall_s": time.perf_counter() - start}
+            "samples_per_T0": tab.N, "wall_s": time.perf_counter() - start}
 
 
-def window(system, knots, knot_periods: int | None, x0, *, samples_per_period: int = 32,
+def window(system, knots, knot_periods: int | None, x0, *,
+           samples_per_period: int = SolverOptions.samples_per_period,
            knot_steps: int | None = None) -> dict:
     """The same input through the kernel's generic window (one record_window call per piece between
     knots, the ramp set per piece): {"t_s", "x", "dte_m", "dte_min_m", "dte_max_m", "onsets_drive",

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
 from gearstudy.plots.case import figure_case
-from gearstudy.plots.helpers import _as_list  # noqa: F401  (read back by tests/test_tables.py)
+from gearstudy.plots.helpers import as_list  # noqa: F401  (read back by tests/test_tables.py)
 from gearstudy.plots.literature import (
     literature_basins,
     literature_continuation,

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from gearstudy.plots.helpers import _pad_xlim, _pad_ylim, _require
-from gearstudy.plots.style import _WIDTH_IN, new_figure, style
+from gearstudy.plots.helpers import pad_xlim, pad_ylim, require_columns
+from gearstudy.plots.style import WIDTH_IN, new_figure, style
 
 
 def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame, backlash_m: float,
@@ -26,8 +26,8 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
     ts: DataFrame(t_s, dte_m, dte_rate_m_s); spectrum: DataFrame(freq_hz, order, amp_m);
     poincare: DataFrame(dte_m, dte_rate_m_s) (may be empty).
     """
-    _require(ts, ["t_s", "dte_m", "dte_rate_m_s"], "figure_case ts")
-    _require(spectrum, ["freq_hz", "amp_m"], "figure_case spectrum")
+    require_columns(ts, ["t_s", "dte_m", "dte_rate_m_s"], "figure_case ts")
+    require_columns(spectrum, ["freq_hz", "amp_m"], "figure_case spectrum")
     if not isinstance(poincare, pd.DataFrame) or not {"dte_m", "dte_rate_m_s"} <= set(poincare.columns):
         raise ValueError("figure_case poincare: need a DataFrame with columns dte_m, dte_rate_m_s")
     b_um = float(backlash_m) * 1e6
@@ -40,7 +40,7 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
     rate = ts["dte_rate_m_s"].to_numpy(dtype=float)
 
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.75), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.75), layout="constrained")
         axa, axb, axc = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.15, 1.0, 1.0]})
 
         # (a) time history
@@ -53,7 +53,7 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
         axa.set_xlim(tm[0], tm[-1])
         axa.set_xlabel("time $t-t_0$ (ms)")
         axa.set_ylabel("δ (µm)")
-        _pad_ylim(axa, np.concatenate([d_um[sel], [b_um, -b_um]]))
+        pad_ylim(axa, np.concatenate([d_um[sel], [b_um, -b_um]]))
         # ±b labels just inside the right edge, above their lines
         # ±b labels just outside the right edge, level with their lines (never on the curve)
         for s, lab in ((+1, "+b"), (-1, "−b")):
@@ -97,7 +97,7 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
                      mew=0.4, zorder=3)
         axc.set_xlabel("δ (µm)")
         axc.set_ylabel("dδ/dt (m/s)")
-        _pad_xlim(axc, np.concatenate([d_um[n0:], [b_um, -b_um]]))
+        pad_xlim(axc, np.concatenate([d_um[n0:], [b_um, -b_um]]))
 
         # panel labels at one fixed height above every axes (clear of the top order ticks of (b)
         # and of the ±b labels of (c)); not titles, whose height depends on the top ticks

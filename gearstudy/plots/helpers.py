@@ -12,7 +12,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
-from gearstudy.plots.style import _NOT_OK_HATCH, NOT_OK_COLOR, NOT_OK_LABEL, REGIME_COLORS
+from gearstudy.plots.style import NOT_OK_COLOR, NOT_OK_HATCH, NOT_OK_LABEL, REGIME_COLORS
 
 # axis labels and display scale per column name
 _COLUMN_AXES = {
@@ -29,7 +29,7 @@ _COLUMN_AXES = {
 }
 
 
-def _axis(col: str):
+def column_axis(col: str):
     """(label, scale) for a column or sweep-parameter name."""
     if col in _COLUMN_AXES:
         return _COLUMN_AXES[col]
@@ -38,7 +38,7 @@ def _axis(col: str):
     return (col, 1.0)
 
 
-def _require(df: pd.DataFrame, cols, what: str):
+def require_columns(df: pd.DataFrame, cols, what: str):
     if not isinstance(df, pd.DataFrame):
         raise TypeError(f"{what}: expected a pandas DataFrame, got {type(df).__name__}")
     missing = [c for c in cols if c not in df.columns]
@@ -48,13 +48,13 @@ def _require(df: pd.DataFrame, cols, what: str):
         raise ValueError(f"{what}: empty table")
 
 
-def _ok_mask(df: pd.DataFrame) -> np.ndarray:
+def ok_rows(df: pd.DataFrame) -> np.ndarray:
     if "status" not in df.columns:
         return np.ones(len(df), dtype=bool)
     return (df["status"].astype(object) == "ok").to_numpy()
 
 
-def _looks_log(v: np.ndarray) -> bool:
+def looks_log(v: np.ndarray) -> bool:
     """True for positive, geometrically spaced values spanning at least a decade."""
     if v.size < 3 or np.any(v <= 0) or v.max() / v.min() < 10:
         return False
@@ -64,7 +64,7 @@ def _looks_log(v: np.ndarray) -> bool:
     return log_uniform and not lin_uniform
 
 
-def _edges(v: np.ndarray, log: bool) -> np.ndarray:
+def cell_edges(v: np.ndarray, log: bool) -> np.ndarray:
     """Cell edges around sorted unique centres (midpoints, ends mirrored)."""
     if v.size == 1:
         c = v[0]
@@ -78,7 +78,7 @@ def _edges(v: np.ndarray, log: bool) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
-def _grid(cases: pd.DataFrame, x: str, y: str, what: str):
+def grid_cells(cases: pd.DataFrame, x: str, y: str, what: str):
     """Unique sorted axis values, display-scaled edges and the row index of each grid cell."""
     xv = cases[x].to_numpy(dtype=float)
     yv = cases[y].to_numpy(dtype=float)
@@ -95,14 +95,14 @@ def _grid(cases: pd.DataFrame, x: str, y: str, what: str):
             f"{dup[dup.duplicated()].iloc[0]}; filter the table to one case per grid cell"
         )
     idx[iy, ix] = np.arange(len(cases))
-    (xl, xs), (yl, ys) = _axis(x), _axis(y)
-    xlog, ylog = _looks_log(ux), _looks_log(uy)
+    (xl, xs), (yl, ys) = column_axis(x), column_axis(y)
+    xlog, ylog = looks_log(ux), looks_log(uy)
     return dict(
         idx=idx,
         xc=ux * xs,
         yc=uy * ys,
-        xe=_edges(ux, xlog) * xs,
-        ye=_edges(uy, ylog) * ys,
+        xe=cell_edges(ux, xlog) * xs,
+        ye=cell_edges(uy, ylog) * ys,
         xlog=xlog,
         ylog=ylog,
         xlabel=xl,
@@ -110,13 +110,13 @@ def _grid(cases: pd.DataFrame, x: str, y: str, what: str):
     )
 
 
-def _not_ok_patch():
-    return Patch(facecolor=NOT_OK_COLOR, edgecolor="0.45", hatch=_NOT_OK_HATCH, label=NOT_OK_LABEL)
+def not_ok_patch():
+    return Patch(facecolor=NOT_OK_COLOR, edgecolor="0.45", hatch=NOT_OK_HATCH, label=NOT_OK_LABEL)
 
 
-def _regime_codes(df: pd.DataFrame, what: str) -> np.ndarray:
+def regime_codes(df: pd.DataFrame, what: str) -> np.ndarray:
     """Index into REGIMES per row; -1 where status != ok."""
-    ok = _ok_mask(df)
+    ok = ok_rows(df)
     reg = df["regime"].astype(object).to_numpy()
     codes = np.full(len(df), -1, dtype=int)
     for i, (r, good) in enumerate(zip(reg, ok)):
@@ -128,7 +128,7 @@ def _regime_codes(df: pd.DataFrame, what: str) -> np.ndarray:
     return codes
 
 
-def _regime_handles(include_not_ok=True, marker=False):
+def regime_handles(include_not_ok=True, marker=False):
     if marker:
         hs = [Line2D([], [], ls="none", marker="o", mfc=REGIME_COLORS[r], mec="0.2", mew=0.5,
                      label=REGIME_LABELS[r]) for r in REGIMES]
@@ -138,27 +138,27 @@ def _regime_handles(include_not_ok=True, marker=False):
         return hs
     hs = [Patch(facecolor=REGIME_COLORS[r], edgecolor="none", label=REGIME_LABELS[r]) for r in REGIMES]
     if include_not_ok:
-        hs.append(_not_ok_patch())
+        hs.append(not_ok_patch())
     return hs
 
 
-def _fmt(v: float) -> str:
+def tick_text(v: float) -> str:
     return f"{v:.4g}".replace("-", "\u2212")  # typographic minus, as on matplotlib's own ticks
 
 
-def _pad_ylim(ax, vals, frac=0.08):
+def pad_ylim(ax, vals, frac=0.08):
     lo, hi = float(np.min(vals)), float(np.max(vals))
     pad = frac * (hi - lo if hi > lo else max(abs(hi), 1.0))
     ax.set_ylim(lo - pad, hi + pad)
 
 
-def _pad_xlim(ax, vals, frac=0.06):
+def pad_xlim(ax, vals, frac=0.06):
     lo, hi = float(np.min(vals)), float(np.max(vals))
     pad = frac * (hi - lo if hi > lo else max(abs(hi), 1.0))
     ax.set_xlim(lo - pad, hi + pad)
 
 
-def _as_list(v) -> np.ndarray:
+def as_list(v) -> np.ndarray:
     if v is None:
         return np.empty(0)
     if isinstance(v, str):
@@ -174,7 +174,7 @@ def _as_list(v) -> np.ndarray:
     return np.asarray(v, dtype=float).ravel()
 
 
-def _distinct(values: np.ndarray) -> np.ndarray:
+def distinct_points(values: np.ndarray) -> np.ndarray:
     """Drop repeats (a period-k orbit gives k distinct points however long the record): the
     figure looks the same and its SVG stays small."""
     return np.unique(np.round(values, 4))  # 0.1 nm: far below a pixel, above the orbit tolerance

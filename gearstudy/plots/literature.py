@@ -12,9 +12,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
-from gearstudy.plots.helpers import _as_list, _fmt, _grid, _ok_mask, _pad_ylim, _require
-from gearstudy.plots.orbits import _bifurcation_handles, _draw_bifurcations, _draw_branches
-from gearstudy.plots.style import _DOWN_COLOR, _UP_COLOR, _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.plots.helpers import as_list, grid_cells, ok_rows, pad_ylim, require_columns, tick_text
+from gearstudy.plots.orbits import bifurcation_handles, draw_bifurcations, draw_branches
+from gearstudy.plots.style import DOWN_COLOR, NOT_OK_COLOR, REGIME_COLORS, UP_COLOR, WIDTH_IN, new_figure, style
 
 _KMVAR_COLORS = ["#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"]
 
@@ -35,16 +35,16 @@ def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure
     """The dimensionless free-shaft gear pair over the frequency ratio Ω: contact regime along the
     upward sweep (band), stroboscopic x = δ/b of both sweeps (the route to chaos), and the largest
     Lyapunov exponent per unit dimensionless time, λ₁/ω_n."""
-    _require(sweep, ["Omega", "direction", "poincare_x", "lle_per_s", "mesh_hz", "regime"], "literature_omega")
-    ok = _ok_mask(sweep)
+    require_columns(sweep, ["Omega", "direction", "poincare_x", "lle_per_s", "mesh_hz", "regime"], "literature_omega")
+    ok = ok_rows(sweep)
     om = sweep["Omega"].to_numpy(dtype=float)
     wn = 2 * np.pi * sweep["mesh_hz"].to_numpy(dtype=float) / om
     lle = sweep["lle_per_s"].to_numpy(dtype=float) / wn
     dirn = sweep["direction"].astype(object).to_numpy()
-    sty = {"up": dict(marker="o", ms=1.2, mfc=_UP_COLOR, mec="none", label="sweep up"),
-           "down": dict(marker="o", ms=2.6, mfc="none", mec=_DOWN_COLOR, mew=0.4, label="sweep down")}
+    sty = {"up": dict(marker="o", ms=1.2, mfc=UP_COLOR, mec="none", label="sweep up"),
+           "down": dict(marker="o", ms=2.6, mfc="none", mec=DOWN_COLOR, mew=0.4, label="sweep down")}
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 5.2), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 5.2), layout="constrained")
         ax0, ax1, ax2 = fig.subplots(3, 1, sharex=True, gridspec_kw={"height_ratios": [0.18, 2.4, 1.0]})
         main = "up" if (dirn == "up").any() else str(dirn[0])
         m = dirn == main
@@ -58,19 +58,19 @@ def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure
                 continue
             xs, ys = [], []
             for xv, pv in zip(om[m], sweep["poincare_x"].to_numpy(dtype=object)[m]):
-                p = np.unique(np.round(_as_list(pv), 4))
+                p = np.unique(np.round(as_list(pv), 4))
                 xs.append(np.full(p.size, xv))
                 ys.append(p)
             yp = np.concatenate(ys)
             ally.append(yp)
             ax1.plot(np.concatenate(xs), yp, ls="none", **sty[d])
             s = np.argsort(om[m], kind="mergesort")
-            ax2.plot(om[m][s], lle[m][s], color=_UP_COLOR if d == "up" else _DOWN_COLOR, lw=0.7,
+            ax2.plot(om[m][s], lle[m][s], color=UP_COLOR if d == "up" else DOWN_COLOR, lw=0.7,
                      ls="-" if d == "up" else "--", label=sty[d]["label"])
         for sgn in (1, -1):
             ax1.axhline(sgn, color="0.4", ls="--", lw=0.7, zorder=0)
         if ally:
-            _pad_ylim(ax1, np.concatenate(ally), frac=0.05)
+            pad_ylim(ax1, np.concatenate(ally), frac=0.05)
         ax2.axhline(0.0, color="0.3", lw=0.7, zorder=0)
         ax1.set_ylabel("stroboscopic δ/b (–)")
         ax2.set_ylabel("λ₁/ω$_n$ (–)")
@@ -88,14 +88,14 @@ def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: floa
                         max_phase_points: int = 6000) -> Figure:
     """Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
     (Poincaré) section, left, and the section alone, right."""
-    _require(ts, ["x", "x_rate"], "literature_portrait")
-    _require(poincare, ["x", "x_rate"], "literature_portrait")
+    require_columns(ts, ["x", "x_rate"], "literature_portrait")
+    require_columns(poincare, ["x", "x_rate"], "literature_portrait")
     x, v = ts["x"].to_numpy(dtype=float), ts["x_rate"].to_numpy(dtype=float)
     if len(x) > max_phase_points:
         x, v = x[:max_phase_points], v[:max_phase_points]
     px, pv = poincare["x"].to_numpy(dtype=float), poincare["x_rate"].to_numpy(dtype=float)
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 3.3), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 3.3), layout="constrained")
         a, b = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1.0]})
         a.plot(x, v, color="0.62", lw=0.3, label=f"trajectory (first {len(px) and round(len(x) * len(px) / len(ts))} periods)")
         a.plot(px, pv, ls="none", marker="o", ms=1.2, mfc="k", mec="none", label="Poincaré points")
@@ -116,13 +116,13 @@ def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: floa
 
 def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
     """The paper's pair over input speed for several km_var: DTE amplitude (µm) and λ₁ (1/s)."""
-    _require(df, ["speed_rpm", "km_var", "dte_amp_m", "lle_per_s"], "literature_km_var")
+    require_columns(df, ["speed_rpm", "km_var", "dte_amp_m", "lle_per_s"], "literature_km_var")
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 4.2), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 4.2), layout="constrained")
         a, b = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [1.6, 1.0]})
         for i, (kv, g) in enumerate(sorted(df.groupby("km_var"), key=lambda t: t[0])):
             g = g.sort_values("speed_rpm")
-            ok = _ok_mask(g)
+            ok = ok_rows(g)
             c = _KMVAR_COLORS[i % len(_KMVAR_COLORS)]
             ls = "-" if i == 0 else ("--" if i % 2 else "-.")
             a.plot(g["speed_rpm"][ok], g["dte_amp_m"][ok] * 1e6, color=c, ls=ls, lw=0.9,
@@ -144,31 +144,31 @@ def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, 
     """The literature pair's periodic orbits against Ω: x_max and x_min (δ/b) of every continued
     branch, stable solid, unstable dashed, bifurcations as symbols; the hysteresis loop between
     folds (two stable orbits) shaded, the Ω of the basin plot dotted."""
-    _require(branches, ["branch", "period", "point", "value", "stable", "dte_min_m", "dte_max_m", "backlash_m"],
+    require_columns(branches, ["branch", "period", "point", "value", "stable", "dte_min_m", "dte_max_m", "backlash_m"],
              "literature_continuation")
     from gearstudy.analysis.claims import coexistence
 
     b = float(branches["backlash_m"].iloc[0])
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 3.9), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 3.9), layout="constrained")
         ax = fig.add_subplot()
         co = coexistence(branches)
         handles_extra = []
         if len(co):
             ax.axvspan(co["value"].min(), co["value"].max(), color="#F0E442", alpha=0.35, lw=0, zorder=0)
             handles_extra.append(Patch(color="#F0E442", alpha=0.35, label="coexisting stable orbits"))
-        periods = _draw_branches(ax, branches, 1.0 / b)
-        types = _draw_bifurcations(ax, bifurcations, b, 1.0 / b) if bifurcations is not None else set()
+        periods = draw_branches(ax, branches, 1.0 / b)
+        types = draw_bifurcations(ax, bifurcations, b, 1.0 / b) if bifurcations is not None else set()
         for sgn in (1, -1):
             ax.axhline(sgn, color="0.55", lw=0.7, ls=":", zorder=1)
         if basins_Omega is not None:
             ax.axvline(basins_Omega, color="0.3", lw=0.8, ls="-.", zorder=2)
-            handles_extra.append(Line2D([], [], color="0.3", lw=0.8, ls="-.", label=f"basins at Ω = {_fmt(basins_Omega)}"))
+            handles_extra.append(Line2D([], [], color="0.3", lw=0.8, ls="-.", label=f"basins at Ω = {tick_text(basins_Omega)}"))
         ax.set_xlim(branches["value"].min(), branches["value"].max())
-        _pad_ylim(ax, np.r_[branches["dte_min_m"].to_numpy(float), branches["dte_max_m"].to_numpy(float), b, 0.0] / b)
+        pad_ylim(ax, np.r_[branches["dte_min_m"].to_numpy(float), branches["dte_max_m"].to_numpy(float), b, 0.0] / b)
         ax.set_xlabel("frequency ratio Ω = ω/ω$_n$ (–)")
         ax.set_ylabel("x$_{max}$, x$_{min}$ = δ/b (–)")
-        handles = _bifurcation_handles(types, periods, handles_extra)
+        handles = bifurcation_handles(types, periods, handles_extra)
         handles[-1] = Line2D([], [], color="0.55", lw=0.7, ls=":", label="x = ±1 (δ = ±b)")
         fig.legend(handles=handles, loc="outside upper center", ncol=5, handlelength=2.0, columnspacing=1.2)
         if title:
@@ -180,7 +180,7 @@ def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figu
     """Basins of attraction on the stroboscopic section (x = δ/b, x' = δ'/(b ω_n)): each start
     coloured by the attractor it reaches (regime colours; grey: none within the time allowed),
     the fractions in the legend."""
-    _require(basins, ["x", "x_rate", "label", "attractor_regime", "attractor_period"], "literature_basins")
+    require_columns(basins, ["x", "x_rate", "label", "attractor_regime", "attractor_period"], "literature_basins")
     labels = sorted(set(int(v) for v in basins["label"]))
     frac = basins["label"].value_counts(normalize=True)
     palette = []
@@ -200,8 +200,8 @@ def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figu
         names.append(f"{REGIME_LABELS.get(reg, reg)} (period {int(sel['attractor_period'])}): {100 * frac[k]:.1f} %")
     code = {k: i for i, k in enumerate(labels)}
     with style():
-        g = _grid(basins.assign(xv=basins["x"], yv=basins["x_rate"]), "xv", "yv", "literature_basins")
-        fig = new_figure(figsize=(_WIDTH_IN * 0.78, 3.8), layout="constrained")
+        g = grid_cells(basins.assign(xv=basins["x"], yv=basins["x_rate"]), "xv", "yv", "literature_basins")
+        fig = new_figure(figsize=(WIDTH_IN * 0.78, 3.8), layout="constrained")
         ax = fig.add_subplot()
         z = np.full(g["idx"].shape, np.nan)
         have = g["idx"] >= 0
@@ -223,7 +223,7 @@ def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figu
         if len(names) > len(palette):
             handles.append(Line2D([], [], ls="none", marker="*", ms=9, mfc="white", mec="0.1", mew=0.7, label=names[-1]))
         fig.legend(handles=handles, loc="outside upper center", ncol=2 if len(handles) > 2 else len(handles),
-                   title=f"attractor reached (Ω = {_fmt(om)})" if om is not None else "attractor reached")
+                   title=f"attractor reached (Ω = {tick_text(om)})" if om is not None else "attractor reached")
         if title:
             fig.suptitle(title)
     return fig

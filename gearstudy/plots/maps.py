@@ -13,15 +13,15 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
-from gearstudy.plots.helpers import _fmt, _grid, _not_ok_patch, _ok_mask, _regime_codes, _require
+from gearstudy.plots.helpers import grid_cells, not_ok_patch, ok_rows, regime_codes, require_columns, tick_text
 from gearstudy.plots.style import (
-    _CHAOS_COLOR,
-    _NOT_OK_HATCH,
-    _PERIOD_COLORS,
-    _QUASI_COLOR,
-    _WIDTH_IN,
+    CHAOS_COLOR,
     NOT_OK_COLOR,
+    NOT_OK_HATCH,
+    PERIOD_COLORS,
+    QUASI_COLOR,
     REGIME_COLORS,
+    WIDTH_IN,
     new_figure,
     style,
 )
@@ -31,7 +31,7 @@ from gearstudy.plots.style import (
 # --------------------------------------------------------------------------------------------
 
 
-def _map_axes(g, figsize=(_WIDTH_IN * 0.72, 3.2)):
+def _map_axes(g, figsize=(WIDTH_IN * 0.72, 3.2)):
     fig = new_figure(figsize=figsize, layout="constrained")
     ax = fig.add_subplot()
     if g["xlog"]:
@@ -56,12 +56,12 @@ def _grid_ticks(axis, centres, max_labels=12):
         if axis.get_scale() == "log":
             from matplotlib.ticker import FuncFormatter
 
-            axis.set_major_formatter(FuncFormatter(lambda v, _: _fmt(v)))
+            axis.set_major_formatter(FuncFormatter(lambda v, _: tick_text(v)))
             axis.set_minor_locator(NullLocator())
         return
     step = int(np.ceil(c.size / max_labels))
     ticks = c[::step]
-    axis.set_ticks(ticks, [_fmt(v) for v in ticks])
+    axis.set_ticks(ticks, [tick_text(v) for v in ticks])
     axis.set_minor_locator(NullLocator())
 
 
@@ -76,14 +76,14 @@ def _hatch_cells(ax, g, bad_rows: np.ndarray):
                 ax.add_patch(
                     Rectangle(
                         (x0, y0), x1 - x0, y1 - y0, facecolor=NOT_OK_COLOR,
-                        edgecolor="0.45", hatch=_NOT_OK_HATCH, linewidth=0.0, zorder=2,
+                        edgecolor="0.45", hatch=NOT_OK_HATCH, linewidth=0.0, zorder=2,
                     )
                 )
 
 
 def _categorical_map(cases, x, y, codes, colors, labels, title, legend_title, what):
     """codes: int per row (-1 = not ok). colors/labels: per code >= 0."""
-    g = _grid(cases, x, y, what)
+    g = grid_cells(cases, x, y, what)
     fig, ax = _map_axes(g)
     ncat = len(colors)
     z = np.full(g["idx"].shape, np.nan)
@@ -96,7 +96,7 @@ def _categorical_map(cases, x, y, codes, colors, labels, title, legend_title, wh
                   edgecolors="white", linewidth=0.3, zorder=1)
     _hatch_cells(ax, g, np.flatnonzero(codes < 0))
     handles = [Patch(facecolor=c, edgecolor="none", label=lab) for c, lab in zip(colors, labels)]
-    handles.append(_not_ok_patch())
+    handles.append(not_ok_patch())
     fig.legend(handles=handles, loc="outside right upper", title=legend_title, alignment="left",
                handlelength=1.4, handleheight=1.1)
     if title:
@@ -117,9 +117,9 @@ def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     (``status != "ok"``). Columns ending in ``_m`` are shown in µm; a geometrically spaced axis
     spanning a decade or more is drawn logarithmic. Missing grid cells stay blank.
     """
-    _require(cases, [x, y, "regime"], "regime_map")
+    require_columns(cases, [x, y, "regime"], "regime_map")
     with style():
-        codes = _regime_codes(cases, "regime_map")
+        codes = regime_codes(cases, "regime_map")
         return _categorical_map(cases, x, y, codes, [REGIME_COLORS[r] for r in REGIMES],
                                 [REGIME_LABELS[r] for r in REGIMES], title, "regime", "regime_map")
 
@@ -140,12 +140,12 @@ def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     (sorted by k), quasi-periodic, chaotic (always listed), not converged / failed (grey hatched,
     ``status != "ok"``). Colours are fixed per category, so maps are comparable across figures.
     """
-    _require(cases, [x, y, "motion"], "motion_map")
-    ok = _ok_mask(cases)
+    require_columns(cases, [x, y, "motion"], "motion_map")
+    ok = ok_rows(cases)
     keys = [_motion_key(m, good) for m, good in zip(cases["motion"].astype(object), ok)]
     periods = {1, 2} | {int(k.split("-")[1]) for k in keys if k.startswith("period-")}
     cats = [f"period-{k}" for k in sorted(periods)] + ["quasi-periodic", "chaotic"]
-    colors = [_PERIOD_COLORS[min(k, len(_PERIOD_COLORS)) - 1] for k in sorted(periods)] + [_QUASI_COLOR, _CHAOS_COLOR]
+    colors = [PERIOD_COLORS[min(k, len(PERIOD_COLORS)) - 1] for k in sorted(periods)] + [QUASI_COLOR, CHAOS_COLOR]
     codes = np.array([-1 if k == "not-ok" else cats.index(k) for k in keys], dtype=int)
     with style():
         return _categorical_map(cases, x, y, codes, colors, cats, title, "motion", "motion_map")
@@ -159,12 +159,12 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     all exponents have one sign only that half of the map is used (white still means λ₁ = 0).
     Cells with ``status != "ok"`` or a non-finite exponent are grey hatched.
     """
-    _require(cases, [x, y, "lle_per_s"], "lle_map")
+    require_columns(cases, [x, y, "lle_per_s"], "lle_map")
     lle = cases["lle_per_s"].to_numpy(dtype=float)
-    good = _ok_mask(cases) & np.isfinite(lle)
+    good = ok_rows(cases) & np.isfinite(lle)
     with style():
-        g = _grid(cases, x, y, "lle_map")
-        fig, ax = _map_axes(g, figsize=(_WIDTH_IN * 0.62, 3.2))
+        g = grid_cells(cases, x, y, "lle_map")
+        fig, ax = _map_axes(g, figsize=(WIDTH_IN * 0.62, 3.2))
         z = np.full(g["idx"].shape, np.nan)
         have = g["idx"] >= 0
         vals = np.where(good, lle, np.nan)
@@ -199,12 +199,12 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
             nb = 3 if isinstance(norm, TwoSlopeNorm) else 5
             tk = MaxNLocator(nbins=nb, steps=[1, 2, 2.5, 5, 10]).tick_values(a, b_)
             ticks += [v for v in tk if a - 1e-12 * span <= v <= b_ + 1e-12 * span and v != 0.0]
-        cb.set_ticks(sorted(set(ticks)), labels=[_fmt(v) for v in sorted(set(ticks))])
+        cb.set_ticks(sorted(set(ticks)), labels=[tick_text(v) for v in sorted(set(ticks))])
         cb.minorticks_off()
         cb.set_label("largest Lyapunov exponent λ₁ (1/s)")
         cb.ax.tick_params(labelsize=7)
         if (~good).any():
-            fig.legend(handles=[_not_ok_patch()], loc="outside lower center", handlelength=1.4,
+            fig.legend(handles=[not_ok_patch()], loc="outside lower center", handlelength=1.4,
                        handleheight=1.1)
         if title:
             ax.set_title(title, loc="left")

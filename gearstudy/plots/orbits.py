@@ -12,8 +12,8 @@ from matplotlib.patches import Patch
 
 from gearstudy.analysis.claims import three_states
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
-from gearstudy.plots.helpers import _axis, _edges, _fmt, _grid, _regime_codes, _require
-from gearstudy.plots.style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.plots.helpers import cell_edges, column_axis, grid_cells, regime_codes, require_columns, tick_text
+from gearstudy.plots.style import NOT_OK_COLOR, REGIME_COLORS, WIDTH_IN, new_figure, style
 
 #: Marker per bifurcation type (continuation tables), in legend order.
 BIFURCATION_MARKERS = {
@@ -36,7 +36,7 @@ def _runs_of(mask: np.ndarray):
     return out
 
 
-def _draw_branches(ax, branches: pd.DataFrame, scale: float, xscale: float = 1.0):
+def draw_branches(ax, branches: pd.DataFrame, scale: float, xscale: float = 1.0):
     """DTE max and min of every branch: stable solid, unstable dashed, coloured by period."""
     periods = set()
     for _, br in branches.groupby("branch", sort=True):
@@ -54,7 +54,7 @@ def _draw_branches(ax, branches: pd.DataFrame, scale: float, xscale: float = 1.0
     return periods
 
 
-def _draw_bifurcations(ax, bifs: pd.DataFrame, backlash: float, scale: float, xscale: float = 1.0):
+def draw_bifurcations(ax, bifs: pd.DataFrame, backlash: float, scale: float, xscale: float = 1.0):
     """Symbols per type: folds, doublings and Neimark–Sacker points on both extremes, grazings on
     the extremum that touches ±b."""
     types = set()
@@ -73,7 +73,7 @@ def _draw_bifurcations(ax, bifs: pd.DataFrame, backlash: float, scale: float, xs
     return types
 
 
-def _bifurcation_handles(types, periods, validation=()):
+def bifurcation_handles(types, periods, validation=()):
     handles = [Line2D([], [], color="0.05", lw=1.1, label="stable"),
                Line2D([], [], color="0.05", lw=0.9, ls=(0, (3, 2)), label="unstable")]
     handles += [Line2D([], [], color=_BRANCH_COLORS.get(k, "#E69F00"), lw=1.1, label=f"period {k}")
@@ -95,7 +95,7 @@ def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, wi
     (``speed`` table, open circles) and of the up/down speed sweep (``sweep``, + and ×) at the same
     backlash inside the window.
     """
-    _require(branches, ["window", "backlash_m", "branch", "period", "point", "value", "stable",
+    require_columns(branches, ["window", "backlash_m", "branch", "period", "point", "value", "stable",
                         "dte_min_m", "dte_max_m"], "frequency_response")
     br = branches[branches["window"] == window]
     if not len(br):
@@ -104,14 +104,14 @@ def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, wi
     bvals = list(dict.fromkeys(br["backlash_m"].to_numpy(float)))
     lo, hi = br["value"].min(), br["value"].max()
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 0.9 + 1.75 * len(bvals)), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 0.9 + 1.75 * len(bvals)), layout="constrained")
         axes = np.atleast_1d(fig.subplots(len(bvals), 1, sharex=True, squeeze=False)[:, 0])
         types, periods, val_handles = set(), set(), {}
         for ax, b in zip(axes, bvals):
             sub = br[br["backlash_m"] == b]
-            periods |= _draw_branches(ax, sub, 1e6)
+            periods |= draw_branches(ax, sub, 1e6)
             if bf is not None:
-                types |= _draw_bifurcations(ax, bf[bf["backlash_m"] == b], b, 1e6)
+                types |= draw_bifurcations(ax, bf[bf["backlash_m"] == b], b, 1e6)
             if speed is not None and len(speed):
                 s = speed[np.isclose(speed["backlash_m"], b, rtol=1e-9, atol=0) & speed["speed_rpm"].between(lo, hi)
                           & (speed["status"] == "ok")]
@@ -135,12 +135,12 @@ def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, wi
             for sgn in (1, -1):
                 ax.axhline(sgn * b * 1e6, color="0.55", lw=0.7, ls=":", zorder=1)
             ax.set_xlim(lo, hi)
-            ax.annotate(f"b = {_fmt(b * 1e6)} µm", xy=(1.0, 0.5), xycoords="axes fraction", xytext=(4, 0),
+            ax.annotate(f"b = {tick_text(b * 1e6)} µm", xy=(1.0, 0.5), xycoords="axes fraction", xytext=(4, 0),
                         textcoords="offset points", rotation=270, ha="left", va="center", fontsize=7.5,
                         annotation_clip=False)
-        axes[-1].set_xlabel(_axis("speed_rpm")[0])
+        axes[-1].set_xlabel(column_axis("speed_rpm")[0])
         fig.supylabel("DTE extremes δ$_{max}$, δ$_{min}$ (µm)", fontsize=8)
-        fig.legend(handles=_bifurcation_handles(types, periods, val_handles.values()), loc="outside upper center",
+        fig.legend(handles=bifurcation_handles(types, periods, val_handles.values()), loc="outside upper center",
                    ncol=5, handlelength=2.0, columnspacing=1.2)
         if title:
             fig.suptitle(title)
@@ -153,21 +153,21 @@ def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, sp
     zero contours of the margins δ_min − b (no-impact edge), δ_min + b (double-sided edge) and
     δ_max − b (no-contact edge), the figure backlash values as horizontal lines and, in a strip
     below, the speeds where the figure values have three different states (:func:`three_states`)."""
-    _require(atlas, ["speed_rpm", "backlash_m", "regime", "margin_drive_m", "margin_back_m", "margin_contact_m"],
+    require_columns(atlas, ["speed_rpm", "backlash_m", "regime", "margin_drive_m", "margin_back_m", "margin_contact_m"],
              "regime_atlas")
     figure_backlash = figure_backlash or {}
     with style():
-        g = _grid(atlas, "speed_rpm", "backlash_m", "regime_atlas")
-        fig = new_figure(figsize=(_WIDTH_IN, 4.6), layout="constrained")
+        g = grid_cells(atlas, "speed_rpm", "backlash_m", "regime_atlas")
+        fig = new_figure(figsize=(WIDTH_IN, 4.6), layout="constrained")
         ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [1.0, 0.07]})
         if g["xe"][0] > 0 and g["xe"][-1] / g["xe"][0] >= 10:  # the resonances sit in the first decade
             ax.set_xscale("log")
             from matplotlib.ticker import FuncFormatter, LogLocator
 
             ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-            ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: _fmt(v)))
+            ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: tick_text(v)))
             ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
-        codes = _regime_codes(atlas, "regime_atlas")
+        codes = regime_codes(atlas, "regime_atlas")
         z = np.full(g["idx"].shape, np.nan)
         have = g["idx"] >= 0
         z[have] = codes[g["idx"][have]]
@@ -189,12 +189,12 @@ def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, sp
         for label, b in figure_backlash.items():
             ax.axhline(b * 1e6, color="white", lw=1.6, zorder=4)
             ax.axhline(b * 1e6, color="0.1", lw=0.7, ls=(0, (6, 2)), zorder=4)
-            ax.annotate(f"{label}: b = {_fmt(b * 1e6)} µm", xy=(0.995, b * 1e6), xycoords=("axes fraction", "data"),
+            ax.annotate(f"{label}: b = {tick_text(b * 1e6)} µm", xy=(0.995, b * 1e6), xycoords=("axes fraction", "data"),
                         xytext=(0, 2), textcoords="offset points", ha="right", va="bottom", fontsize=7, zorder=5,
                         bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.85))
         if speed_rpm is not None and g["xe"][0] <= speed_rpm <= g["xe"][-1]:
             ax.axvline(speed_rpm, color="0.1", lw=0.7, ls="-.", zorder=4)
-            handles.append(Line2D([], [], color="0.1", lw=0.7, ls="-.", label=f"study speed {_fmt(speed_rpm)} rpm"))
+            handles.append(Line2D([], [], color="0.1", lw=0.7, ls="-.", label=f"study speed {tick_text(speed_rpm)} rpm"))
         ax.set_xlim(g["xe"][0], g["xe"][-1])
         ax.set_ylim(g["ye"][0], g["ye"][-1])
         ax.set_ylabel(g["ylabel"])
@@ -206,7 +206,7 @@ def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, sp
             tri = three_states(atlas, figure_backlash)
             if len(tri.columns) > 3:
                 n = tri["speed_rpm"].to_numpy(float)
-                e = _edges(n, False) if n.size > 1 else np.array([n[0] - 1, n[0] + 1])
+                e = cell_edges(n, False) if n.size > 1 else np.array([n[0] - 1, n[0] + 1])
                 for i in range(n.size):
                     if tri["as_paper"].iloc[i]:
                         ax2.axvspan(e[i], e[i + 1], color="0.1", lw=0)

@@ -50,7 +50,7 @@ _STYLE = {
     "path.simplify": True,
 }
 
-_WIDTH_IN = 7.5  # A4 text width with ~2 cm margins
+WIDTH_IN = 7.5  # A4 text width with ~2 cm margins
 
 #: Fixed regime colours (Okabe-Ito palette, colour-blind safe).
 REGIME_COLORS = {
@@ -62,17 +62,17 @@ REGIME_COLORS = {
 #: Colour (with hatching) of cases whose status is not "ok".
 NOT_OK_COLOR = "#DDDDDD"
 NOT_OK_LABEL = "not converged / failed"
-_NOT_OK_HATCH = "////"
+NOT_OK_HATCH = "////"
 
-_UP_COLOR, _DOWN_COLOR = "#0072B2", "#D55E00"
+UP_COLOR, DOWN_COLOR = "#0072B2", "#D55E00"
 
 # period-k colours: fixed per k, blues -> greens -> yellows (k = 1 … 16)
-_PERIOD_COLORS = [
+PERIOD_COLORS = [
     "#08519C", "#4292C6", "#009E73", "#74C476", "#B8DE6F", "#F0E442", "#FEC44F", "#FE9929",
     "#EC7014", "#CC4C02", "#993404", "#8C6D31", "#BD9E39", "#E7BA52", "#E7CB94", "#C7C7C7",
 ]
-_QUASI_COLOR = "#CC79A7"  # reddish purple
-_CHAOS_COLOR = "#222222"  # near black
+QUASI_COLOR = "#CC79A7"  # reddish purple
+CHAOS_COLOR = "#222222"  # near black
 
 
 def style():

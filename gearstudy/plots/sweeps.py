@@ -12,25 +12,25 @@ from matplotlib.patches import Patch
 
 from gearstudy.core.vocabulary import REGIME_LABELS, REGIMES
 from gearstudy.plots.helpers import (
-    _as_list,
-    _axis,
-    _distinct,
-    _edges,
-    _fmt,
-    _ok_mask,
-    _pad_ylim,
-    _regime_codes,
-    _regime_handles,
-    _require,
+    as_list,
+    cell_edges,
+    column_axis,
+    distinct_points,
+    ok_rows,
+    pad_ylim,
+    regime_codes,
+    regime_handles,
+    require_columns,
+    tick_text,
 )
 from gearstudy.plots.style import (
-    _DOWN_COLOR,
-    _NOT_OK_HATCH,
-    _UP_COLOR,
-    _WIDTH_IN,
+    DOWN_COLOR,
     NOT_OK_COLOR,
+    NOT_OK_HATCH,
     NOT_OK_LABEL,
     REGIME_COLORS,
+    UP_COLOR,
+    WIDTH_IN,
     new_figure,
     style,
 )
@@ -49,26 +49,26 @@ def speed_regimes(speed_cases: pd.DataFrame, *, title: str | None = None) -> Fig
     cross. Rows share the speed axis; when ``mesh_hz`` is present the top axis shows the mesh
     frequency. The legend always lists the four regimes.
     """
-    _require(speed_cases, ["speed_rpm", "backlash_m", "regime", "dte_amp_m"], "speed_regimes")
+    require_columns(speed_cases, ["speed_rpm", "backlash_m", "regime", "dte_amp_m"], "speed_regimes")
     df = speed_cases.sort_values(["backlash_m", "speed_rpm"], kind="mergesort").reset_index(drop=True)
-    codes = _regime_codes(df, "speed_regimes")
+    codes = regime_codes(df, "speed_regimes")
     bvals = np.unique(df["backlash_m"].to_numpy(dtype=float))
     nrow = bvals.size
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 0.5 + 1.45 * nrow), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 0.5 + 1.45 * nrow), layout="constrained")
         axes = np.atleast_1d(fig.subplots(nrow, 1, sharex=True, squeeze=False)[:, 0])
         for r, (ax, b) in enumerate(zip(axes, bvals)):
             sub = np.flatnonzero(df["backlash_m"].to_numpy(dtype=float) == b)
             n = df["speed_rpm"].to_numpy(dtype=float)[sub]
             amp = df["dte_amp_m"].to_numpy(dtype=float)[sub] * 1e6
             c = codes[sub]
-            e = _edges(n, False) if n.size > 1 else np.array([n[0] - 1, n[0] + 1])
+            e = cell_edges(n, False) if n.size > 1 else np.array([n[0] - 1, n[0] + 1])
             for i in range(n.size):
                 if c[i] >= 0:
                     ax.axvspan(e[i], e[i + 1], color=REGIME_COLORS[REGIMES[c[i]]], alpha=0.28, lw=0, zorder=0)
                 else:
                     ax.axvspan(e[i], e[i + 1], facecolor=NOT_OK_COLOR, edgecolor="0.55",
-                               hatch=_NOT_OK_HATCH, lw=0, zorder=0)
+                               hatch=NOT_OK_HATCH, lw=0, zorder=0)
             okm = c >= 0
             ax.plot(n, np.where(okm, amp, np.nan), color="0.15", lw=0.8, zorder=2)
             if okm.any():
@@ -83,12 +83,12 @@ def speed_regimes(speed_cases: pd.DataFrame, *, title: str | None = None) -> Fig
             if finite.size:
                 ax.set_ylim(0, 1.15 * finite.max() if finite.max() > 0 else 1.0)
             # facet label in the right margin, clear of data and of the top mesh-frequency axis
-            ax.annotate(f"b = {_fmt(b * 1e6)} µm", xy=(1.0, 0.5), xycoords="axes fraction",
+            ax.annotate(f"b = {tick_text(b * 1e6)} µm", xy=(1.0, 0.5), xycoords="axes fraction",
                         xytext=(4, 0), textcoords="offset points", rotation=270, ha="left",
                         va="center", fontsize=7.5, annotation_clip=False)
             if r < nrow - 1:
                 ax.tick_params(labelbottom=False)
-        axes[-1].set_xlabel(_axis("speed_rpm")[0])
+        axes[-1].set_xlabel(column_axis("speed_rpm")[0])
         fig.supylabel("DTE amplitude (µm)", fontsize=8)
         if "mesh_hz" in df.columns:
             ratio = df["mesh_hz"].to_numpy(dtype=float) / df["speed_rpm"].to_numpy(dtype=float)
@@ -96,7 +96,7 @@ def speed_regimes(speed_cases: pd.DataFrame, *, title: str | None = None) -> Fig
                 k = float(ratio[0])
                 sec = axes[0].secondary_xaxis("top", functions=(lambda x: x * k, lambda f: f / k))
                 sec.set_xlabel("mesh frequency (Hz)")
-        fig.legend(handles=_regime_handles(), loc="outside upper center", ncol=5, handlelength=1.4,
+        fig.legend(handles=regime_handles(), loc="outside upper center", ncol=5, handlelength=1.4,
                    handleheight=1.0, columnspacing=1.2)
         if title:
             fig.suptitle(title)
@@ -123,7 +123,7 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
     (column ``sweep``) ends in ``_m`` (metres shown in µm) and 1 otherwise. ``param_label``
     defaults to a label derived from the parameter name; pass one in the displayed units.
     """
-    _require(sweep, ["value", "direction", "poincare_dte_m", "lle_per_s"], "bifurcation")
+    require_columns(sweep, ["value", "direction", "poincare_dte_m", "lle_per_s"], "bifurcation")
     dirs = set(sweep["direction"].astype(object))
     if not dirs <= {"up", "down"}:
         raise ValueError(f"bifurcation: direction must be 'up' or 'down', got {sorted(map(str, dirs - {'up', 'down'}))}")
@@ -133,20 +133,20 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
         if len(names) > 1:
             raise ValueError(f"bifurcation: table holds several sweeps {list(names)}; pass one")
         pname = str(names[0])
-    auto_label, auto_scale = _axis(pname) if pname else ("swept value", 1.0)
+    auto_label, auto_scale = column_axis(pname) if pname else ("swept value", 1.0)
     xs = auto_scale if x_scale is None else float(x_scale)
     label = param_label if param_label is not None else auto_label
-    ok = _ok_mask(sweep)
+    ok = ok_rows(sweep)
     val = sweep["value"].to_numpy(dtype=float) * xs
     dirn = sweep["direction"].astype(object).to_numpy()
     lle = sweep["lle_per_s"].to_numpy(dtype=float)
     sty = {
-        "up": dict(color=_UP_COLOR, marker="o", ms=1.8, mfc=_UP_COLOR, mec="none", label="sweep up"),
-        "down": dict(color=_DOWN_COLOR, marker="o", ms=3.6, mfc="none", mec=_DOWN_COLOR, mew=0.5,
+        "up": dict(color=UP_COLOR, marker="o", ms=1.8, mfc=UP_COLOR, mec="none", label="sweep up"),
+        "down": dict(color=DOWN_COLOR, marker="o", ms=3.6, mfc="none", mec=DOWN_COLOR, mew=0.5,
                      label="sweep down"),
     }
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 4.6), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 4.6), layout="constrained")
         ax1, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2.2, 1.0]})
         order = ["down", "up"]  # up drawn last: small filled dots inside the open circles
         all_y = []
@@ -156,7 +156,7 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
                 continue
             xs_pts, ys_pts = [], []
             for xv, pv in zip(val[m], sweep["poincare_dte_m"].to_numpy(dtype=object)[m]):
-                p = _distinct(_as_list(pv) * 1e6)
+                p = distinct_points(as_list(pv) * 1e6)
                 xs_pts.append(np.full(p.size, xv))
                 ys_pts.append(p)
             xp = np.concatenate(xs_pts) if xs_pts else np.empty(0)
@@ -177,7 +177,7 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
         ally = np.concatenate(all_y) if all_y else np.empty(0)
         ally = ally[np.isfinite(ally)]
         if ally.size:  # y range from the points only, so a large ±b does not squash them
-            _pad_ylim(ax1, ally, frac=0.06)
+            pad_ylim(ax1, ally, frac=0.06)
         for xv in np.unique(val[~ok]):
             for ax in (ax1, ax2):
                 ax.axvline(xv, color="0.7", lw=0.5, zorder=0)
@@ -218,7 +218,7 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
     ``status != "ok"``; lines join the ok cases only). Legends outside the axes: regimes on top
     (always all four), damping levels on the right.
     """
-    _require(cases, ["backlash_m", "dte_amp_m", "regime"], "amplitude_vs_backlash")
+    require_columns(cases, ["backlash_m", "dte_amp_m", "regime"], "amplitude_vs_backlash")
     if by is None:
         if "damping_scale" in cases.columns and cases["damping_scale"].nunique() > 1:
             by = "damping_scale"
@@ -228,12 +228,12 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
             by = "damping_scale"
         else:
             raise ValueError("amplitude_vs_backlash: need a 'cm' or 'damping_scale' column (or pass by=)")
-    _require(cases, [by], "amplitude_vs_backlash")
+    require_columns(cases, [by], "amplitude_vs_backlash")
     df = cases.sort_values([by, "backlash_m"], kind="mergesort").reset_index(drop=True)
-    codes = _regime_codes(df, "amplitude_vs_backlash")
+    codes = regime_codes(df, "amplitude_vs_backlash")
     levels = np.unique(df[by].to_numpy(dtype=float))
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 3.3), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 3.3), layout="constrained")
         ax = fig.add_subplot()
         lev_handles = []
         for j, lv in enumerate(levels):
@@ -251,16 +251,16 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
             bad = ~okm & np.isfinite(amp)
             if bad.any():
                 ax.plot(bx[bad], amp[bad], ls="none", marker="X", ms=6, mfc=NOT_OK_COLOR, mec="0.3", mew=0.6, zorder=3)
-            lab = f"$c_m$ = {_fmt(lv)} N·s/m" if by == "cm" else (
-                f"damping × {_fmt(lv)}" if by == "damping_scale" else f"{by} = {_fmt(lv)}")
+            lab = f"$c_m$ = {tick_text(lv)} N·s/m" if by == "cm" else (
+                f"damping × {tick_text(lv)}" if by == "damping_scale" else f"{by} = {tick_text(lv)}")
             lev_handles.append(Line2D([], [], color=col, ls=ls, marker=mk, mfc="white", mec=col, label=lab))
-        ax.set_xlabel(_axis("backlash_m")[0])
+        ax.set_xlabel(column_axis("backlash_m")[0])
         ax.set_ylabel("DTE amplitude (µm)")
         ax.set_ylim(bottom=0)
         ax.grid(True)
         fig.legend(handles=lev_handles, loc="outside right upper", title="damping", alignment="left")
         # regime legend above the axes (an axes legend, so it is centred on the axes, not the figure)
-        ax.legend(handles=_regime_handles(marker=True), loc="lower center", bbox_to_anchor=(0.5, 1.0),
+        ax.legend(handles=regime_handles(marker=True), loc="lower center", bbox_to_anchor=(0.5, 1.0),
                   ncol=5, handletextpad=0.3, columnspacing=0.9, borderaxespad=0.3)
         if title:
             ax.set_title(title, loc="left")
@@ -279,7 +279,7 @@ def convergence(histories: dict) -> Figure:
     # entered, so it did nothing): matplotlib's default fonts and sizes at creation, the house
     # style only at save time. Wrapping it in ``with style():`` would change the figure
     # (10 pt → 8 pt text, other tick widths), so that is left to a deliberate change.
-    fig = new_figure(figsize=(_WIDTH_IN * 0.72, 2.6))
+    fig = new_figure(figsize=(WIDTH_IN * 0.72, 2.6))
     ax = fig.add_subplot(1, 1, 1)
     for name, df in histories.items():
         ax.semilogy(df["t_s"], np.maximum(df["residual_m"], 1e-300), lw=1.0, label=name)
@@ -299,14 +299,14 @@ def convergence(histories: dict) -> Figure:
 def km_var_cases(df: pd.DataFrame, *, title: str | None = None) -> Figure:
     """The mesh-stiffness wave at the figure cases: DTE min…max (µm, bar) against km_var, one
     panel per figure case, markers coloured by the contact regime; ±b dashed."""
-    _require(df, ["figure", "backlash_m", "km_var", "dte_min_m", "dte_max_m", "regime"], "km_var_cases")
+    require_columns(df, ["figure", "backlash_m", "km_var", "dte_min_m", "dte_max_m", "regime"], "km_var_cases")
     figs = list(pd.unique(df["figure"].astype(object)))
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.5), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.5), layout="constrained")
         axes = np.atleast_1d(fig.subplots(1, len(figs), sharey=False))
         for ax, name in zip(axes, figs):
             g = df[df["figure"] == name].sort_values("km_var")
-            ok = _ok_mask(g)
+            ok = ok_rows(g)
             k = g["km_var"].to_numpy(dtype=float)
             lo, hi = g["dte_min_m"].to_numpy(dtype=float) * 1e6, g["dte_max_m"].to_numpy(dtype=float) * 1e6
             b = float(g["backlash_m"].iloc[0]) * 1e6

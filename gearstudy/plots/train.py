@@ -13,8 +13,16 @@ from matplotlib.ticker import MaxNLocator
 from gearstudy.analysis.spectra import frequency_groups
 from gearstudy.core.vocabulary import REGIMES
 from gearstudy.gearbox.train import mesh_group_label
-from gearstudy.plots.helpers import _axis, _edges, _looks_log, _ok_mask, _regime_codes, _regime_handles, _require
-from gearstudy.plots.style import _WIDTH_IN, NOT_OK_COLOR, REGIME_COLORS, new_figure, style
+from gearstudy.plots.helpers import (
+    cell_edges,
+    column_axis,
+    looks_log,
+    ok_rows,
+    regime_codes,
+    regime_handles,
+    require_columns,
+)
+from gearstudy.plots.style import NOT_OK_COLOR, REGIME_COLORS, WIDTH_IN, new_figure, style
 
 _MESH_COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442")
 _STABLE_LS, _UNSTABLE_LS = "-", "--"
@@ -36,15 +44,15 @@ def train_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame,
     ts: the window with ``<mesh>.dte_m`` and ``<mesh>.dte_rate_m_s`` columns; spectrum:
     (mesh, freq_hz, amp_m); poincare: (mesh, dte_m, dte_rate_m_s); meshes: (mesh, mesh_hz, backlash_m).
     """
-    _require(meshes, ["mesh", "mesh_hz", "backlash_m"], "train_case meshes")
-    _require(spectrum, ["mesh", "freq_hz", "amp_m"], "train_case spectrum")
+    require_columns(meshes, ["mesh", "mesh_hz", "backlash_m"], "train_case meshes")
+    require_columns(spectrum, ["mesh", "freq_hz", "amp_m"], "train_case spectrum")
     rows = list(meshes.itertuples(index=False))
     t = ts["t_s"].to_numpy(dtype=float)
     f_top = max_order * float(meshes["mesh_hz"].max())
     freq_lines = frequency_groups(meshes["mesh"], meshes["mesh_hz"])  # one marker per distinct frequency
     with style():
         row_in = 2.2 if len(rows) <= 3 else max(1.6, 6.6 / len(rows))  # five rows still fit an A4 page
-        fig = new_figure(figsize=(_WIDTH_IN, row_in * len(rows) + 0.4), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, row_in * len(rows) + 0.4), layout="constrained")
         axes = fig.subplots(len(rows), 3, squeeze=False, gridspec_kw={"width_ratios": [1.15, 1.15, 1.0]})
         for i, m in enumerate(rows):
             d = ts[f"{m.mesh}.dte_m"].to_numpy(dtype=float) * 1e6
@@ -112,11 +120,11 @@ def _regime_panels(df: pd.DataFrame, x: str, y: str, title: str | None, what: st
                    axes_of: dict | None = None) -> Figure:
     """One regime map per mesh over the (x, y) columns (shared axes), the regime legend beside;
     axes_of: {column: (label, display scale)} for columns the house labels do not know."""
-    _require(df, ["mesh", x, y, "regime"], what)
+    require_columns(df, ["mesh", x, y, "regime"], what)
     names = _meshes(df)
-    (xl, xs), (yl, ys) = [(axes_of or {}).get(c) or _axis(c) for c in (x, y)]
+    (xl, xs), (yl, ys) = [(axes_of or {}).get(c) or column_axis(c) for c in (x, y)]
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.8), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.8), layout="constrained")
         axes = fig.subplots(1, len(names), squeeze=False, sharey=True)[0]
         cmap = ListedColormap([REGIME_COLORS[r] for r in REGIMES]).with_extremes(bad=NOT_OK_COLOR)
         norm = BoundaryNorm(np.arange(-0.5, len(REGIMES) + 0.5), len(REGIMES))
@@ -125,11 +133,11 @@ def _regime_panels(df: pd.DataFrame, x: str, y: str, title: str | None, what: st
             xv, yv = sub[x].to_numpy(float), sub[y].to_numpy(float)
             ux, uy = np.unique(xv), np.unique(yv)
             z = np.full((uy.size, ux.size), np.nan)
-            codes = _regime_codes(sub, what).astype(float)
+            codes = regime_codes(sub, what).astype(float)
             codes[codes < 0] = np.nan
             z[np.searchsorted(uy, yv), np.searchsorted(ux, xv)] = codes
-            xlog, ylog = _looks_log(ux), _looks_log(uy)
-            ax.pcolormesh(_edges(ux, xlog) * xs, _edges(uy, ylog) * ys, np.ma.masked_invalid(z), cmap=cmap,
+            xlog, ylog = looks_log(ux), looks_log(uy)
+            ax.pcolormesh(cell_edges(ux, xlog) * xs, cell_edges(uy, ylog) * ys, np.ma.masked_invalid(z), cmap=cmap,
                           norm=norm, edgecolors="white", linewidth=0.2)
             if xlog:
                 ax.set_xscale("log")
@@ -138,7 +146,7 @@ def _regime_panels(df: pd.DataFrame, x: str, y: str, title: str | None, what: st
             ax.set_title(f"mesh {name}", loc="left")
             ax.set_xlabel(xl)
         axes[0].set_ylabel(yl)
-        fig.legend(handles=_regime_handles(), loc="outside right upper", title="regime", alignment="left")
+        fig.legend(handles=regime_handles(), loc="outside right upper", title="regime", alignment="left")
         if title:
             fig.suptitle(title, x=0.01, ha="left")
     return fig
@@ -147,7 +155,7 @@ def _regime_panels(df: pd.DataFrame, x: str, y: str, title: str | None, what: st
 def train_regime_maps(cases: pd.DataFrame, grid: dict, *, title: str | None = None) -> Figure:
     """The grid over two parameters of one mesh: the regime of every mesh."""
     mesh, x, y = grid["mesh"], grid["x"], grid["y"]
-    axes_of = {c: (f"{mesh}: {_axis(k)[0]}", _axis(k)[1]) for c, k in (("x", x), ("y", y))}
+    axes_of = {c: (f"{mesh}: {column_axis(k)[0]}", column_axis(k)[1]) for c, k in (("x", x), ("y", y))}
     return _regime_panels(cases, "x", "y", title or f"Regime of every mesh over the {mesh} grid",
                           "train_regime_maps", axes_of)
 
@@ -156,19 +164,19 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
     """Over the speed of the speed body, per figure case (a row of panels under its label) and
     mesh (columns): the DTE range [δ_min, δ_max] (µm) coloured by the mesh's regime, ±b dashed
     where near."""
-    _require(speed, ["mesh", "figure_name", "speed_rpm", "regime", "dte_min_m", "dte_max_m", "backlash_m"],
+    require_columns(speed, ["mesh", "figure_name", "speed_rpm", "regime", "dte_min_m", "dte_max_m", "backlash_m"],
              "train_speed_regimes")
     meshes, figs = _meshes(speed), list(dict.fromkeys(speed["figure_name"]))
     labels = dict(zip(speed["figure_name"], speed.get("figure", speed["figure_name"])))
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.0 * len(figs) + 0.8), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.0 * len(figs) + 0.8), layout="constrained")
         rows = np.atleast_1d(fig.subfigures(len(figs), 1))
         for i, (sf, f) in enumerate(zip(rows, figs)):
             axes = sf.subplots(1, len(meshes), squeeze=False)[0]
             sf.suptitle(str(labels[f]), x=0.01, ha="left", fontsize="medium")
             for j, (ax, m) in enumerate(zip(axes, meshes)):
                 sub = speed[(speed["figure_name"] == f) & (speed["mesh"] == m)].sort_values("speed_rpm")
-                ok = _ok_mask(sub)
+                ok = ok_rows(sub)
                 n = sub["speed_rpm"].to_numpy(float)
                 lo, hi = sub["dte_min_m"].to_numpy(float) * 1e6, sub["dte_max_m"].to_numpy(float) * 1e6
                 colors = [REGIME_COLORS.get(r, NOT_OK_COLOR) if good else NOT_OK_COLOR
@@ -179,7 +187,7 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
                 ax.plot(n[bad], mid[bad], ls="none", marker="X", ms=6, mfc=NOT_OK_COLOR, mec="0.3")
                 for edge in _near_edges(np.concatenate([lo, hi]), float(sub["backlash_m"].iloc[0]) * 1e6):
                     ax.axhline(edge, color="0.4", ls="--", lw=0.6)
-                if _looks_log(np.unique(n)):
+                if looks_log(np.unique(n)):
                     ax.set_xscale("log")
                 ax.set_title(f"mesh {m}", loc="left")
                 ax.ticklabel_format(axis="y", useOffset=False)
@@ -187,7 +195,7 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
                     ax.set_ylabel("δ range (µm)")
                 if i == len(figs) - 1:
                     ax.set_xlabel(f"speed of {speed_body} (rpm)" if speed_body else "speed (rpm)")
-        fig.legend(handles=_regime_handles(), loc="outside lower center", ncol=5)
+        fig.legend(handles=regime_handles(), loc="outside lower center", ncol=5)
         if title:
             fig.suptitle(title, x=0.01, ha="left")
     return fig
@@ -196,22 +204,22 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
 def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
     """A continuation sweep: the stroboscopic δ of every mesh against the swept parameter, up and
     down (each point starts from the previous point's state), the mesh's regime as a strip."""
-    _require(sweep, ["mesh", "value", "direction", "poincare_dte_m", "regime", "sweep"], "train_bifurcation")
-    from gearstudy.plots.helpers import _as_list
+    require_columns(sweep, ["mesh", "value", "direction", "poincare_dte_m", "regime", "sweep"], "train_bifurcation")
+    from gearstudy.plots.helpers import as_list
 
     meshes = _meshes(sweep)
     param = str(sweep["sweep"].iloc[0])
     key = param.split(".")[-1]
-    label, scale = _axis(key)
+    label, scale = column_axis(key)
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.4 * len(meshes) + 0.3), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.4 * len(meshes) + 0.3), layout="constrained")
         axes = fig.subplots(len(meshes), 1, squeeze=False, sharex=True)[:, 0]
         for ax, m in zip(axes, meshes):
             for direction, color, marker in (("up", "#0072B2", "."), ("down", "#D55E00", "x")):
                 sub = sweep[(sweep["mesh"] == m) & (sweep["direction"] == direction)]
                 xs, ys = [], []
                 for v, pts in zip(sub["value"], sub["poincare_dte_m"]):
-                    for p in _as_list(pts):
+                    for p in as_list(pts):
                         xs.append(v * scale)
                         ys.append(p * 1e6)
                 ax.plot(xs, ys, ls="none", marker=marker, ms=2.5, color=color, label=direction)
@@ -239,7 +247,7 @@ def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame,
     meshes = [c.split(".")[0] for c in br.columns if c.endswith(".dte_max_m")]
     bif = bifurcations[bifurcations["run"] == run] if len(bifurcations) else bifurcations
     with style():
-        fig = new_figure(figsize=(_WIDTH_IN, 2.3 * len(meshes) + 0.4), layout="constrained")
+        fig = new_figure(figsize=(WIDTH_IN, 2.3 * len(meshes) + 0.4), layout="constrained")
         axes = fig.subplots(len(meshes), 1, squeeze=False, sharex=True)[:, 0]
         for ax, m in zip(axes, meshes):
             color = _MESH_COLORS[meshes.index(m) % len(_MESH_COLORS)]

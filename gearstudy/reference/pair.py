@@ -1540,7 +1540,7 @@ def crosscheck(pair, res, periods=20):
     """
     p = {k: v for k, v in pair.as_dict().items() if k != "mesh_damping"}
     sys = _System(p, pair.mesh_damping)
-    n = min(len(res.t_s), periods * res.samples_per_period + 1)
+    n = min(len(res.t_s), periods * res.samples_per_section + 1)
     x0 = sys.to_internal(np.array([res.theta1_rad[0], res.theta2_rad[0],
                                    res.dtheta1_rad_s[0], res.dtheta2_rad_s[0]]))
     t = res.t_s[:n]

@@ -444,7 +444,7 @@ def crosscheck(spec: dict, res, periods: int = 1) -> np.ndarray:
     periods of the steady window of ``res`` (a gearstudy CaseResult of the train ``spec``), the
     reference started from the window's first state (``res.angles_rad``, ``res.rates_rad_s``)."""
     model = TrainModel(spec)
-    N = res.samples_per_period
+    N = res.samples_per_section
     n = min(len(res.t_s), periods * N + 1)
     y0 = np.concatenate([res.angles_rad[0], res.rates_rad_s[0]])
     t = res.t_s[:n]

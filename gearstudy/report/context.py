@@ -539,7 +539,7 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows, clai
     return {"run": run, "findings": findings}
 
 
-def _provenance(prov: dict, cfg: dict) -> dict:
+def provenance_context(prov: dict, cfg: dict) -> dict:
     known = ("git_commit", "git_dirty", "packages", "versions", "config_sha256", "platform", "python",
              "run_date_utc", "wall_time_s", "numba_threads", "cpu_count", "jobs", "job_time_s")
     dirty = prov.get("git_dirty")
@@ -567,7 +567,7 @@ def _provenance(prov: dict, cfg: dict) -> dict:
     return {"rows": rows, "packages": packages, "dirty": bool(dirty), "commit_short": commit[:12]}
 
 
-def _toc(entries) -> list[dict]:
+def table_of_contents(entries) -> list[dict]:
     """Number the sections that this study has (a switched-off section has no number)."""
     toc = []
     for k, (sid, title, children) in enumerate(entries, start=1):
@@ -636,7 +636,7 @@ def build_context(data: dict) -> dict:
     if envelope:
         entries.append(("envelope", "Operating envelope and tolerances", envelope["toc"]))
     entries += [("verification", "Numerical verification", []), ("provenance", "Provenance", [])]
-    toc = _toc(entries)
+    toc = table_of_contents(entries)
     sec = {e["id"]: e for e in toc}
     for e in toc:
         for c in e["children"]:
@@ -668,7 +668,7 @@ def build_context(data: dict) -> dict:
         "orbits": orbits,
         "envelope": envelope,
         "verification": _verification(data, md),
-        "provenance": _provenance(data["provenance"], cfg),
+        "provenance": provenance_context(data["provenance"], cfg),
         "run_date": as_text(data["provenance"].get("run_date_utc")),
         "run_date_meta": _iso_meta(data["provenance"].get("run_date_utc")),
     }

@@ -193,16 +193,13 @@ def _parameter_text(name: str, spec: dict) -> str:
 def _tolerance_reading(cfg, tol) -> str:
     """How to read the regimes of the paper's pair: its shafts are sprung to ground, so the mesh can
     carry none of the torque (a backlash larger than the free mesh deflection plus the TE swing)."""
+    from gearstudy.config.envelope import tolerance_system
     from gearstudy.gearbox.params import GearPair
-    from gearstudy.stages.envelope import tolerance_system
 
-    try:
-        p = tolerance_system(cfg)
-    except Exception:  # noqa: BLE001 - the text is an aid; the tables stand without it
-        return ""
+    p = tolerance_system(cfg)
     if not isinstance(p, GearPair) or not (p.kt1 > 0 and p.kt2 > 0):
         return ""
-    d_free = p.rb1 * p.T1 / p.kt1 + p.rb2 * p.T2 / p.kt2 - p.em
+    d_free = p.open_mesh_deflection_m()
     out = (f" Reading the regimes: in the paper's model both shafts are torsional springs to ground (k_t1, k_t2), "
            f"which take the applied torques wherever the mesh is open. At this operating point (T1 = "
            f"{fmt_num(p.T1, 3)} N·m) the mean mesh deflection with the teeth apart is only δ_free = "

@@ -110,7 +110,7 @@ class ReportInputs:
             raise FileNotFoundError(f"report inputs missing: {', '.join(missing)}")
 
 
-def _read_table(path: Path, columns, what: str) -> pd.DataFrame:
+def read_table(path: Path, columns, what: str) -> pd.DataFrame:
     df = pd.read_parquet(path)
     missing = [c for c in columns if c not in df.columns]
     if missing:
@@ -126,23 +126,23 @@ def load_results(inputs) -> dict:
         inputs = ReportInputs.from_results_dir(inputs)
     inputs.check()
     out = {
-        "cases": _read_table(Path(inputs.cases), CASE_COLUMNS, "the case grid") if inputs.cases else None,
-        "figure_cases": _read_table(Path(inputs.figure_cases), FIGURE_CASE_COLUMNS, "the figure cases"),
-        "speed": _read_table(Path(inputs.speed), CASE_COLUMNS, "the speed grid") if inputs.speed else None,
+        "cases": read_table(Path(inputs.cases), CASE_COLUMNS, "the case grid") if inputs.cases else None,
+        "figure_cases": read_table(Path(inputs.figure_cases), FIGURE_CASE_COLUMNS, "the figure cases"),
+        "speed": read_table(Path(inputs.speed), CASE_COLUMNS, "the speed grid") if inputs.speed else None,
         "claims": json.loads(Path(inputs.claims).read_text(encoding="utf-8")) if inputs.claims else [],
-        "km_var": _read_table(Path(inputs.km_var), CASE_COLUMNS + ("km_var", "figure"), "the km_var cases")
+        "km_var": read_table(Path(inputs.km_var), CASE_COLUMNS + ("km_var", "figure"), "the km_var cases")
         if inputs.km_var else None,
         "literature": {Path(p).stem: pd.read_parquet(p) for p in inputs.literature},
-        "literature_km_var": _read_table(Path(inputs.literature_km_var), CASE_COLUMNS + ("km_var",),
+        "literature_km_var": read_table(Path(inputs.literature_km_var), CASE_COLUMNS + ("km_var",),
                                          "the km_var speed sweeps") if inputs.literature_km_var else None,
         "provenance": json.loads(Path(inputs.provenance).read_text(encoding="utf-8")),
         "config": yaml.safe_load(Path(inputs.config).read_text(encoding="utf-8")) or {},
-        "orbits": _orbits(inputs.branches, inputs.bifurcations),
+        "orbits": load_orbits(inputs.branches, inputs.bifurcations),
         "atlas": pd.read_parquet(inputs.atlas) if inputs.atlas else None,
-        "lit_orbits": _orbits(inputs.literature_branches, inputs.literature_bifurcations),
+        "lit_orbits": load_orbits(inputs.literature_branches, inputs.literature_bifurcations),
         "sanity": json.loads(Path(inputs.sanity).read_text(encoding="utf-8")) if inputs.sanity else None,
         "lit_basins": pd.read_parquet(inputs.literature_basins) if inputs.literature_basins else None,
-        "envelope": _envelope(inputs.envelope),
+        "envelope": load_envelope(inputs.envelope),
         "sweeps": {},
         "arrays": {},
         "figures": {},
@@ -151,10 +151,10 @@ def load_results(inputs) -> dict:
         raise ValueError(f"{inputs.claims}: expected a list of claims")
     sweeps = {Path(p).stem: Path(p) for p in inputs.sweeps}
     for name in [n for n in SWEEP_ORDER if n in sweeps] + sorted(n for n in sweeps if n not in SWEEP_ORDER):
-        out["sweeps"][name] = _read_table(sweeps[name], SWEEP_COLUMNS, f"sweep {name}")
+        out["sweeps"][name] = read_table(sweeps[name], SWEEP_COLUMNS, f"sweep {name}")
     arrays = {Path(p).stem: Path(p) for p in inputs.arrays}
     for slug in (case_slug(r) for r in out["figure_cases"].itertuples(index=False)):
-        out["arrays"][slug] = {kind: _read_table(arrays[f"{slug}_{kind}"], cols, kind)
+        out["arrays"][slug] = {kind: read_table(arrays[f"{slug}_{kind}"], cols, kind)
                                if f"{slug}_{kind}" in arrays else None
                                for kind, cols in ARRAY_COLUMNS.items()}
     for p in inputs.figures:
@@ -163,7 +163,7 @@ def load_results(inputs) -> dict:
     return out
 
 
-def _envelope(paths) -> dict | None:
+def load_envelope(paths) -> dict | None:
     """The envelope study's files by stem (tables read, figures as paths), or None."""
     if not paths:
         return None
@@ -176,7 +176,7 @@ def _envelope(paths) -> dict | None:
     return out
 
 
-def _orbits(branches, bifurcations) -> dict | None:
+def load_orbits(branches, bifurcations) -> dict | None:
     """{"branches": DataFrame, "bifurcations": DataFrame} from the two continuation tables, or None."""
     if branches is None and bifurcations is None:
         return None

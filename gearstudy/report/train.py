@@ -21,7 +21,7 @@ from gearstudy.config.study import figure_train, resonance_windows, study_train,
 from gearstudy.gearbox import model
 from gearstudy.gearbox.reduction import stage_model
 from gearstudy.gearbox.train import group_meshes, mesh_group_label
-from gearstudy.report.context import _provenance, _toc
+from gearstudy.report.context import provenance_context, table_of_contents
 from gearstudy.report.envelope import envelope_context
 from gearstudy.report.format import (
     AXES,
@@ -39,7 +39,7 @@ from gearstudy.report.format import (
     ok_mask,
     regime_label,
 )
-from gearstudy.report.load import _envelope, _orbits, _read_table, embed_figure
+from gearstudy.report.load import embed_figure, load_envelope, load_orbits, read_table
 
 TRAIN_COLUMNS = (
     "case_id", "mesh", "mesh_hz", "speed_rpm", "fundamental_hz", "status", "regime", "motion", "period",
@@ -60,7 +60,7 @@ def load_train_results(inputs, config: dict) -> dict:
     inputs.check()
 
     def table(path, columns, what):
-        return _read_table(path, columns, what) if path else None
+        return read_table(path, columns, what) if path else None
 
     import json
 
@@ -72,11 +72,11 @@ def load_train_results(inputs, config: dict) -> dict:
         "atlas": table(inputs.atlas, TRAIN_COLUMNS + ("atlas_backlash_m",), "the atlas"),
         "sweeps": {p.stem: table(p, TRAIN_COLUMNS + ("value", "direction"), f"sweep {p.stem}")
                    for p in map(_path, inputs.sweeps)},
-        "orbits": _orbits(inputs.branches, inputs.bifurcations),
+        "orbits": load_orbits(inputs.branches, inputs.bifurcations),
         "spectra": {p.stem[:-len("_spectrum")]: pd.read_parquet(p) for p in map(_path, inputs.arrays)
                     if p.stem.endswith("_spectrum")},
         "provenance": json.loads(_path(inputs.provenance).read_text(encoding="utf-8")),
-        "envelope": _envelope(inputs.envelope),
+        "envelope": load_envelope(inputs.envelope),
         "figures": {},
     }
     for p in map(_path, inputs.figures):
@@ -460,7 +460,7 @@ def build_train_context(data: dict) -> dict:
         "fig_items": _figure_items(data, cfg), "grid": _grid(data, cfg, meshes), "speed": _speed(data, cfg, train),
         "sweeps": _sweeps(data), "atlas": _atlas(data, cfg, meshes), "orbits": _orbits_context(data, cfg, train),
         "verification": _verification(data, train), "envelope": envelope_context(data), "regime_order": [regime_label(r) for r in REGIME_ORDER],
-        "provenance": _provenance(data["provenance"], cfg),
+        "provenance": provenance_context(data["provenance"], cfg),
         "run_date": as_text(data["provenance"].get("run_date_utc")),
     }
     prov = data["provenance"]
@@ -490,7 +490,7 @@ def build_train_context(data: dict) -> dict:
     if ctx["envelope"]:
         entries.append(("envelope", "Operating envelope and tolerances", ctx["envelope"]["toc"]))
     entries += [("verification", "Numerical verification", []), ("provenance", "Provenance", [])]
-    ctx["toc"] = _toc(entries)
+    ctx["toc"] = table_of_contents(entries)
     ctx["sec"] = {e["id"]: e for e in ctx["toc"]}
     for e in ctx["toc"]:
         for c in e["children"]:

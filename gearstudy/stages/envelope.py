@@ -63,6 +63,13 @@ def _solver(config) -> dict:
     return solver_options(config)
 
 
+def _options(config):
+    """The study's solver options with their defaults (SolverOptions, the one source of them)."""
+    from gearstudy.dynamics.solver import SolverOptions
+
+    return SolverOptions.from_mapping(_solver(config))
+
+
 def _write(df, paths):
     from gearstudy.core.io import write_table
 
@@ -204,7 +211,7 @@ def turbulent_input(config, row: dict) -> dict:
     env = ec.envelope_section(config)
     turbine = ec.envelope_model(env)
     system = ec.system_at(config, row["rotor_rpm"], row["rotor_torque_N_m"])
-    spacing = turbulent.knot_spacing(system, float(tur["dt_s"]), int(_solver(config).get("samples_per_period", 32)))
+    spacing = turbulent.knot_spacing(system, float(tur["dt_s"]), _options(config).samples_per_period)
     dt = spacing["dt_s"]
     seed = turbulence_seed(config, row["bin"])
     t, v = wind.kaimal_wind_series(row["wind_m_s"], turbulence_class=tur["turbulence_class"],
@@ -247,7 +254,7 @@ def turbulent_bin(config, row: dict, *, series: bool = False):
         return (out, None) if series else out
     inp = turbulent_input(config, row)
     system, knots, t1 = inp["system"], inp["knots"], inp["T1"]
-    N = int(_solver(config).get("samples_per_period", 32))
+    N = _options(config).samples_per_period
     x0 = simulate(turbulent.with_torques(system, knots[0]), **{**_solver(config), "lyapunov": False}).final_state
     start = last = time.perf_counter()
 
@@ -332,19 +339,6 @@ def stage_concat(config, out, inputs, keys=("bin",)):
 
 # ---------------------------------------------------------------- (c) tolerances
 
-def tolerance_system(config):
-    """The pair or train at the tolerance study's operating point (``tolerances.wind_m_s``, else the
-    study's own)."""
-    from gearstudy.config.study import base_pair, is_train, study_train
-
-    tol = ec.tolerance_section(config)
-    if tol.get("wind_m_s") is None:
-        return study_train(config) if is_train(config) else base_pair(config)
-    env = ec.envelope_section(config)
-    op = ec.envelope_model(env).operating([float(tol["wind_m_s"])])
-    return ec.system_at(config, op.rotor_rpm[0], op.torque_N_m[0])
-
-
 def with_parameters(system, values: dict):
     """The pair (keyword names) or train (``<mesh>.<key>``) with toleranced values set."""
     from gearstudy.gearbox.params import GearPair
@@ -360,7 +354,7 @@ def tolerance_model(config):
     """model({parameter: value}) -> per-mesh regime, impact rate (1/s, both flanks), DTE amplitude."""
     from gearstudy.dynamics.solver import simulate
 
-    system0 = tolerance_system(config)
+    system0 = ec.tolerance_system(config)
     opts = _solver(config)
 
     def model(values):

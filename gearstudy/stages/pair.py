@@ -46,7 +46,7 @@ from gearstudy.config.study import (
 )
 from gearstudy.core.errors import InputError
 from gearstudy.core.io import write_table, write_text
-from gearstudy.dynamics.solver import approach_history, simulate
+from gearstudy.dynamics.solver import SolverOptions, approach_history, simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.apply import apply_param
 from gearstudy.stages.common import (
@@ -116,7 +116,7 @@ def stage_figure_case(config, out, name, outputs=None):
     fig = config["figures"][names.index(name)]
     pair = base_pair(config).replace(backlash_m=fig["backlash_m"])
     opts = solver_options(config)
-    res = simulate(pair, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256)})
+    res = simulate(pair, **{**opts, "window_periods": max(SolverOptions.from_mapping(opts).window_periods, 256)})
     dt = res.t_s[1] - res.t_s[0]
     ts = pd.DataFrame({"t_s": res.t_s, "dte_m": res.dte_m, "dte_rate_m_s": res.dte_rate_m_s})
     # a periodic record spans whole orbit periods, so the rectangular window has no leakage
@@ -481,7 +481,7 @@ def stage_literature_basins(config, out, inputs):
     x = np.linspace(-xr, xr, n)
     xv = np.linspace(-vr, vr, n)
     res = basins(pair, uniq, x * b, xv * b * wn, model.static_equilibrium(pair),
-                 samples_per_period=int(solver_options(config).get("samples_per_period", 32)))
+                 samples_per_period=SolverOptions.from_mapping(solver_options(config)).samples_per_period)
     X, V = np.meshgrid(x, xv)
     label = res.label.ravel()
     df = pd.DataFrame({"Omega": om, "x": X.ravel(), "x_rate": V.ravel(), "dte_m": X.ravel() * b,

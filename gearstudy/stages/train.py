@@ -30,7 +30,7 @@ from gearstudy.config.study import (
 )
 from gearstudy.core.errors import InputError
 from gearstudy.core.io import write_table
-from gearstudy.dynamics.solver import approach_history, simulate
+from gearstudy.dynamics.solver import SolverOptions, approach_history, simulate
 from gearstudy.gearbox import model
 from gearstudy.stages.common import chunk_of, draw_figures, figure_targets, file, files, frame, progress, simulate_cases
 
@@ -95,7 +95,8 @@ def stage_figure_case(config, out, name):
     s = model.system_of(train)
     opts = solver_options(config)
     # the whole Lyapunov spectrum: its sum is checked against the trace
-    res = simulate(s, **{**opts, "window_periods": max(opts.get("window_periods", 64), 256), "lyapunov_exponents": None})
+    res = simulate(s, **{**opts, "window_periods": max(SolverOptions.from_mapping(opts).window_periods, 256),
+                         "lyapunov_exponents": None})
     if res.status == "failed":
         raise ArithmeticError(f"figure case {name!r}: {res.message}")
     tables = case_tables(s, res)
