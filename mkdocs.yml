@@ -21,7 +21,10 @@ plugins:
         python:
           paths: [.]
           options:
-            docstring_style: sphinx
+            docstring_style: numpy
+            docstring_section_style: table
+            merge_init_into_class: true
+            show_if_no_docstring: false
             show_source: false
             show_root_heading: true
             show_root_full_path: true
@@ -41,15 +44,18 @@ nav:
   - Literature study: literature.md
   - Configuration reference: config_reference.md
   - Data dictionary: data_dictionary.md
+  - Architecture: architecture.md
   - Python API:
       - Overview: api/index.md
-      - Parameters, trains, model: api/model.md
-      - Solver and kernel: api/solver.md
-      - Sweeps, continuation, claims: api/analysis.md
-      - Workflow stages and CLI: api/pipeline.md
-      - Reference integrators: api/reference.md
-      - Wind and tolerances: api/studies.md
-      - Figures and report: api/output.md
+      - core: api/core.md
+      - gearbox: api/gearbox.md
+      - dynamics: api/dynamics.md
+      - reference: api/reference.md
+      - analysis: api/analysis.md
+      - loads: api/loads.md
+      - config: api/config.md
+      - plots and report: api/output.md
+      - stages, cli, warm: api/stages.md
   - Measured figures: performance.md
   - Running on a cluster: cluster.md
   - Tests: testing.md
