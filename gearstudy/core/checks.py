@@ -19,10 +19,14 @@ def range_text(lower: float, inclusive: bool = True, upper: float = math.inf, up
 
     Parameters
     ----------
-    lower, upper : float
-        The bounds (``-inf`` / ``inf``: none).
-    inclusive, upper_inclusive : bool
-        Whether the bound itself is allowed.
+    lower : float
+        The lower bound (``-inf``: none).
+    inclusive : bool
+        Whether the lower bound itself is allowed.
+    upper : float
+        The upper bound (``inf``: none).
+    upper_inclusive : bool
+        Whether the upper bound itself is allowed.
     unit : str
         Appended after the range unless ``"-"`` (dimensionless).
 
@@ -42,14 +46,25 @@ def check_number(where: str, value, lower: float = -math.inf, inclusive: bool = 
                  show=repr) -> float:
     """``value`` as a float (an int if ``integer``), or an InputError naming ``where`` and the range.
 
+    The one range check of the package: every config key, train-file entry, geometry value and
+    option goes through it, so every refusal reads alike.
+
     Parameters
     ----------
     where : str
         The key as the user wrote it (``"train file t.yaml: meshes[0].km"``).
     value : object
         The value to check: a real number (not a bool), finite, within the bounds.
-    lower, inclusive, upper, upper_inclusive, unit
-        The allowed range, as :func:`range_text` takes it.
+    lower : float
+        The lower bound (``-inf``: none).
+    inclusive : bool
+        Whether ``lower`` itself is allowed.
+    upper : float
+        The upper bound (``inf``: none).
+    upper_inclusive : bool
+        Whether ``upper`` itself is allowed.
+    unit : str
+        The unit the message names (``"-"``: dimensionless); the range as :func:`range_text` writes it.
     integer : bool
         The value must be a whole number (returned as ``int``).
     why : str
@@ -60,11 +75,12 @@ def check_number(where: str, value, lower: float = -math.inf, inclusive: bool = 
     Returns
     -------
     float or int
+        ``float(value)``, or ``int(value)`` with ``integer``.
 
     Raises
     ------
     InputError
-        Not a number, not finite, not whole where it must be, or out of range.
+        Not a number (a bool counts as none), not finite, not whole where it must be, or out of range.
     """
     allowed = range_text(lower, inclusive, upper, upper_inclusive, unit)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -79,7 +95,23 @@ def check_number(where: str, value, lower: float = -math.inf, inclusive: bool = 
 
 
 def as_number(value):
-    """``'1e5'`` and ``'1.0e5'`` (strings to YAML 1.1) as numbers; anything else as it is."""
+    """``'1e5'`` and ``'1.0e5'`` (strings to YAML 1.1) as numbers; anything else as it is.
+
+    YAML 1.1 reads a float only with a dot *and* a signed exponent (``1.0e+5``), so a train file's
+    ``km: 6e6`` arrives as a string; this turns it back into the number it means, before the range check.
+
+    Parameters
+    ----------
+    value : object
+        A value read from YAML.
+
+    Returns
+    -------
+    int, float or object
+        An ``int`` for a string of digits (an optional sign), a ``float`` for any other string
+        ``float()`` reads, else ``value`` unchanged (a string that is no number stays a string, so
+        the range check names it).
+    """
     if isinstance(value, str):
         try:
             number = float(value)

@@ -18,10 +18,23 @@ import pandas as pd
 def atomic_write(path, data) -> Path:
     """Write ``path`` all at once: to a temporary file beside it, then rename (never half-written).
 
-    ``data`` is ``bytes``, ``str`` (UTF-8) or a function ``write(tmp_path)`` that writes the file
-    (``df.to_parquet``, ``fig.savefig``…). The temporary file is created with mode 0o666 minus the
-    umask (0644 under umask 022), so results stay readable by group and others, as any file
-    ``open()`` creates; ``tempfile.mkstemp`` would leave 0600. The package's only atomic writer.
+    The temporary file is created with mode 0o666 minus the umask (0644 under umask 022), so results
+    stay readable by group and others, as any file ``open()`` creates; ``tempfile.mkstemp`` would leave
+    0600. The package's only atomic writer. The parent directory is created if missing; on any error
+    (also ``KeyboardInterrupt``) the temporary file is removed and ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    data : bytes, str or callable
+        ``bytes``, ``str`` (written as UTF-8) or a function ``write(tmp_path)`` that writes the file
+        (``df.to_parquet``, ``fig.savefig``…).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -45,7 +58,16 @@ def atomic_write(path, data) -> Path:
 
 
 def write_table(df: pd.DataFrame, path) -> None:
-    """Parquet (or CSV by suffix), written to a temp file and renamed: never half-written."""
+    """Parquet (or CSV by suffix), written to a temp file and renamed: never half-written.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table; written without its index.
+    path : str or os.PathLike
+        A ``.csv`` suffix writes CSV (floats to 10 significant digits, list columns as JSON arrays,
+        :func:`csv_ready`); any other suffix writes parquet.
+    """
     path = Path(path)
     if path.suffix == ".csv":
         atomic_write(path, lambda tmp: csv_ready(df).to_csv(tmp, index=False, float_format="%.10g"))
@@ -54,7 +76,18 @@ def write_table(df: pd.DataFrame, path) -> None:
 
 
 def csv_ready(df: pd.DataFrame) -> pd.DataFrame:
-    """List (and array) columns as JSON arrays (``plots.bifurcation`` and ``json.loads`` read them back)."""
+    """List (and array) columns as JSON arrays (``plots.bifurcation`` and ``json.loads`` read them back).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A table whose cells may hold lists, tuples or numpy arrays.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A copy with every such column as JSON text (:func:`json_list`); ``df`` is not changed.
+    """
     flat = df.copy()
     for column in df.columns:
         kinds = df[column].map(type)
@@ -64,6 +97,18 @@ def csv_ready(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def json_list(value) -> str:
+    """One list cell as a JSON array: numbers with NaN and inf as ``null``, strings kept as strings.
+
+    Parameters
+    ----------
+    value : sequence, numpy.ndarray or None
+        The cell. ``None`` or a non-finite float (a missing list) gives ``"[]"``; a list holding a
+        string (the train's sanity warnings) is written as a list of strings.
+
+    Returns
+    -------
+    str
+    """
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "[]"
     if any(isinstance(v, str) for v in value):  # a list of messages (the train's sanity warnings)
@@ -73,4 +118,11 @@ def json_list(value) -> str:
 
 
 def write_text(text: str, path) -> None:
+    """Text (UTF-8) written all at once (:func:`atomic_write`).
+
+    Parameters
+    ----------
+    text : str
+    path : str or os.PathLike
+    """
     atomic_write(path, text)

@@ -14,8 +14,18 @@ import sys
 
 
 class cached_property:
-    """Computed on first access, then stored in the instance's __dict__ (which shadows this
-    non-data descriptor from then on, so later reads are plain attribute lookups)."""
+    """Computed on first access, then stored in the instance's ``__dict__``.
+
+    The stored value shadows this non-data descriptor from then on, so later reads are plain attribute
+    lookups. ``functools.cached_property`` without its per-instance lock (Python < 3.12), whose first
+    access costs ~4 µs: a grid builds a few such values for every case. Works on frozen dataclasses
+    (it writes ``__dict__`` directly, not through ``__setattr__``).
+
+    Parameters
+    ----------
+    func : callable
+        The getter ``func(self)``; its name and docstring become the attribute's.
+    """
 
     def __init__(self, func):
         self.func = func
@@ -36,6 +46,11 @@ class cached_property:
 def attach(package: str, submodules=(), names: dict | None = None):
     """The lazy face of ``package``: its submodules and the names they define, loaded on first access.
 
+    As scipy and ``lazy_loader`` do (PEP 562): ``import gearstudy`` (and the Snakefile's DAG build)
+    imports nothing until a name is asked for; a name once loaded is set on the package, so later
+    reads are plain attribute lookups. The three values returned are assigned at module level of
+    the package's ``__init__.py``.
+
     Parameters
     ----------
     package : str
@@ -48,8 +63,20 @@ def attach(package: str, submodules=(), names: dict | None = None):
 
     Returns
     -------
-    __getattr__, __dir__, __all__
-        To be assigned at module level of the package's ``__init__.py``.
+    __getattr__ : callable
+        Module ``__getattr__``: imports the submodule or the name's module; ``AttributeError`` for
+        anything else.
+    __dir__ : callable
+        Module ``__dir__``: the public names.
+    __all__ : list of str
+        The submodules and names, sorted.
+
+    Examples
+    --------
+    In a package's ``__init__.py``:
+
+    >>> __getattr__, __dir__, __all__ = attach(__name__, submodules=("params",),
+    ...                                        names={"params": ["GearPair"]})  # doctest: +SKIP
     """
     submodules = tuple(submodules)
     where = {name: module for module, defined in (names or {}).items() for name in defined}

@@ -1,6 +1,26 @@
 """The words every module shares: case status, contact regimes, motion labels.
 
 Defined once here; the solver, tables, figures, claims and report import them.
+
+Attributes
+----------
+STATUS : tuple of str
+    The status of a case: ``ok``, ``not converged`` (no steady state within the transient
+    limit) or ``failed``. A case not ok is never classified.
+REGIMES : tuple of str
+    The contact regimes of a mesh's steady state, also the legend order: ``no-contact``
+    (|δ| ≤ b always), ``no-impact`` (δ > b always), ``single-sided`` (δ enters [−b, b], never
+    below −b), ``double-sided`` (δ < −b at some time).
+REGIME_LABELS : dict
+    Regime -> its words in figures and the report (``single-sided impact``).
+REGIME_ABBR : dict
+    Regime -> its abbreviation: NC, NI, SS, DS.
+UNCLASSIFIED : str
+    The regime and motion of a case that is not ok.
+NON_PERIODIC_MOTIONS : tuple of str
+    ``quasi-periodic``, ``chaotic``; a periodic orbit is ``period-k`` (:func:`periodic_motion`).
+STEADY_METHODS : tuple of str
+    How the steady state was found: ``shooting`` (Newton on P^k(x) = x) or ``integration``.
 """
 STATUS = ("ok", "not converged", "failed")
 REGIMES = ("no-contact", "no-impact", "single-sided", "double-sided")  # also the legend order
@@ -13,5 +33,16 @@ STEADY_METHODS = ("shooting", "integration")
 
 
 def periodic_motion(period: int) -> str:
-    """The motion label of a period-k orbit."""
+    """The motion label of a period-k orbit.
+
+    Parameters
+    ----------
+    period : int
+        k: the orbit's period in periods of the forcing.
+
+    Returns
+    -------
+    str
+        ``"period-k"``, e.g. ``"period-1"``.
+    """
     return f"period-{period}"

@@ -11,8 +11,31 @@ SWEEP_PARAMS = ("backlash_m", "cm", "speed_rpm", "damping_scale")
 
 
 def apply_param(system, name: str, value: float):
-    """The pair (or train) with one parameter set.  A pair: a swept parameter, damping_scale scales
-    ct1, ct2 and cm of `pair`; a train: speed_rpm, <mesh>.<key> or <body>.inertia (Train.with_value)."""
+    """The pair (or train) with one parameter set: what sweeps, grids, atlases and continuation vary.
+
+    A pair: a swept parameter (``SWEEP_PARAMS``: backlash_m, cm, speed_rpm), or damping_scale, which
+    scales ct1, ct2 and cm of the pair together; a train: speed_rpm, <mesh>.<key>, <body>.inertia or
+    <body>.torque (:meth:`Train.with_value`).
+
+    Parameters
+    ----------
+    system : GearPair or Train
+    name : str
+        The parameter.
+    value : float
+        Its value (damping_scale: the factor).
+
+    Returns
+    -------
+    GearPair or Train
+        A new, validated object.
+
+    Raises
+    ------
+    InputError
+        A pair parameter outside ``SWEEP_PARAMS`` and damping_scale, an unknown train key, or a value
+        out of range.
+    """
     if isinstance(system, Train):
         return system.with_value(name, value)
     if name == "damping_scale":

@@ -150,7 +150,80 @@ class MeshGeometry:
 
     Lengths in m, angles in degrees, ISO stiffnesses per unit face width in N/(mm·µm), mesh
     stiffnesses in N/m.  Gear 2 is the ring when ``internal``; its radii are then positive numbers
-    (r_a2 < r2 < r_f2).
+    (r_a2 < r2 < r_f2). Built by :func:`mesh_parameters`; frozen.
+
+    Attributes
+    ----------
+    z1, z2 : int
+        Teeth of gear 1 (pinion; the planet of a ring mesh) and gear 2 (a ring's as a positive number).
+    internal : bool
+        Gear 2 is an internal gear (ring).
+    module_m : float
+        Normal module m_n (m).
+    transverse_module_m : float
+        m_t = m_n / cos β (m).
+    pressure_angle_deg : float
+        Normal pressure angle α_n of the basic rack (deg).
+    transverse_pressure_angle_deg : float
+        α_t (deg).
+    working_pressure_angle_deg : float
+        Transverse working pressure angle α_wt (deg).
+    helix_angle_deg, base_helix_angle_deg : float
+        β and β_b (deg).
+    face_width_m : float
+        b (m).
+    x1, x2 : float
+        Profile-shift coefficients (the ring's with the ISO 21771 sign).
+    reference_centre_distance_m : float
+        a (m).
+    centre_distance_m : float
+        Working centre distance a_w (m).
+    r1_m, r2_m : float
+        Reference radii (m).
+    rb1_m, rb2_m : float
+        Base radii z m_t/2 cos α_t (m).
+    ra1_m, ra2_m : float
+        Tip radii (m).
+    rf1_m, rf2_m : float
+        Root radii (m).
+    base_pitch_m : float
+        Transverse base pitch p_bt (m).
+    path_of_contact_m : float
+        Length of the path of contact g_α (m).
+    contact_ratio : float
+        Transverse contact ratio ε_α.
+    overlap_ratio : float
+        ε_β = b sin β/(π m_n) (reported, not used by c_γα).
+    zn1, zn2 : float
+        Virtual tooth numbers (ring: inf).
+    q_prime_mm_um_per_N : float
+        q′ (mm·µm/N), the Method B regression.
+    c_th_N_per_mm_um : float
+        Theoretical single stiffness c′_th = 1/q′ (N/(mm·µm)).
+    C_R : float
+        Gear blank factor.
+    C_B : float
+        Basic rack factor.
+    material_factor : float
+        E/E_st.
+    load_factor : float
+        (F_t K_A/b / 100)^0.25 below 100 N/mm, else 1.
+    c_prime_N_per_mm_um : float
+        Single stiffness c′ (N/(mm·µm)).
+    c_gamma_alpha_N_per_mm_um : float
+        Mesh stiffness c_γα = c′(0.75 ε_α + 0.25) (N/(mm·µm)).
+    km_N_m : float
+        Mean mesh stiffness c_γα b (N/m).
+    k_one_pair_N_m : float
+        One-pair level c′ b (N/m).
+    km_var : float
+        The stiffness wave's km_var = (1 − c′/c_γα)/(ε_α − 1) (NaN unless 1 < ε_α < 2).
+    k_two_pair_N_m : float
+        Two-pair level k_m(1 + km_var(2 − ε_α)) (N/m; NaN unless 1 < ε_α < 2).
+    youngs_modulus_pa : float
+        E (Pa).
+    poisson : float
+        Poisson's ratio, echoed (Method B does not use it).
     """
 
     z1: int
@@ -198,8 +271,20 @@ class MeshGeometry:
     poisson: float
 
     def gear_pair_overrides(self) -> dict:
-        """Keys of ``gearstudy.gearbox.params.GearPair`` this geometry fixes: z1, z2, m, rb1, rb2, km,
-        contact_ratio, km_var (for ``GearPair().replace(**...)``).  Needs 1 < ε_α < 2."""
+        """Keys of ``gearstudy.gearbox.params.GearPair`` this geometry fixes (for ``GearPair().replace(**...)``).
+
+        Needs 1 < ε_α < 2 (the package's two-/one-pair stiffness wave).
+
+        Returns
+        -------
+        dict
+            z1, z2, m, rb1, rb2, km, contact_ratio, km_var.
+
+        Raises
+        ------
+        InputError
+            ε_α ≥ 2 (the wave has no one-pair stage).
+        """
         if not 1.0 < self.contact_ratio < 2.0:
             raise _out_of_range("contact_ratio", self.contact_ratio, "> 1 and < 2",
                                 why="the package's two-/one-pair stiffness wave")
@@ -357,13 +442,70 @@ def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, 
                     specific_load_n_per_mm=None) -> MeshGeometry:
     """Geometry, contact ratio, ISO 6336-1 Method B stiffness and the stiffness wave of a gear pair.
 
-    z1, z2: teeth (z2 of a ring as a positive number with ``internal=True``); module_m: normal
-    module (m); face_width_m: b (m); pressure_angle_deg: normal pressure angle of the basic rack;
-    x1, x2: profile-shift coefficients (ring: ISO 21771 sign); addendum_coef, dedendum_coef:
-    h_aP/m_n, h_fP/m_n of the basic rack; youngs_modulus_pa: E (c' scales with E/206 GPa);
-    poisson: echoed only; helix_angle_deg: β; centre_distance_m: working a_w (default: from the
-    shifts at zero backlash); gear_blank_factor: C_R; specific_load_n_per_mm: F_t K_A/b (default:
-    assumed ≥ 100 N/mm).  Raises ValueError naming the key and the allowed range.
+    The formulas, assumptions and checks are in the module docstring. Beyond the ranges below, a
+    geometry is refused whose ring tip circle lies inside its base circle, whose teeth are pointed
+    (zero tip thickness; the practical minimum ≈ 0.2–0.4 m_n is not enforced), that lacks tip–root
+    clearance, whose contact path leaves the involute of either gear (interference at the base
+    circles) or whose ε_α ≤ 1. Undercut, trochoid interference and internal-gear fouling are not
+    checked.
+
+    Parameters
+    ----------
+    z1, z2 : int
+        Teeth, whole numbers ≥ 6; with ``internal=True`` z2 is the ring's, as a positive number > z1
+        (a negative z2 is refused).
+    module_m : float
+        Normal module m_n (m, > 0).
+    face_width_m : float
+        Face width b (m, > 0); k_m is linear in it.
+    pressure_angle_deg : float
+        Normal pressure angle α_n of the basic rack (deg, > 0 and < 45; default 20).
+    x1, x2 : float
+        Profile-shift coefficients (ring: ISO 21771 sign, positive x2 moves its tip circle towards the
+        axis), with −0.5 ≤ x1 + x2 ≤ 2.0 (the range of the Method B regression).
+    addendum_coef : float
+        h_aP/m_n of the basic rack (> 0; default 1).
+    dedendum_coef : float
+        h_fP/m_n of the basic rack (> 0; default 1.25).
+    youngs_modulus_pa : float
+        E (Pa, > 0; default E_st = 2.06e11): c′ scales with E/206 GPa. For two materials pass
+        E = 2E1E2/(E1 + E2).
+    poisson : float
+        Poisson's ratio (≥ 0 and < 0.5), validated and echoed only: Method B's fit is for steel.
+    helix_angle_deg : float
+        β (deg, ≥ 0 and < 45).
+    centre_distance_m : float, optional
+        Working centre distance a_w (m), not below the zero-backlash value of x1, x2 (default: that
+        value). A larger one gives the flanks backlash; the tips stay as they are.
+    internal : bool
+        Gear 2 is a ring (internal gear); gear 1 the planet or pinion inside it.
+    gear_blank_factor : float
+        C_R (> 0 and ≤ 1; default 1, solid blanks).
+    specific_load_n_per_mm : float, optional
+        F_t K_A/b (N/mm, > 0); below 100 N/mm c′ is scaled by (F_t K_A/(b·100 N/mm))^0.25. Default:
+        assumed ≥ 100 N/mm.
+
+    Returns
+    -------
+    MeshGeometry
+
+    Raises
+    ------
+    InputError
+        A value out of its range, or a geometry that cannot mesh (above), naming the key
+        (``geometry.x1 + x2``, ``geometry.ra2_m``, ``geometry.contact_ratio``…) and the allowed range.
+        A ``ValueError`` subclass.
+
+    References
+    ----------
+    ISO 6336-1:2019 (and :2006), clause 9 "Tooth stiffness parameters c′ and c_γ", Method B; ISO/TR
+    6336-30:2017 Annex A example 1 (the check of the numbers, tests/test_geometry.py); ISO 21771 for
+    the involute geometry.
+
+    Examples
+    --------
+    >>> g = mesh_parameters(25, 98, module_m=6.5e-3, face_width_m=0.05)   # doctest: +SKIP
+    >>> GearPair().replace(**g.gear_pair_overrides())                    # doctest: +SKIP
     """
     _check("face_width_m", face_width_m, 0.0, False, unit="m")
     d = _stiffness_per_width(z1=z1, z2=z2, module_m=module_m, pressure_angle_deg=pressure_angle_deg, x1=x1,
@@ -388,7 +530,29 @@ def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, 
 
 
 def km_from_geometry(z1, z2, *, module_m, face_width_m, **geometry) -> float:
-    """Mean mesh stiffness k_m = c_γα b (N/m) of ``mesh_parameters`` with the same arguments."""
+    """Mean mesh stiffness k_m = c_γα b (N/m) of ``mesh_parameters`` with the same arguments.
+
+    Parameters
+    ----------
+    z1, z2 : int
+        Teeth (see :func:`mesh_parameters`).
+    module_m : float
+        Normal module (m).
+    face_width_m : float
+        Face width b (m).
+    **geometry
+        Any other keyword argument of :func:`mesh_parameters`.
+
+    Returns
+    -------
+    float
+        k_m in N/m.
+
+    Raises
+    ------
+    InputError
+        As :func:`mesh_parameters`.
+    """
     return mesh_parameters(z1, z2, module_m=module_m, face_width_m=face_width_m, **geometry).km_N_m
 
 
@@ -397,6 +561,27 @@ def face_width_for_km(km_N_m, z1, z2, *, module_m, **geometry) -> float:
 
     Same keyword arguments as ``mesh_parameters`` except ``face_width_m``: k_m is linear in b, so
     b = k_m / (c_γα × 1e9) with c_γα in N/(mm·µm), the exact inverse of ``km_from_geometry``.
+
+    Parameters
+    ----------
+    km_N_m : float
+        The mean mesh stiffness wanted (N/m, > 0).
+    z1, z2 : int
+        Teeth (see :func:`mesh_parameters`).
+    module_m : float
+        Normal module (m).
+    **geometry
+        Any other keyword argument of :func:`mesh_parameters`, except ``face_width_m``.
+
+    Returns
+    -------
+    float
+        b in m.
+
+    Raises
+    ------
+    InputError
+        ``face_width_m`` given, ``km_N_m`` ≤ 0, or as :func:`mesh_parameters`.
     """
     if "face_width_m" in geometry:
         raise InputError("geometry.face_width_m is what face_width_for_km returns: allowed not given")

@@ -51,7 +51,51 @@ _NULL_RTOL = 1e-10  # singular values below this fraction of the largest span th
 
 class Structure(typing.NamedTuple):
     """The model↔kernel contract: the arrays :func:`assemble_region` builds the system of every
-    contact region and stiffness stage from (after its ``code`` and ``stage``), in its argument order."""
+    contact region and stiffness stage from (after its ``code`` and ``stage``), in its argument order.
+
+    n bodies, M meshes, H distinct forcing harmonics, K te_harmonics terms, nx integrated states.
+
+    Attributes
+    ----------
+    inv_m : numpy.ndarray
+        (n,) 1/inertia of each body (1/(kg·m²)).
+    K0, C0 : numpy.ndarray
+        (n, n) the shafts' stiffness (N·m/rad) and damping (N·m·s/rad).
+    lines : numpy.ndarray
+        (M, n) each mesh's line of action c_j (m).
+    km : numpy.ndarray
+        (M,) mean mesh stiffness (N/m).
+    cm : numpy.ndarray
+        (M,) mesh damping in contact (N·s/m).
+    cm_free : numpy.ndarray
+        (M,) mesh damping across the gap (cm or 0).
+    factors : numpy.ndarray
+        (M, 2) k_m multipliers of the two stiffness stages.
+    b : numpy.ndarray
+        (M,) backlash (m).
+    em : numpy.ndarray
+        (M,) mean transmission error (m).
+    er_c : numpy.ndarray
+        (M,) complex transmission-error amplitude e_r e^{iφ} (m).
+    mesh_h : numpy.ndarray
+        (M,) index of each mesh's forcing harmonic.
+    omega_h : numpy.ndarray
+        (H,) angular frequency of each harmonic (rad/s).
+    te_mesh : numpy.ndarray
+        (K,) the mesh of each te_harmonics term.
+    te_c : numpy.ndarray
+        (K,) its complex amplitude (m).
+    te_h : numpy.ndarray
+        (K,) its harmonic index.
+    torque : numpy.ndarray
+        (n,) applied torques (N·m).
+    T : numpy.ndarray
+        (nx, 2n) reduction to the integrated state.
+    S : numpy.ndarray
+        (2n, nx) back from it.
+    identity : bool
+        T, S are the identity (a grounded train).
+    """
 
     inv_m: np.ndarray       # (n,) 1/inertia of each body
     K0: np.ndarray          # (n, n) the shafts' stiffness
@@ -79,7 +123,42 @@ class Structure(typing.NamedTuple):
 class System:
     """A train reduced to the state the kernel integrates, with its meshes as arrays.
 
-    Matrices per body (n) and per mesh (M); the integrated state has nx components.
+    Matrices per body (n) and per mesh (M); the integrated state has nx components. Built (and cached)
+    by :func:`as_system` from a GearPair or a Train; the kinds of state are in the module docstring.
+
+    Attributes
+    ----------
+    train : Train
+        The train (a pair: its two-body train).
+    kind : {"grounded", "free", "free-sdof"}
+        The state integrated: [q, q̇]; [y, q̇] without the rigid-body angle; [y, ẏ] when also no
+        damper acts on the rigid-body motion.
+    T : numpy.ndarray
+        (nx, 2n): x = T [q; q̇].
+    S : numpy.ndarray
+        (2n, nx): [q; q̇] = S x up to the dropped rigid-body motion.
+    rigid : numpy.ndarray
+        (n, d): rigid-body modes (d = 0 when grounded).
+    cd : numpy.ndarray
+        (M, nx): δ_j = cd_j·x − e_j (m).
+    cv : numpy.ndarray
+        (M, nx): δ̇_j = cv_j·x − ė_j (m/s).
+    harmonics : numpy.ndarray
+        (H,) distinct forcing harmonics p_h of the fundamental, sorted.
+    mesh_harmonic : numpy.ndarray
+        (M,) index h of each mesh's harmonic p_j.
+    te_harmonic : numpy.ndarray
+        (K,) index h of each te_harmonics term's n·p_j (mesh_arrays["te_mesh"]).
+    omega0 : float
+        Fundamental angular frequency 2π/T0 (rad/s).
+
+    Examples
+    --------
+    >>> from gearstudy import GearPair
+    >>> from gearstudy.gearbox.model import as_system
+    >>> s = as_system(GearPair(kt1=0.0, kt2=0.0))      # doctest: +SKIP
+    >>> s.kind, s.state_names()                         # doctest: +SKIP
+    ('free', ('y', 'θ̇1', 'θ̇2'))
     """
 
     train: Train
@@ -96,10 +175,12 @@ class System:
 
     @property
     def n_meshes(self) -> int:
+        """M, the number of meshes."""
         return len(self.train.meshes)
 
     @property
     def nx(self) -> int:
+        """The number of integrated state components."""
         return self.T.shape[0]
 
     @cached_property
@@ -134,6 +215,7 @@ class System:
 
     @property
     def contact_damping(self) -> bool:
+        """The mesh damping acts in contact only (``mesh_damping: contact``)."""
         return self.train.mesh_damping == "contact"
 
     @cached_property
@@ -147,6 +229,7 @@ class System:
 
     @cached_property
     def state_scale_m(self) -> np.ndarray:
+        """Per-component factors from a state difference to metres on the lines of action (:func:`state_scale_m`)."""
         return _state_scale_m(self)
 
     @cached_property
@@ -155,6 +238,14 @@ class System:
         return natural_frequencies_hz(self.train)
 
     def state_names(self) -> tuple[str, ...]:
+        """Names of the integrated state's components.
+
+        Returns
+        -------
+        tuple of str
+            A pair: ``("θ1", "θ2", "θ̇1", "θ̇2")``, ``("y", "θ̇1", "θ̇2")`` or ``("y", "ẏ")`` by kind; a
+            train: ``θ[body]`` and ``θ̇[body]``, or elastic coordinates ``y1`` … (and ``ẏ1`` …).
+        """
         if self.train.source == "gear pair":
             return PAIR_STATE_NAMES[self.kind]
         bodies = self.train.body_names
@@ -166,7 +257,16 @@ class System:
 
 @functools.lru_cache(maxsize=4096)
 def system_of(train: Train) -> System:
-    """The System of a train (cached: a grid asks again for the same train)."""
+    """The System of a train (cached: a grid asks again for the same train).
+
+    Parameters
+    ----------
+    train : Train
+
+    Returns
+    -------
+    System
+    """
     grounded = train.grounded
     springs = () if grounded else tuple((train.index[s.a], train.index[s.b]) for s in train.shafts
                                         if s.b != "ground" and s.k > 0.0)
@@ -258,34 +358,111 @@ def _elastic_rows(L: np.ndarray, springs, Z: np.ndarray) -> np.ndarray:
 
 
 def as_system(obj) -> System:
-    """A System from a GearPair, a Train or a System."""
+    """A System from a GearPair, a Train or a System.
+
+    Parameters
+    ----------
+    obj : GearPair, Train or System
+
+    Returns
+    -------
+    System
+        ``obj`` itself if it is one; else the (cached) system of its train.
+    """
     return obj if isinstance(obj, System) else system_of(as_train(obj))
 
 
 # ---------------------------------------------------------------- the linear systems
 
 def contact_code(states) -> int:
-    """Σ state_j·3^j."""
+    """Σ state_j·3^j: the contact code of per-mesh states.
+
+    Parameters
+    ----------
+    states : iterable of int
+        Per mesh: BACK (0, back flank δ < −b), FREE (1, |δ| ≤ b) or DRIVE (2, drive flank δ > b).
+
+    Returns
+    -------
+    int
+    """
     return int(sum(int(s) * 3**j for j, s in enumerate(states)))
 
 
 def contact_states(code: int, n_meshes: int) -> list[int]:
+    """The per-mesh states of a contact code (the inverse of :func:`contact_code`).
+
+    Parameters
+    ----------
+    code : int
+    n_meshes : int
+
+    Returns
+    -------
+    list of int
+        BACK (0), FREE (1) or DRIVE (2) per mesh.
+    """
     return [(int(code) // 3**j) % 3 for j in range(n_meshes)]
 
 
 def all_contact(system) -> int:
-    """The contact code with every mesh on its drive flank."""
+    """The contact code with every mesh on its drive flank.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+
+    Returns
+    -------
+    int
+    """
     return contact_code([DRIVE] * as_system(system).n_meshes)
 
 
 def region_system(system, code: int, stage: int = 0):
-    """(A, g, ĝ) of one linear system: contact code, stage code; ĝ has one row per harmonic."""
+    """(A, g, ĝ) of one linear system: contact code, stage code; ĝ has one row per harmonic.
+
+    ẋ = A x + g + Re Σ_h ĝ_h e^{i p_h ω0 t} in that region.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    code : int
+        Contact code Σ_j state_j·3^j.
+    stage : int
+        Stage code Σ_j stage_j·2^j (0: two tooth pairs, 1: one pair of mesh j's stiffness wave).
+
+    Returns
+    -------
+    A : numpy.ndarray
+        (nx, nx).
+    g : numpy.ndarray
+        (nx,) constant forcing.
+    g_hat : numpy.ndarray
+        (H, nx) complex amplitudes of the harmonic forcing.
+    """
     s = as_system(system)
     return assemble(s, code, stage)
 
 
 def assemble(s: System, code: int, stage: int):
-    """(A, g, ĝ) of the region ``code`` (contact states) and ``stage`` (stiffness-wave stages) of ``s``."""
+    """(A, g, ĝ) of the region ``code`` (contact states) and ``stage`` (stiffness-wave stages) of ``s``.
+
+    Parameters
+    ----------
+    s : System
+    code : int
+        Contact code Σ_j state_j·3^j.
+    stage : int
+        Stage code Σ_j stage_j·2^j (:func:`region_system`).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (A, g, ĝ) as :func:`region_system`.
+    """
     return assemble_region(int(code), int(stage), *s.structure)
 
 
@@ -312,11 +489,38 @@ def _njit_on_first_call(**options):
 @_njit_on_first_call(cache=True, error_model="numpy")  # compiled: built for every visited system of every case
 def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h,
                     te_mesh, te_c, te_h, torque, T, S, identity):
-    """K = K_shafts + Σ k_j c_j c_jᵀ, C = C_shafts + Σ d_j c_j c_jᵀ (k_j = 0 and d_j = c_m or 0 in the
+    """The linear system of one contact region and stiffness stage, from a :class:`Structure`.
+
+    K = K_shafts + Σ k_j c_j c_jᵀ, C = C_shafts + Σ d_j c_j c_jᵀ (k_j = 0 and d_j = c_m or 0 in the
     gap), forcing f = T + Σ c_j (k_j (e_m + σ_j b) + k_j ẽ_j + d_j ė_j) with σ = −1, 0, +1 (back, free,
     drive) and e_j − e_m = Re(−i e_r e^{i(ω_j t + φ)}), ė_j = Re(ω_j e_r e^{i(ω_j t + φ)}), each
     te_harmonics term (mesh te_mesh, amplitude·e^{iφ_n} te_c, harmonic te_h) alike at its n ω_j; the
-    full system ẋ = [[0, I], [−M⁻¹K, −M⁻¹C]] x + [0, M⁻¹f] reduced by T, S."""
+    full system ẋ = [[0, I], [−M⁻¹K, −M⁻¹C]] x + [0, M⁻¹f] reduced by T, S.
+
+    numba-compiled on the first call (``cache=True``), so importing this module does not import numba.
+
+    Parameters
+    ----------
+    code : int
+        Contact code Σ_j state_j·3^j.
+    stage : int
+        Stage code Σ_j stage_j·2^j.
+    inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em : numpy.ndarray
+        Fields of :class:`Structure`, in its order (``assemble_region(code, stage, *system.structure)``).
+    er_c, mesh_h, omega_h, te_mesh, te_c, te_h, torque, T, S : numpy.ndarray
+        The rest of its fields.
+    identity : bool
+        T, S are the identity: the full system is returned as it is.
+
+    Returns
+    -------
+    A : numpy.ndarray
+        (nx, nx).
+    g : numpy.ndarray
+        (nx,).
+    g_hat : numpy.ndarray
+        (H, nx), complex.
+    """
     n = inv_m.shape[0]
     H = omega_h.shape[0]
     K = K0.copy()
@@ -382,7 +586,23 @@ def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors,
 
 
 def region_systems(pair):
-    """(A, g, ĝ) of every linear system of a *single-mesh* system, stacked: index stage·3 + region."""
+    """(A, g, ĝ) of every linear system of a *single-mesh* system, stacked: index stage·3 + region.
+
+    Parameters
+    ----------
+    pair : GearPair, Train or System
+        One mesh, one forcing harmonic (no te_harmonics).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        A (S, nx, nx), g (S, nx), ĝ (S, nx) with S = 3 regions × 1 or 2 stages.
+
+    Raises
+    ------
+    ValueError
+        More than one mesh or more than one harmonic.
+    """
     s = as_system(pair)
     if s.n_meshes != 1 or len(s.harmonics) != 1:  # te_harmonics: more forcing rows than the one stacked
         raise ValueError("region_systems stacks the systems of one mesh with one harmonic: use region_system(system, "
@@ -396,6 +616,20 @@ def region_systems(pair):
 # ---------------------------------------------------------------- states, meshes and equilibria
 
 def region_of(delta_m: float, backlash_m: float) -> int:
+    """The contact region of a deflection: DRIVE (δ > b), BACK (δ < −b) or FREE.
+
+    Parameters
+    ----------
+    delta_m : float
+        δ (m).
+    backlash_m : float
+        b (m).
+
+    Returns
+    -------
+    int
+        BACK (0), FREE (1) or DRIVE (2).
+    """
     if delta_m > backlash_m:
         return DRIVE
     if delta_m < -backlash_m:
@@ -404,20 +638,69 @@ def region_of(delta_m: float, backlash_m: float) -> int:
 
 
 def dead_zone(delta_m, backlash_m):
-    """f(δ) of eq. (5)."""
+    """f(δ) of eq. (5): δ − b above b, 0 within ±b, δ + b below −b.
+
+    Parameters
+    ----------
+    delta_m : float or array_like
+        δ (m).
+    backlash_m : float or array_like
+        b (m), broadcast against ``delta_m``.
+
+    Returns
+    -------
+    numpy.ndarray
+        f(δ) (m).
+    """
     delta_m = np.asarray(delta_m, dtype=float)
     return delta_m - np.minimum(np.maximum(delta_m, -backlash_m), backlash_m)
 
 
 def mesh_errors(system, t_s):
-    """e_j(t) and ė_j(t) of every mesh: arrays (…, M)."""
+    """e_j(t) and ė_j(t) of every mesh: arrays (…, M).
+
+    e_j = e_m + e_r sin(p_j ω0 t + φ_j) plus its te_harmonics terms.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    t_s : float or array_like
+        Times (s).
+
+    Returns
+    -------
+    e : numpy.ndarray
+        (…, M) transmission errors (m).
+    edot : numpy.ndarray
+        (…, M) their rates (m/s).
+    """
     s = as_system(system)
     return _errors_at_angles(s, lambda p: np.multiply.outer(np.asarray(t_s, dtype=float), p * s.omega0))
 
 
 def mesh_errors_at_steps(system, k, N: int):
-    """e_j and ė_j, arrays (…, M), at the sample instants t = k·T0/N (k integers) from the kernel's
-    exact integer phases 2π (p·k mod N)/N."""
+    """e_j and ė_j, arrays (…, M), at the sample instants t = k·T0/N (k integers).
+
+    From the kernel's exact integer phases 2π (p·k mod N)/N: the same values the kernel uses, however
+    long the run.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    k : int or array_like of int
+        Sample indices.
+    N : int
+        Samples per fundamental period T0.
+
+    Returns
+    -------
+    e : numpy.ndarray
+        (…, M) transmission errors (m).
+    edot : numpy.ndarray
+        (…, M) their rates (m/s).
+    """
     s = as_system(system)
     k = np.asarray(k, dtype=np.int64)
     return _errors_at_angles(s, lambda p: 2.0 * math.pi * (np.multiply.outer(k, p) % N) / N)
@@ -440,13 +723,41 @@ def _errors_at_angles(s: System, angle):
 
 
 def mesh_error(pair, t_s):
-    """e(t) and ė(t) of eq. (3) (a single-mesh system)."""
+    """e(t) and ė(t) of eq. (3) (a single-mesh system).
+
+    Parameters
+    ----------
+    pair : GearPair, Train or System
+    t_s : float or array_like
+        Times (s).
+
+    Returns
+    -------
+    e : numpy.ndarray
+        Shaped as ``t_s`` (m).
+    edot : numpy.ndarray
+        Shaped as ``t_s`` (m/s).
+    """
     e, edot = mesh_errors(pair, t_s)
     return e[..., 0], edot[..., 0]
 
 
 def contact_code_of(system, x, t_s: float = 0.0) -> int:
-    """The contact code of the state x at time t."""
+    """The contact code of the state x at time t.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    x : array_like
+        (nx,) integrated state.
+    t_s : float
+        Time (s), for the transmission errors.
+
+    Returns
+    -------
+    int
+    """
     s = as_system(system)
     e, _ = mesh_errors(s, t_s)
     d = s.cd @ np.asarray(x, dtype=float) - e
@@ -454,18 +765,52 @@ def contact_code_of(system, x, t_s: float = 0.0) -> int:
 
 
 def stiffness_factors(pair) -> np.ndarray:
-    """k_m multipliers of the stages of the mesh-stiffness wave ([1] without it; mesh 0)."""
+    """k_m multipliers of the stages of the mesh-stiffness wave ([1] without it; mesh 0).
+
+    Parameters
+    ----------
+    pair : GearPair or Train
+
+    Returns
+    -------
+    numpy.ndarray
+        [1 + km_var(2 − ε), 1 − km_var(ε − 1)], or [1].
+    """
     return np.array(as_train(pair).meshes[0].stiffness_factors())
 
 
 def stage_switch_fraction(pair) -> float:
-    """Mesh-period fraction at which two tooth pairs hand over to one (ε − 1; mesh 0)."""
+    """Mesh-period fraction at which two tooth pairs hand over to one (ε − 1; mesh 0).
+
+    Parameters
+    ----------
+    pair : GearPair or Train
+
+    Returns
+    -------
+    float
+    """
     return as_train(pair).meshes[0].contact_ratio - 1.0
 
 
 def mesh_stiffnesses_N_m(system, t_s) -> np.ndarray:
-    """k_m,j(t) (N/m) of every mesh: constant, the rectangular wave phase-locked to the mesh, or the
-    smooth wave of its km_harmonics."""
+    """k_m,j(t) (N/m) of every mesh.
+
+    Constant, the rectangular wave phase-locked to the mesh (lagged by ``km_lag``), or the smooth
+    wave of its km_harmonics.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    t_s : float or array_like
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        (…, M) in N/m.
+    """
     s = as_system(system)
     a = s.mesh_arrays
     t_s = np.asarray(t_s, dtype=float)
@@ -479,37 +824,125 @@ def mesh_stiffnesses_N_m(system, t_s) -> np.ndarray:
 
 
 def mesh_stiffness_N_m(pair, t_s) -> np.ndarray:
+    """k_m(t) (N/m) of a single-mesh system (mesh 0 of :func:`mesh_stiffnesses_N_m`).
+
+    Parameters
+    ----------
+    pair : GearPair, Train or System
+    t_s : float or array_like
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     return mesh_stiffnesses_N_m(pair, t_s)[..., 0]
 
 
 def contact_vector(system, mesh: int = 0) -> np.ndarray:
-    """cd with δ = cd·x − e for one mesh."""
+    """cd with δ = cd·x − e for one mesh.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    mesh : int
+        The mesh's index.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx,), a copy.
+    """
     return as_system(system).cd[mesh].copy()
 
 
 def rate_vector(system, mesh: int = 0) -> np.ndarray:
+    """cv with δ̇ = cv·x − ė for one mesh.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    mesh : int
+        The mesh's index.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx,), a copy.
+    """
     return as_system(system).cv[mesh].copy()
 
 
 def state_kind(system) -> str:
+    """The kind of the integrated state: ``"grounded"``, ``"free"`` or ``"free-sdof"`` (:class:`System`).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+
+    Returns
+    -------
+    str
+    """
     return as_system(system).kind
 
 
 def state_names(system) -> tuple[str, ...]:
+    """Names of the integrated state's components (:meth:`System.state_names`).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+
+    Returns
+    -------
+    tuple of str
+    """
     return as_system(system).state_names()
 
 
 def effective_mass_kg(pair) -> float:
-    """m_e with 1/m_e = rb1²/I1 + rb2²/I2 (the mass of the relative motion on the line of action)."""
+    """m_e with 1/m_e = rb1²/I1 + rb2²/I2 (the mass of the relative motion on the line of action).
+
+    Parameters
+    ----------
+    pair : GearPair
+
+    Returns
+    -------
+    float
+        m_e in kg (19.26 kg for the paper's pair).
+    """
     return 1.0 / (pair.rb1**2 / pair.I1 + pair.rb2**2 / pair.I2)
 
 
 def static_equilibrium(system, tab=None, code: int | None = None) -> np.ndarray:
-    """Rest state under the mean load (e = e_m) in the first stiffness stage: the
-    region-consistent fixed point, found by moving each mesh to the state its δ is in
-    (starting with every mesh on its drive flank).  Free shafts: steady rigid rotation, the
-    meshes deflected by the mean load.  tab: the case's kernel tables, whose constant
-    particular solutions are these rest states (built when missing); code: start here."""
+    """Rest state under the mean load (e = e_m) in the first stiffness stage.
+
+    The region-consistent fixed point, found by moving each mesh to the state its δ is in (starting
+    with every mesh on its drive flank). Free shafts: steady rigid rotation, the meshes deflected by
+    the mean load.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    tab : object, optional
+        The case's kernel tables, whose constant particular solutions are these rest states (built
+        when missing).
+    code : int, optional
+        Start here (contact code) instead of every mesh in contact.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx,) rest state. If the iteration cycles (only exactly on a boundary), the last solution,
+        which is then consistent.
+    """
     s = as_system(system)
     b, em = s.mesh_arrays["b"].tolist(), s.mesh_arrays["em"]
     code = all_contact(s) if code is None else code
@@ -539,7 +972,21 @@ def static_equilibrium(system, tab=None, code: int | None = None) -> np.ndarray:
 
 
 def rhs(pair, t_s: float, x: np.ndarray) -> np.ndarray:
-    """Plain right-hand side of eq. (6) on [θ1, θ2, θ̇1, θ̇2], for checks (the solver does not use it)."""
+    """Plain right-hand side of eq. (6) on [θ1, θ2, θ̇1, θ̇2], for checks (the solver does not use it).
+
+    Parameters
+    ----------
+    pair : GearPair
+    t_s : float
+        Time (s).
+    x : numpy.ndarray
+        [θ1, θ2, θ̇1, θ̇2] (rad, rad/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        ẋ (rad/s, rad/s²).
+    """
     e, e_dot = mesh_error(pair, t_s)
     delta = pair.rb1 * x[0] - pair.rb2 * x[1] - e
     region = region_of(delta, pair.backlash_m)
@@ -552,8 +999,20 @@ def rhs(pair, t_s: float, x: np.ndarray) -> np.ndarray:
 
 
 def natural_frequencies_hz(system, region: int = DRIVE) -> np.ndarray:
-    """Undamped natural frequencies with every mesh in one contact state (DRIVE: in contact; FREE:
-    apart) at the mean stiffness (Hz, ascending); a rigid-body rotation gives 0."""
+    """Undamped natural frequencies with every mesh in one contact state at the mean stiffness.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    region : int
+        DRIVE (default: every mesh in contact at k_m) or FREE (every mesh apart, k_m = 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        Hz, ascending; a rigid-body rotation gives 0 (the paper's pair: 52.3 and 196.3 Hz).
+    """
     t = as_train(system) if not isinstance(system, System) else system.train
     km = np.array([m.km if region != FREE else 0.0 for m in t.meshes])
     return _natural_frequencies_hz(t.inertia.tobytes(), t.stiffness.tobytes(), t.lines.tobytes(), km.tobytes()).copy()
@@ -571,14 +1030,37 @@ def _natural_frequencies_hz(inertia, K0, lines, km):
 
 
 def body_radius_m(system) -> np.ndarray:
-    """Per body: the largest base radius of its meshes (the global largest for a body without one)."""
+    """Per body: the largest base radius of its meshes (the global largest for a body without one).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n,) in m.
+    """
     r = np.abs(as_system(system).train.lines).max(axis=0)
     return r if r.all() else np.where(r > 0.0, r, r.max())
 
 
 def state_scale_m(system) -> np.ndarray:
-    """Per-component factors that turn a state difference into metres on the lines of action
-    (rates over the fastest mesh's ω), so one tolerance in metres applies to the whole state."""
+    """Per-component factors that turn a state difference into metres on the lines of action.
+
+    Rates over the fastest mesh's ω, so one tolerance in metres applies to the whole state.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx,), a copy.
+    """
     return as_system(system).state_scale_m.copy()
 
 
@@ -592,9 +1074,25 @@ def _state_scale_m(s: System) -> np.ndarray:
 
 
 def body_states(system, states: np.ndarray):
-    """(angles, rates) per body, arrays (samples, bodies), from integrated states (rows).  Free
-    shafts: in the frame that turns with the last body; with no damper on the rigid-body
-    motion also the rates are relative to it."""
+    """(angles, rates) per body, arrays (samples, bodies), from integrated states (rows).
+
+    Free shafts: in the frame that turns with the last body; with no damper on the rigid-body motion
+    also the rates are relative to it.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    states : numpy.ndarray
+        (samples, nx) or (nx,).
+
+    Returns
+    -------
+    angles : numpy.ndarray
+        (samples, n) in rad.
+    rates : numpy.ndarray
+        (samples, n) in rad/s.
+    """
     s = as_system(system)
     states = np.atleast_2d(np.asarray(states, dtype=float))
     n = len(s.train.bodies)
@@ -611,15 +1109,46 @@ def body_states(system, states: np.ndarray):
 
 
 def angles_of(pair, states: np.ndarray) -> dict:
-    """Named angle and rate columns of a pair's state array (rows: samples)."""
+    """Named angle and rate columns of a pair's state array (rows: samples).
+
+    Parameters
+    ----------
+    pair : GearPair or System
+    states : numpy.ndarray
+        (samples, nx).
+
+    Returns
+    -------
+    dict
+        ``theta1_rad``, ``theta2_rad``, ``dtheta1_rad_s``, ``dtheta2_rad_s`` (in the frame θ2 = 0 for
+        free shafts).
+    """
     q, qd = body_states(pair, states)
     return {"theta1_rad": q[:, 0].copy(), "theta2_rad": q[:, 1].copy(),
             "dtheta1_rad_s": qd[:, 0].copy(), "dtheta2_rad_s": qd[:, 1].copy()}
 
 
 def mesh_forces_N(system, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
-    """Total mesh forces k_m,j(t) f(δ_j) + c δ̇_j along each line of action (N), arrays (…, M);
-    c = c_m always, or only in contact with ``mesh_damping: contact``."""
+    """Total mesh forces k_m,j(t) f(δ_j) + c δ̇_j along each line of action (N), arrays (…, M).
+
+    c = c_m always, or only in contact with ``mesh_damping: contact``.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    dte_m : array_like
+        (…, M) dynamic transmission errors δ_j (m).
+    dte_rate_m_s : array_like
+        (…, M) their rates (m/s).
+    t_s : float or array_like
+        Times (s), for the stiffness wave.
+
+    Returns
+    -------
+    numpy.ndarray
+        (…, M) in N.
+    """
     s = as_system(system)
     a = s.mesh_arrays
     dte_m = np.asarray(dte_m, dtype=float)
@@ -630,13 +1159,44 @@ def mesh_forces_N(system, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
 
 
 def mesh_force_N(pair, dte_m, dte_rate_m_s, t_s) -> np.ndarray:
-    """Total mesh force of a single-mesh system (N)."""
+    """Total mesh force of a single-mesh system (N).
+
+    Parameters
+    ----------
+    pair : GearPair, Train or System
+    dte_m : array_like
+        δ (m).
+    dte_rate_m_s : array_like
+        δ̇ (m/s).
+    t_s : float or array_like
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shaped as ``dte_m``, in N.
+    """
     return mesh_forces_N(pair, np.asarray(dte_m, float)[..., None], np.asarray(dte_rate_m_s, float)[..., None],
                          t_s)[..., 0]
 
 
 def stroboscopic_dtes(system, poincare: np.ndarray):
-    """(δ_j, δ̇_j), arrays (points, M), at the stroboscopic instants t = j·T0 from the section states."""
+    """(δ_j, δ̇_j), arrays (points, M), at the stroboscopic instants t = j·T0 from the section states.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    poincare : numpy.ndarray
+        Section states, (points, nx).
+
+    Returns
+    -------
+    dte : numpy.ndarray
+        (points, M) δ_j (m).
+    dte_rate : numpy.ndarray
+        (points, M) δ̇_j (m/s).
+    """
     s = as_system(system)
     P = np.asarray(poincare, dtype=float).reshape(-1, s.nx)
     e, edot = mesh_errors(s, 0.0)
@@ -644,23 +1204,65 @@ def stroboscopic_dtes(system, poincare: np.ndarray):
 
 
 def stroboscopic_dte(pair, poincare: np.ndarray):
-    """(δ, δ̇) at the stroboscopic instants of a single-mesh system."""
+    """(δ, δ̇) at the stroboscopic instants of a single-mesh system.
+
+    Parameters
+    ----------
+    pair : GearPair, Train or System
+    poincare : numpy.ndarray
+        Section states, (points, nx).
+
+    Returns
+    -------
+    dte : numpy.ndarray
+        (points,) δ (m).
+    dte_rate : numpy.ndarray
+        (points,) δ̇ (m/s).
+    """
     d, v = stroboscopic_dtes(pair, poincare)
     return d[:, 0], v[:, 0]
 
 
 def trace_per_s(system, code: int | None = None) -> float:
-    """Trace of A with every mesh in one contact state (default: all in contact), of the state
-    actually integrated (reduced for free shafts).  For the pair the code is the region."""
+    """Trace of A with every mesh in one contact state (default: all in contact).
+
+    Of the state actually integrated (reduced for free shafts).  For the pair the code is the region.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    code : int, optional
+        Contact code (default: every mesh on its drive flank).
+
+    Returns
+    -------
+    float
+        In 1/s.
+    """
     s = as_system(system)
     return float(np.trace(assemble(s, all_contact(s) if code is None else code, 0)[0]))
 
 
 def mean_trace_per_s(system, contact_fraction) -> float:
-    """The trace of A averaged over an orbit on which mesh j is in contact (either flank) a
-    fraction ``contact_fraction[j]`` of the time: the sum the Lyapunov spectrum must equal.  The
-    trace is affine in each mesh's damping term, which acts in contact only with
-    ``mesh_damping: contact`` (with "always" every term is the same and this is the trace)."""
+    """The trace of A averaged over an orbit on which mesh j is in contact a fraction of the time.
+
+    The sum the Lyapunov spectrum must equal. The trace is affine in each mesh's damping term, which
+    acts in contact only with ``mesh_damping: contact`` (with "always" every term is the same and
+    this is the trace).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        Converted by :func:`as_system`.
+    contact_fraction : sequence of float
+        Per mesh: the fraction of the time in contact (either flank), in [0, 1].
+
+    Returns
+    -------
+    float
+        In 1/s.
+    """
     s = as_system(system)
     gap = trace_per_s(s, contact_code([FREE] * s.n_meshes))
     return gap + sum(float(f) * (trace_per_s(s, contact_code([DRIVE if k == j else FREE for k in range(s.n_meshes)]))
@@ -668,8 +1270,22 @@ def mean_trace_per_s(system, contact_fraction) -> float:
 
 
 def resonance_speeds(train, harmonics=(1,)) -> list[tuple[float, str]]:
-    """Speeds of the speed body (rpm) at which a mesh frequency (or its harmonic h) equals a
-    natural frequency with every mesh in contact: (speed, label like "stage2 × 1 = 96.3 Hz")."""
+    """Speeds of the speed body at which a mesh frequency (or its harmonic h) equals a natural frequency.
+
+    With every mesh in contact (:func:`natural_frequencies_hz`); rigid-body zeros are left out.
+
+    Parameters
+    ----------
+    train : Train
+    harmonics : tuple of int
+        The mesh-frequency harmonics h.
+
+    Returns
+    -------
+    list of (float, str)
+        (speed (rpm), label), sorted by speed; the label ``"stage2 at 96.3 Hz"``, or
+        ``"stage2 × 2 at 96.3 Hz"`` for h > 1.
+    """
     out = []
     for f_n in natural_frequencies_hz(train):
         if f_n <= 0:

@@ -88,7 +88,36 @@ LAW_DEFAULTS = {"phi": 0.0, "km_var": 0.0, "contact_ratio": 1.6}
 
 @dataclasses.dataclass(frozen=True)
 class MeshLaw:
-    """The mesh law shared by a stage's sun–planet (or ring–planet) meshes."""
+    """The mesh law shared by a stage's sun–planet (or ring–planet) meshes.
+
+    Each planet's mesh takes it with its own phase lag (:meth:`PlanetaryStage.meshes`). Ranges as the
+    train's mesh keys (``gearstudy.gearbox.train.MESH_SPEC``), checked by :func:`stage_from_mapping`.
+
+    Attributes
+    ----------
+    km : float
+        Mean mesh stiffness (N/m).
+    cm : float
+        Mesh damping (N·s/m).
+    backlash_m : float
+        Backlash b, half-width of the dead zone (m).
+    em, er : float
+        Mean transmission error and its amplitude (m).
+    phi : float
+        Transmission-error phase of planet 1's meshes (rad).
+    km_var : float
+        Rectangular stiffness wave, peak-to-peak over k_m.
+    contact_ratio : float
+        ε of the stiffness wave.
+    te_harmonics : tuple
+        (order, amplitude_m, phase_rad) of planet 1's meshes (gearstudy.gearbox.train.Mesh).
+    km_harmonics : tuple
+        The smooth stiffness wave (order, amplitude, phase_rad); each planet's lags by its km_lag.
+    geometry : tuple
+        The law's geometry block (gearstudy.gearbox.train.parse_geometry), () without one.
+    derived : tuple
+        The law's keys the block fixed (km, contact_ratio); not compared.
+    """
     km: float
     cm: float
     backlash_m: float
@@ -104,12 +133,53 @@ class MeshLaw:
 
     @property
     def module_m(self) -> float:
+        """The module of the law's geometry block (m), NaN without one."""
         return dict(self.geometry)["module_mm"] * 1e-3 if self.geometry else math.nan
 
 
 @dataclasses.dataclass(frozen=True)
 class PlanetaryStage:
-    """One planetary stage (see the module docstring); values checked by :func:`stage_from_mapping`."""
+    """One planetary stage (see the module docstring); values checked by :func:`stage_from_mapping`.
+
+    A sun, a ring, a carrier and N identical planets: sun, ring and carrier are bodies of the train
+    (or ground), the planets bodies the stage creates (``<stage>.p1`` …), each with a sun–planet and a
+    ring–planet mesh (``<stage>.sun-p1``, ``<stage>.ring-p1`` …), ordinary meshes of the train.
+
+    Attributes
+    ----------
+    name : str
+        The stage's name, the prefix of its planets and meshes.
+    sun, ring, carrier : str
+        Bodies of the train, or ``GROUND`` (at most one of them).
+    z_sun, z_ring, z_planet : int
+        Teeth; z_ring = z_sun + 2 z_planet.
+    rb_sun, rb_ring, rb_planet : float
+        Base radii (m).
+    r_carrier : float
+        Pin radius r_c (m), (rb_sun + rb_planet)/cos α.
+    n_planets : int
+        N.
+    planet_inertia : float
+        I_p (kg·m²), about the planet's own axis.
+    planet_mass : float
+        m_p (kg); N·m_p·r_c² joins the carrier's inertia.
+    sun_law, ring_law : MeshLaw
+        The law of the sun–planet and of the ring–planet meshes.
+    angles_deg : tuple of float
+        Planet positions (deg); () = equally spaced.
+    pressure_angle_deg : float
+        α (deg), for the pin radius.
+
+    References
+    ----------
+    Lin, J. and Parker, R. G. (1999). Analytical characterization of the unique properties of planetary
+    gear free vibration. J. Vib. Acoust. 121(3), 316–321 (the purely rotational model).
+
+    Kahraman, A. (1994). Natural modes of planetary gear trains. J. Sound Vib. 173(1), 125–130.
+
+    Parker, R. G. and Lin, J. (2004). Mesh phasing relationships in planetary and epicyclic gears.
+    J. Mech. Des. 126(2), 365–370 (the mesh phasing).
+    """
     name: str
     sun: str               # body or GROUND
     ring: str
@@ -133,14 +203,17 @@ class PlanetaryStage:
 
     @property
     def members(self) -> tuple[str, str, str]:
+        """(sun, ring, carrier): body names or GROUND."""
         return self.sun, self.ring, self.carrier
 
     @property
     def planet_names(self) -> tuple[str, ...]:
+        """The planets' body names, ``<stage>.p1`` … ``<stage>.pN``."""
         return tuple(f"{self.name}.p{i + 1}" for i in range(self.n_planets))
 
     @property
     def mesh_names(self) -> tuple[str, ...]:
+        """The stage's mesh names: the N sun–planet meshes (``<stage>.sun-p1`` …), then the N ring–planet meshes."""
         return tuple(f"{self.name}.{side}-p{i + 1}" for side in ("sun", "ring") for i in range(self.n_planets))
 
     @property
@@ -152,10 +225,17 @@ class PlanetaryStage:
 
     @property
     def equally_spaced(self) -> bool:
+        """No ``angles_deg``: the planets are 360°/N apart."""
         return not self.angles_deg
 
     def planet_angles_deg(self) -> tuple[float, ...]:
-        """ψ_i from planet 1 (deg), in the sense in which the sun turns relative to the carrier."""
+        """ψ_i from planet 1 (deg), in the sense in which the sun turns relative to the carrier.
+
+        Returns
+        -------
+        tuple of float
+            360 i/N for equal spacing, else the given angles less planet 1's.
+        """
         if self.equally_spaced:
             return tuple(360.0 * i / self.n_planets for i in range(self.n_planets))
         return tuple(a - self.angles_deg[0] for a in self.angles_deg)
@@ -179,11 +259,33 @@ class PlanetaryStage:
         return self._frac(Fraction(self.z_planet + 1, 2))
 
     def sun_phase(self, i: int) -> float:
-        """γ_si = frac(z_s ψ_i/2π), planet i counted from 0."""
+        """γ_si = frac(z_s ψ_i/2π), planet i counted from 0.
+
+        Parameters
+        ----------
+        i : int
+            The planet's index (0: planet 1).
+
+        Returns
+        -------
+        float
+            The sun–planet mesh's lag behind planet 1's, in mesh periods, in [0, 1).
+        """
         return self._frac(self.z_sun * self._turns(i))
 
     def ring_phase(self, i: int) -> float:
-        """γ_ri = frac(−z_r ψ_i/2π)."""
+        """γ_ri = frac(−z_r ψ_i/2π).
+
+        Parameters
+        ----------
+        i : int
+            The planet's index (0: planet 1).
+
+        Returns
+        -------
+        float
+            The ring–planet mesh's lag behind planet 1's ring–planet mesh, in mesh periods, in [0, 1).
+        """
         return self._frac(-self.z_ring * self._turns(i))
 
     @property
@@ -203,10 +305,24 @@ class PlanetaryStage:
     # ---- the stage as bodies and meshes
 
     def planets(self) -> tuple[Body, ...]:
+        """The planets as bodies of the train: polar inertia I_p, no shafts."""
         return tuple(Body(name, self.planet_inertia) for name in self.planet_names)
 
     def lines(self, planet: str) -> tuple[tuple, tuple]:
-        """(sun–planet, ring–planet) direction vectors as (body, coefficient) pairs."""
+        """(sun–planet, ring–planet) direction vectors as (body, coefficient) pairs.
+
+        δ_sp = rb_s θ_s + rb_p θ_p − (rb_s + rb_p) θ_c and δ_rp = rb_r θ_r − rb_p θ_p − (rb_r − rb_p) θ_c
+        (the module docstring derives them); a grounded member has no term.
+
+        Parameters
+        ----------
+        planet : str
+            The planet's body name.
+
+        Returns
+        -------
+        tuple of two tuples of (str, float)
+        """
         s, r, c = self.sun, self.ring, self.carrier
         rs, rr, rp = self.rb_sun, self.rb_ring, self.rb_planet
         sun = ((s, rs), (planet, rp), (c, -(rs + rp)))
@@ -214,6 +330,16 @@ class PlanetaryStage:
         return (tuple(t for t in sun if t[0] != GROUND), tuple(t for t in ring if t[0] != GROUND))
 
     def meshes(self) -> tuple[Mesh, ...]:
+        """The stage's 2N meshes as ordinary meshes of the train, each phased by its lag.
+
+        Sun–planet meshes (driver the sun) first, then ring–planet meshes (driver the ring, ``internal``).
+        A lag γ (mesh periods: γ_si, or γ_ri + γ_rs) enters as φ − 2πγ, each te_harmonics term as
+        φ_n − 2πnγ, and the stiffness wave as ``km_lag`` = γ.
+
+        Returns
+        -------
+        tuple of gearstudy.gearbox.train.Mesh
+        """
         sun_meshes, ring_meshes = [], []
         for i, planet in enumerate(self.planet_names):
             sun_line, ring_line = self.lines(planet)
@@ -233,6 +359,12 @@ class PlanetaryStage:
         return tuple(sun_meshes + ring_meshes)
 
     def as_dict(self) -> dict:
+        """The stage as a train file's ``planetary`` entry writes it (a law without what its geometry fixed).
+
+        Returns
+        -------
+        dict
+        """
         def law(l):
             d = {k: v for k, v in dataclasses.asdict(l).items()
                  if k not in ("geometry", "derived", "te_harmonics", "km_harmonics") and k not in l.derived}
@@ -278,9 +410,35 @@ def _get(where: str, entry: dict, key: str):
 
 
 def stage_from_mapping(spec, where: str) -> PlanetaryStage:
-    """A stage from its train-file entry; geometry that does not close, or planets that cannot be
-    assembled, is one InputError naming the key (``where`` names the entry: 'train file x:
-    planetary[0]')."""
+    """A stage from its train-file entry (docs/trains.md, "Planetary stages").
+
+    Geometry that does not close, or planets that cannot be assembled, is one InputError naming the key.
+
+    Parameters
+    ----------
+    spec : dict
+        ``name`` (non-empty, without ``.`` or ``-``); ``sun``, ``ring`` {body, z, rb}; ``carrier``
+        {body, r}; ``planets`` {n, z, rb, inertia, mass, angles_deg}; ``meshes`` {sun, ring}, each a
+        law {km, cm, backlash_m, em, er, phi, km_var, contact_ratio, te_harmonics, km_harmonics,
+        geometry}; ``pressure_angle_deg`` (deg, > 0 and < 45, default 20). Ranges: z ≥ 3 (whole),
+        rb and r > 0 m (left out: from the laws' geometry blocks, the pin radius from the sun mesh's
+        centre distance), n 1 to 64, inertia > 0 kg·m², mass ≥ 0 kg, angles_deg n distinct angles in
+        [0, 360) deg; the laws' keys as a mesh's.
+    where : str
+        Names the entry in messages ('train file x: planetary[0]').
+
+    Returns
+    -------
+    PlanetaryStage
+
+    Raises
+    ------
+    InputError
+        A missing, unknown or out-of-range key; z_ring ≠ z_sun + 2 z_planet; a base radius per tooth
+        more than 2 % from the sun's; a pin radius more than 2 % from (rb_sun + rb_planet)/cos α;
+        equally spaced planets with (z_sun + z_ring)/n not whole, or an angle ψ with
+        (z_sun + z_ring)·ψ/360° not whole; sun, ring and carrier not three different bodies.
+    """
     spec = _mapping(where, spec)
     _known(where, spec, STAGE_KEYS)
     name = spec.get("name")

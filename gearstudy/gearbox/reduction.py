@@ -27,13 +27,49 @@ from gearstudy.gearbox.train_file import train_from_mapping
 
 
 class Reduced(NamedTuple):
+    """The reduced model of one stage (:func:`stage_model`).
+
+    Attributes
+    ----------
+    train : Train
+        The reduced model.
+    factor : float
+        Its speed body's rpm per rpm of the train's speed body (a speed of the reduced model is the
+        train's times ``factor``).
+    parts : dict
+        Body of the reduced model -> the sorted names of the train's bodies lumped into it (itself
+        included).
+    """
     train: Train        # the reduced model
     factor: float       # its speed body's rpm per rpm of the train's speed body
     parts: dict         # body of the reduced model -> the train's bodies lumped into it (itself included)
 
 
 def stage_model(train: Train, name: str) -> Reduced:
-    """The reduced model of the stage ``name`` (see the module docstring)."""
+    """The reduced model of the stage ``name`` (see the module docstring).
+
+    The stage's meshes and bodies (for a planetary stage also its planets), every shaft between
+    them, to ground and to a far body are kept; every other part of the train is lumped rigidly into
+    the body it hangs from, at that body's speed: J (n_i/n_f)², T n_i/n_f, shafts to ground k, c
+    (n_i/n_f)².
+
+    Parameters
+    ----------
+    train : Train
+    name : str
+        A planetary stage or a parallel mesh of ``train``.
+
+    Returns
+    -------
+    Reduced
+        (train, factor, parts).
+
+    Raises
+    ------
+    InputError
+        ``name`` is neither a planetary stage nor a parallel mesh, or a part of the train hangs from
+        more than one place of the stage (or none): ``reduce_to = ...`` named, as the config writes it.
+    """
     spec = train.as_dict()
     stages = {st["name"]: st for st in spec.get("planetary", [])}
     meshes = {m["name"]: m for m in spec["meshes"]}

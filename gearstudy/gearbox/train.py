@@ -85,8 +85,30 @@ TRAIN_KEYS = ("bodies", "shafts", "meshes", "planetary", "torques", "speed", "me
 
 
 def check_te_harmonics(where: str, terms) -> None:
-    """(order, amplitude_m, phase_rad) terms of ``te_harmonics``: InputError naming the entry's key
-    (``where`` names the list: 'train file x: meshes[1] (stage2).te_harmonics')."""
+    """Check the (order, amplitude_m, phase_rad) terms of a mesh's ``te_harmonics``.
+
+    The transmission error's harmonics n ≥ 2 of the mesh frequency (Kahraman & Singh 1991),
+    e_n sin(n ω t + φ_n); n = 1 is the mesh's own ``er``, ``phi``.
+
+    Parameters
+    ----------
+    where : str
+        Names the list in messages: 'train file x: meshes[1] (stage2).te_harmonics'.
+    terms : iterable of tuple
+        (order, amplitude_m, phase_rad): order a whole number ≥ 2, each order once; amplitude ≥ 0 m;
+        phase any finite number (rad).
+
+    Raises
+    ------
+    InputError
+        Naming the entry's key (``...te_harmonics[1].order``): order 1, an order given twice, or a
+        value out of range.
+
+    References
+    ----------
+    Kahraman, A. and Singh, R. (1991). Interactions between time-varying mesh stiffness and clearance
+    non-linearities in a geared system. J. Sound Vib. 146(1), 135–156.
+    """
     seen = {}
     for i, (order, amplitude_m, phase_rad) in enumerate(terms):
         w = f"{where}[{i}]"
@@ -123,13 +145,53 @@ def _parse_terms(where: str, spec, keys, missing, check) -> tuple[tuple[int, flo
 
 
 def parse_te_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
-    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked terms, sorted by order."""
+    """A mesh's ``te_harmonics`` list of {order, amplitude_m, phase_rad} as checked terms, sorted by order.
+
+    Parameters
+    ----------
+    where : str
+        Names the list in messages ('train file x: meshes[1] (stage2).te_harmonics').
+    spec : list of dict
+        As the train file writes it: ``order`` and ``amplitude_m`` required, ``phase_rad`` default 0.
+
+    Returns
+    -------
+    tuple of (int, float, float)
+        (order, amplitude_m, phase_rad) terms, sorted by order (one train however the file orders them).
+
+    Raises
+    ------
+    InputError
+        Not a list, an entry not a mapping, an unknown or missing key, or a term refused by
+        :func:`check_te_harmonics`.
+    """
     return _parse_terms(where, spec, TE_HARMONIC_KEYS, ("a whole number >= 2", ">= 0 m"), check_te_harmonics)
 
 
 def check_km_harmonics(where: str, terms) -> None:
-    """(order, amplitude, phase_rad) terms of ``km_harmonics``: InputError naming the entry's key.
-    Σ amplitude < 1 keeps the stiffness positive at every phase."""
+    """Check the (order, amplitude, phase_rad) terms of a mesh's ``km_harmonics`` (the smooth stiffness).
+
+    k(t) = k_m (1 − Σ_n k_n cos(n ω (t − km_lag/f) + ψ_n)), the smooth stiffness of Kahraman & Singh
+    1991 and most papers since. Σ amplitude < 1 keeps the stiffness positive at every phase.
+
+    Parameters
+    ----------
+    where : str
+        Names the list in messages.
+    terms : iterable of tuple
+        (order, amplitude, phase_rad): order a whole number ≥ 1, each order once; amplitude k_n
+        relative to k_m, ≥ 0 and < 1; phase ψ_n any finite number (rad).
+
+    Raises
+    ------
+    InputError
+        Naming the entry's key: an order given twice, a value out of range, or amplitudes summing to ≥ 1.
+
+    References
+    ----------
+    Kahraman, A. and Singh, R. (1991). Interactions between time-varying mesh stiffness and clearance
+    non-linearities in a geared system. J. Sound Vib. 146(1), 135–156.
+    """
     seen = {}
     for i, (order, amplitude, phase_rad) in enumerate(terms):
         w = f"{where}[{i}]"
@@ -146,25 +208,89 @@ def check_km_harmonics(where: str, terms) -> None:
 
 
 def parse_km_harmonics(where: str, spec) -> tuple[tuple[int, float, float], ...]:
-    """A mesh's ``km_harmonics`` list of {order, amplitude, phase_rad} as checked terms, sorted by order."""
+    """A mesh's ``km_harmonics`` list of {order, amplitude, phase_rad} as checked terms, sorted by order.
+
+    Parameters
+    ----------
+    where : str
+        Names the list in messages.
+    spec : list of dict
+        As the train file writes it: ``order`` and ``amplitude`` required, ``phase_rad`` default 0.
+
+    Returns
+    -------
+    tuple of (int, float, float)
+        (order, amplitude, phase_rad) terms, sorted by order.
+
+    Raises
+    ------
+    InputError
+        Not a list, an entry not a mapping, an unknown or missing key, or a term refused by
+        :func:`check_km_harmonics`.
+    """
     return _parse_terms(where, spec, KM_HARMONIC_KEYS, ("a whole number >= 1", ">= 0 and < 1"), check_km_harmonics)
 
 
 def km_harmonics_as_list(terms) -> list[dict]:
-    """Parsed km_harmonics as a train file writes them."""
+    """Parsed km_harmonics as a train file writes them.
+
+    Parameters
+    ----------
+    terms : iterable of tuple
+        (order, amplitude, phase_rad) terms (:func:`parse_km_harmonics`).
+
+    Returns
+    -------
+    list of dict
+        ``{"order", "amplitude", "phase_rad"}`` per term.
+    """
     return [{"order": n, "amplitude": a, "phase_rad": p} for n, a, p in terms]
 
 
 def te_harmonics_as_list(terms) -> list[dict]:
-    """Parsed te_harmonics as a train file writes them."""
+    """Parsed te_harmonics as a train file writes them.
+
+    Parameters
+    ----------
+    terms : iterable of tuple
+        (order, amplitude_m, phase_rad) terms (:func:`parse_te_harmonics`).
+
+    Returns
+    -------
+    list of dict
+        ``{"order", "amplitude_m", "phase_rad"}`` per term.
+    """
     return [{"order": n, "amplitude_m": a, "phase_rad": p} for n, a, p in terms]
 
 
 # ---------------------------------------------------------------- geometry blocks (issue 20)
 
 def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
-    """A mesh's ``geometry`` block, checked key by key, defaults filled in (file keys and units;
-    face_width_mm only when given).  ``where`` names the block ('train file x: meshes[0] (s1).geometry')."""
+    """A mesh's ``geometry`` block, checked key by key, defaults filled in (issue 20).
+
+    Keys (``GEOMETRY_SPEC``): ``module_mm`` (required, mm, > 0), ``pressure_angle_deg`` (deg, > 0 and
+    < 45, default 20), ``face_width_mm`` (mm, > 0, optional: with it the block gives k_m),
+    ``x_driver``, ``x_driven`` (profile shifts, default 0), ``addendum_coef`` (> 0, default 1),
+    ``dedendum_coef`` (> 0, default 1.25), ``youngs_modulus_Pa`` (Pa, > 0, default 2.06e11) and
+    ``poisson`` (≥ 0 and < 0.5, default 0.3).
+
+    Parameters
+    ----------
+    where : str
+        Names the block in messages ('train file x: meshes[0] (s1).geometry').
+    spec : dict
+        The block as the file gives it.
+
+    Returns
+    -------
+    tuple of (str, float)
+        (key, value) pairs in the file's keys and units, defaults filled in; face_width_mm only when given.
+
+    Raises
+    ------
+    InputError
+        Not a mapping, an unknown key, module_mm missing, or a value out of range.
+    """
     if not isinstance(spec, dict):
         raise InputError(f"{where} must be a mapping of {', '.join(GEOMETRY_KEYS)}, got {type(spec).__name__}")
     unknown = sorted(set(spec) - set(GEOMETRY_SPEC), key=str)
@@ -191,10 +317,35 @@ def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
 
 def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False, where: str = "geometry",
                   face_width_m: float | None = None):
-    """gearstudy.gearbox.geometry.MeshGeometry of a parsed geometry block (its face width, or
-    ``face_width_m``, or 1 m when it has none: per-width values only).  Gear 1 is the driver, gear
-    2 the driven, except for an internal (ring–planet) mesh: gear 1 the planet (driven), gear 2
-    the ring (driver), as gearstudy.gearbox.geometry takes them.  Errors name the block's key."""
+    """gearstudy.gearbox.geometry.MeshGeometry of a parsed geometry block.
+
+    Gear 1 is the driver, gear 2 the driven, except for an internal (ring–planet) mesh: gear 1 the
+    planet (driven), gear 2 the ring (driver), as gearstudy.gearbox.geometry takes them (the profile
+    shifts swapped to match).
+
+    Parameters
+    ----------
+    geometry : tuple of (str, float)
+        A block from :func:`parse_geometry`.
+    z_driver, z_driven : int
+        Teeth of the mesh's driver and driven gear.
+    internal : bool
+        A ring–planet mesh (the driver is the ring).
+    where : str
+        Prefix of the error messages.
+    face_width_m : float, optional
+        Face width (m) instead of the block's; without either, 1 m (per-width values only).
+
+    Returns
+    -------
+    gearstudy.gearbox.geometry.MeshGeometry
+
+    Raises
+    ------
+    InputError
+        What :func:`gearstudy.gearbox.geometry.mesh_parameters` refuses, with the block's key names
+        (``x_driver``, ``module_mm``…) instead of the function's.
+    """
     from gearstudy.gearbox.geometry import mesh_parameters
 
     g = dict(geometry)
@@ -216,10 +367,35 @@ def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False
 
 
 def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -> tuple:
-    """Fill a mesh's numbers (``values``: rb_driver, rb_driven, contact_ratio, km, km_var as far as
-    given) from its geometry block, in place: base radii z·m·cos α/2 (given ones must agree within
-    1 %), contact_ratio = ε_α, and with a face width km = c_γα·b and km_var from the one- and
-    two-pair levels (a given km_var stays).  Returns the keys it set."""
+    """Fill a mesh's numbers from its geometry block, in place.
+
+    Base radii z·m·cos α/2 (given ones must agree within 1 %), contact_ratio = ε_α (unless given),
+    and with a face width km = c_γα·b and km_var from the one- and two-pair levels (a given km_var
+    stays); module_m is set from the block as well.
+
+    Parameters
+    ----------
+    where : str
+        Names the mesh in messages.
+    values : dict
+        The mesh's numbers: z_driver, z_driven, and rb_driver, rb_driven, contact_ratio, km, km_var as
+        far as given (``None``: not given). Changed in place.
+    geometry : tuple of (str, float)
+        The block (:func:`parse_geometry`).
+    internal : bool
+        A ring–planet mesh.
+
+    Returns
+    -------
+    tuple of str
+        The keys it set (of rb_driver, rb_driven, contact_ratio, km, km_var; module_m not listed).
+
+    Raises
+    ------
+    InputError
+        A given base radius more than 1 % off, ε_α outside 1 < ε < 2 with no contact_ratio given, km
+        given as well as face_width_mm, or km missing with no face width; or what the geometry refuses.
+    """
     g = mesh_geometry(geometry, values["z_driver"], values["z_driven"], internal, f"{where}.geometry")
     derived = []
     rb = {"rb_driver": g.rb2_m if internal else g.rb1_m, "rb_driven": g.rb1_m if internal else g.rb2_m}
@@ -254,15 +430,41 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
 
 
 def geometry_as_dict(geometry) -> dict:
-    """A parsed geometry block as a train file writes it (defaults left out)."""
+    """A parsed geometry block as a train file writes it (defaults left out).
+
+    Parameters
+    ----------
+    geometry : tuple of (str, float)
+        A block from :func:`parse_geometry`.
+
+    Returns
+    -------
+    dict
+    """
     return {k: v for k, v in geometry if v != GEOMETRY_SPEC[k][0]}
 
 
 def mesh_group_label(names, universe=None, every: bool = True) -> str:
-    """One label for a set of meshes, exact but short: names that share a dotted prefix (the
-    meshes of one planetary stage) as ``ps1.sun-p{1,2,3}``, or ``ps1.* (6 meshes)`` when they are
-    every mesh of that prefix in ``universe`` (all the meshes talked about); ``every mesh`` when
-    they are the whole universe (and ``every``)."""
+    """One label for a set of meshes, exact but short.
+
+    Names that share a dotted prefix (the meshes of one planetary stage) as ``ps1.sun-p{1,2,3}``, or
+    ``ps1.* (6 meshes)`` when they are every mesh of that prefix in ``universe`` (all the meshes talked
+    about); ``every mesh`` when they are the whole universe (and ``every``).
+
+    Parameters
+    ----------
+    names : iterable of str
+        The meshes to label.
+    universe : iterable of str, optional
+        All the meshes talked about.
+    every : bool
+        Say ``every mesh`` when ``names`` is the whole universe.
+
+    Returns
+    -------
+    str
+        A single name as it is; groups joined by ``", "``.
+    """
     names = list(names)
     if len(names) == 1:
         return names[0]
@@ -288,8 +490,19 @@ def mesh_group_label(names, universe=None, every: bool = True) -> str:
 
 
 def group_meshes(pairs) -> list[tuple[str, object]]:
-    """(mesh, value) pairs to (label, value): meshes with equal values merged under one
-    mesh_group_label, in first-seen order (a summary of 13 meshes in a few statements)."""
+    """(mesh, value) pairs to (label, value): meshes with equal values merged under one label.
+
+    Labels by :func:`mesh_group_label`, in first-seen order (a summary of 13 meshes in a few statements).
+
+    Parameters
+    ----------
+    pairs : iterable of (str, object)
+        (mesh name, value); values must be hashable.
+
+    Returns
+    -------
+    list of (str, object)
+    """
     pairs = list(pairs)
     groups: dict = {}
     for name, value in pairs:
@@ -300,12 +513,34 @@ def group_meshes(pairs) -> list[tuple[str, object]]:
 
 @dataclasses.dataclass(frozen=True)
 class Body:
+    """A rigid body of a train.
+
+    Parameters
+    ----------
+    name : str
+        Non-empty, without ``.``, not ``ground`` (a planet is named by its stage, ``<stage>.p1``).
+    inertia : float
+        Polar inertia (kg·m², > 0).
+    """
     name: str
     inertia: float        # polar inertia (kg·m²)
 
 
 @dataclasses.dataclass(frozen=True)
 class Shaft:
+    """A torsional shaft between two bodies, or from a body to ground.
+
+    Parameters
+    ----------
+    a : str
+        A body.
+    b : str
+        Another body, or ``GROUND`` (``"ground"``).
+    k : float
+        Torsional stiffness (N·m/rad, ≥ 0).
+    c : float
+        Torsional damping (N·m·s/rad, ≥ 0).
+    """
     a: str
     b: str                # a body, or GROUND
     k: float              # torsional stiffness (N·m/rad)
@@ -314,6 +549,60 @@ class Shaft:
 
 @dataclasses.dataclass(frozen=True)
 class Mesh:
+    """A backlash mesh between a driver and a driven body.
+
+    The ranges (``MESH_SPEC``) are checked when a :class:`Train` is built, each error naming the key.
+
+    Parameters
+    ----------
+    name : str
+        Non-empty, without ``.`` (a planetary mesh: ``<stage>.sun-p1``), not a body's name.
+    driver, driven : str
+        The driving and the driven body (different bodies).
+    z_driver, z_driven : int
+        Teeth (whole numbers ≥ 1).
+    rb_driver, rb_driven : float
+        Base radii (m, > 0).
+    km : float
+        Mean mesh stiffness (N/m, > 0).
+    cm : float
+        Mesh damping (N·s/m, ≥ 0).
+    backlash_m : float
+        Backlash b, half-width of the dead zone (m, ≥ 0).
+    em : float
+        Mean transmission error (m, any finite value).
+    er : float
+        Transmission-error amplitude (m, ≥ 0).
+    phi : float
+        Transmission-error phase (rad; default 0).
+    km_var : float
+        Stiffness wave: peak-to-peak over k_m (≥ 0 and < 1/(ε − 1); default 0: constant).
+    contact_ratio : float
+        Contact ratio ε of the stiffness wave (> 1 and < 2; default 1.6).
+    module_m : float
+        Module (m, > 0; default NaN: none). Optional: the sanity checks compare the base radii with it.
+    km_lag : float
+        The stiffness wave's lag behind the mesh's phase origin, in mesh periods (≥ 0 and < 1; a
+        planetary mesh: its mesh phasing): two tooth pairs while (f t − km_lag) mod 1 < ε − 1.
+    te_harmonics : tuple of (int, float, float)
+        Harmonics n ≥ 2 of the transmission error as (order n, amplitude (m), phase (rad)), sorted by
+        order: e += Σ amplitude·sin(n ω t + phase); () for the single harmonic er, phi.
+    km_harmonics : tuple of (int, float, float)
+        The smooth stiffness wave as (order n ≥ 1, amplitude k_n, phase ψ_n (rad)), sorted by order:
+        k(t) = k_m (1 − Σ k_n cos(n ω (t − km_lag/f) + ψ_n)); () without (km_var: the rectangular
+        wave). Not together with km_var > 0.
+    terms : tuple of (str, float)
+        A planetary mesh (see gearstudy.gearbox.planetary): its direction vector as (body,
+        coefficient); empty for a parallel mesh.
+    carrier : str
+        The carrier a planetary mesh's tooth-passing is relative to ("" for a parallel mesh).
+    internal : bool
+        Ring–planet: the driver (the ring) is an internal gear.
+    geometry : tuple of (str, float)
+        The mesh's ``geometry`` block as given (file keys and units, defaults filled in); () without one.
+    derived : tuple of str
+        The mesh keys the block fixed (rb_driver, rb_driven, contact_ratio, km, km_var); not compared.
+    """
     name: str
     driver: str
     driven: str
@@ -362,7 +651,18 @@ class Mesh:
         return bool(self.km_harmonics)
 
     def stiffness_factor(self, phase) -> np.ndarray:
-        """k(t)/k_m of the smooth wave at the mesh-phase fraction(s) f t (the lag is applied here)."""
+        """k(t)/k_m of the smooth wave at the mesh-phase fraction(s) f t (the lag is applied here).
+
+        Parameters
+        ----------
+        phase : float or array_like
+            Mesh phase f t in mesh periods (not reduced mod 1).
+
+        Returns
+        -------
+        numpy.ndarray
+            1 − Σ k_n cos(2π n (phase − km_lag) + ψ_n), shaped as ``phase`` (ones without km_harmonics).
+        """
         u = 2.0 * np.pi * (np.asarray(phase, dtype=float) - self.km_lag)
         out = np.ones_like(u)
         for n, a, psi in self.km_harmonics:
@@ -370,8 +670,13 @@ class Mesh:
         return out
 
     def stiffness_factors(self) -> tuple[float, ...]:
-        """k_m multipliers of the wave's stages: two tooth pairs for the mesh-period fraction
-        s < ε − 1, then one; (1,) without the wave.  The mean is k_m."""
+        """k_m multipliers of the wave's stages: two tooth pairs for the mesh-period fraction s < ε − 1, then one.
+
+        Returns
+        -------
+        tuple of float
+            (1 + km_var(2 − ε), 1 − km_var(ε − 1)); (1,) without the wave. The mean is k_m.
+        """
         if self.km_var == 0.0:
             return (1.0,)
         eps = self.contact_ratio
@@ -380,7 +685,46 @@ class Mesh:
 
 @dataclasses.dataclass(frozen=True)
 class Train:
-    """A gear train (see the module docstring); validated on construction."""
+    """A gear train (see the module docstring); validated on construction.
+
+    Frozen. Built from a train file by :func:`gearstudy.gearbox.train_file.load_train`, from the
+    paper's pair by :func:`pair_train`, or directly; a changed copy is :meth:`with_value` (or
+    ``dataclasses.replace``, validated again). Nominal speeds, the mesh frequencies and the fundamental
+    period T0 follow from ``speed_body``, ``speed_rpm`` and the tooth numbers.
+
+    Parameters
+    ----------
+    bodies : tuple of Body
+        At least one; names unique.
+    shafts : tuple of Shaft
+        Between bodies, or from a body to ground.
+    meshes : tuple of Mesh
+        At least one; names unique and different from the bodies'.
+    torques : tuple of (str, float)
+        Applied torques as (body, N·m), + in the body's θ direction.
+    speed_body : str
+        The body whose nominal speed is given.
+    speed_rpm : float
+        Its nominal speed (rpm, > 0); every other speed follows by the tooth numbers.
+    mesh_damping : {"always", "contact"}
+        Mesh damping at all times (eq. (6), default) or only while the teeth touch.
+    stages : tuple of PlanetaryStage
+        Planetary stages (gearstudy.gearbox.planetary.PlanetaryStage): their planets and meshes are in
+        ``bodies`` and ``meshes``; the stage gives kinematics, carrier mass and phasing.
+    source : str
+        Where it was read ('train file two_stage.yaml'): the prefix of every error message; not compared.
+    validated : bool
+        Built from values already checked (``pair_train``: a GearPair checked every value): skip the
+        checks once; a ``replace()`` of the train is checked again. Not compared.
+
+    Raises
+    ------
+    InputError
+        One error naming the first bad key: a body, shaft, mesh, torque or stage entry that is missing,
+        unknown or out of range; a train that is not connected to the speed body; a loop whose tooth
+        numbers disagree; a planetary stage whose speeds are not fixed; or a fundamental period of more
+        than ``MAX_LONG_HARMONIC`` periods of the fastest mesh.
+    """
 
     bodies: tuple[Body, ...]
     shafts: tuple[Shaft, ...]
@@ -403,28 +747,71 @@ class Train:
 
     @cached_property
     def index(self) -> dict[str, int]:
+        """Position of each body by name (the row of the matrices)."""
         return {b.name: i for i, b in enumerate(self.bodies)}
 
     @property
     def body_names(self) -> tuple[str, ...]:
+        """The bodies' names, in order."""
         return tuple(b.name for b in self.bodies)
 
     @property
     def mesh_names(self) -> tuple[str, ...]:
+        """The meshes' names, in order."""
         return tuple(m.name for m in self.meshes)
 
     def mesh(self, name: str) -> Mesh:
+        """The mesh named ``name``.
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        Mesh
+
+        Raises
+        ------
+        InputError
+            No mesh of that name.
+        """
         for m in self.meshes:
             if m.name == name:
                 return m
         raise InputError(f"no mesh named {name!r}: allowed {', '.join(self.mesh_names)}")
 
     def parameter_keys(self) -> tuple[str, ...]:
-        """Every key :meth:`with_value` accepts: speed_rpm, <mesh>.<key>, <body>.inertia."""
+        """Every key :meth:`with_value` accepts: speed_rpm, <mesh>.<key>, <body>.inertia, <body>.torque.
+
+        <mesh>.<key> for every number of ``MESH_SPEC`` but module_m; <body>.torque for the bodies with an
+        applied torque.
+
+        Returns
+        -------
+        tuple of str
+        """
         return (("speed_rpm",) + tuple(f"{m.name}.{k}" for m in self.meshes for k in MESH_NUMBERS if k != "module_m")
                 + tuple(f"{b.name}.inertia" for b in self.bodies) + tuple(f"{b}.torque" for b, _ in self.torques))
 
     def value(self, key: str) -> float:
+        """The current value of one parameter key.
+
+        Parameters
+        ----------
+        key : str
+            ``speed_rpm``, ``<mesh>.<key>``, ``<body>.inertia`` or ``<body>.torque`` (the body's applied
+            torques summed, N·m).
+
+        Returns
+        -------
+        float
+
+        Raises
+        ------
+        InputError
+            An unknown key (the message lists the allowed forms, meshes and bodies).
+        """
         if key == "speed_rpm":
             return self.speed_rpm
         owner, _, field = key.rpartition(".")
@@ -439,8 +826,26 @@ class Train:
                          f"(body {', '.join(self.body_names)})")
 
     def with_value(self, key: str, value) -> "Train":
-        """The train with one parameter changed (``speed_rpm``, ``stage2.backlash_m``,
-        ``inter.inertia``, or ``mesh_damping``); validated, the key named on error."""
+        """The train with one parameter changed; validated, the key named on error.
+
+        Parameters
+        ----------
+        key : str
+            ``speed_rpm``, ``<mesh>.<key>`` (``stage2.backlash_m``), ``<body>.inertia`` (``inter.inertia``),
+            ``<body>.torque`` (N·m, replacing what the file gives the body) or ``mesh_damping``. A number
+            the mesh's geometry block fixed is typed from then on (km: the block then gives only the module).
+        value : float or str
+            The new value (str for mesh_damping).
+
+        Returns
+        -------
+        Train
+
+        Raises
+        ------
+        InputError
+            An unknown key, or a value the train refuses.
+        """
         if key == "mesh_damping":
             return dataclasses.replace(self, mesh_damping=value)
         self.value(key)  # names the key if it is unknown
@@ -470,6 +875,7 @@ class Train:
 
     @property
     def speeds_rpm(self) -> np.ndarray:
+        """Nominal speed of every body (rpm), in body order."""
         return np.array([float(r) * self.speed_rpm for r in self.speed_ratios])
 
     def speed_ratio(self, body: str) -> Fraction:
@@ -502,6 +908,7 @@ class Train:
 
     @cached_property
     def mesh_hz(self) -> np.ndarray:
+        """Mesh frequency of every mesh (Hz; a planetary mesh: relative to its carrier)."""
         if len(self.meshes) == 1:
             return np.array([self.fundamental_hz])
         return np.array([float(r) * self.speed_rpm / 60.0 for r in self._teeth_rates])
@@ -521,6 +928,7 @@ class Train:
 
     @cached_property
     def fundamental_period_s(self) -> float:
+        """T0 = 1/fundamental_hz (s): the forcing repeats after it."""
         return 1.0 / self.fundamental_hz
 
     @property
@@ -567,6 +975,7 @@ class Train:
 
     @property
     def inertia(self) -> np.ndarray:
+        """Polar inertia of every body (kg·m²), the carriers with their planets' mass N·m_p·r_c²."""
         return self._matrices[0]
 
     @property
@@ -586,6 +995,7 @@ class Train:
 
     @property
     def torque(self) -> np.ndarray:
+        """Applied torque on every body (N·m), in body order."""
         return self._matrices[4]
 
     @property
@@ -594,11 +1004,23 @@ class Train:
         return [row for stage in self.stages for row in stage.phasing]
 
     def as_dict(self, expanded: bool = False) -> dict:
-        """The train as a train file would write it (planetary stages as ``planetary`` entries, a
-        planet or stage mesh changed by :meth:`with_value` in the stage's ``set``).  expanded:
-        the train as the model sees it instead, for :mod:`gearstudy.reference.train`: the planets
-        as bodies, the carriers' inertia with the planets' mass, every stage mesh with its
-        ``line`` {body: coefficient}, ``carrier`` and ``internal``."""
+        """The train as a train file would write it.
+
+        Planetary stages as ``planetary`` entries, a planet or stage mesh changed by :meth:`with_value` in
+        the stage's ``set``; a mesh with a geometry block without what the block fixes.
+
+        Parameters
+        ----------
+        expanded : bool
+            The train as the model sees it instead, for :mod:`gearstudy.reference.train`: the planets as
+            bodies, the carriers' inertia with the planets' mass, every stage mesh with its ``line``
+            {body: coefficient}, ``carrier`` and ``internal``.
+
+        Returns
+        -------
+        dict
+            The mapping :func:`gearstudy.gearbox.train_file.train_from_mapping` reads (not expanded).
+        """
         own_bodies = {n for st in self.stages for n in st.planet_names}
         own_meshes = {n for st in self.stages for n in st.mesh_names}
 
@@ -848,7 +1270,20 @@ PAIR_MESH = "mesh"
 
 @functools.lru_cache(maxsize=4096)  # a grid builds each pair once; continuation asks again
 def pair_train(pair) -> Train:
-    """Eq. (6) as the two-body train: pinion and gear shafted to ground (kt, ct), one mesh."""
+    """Eq. (6) as the two-body train: pinion and gear shafted to ground (kt, ct), one mesh.
+
+    Bodies ``pinion`` and ``gear``, the mesh ``mesh``; torques T1 on the pinion and −T2 on the gear;
+    the speed body the pinion at ``speed_rpm``. Cached: a grid builds each pair once.
+
+    Parameters
+    ----------
+    pair : GearPair
+
+    Returns
+    -------
+    Train
+        With ``source="gear pair"``, not checked again (the GearPair checked every value).
+    """
     return Train(
         bodies=(Body("pinion", pair.I1), Body("gear", pair.I2)),
         shafts=(Shaft("pinion", GROUND, pair.kt1, pair.ct1), Shaft("gear", GROUND, pair.kt2, pair.ct2)),
@@ -860,5 +1295,14 @@ def pair_train(pair) -> Train:
 
 
 def as_train(system) -> Train:
-    """A Train as it is; a GearPair as its two-body train."""
+    """A Train as it is; a GearPair as its two-body train (:func:`pair_train`).
+
+    Parameters
+    ----------
+    system : Train or GearPair
+
+    Returns
+    -------
+    Train
+    """
     return system if isinstance(system, Train) else pair_train(system)

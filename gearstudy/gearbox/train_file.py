@@ -51,7 +51,34 @@ _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
 
 
 def load_train(path) -> Train:
-    """A train file (YAML, docs/trains.md) as a validated Train."""
+    """A train file (YAML, docs/trains.md) as a validated Train.
+
+    Read with libyaml when present; a key given twice in one mapping is an error (PyYAML would keep
+    the last). Numbers written ``1e5`` are read as numbers.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The train file.
+
+    Returns
+    -------
+    Train
+        With ``source="train file NAME"``, the prefix of its error messages.
+
+    Raises
+    ------
+    InputError
+        The file does not exist, is not valid YAML, gives a key twice, or has a bad entry
+        (:func:`train_from_mapping`): one line naming the key as the file writes it
+        (``train file t.yaml: meshes[1] (stage2).km ...``).
+
+    Examples
+    --------
+    >>> from gearstudy import load_train
+    >>> train = load_train("config/trains/two_stage.yaml")   # doctest: +SKIP
+    >>> train.mesh_names, train.fundamental_hz                # doctest: +SKIP
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"train file {str(path)!r} does not exist")
@@ -79,7 +106,29 @@ def _known(src: str, where: str, entry: dict, allowed) -> None:
 
 
 def train_from_mapping(data, source: str = "train") -> Train:
-    """A Train from the mapping of a train file (keys as in docs/trains.md)."""
+    """A Train from the mapping of a train file (keys as in docs/trains.md).
+
+    Parameters
+    ----------
+    data : dict
+        ``bodies`` ({name: {inertia}}), ``shafts`` (list of {between, k, c}), ``meshes`` (list of mesh
+        entries, keys ``MESH_KEYS``), ``planetary`` (list of stages,
+        :func:`gearstudy.gearbox.planetary.stage_from_mapping`, each with an optional ``set`` of
+        ``<planet>.inertia`` and ``<mesh>.<key>``), ``torques`` ({body: N·m}), ``speed`` ({body, rpm})
+        and ``mesh_damping``. Required: bodies, speed, and meshes or planetary. Numbers may be
+        strings such as ``'1e5'``.
+    source : str
+        Where the mapping came from: the prefix of every error message.
+
+    Returns
+    -------
+    Train
+
+    Raises
+    ------
+    InputError
+        A missing, unknown or bad key, or a train the checks of :class:`Train` refuse.
+    """
     src = source
     data = _mapping(src, "the file", data)
     _known(src, "train", data, TRAIN_KEYS)
@@ -181,7 +230,24 @@ def train_from_mapping(data, source: str = "train") -> Train:
 
 
 def parse_override(text: str) -> tuple[str, float | str]:
-    """``KEY=VALUE`` of ``--set`` for a train (``stage2.backlash_m=3e-5``, ``inter.inertia=40``)."""
+    """``KEY=VALUE`` of ``--set`` for a train (``stage2.backlash_m=3e-5``, ``inter.inertia=40``).
+
+    Parameters
+    ----------
+    text : str
+        ``<mesh>.<key>=VALUE``, ``<body>.inertia=VALUE``, ``speed_rpm=VALUE`` or ``mesh_damping=contact``.
+
+    Returns
+    -------
+    tuple of (str, float, int or str)
+        The key and its value: a float, an int for a whole z_driver or z_driven, the text for
+        mesh_damping. The key and range are checked when it is applied (:meth:`Train.with_value`).
+
+    Raises
+    ------
+    InputError
+        No ``=`` or no key, or a value that is not a number.
+    """
     key, sep, value = text.partition("=")
     key = key.strip()
     if not sep or not key:
