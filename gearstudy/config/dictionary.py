@@ -2,7 +2,7 @@
 
 One table for every output column (and every `gearstudy case --json` / `gearstudy nondim --json`
 key): (name, unit, meaning, outputs).  docs/data_dictionary.md is generated from it (`gearstudy
-dictionary --out docs/data_dictionary.md`); tests/config/test_dictionary.py checks that the file is
+dictionary --out docs/data_dictionary.md`); tests/test_tables.py checks that the file is
 current and that every column the stages write and every JSON key is listed here.
 
 Imports nothing of gearstudy at module level (the solver options' field list on first use).
@@ -605,7 +605,14 @@ ENVELOPE_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
 
 
 def dictionary() -> list[tuple[str, str, str, tuple[str, ...]]]:
-    """Every documented (name, unit, meaning, outputs), COLUMNS plus the nested JSON keys."""
+    """Every documented (name, unit, meaning, outputs), COLUMNS plus the nested JSON keys.
+
+    Returns
+    -------
+    list of tuple
+        (name, unit, meaning, outputs): ``outputs`` the keys of ``OUTPUTS`` that hold the name;
+        JSON keys dotted (``a.b``; list items ``a[]``).
+    """
     entries = (list(COLUMNS) + _sanity_entries() + _dimensionless_entries() + _options_entries() + TRAIN_ENTRIES
                + ENVELOPE_ENTRIES)
     extra = [("dimensionless_input.zeta", "-", "ζ given", ("case_json",)),
@@ -619,7 +626,24 @@ def dictionary() -> list[tuple[str, str, str, tuple[str, ...]]]:
 
 
 def documented(output: str) -> set[str]:
-    """The names documented for one output (a key of OUTPUTS)."""
+    """The names documented for one output (a key of OUTPUTS).
+
+    A dotted name documents its prefixes as well (``a.b`` documents ``a``).
+
+    Parameters
+    ----------
+    output : str
+        A key of ``OUTPUTS``.
+
+    Returns
+    -------
+    set of str
+
+    Raises
+    ------
+    ValueError
+        An unknown output.
+    """
     if output not in OUTPUTS:
         raise ValueError(f"unknown output {output!r}: allowed {', '.join(OUTPUTS)}")
     names = set()
@@ -631,7 +655,19 @@ def documented(output: str) -> set[str]:
 
 
 def json_paths(obj, prefix: str = "") -> set[str]:
-    """Dotted key paths of a JSON object (``a.b``; list items of objects as ``a[].b``)."""
+    """Dotted key paths of a JSON object (``a.b``; list items of objects as ``a[].b``).
+
+    Parameters
+    ----------
+    obj : object
+        A parsed JSON value.
+    prefix : str
+        The path of ``obj`` itself.
+
+    Returns
+    -------
+    set of str
+    """
     paths = set()
     if isinstance(obj, dict):
         for key, value in obj.items():
@@ -646,7 +682,13 @@ def json_paths(obj, prefix: str = "") -> set[str]:
 
 
 def data_dictionary_markdown() -> str:
-    """docs/data_dictionary.md: one table per output."""
+    """docs/data_dictionary.md: one table per output.
+
+    Returns
+    -------
+    str
+        The page; ``tests/test_tables.py`` checks that the file in docs/ is this text.
+    """
     lines = [
         "# Data dictionary",
         "",

@@ -67,16 +67,49 @@ def _merged(defaults: dict, given) -> dict:
 
 
 def envelope_section(config: dict) -> dict | None:
+    """The ``envelope`` section over its defaults (``ENVELOPE_DEFAULTS``), or None when it is off.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    dict or None
+    """
     s = config.get("envelope")
     return _merged(ENVELOPE_DEFAULTS, s) if s else None
 
 
 def turbulence_section(config: dict) -> dict | None:
+    """The ``turbulence`` section over its defaults (``TURBULENCE_DEFAULTS``), or None when it is off.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    dict or None
+    """
     s = config.get("turbulence")
     return _merged(TURBULENCE_DEFAULTS, s) if s else None
 
 
 def tolerance_section(config: dict) -> dict | None:
+    """The ``tolerances`` section over its defaults (``TOLERANCE_DEFAULTS``, ``sobol`` merged key by key), or None.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    dict or None
+    """
     s = config.get("tolerances")
     if not s:
         return None
@@ -87,6 +120,17 @@ def tolerance_section(config: dict) -> dict | None:
 
 
 def has_envelope_study(config: dict) -> bool:
+    """The config has an ``envelope`` or a ``tolerances`` section.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    bool
+    """
     return bool(config.get("envelope") or config.get("tolerances"))
 
 
@@ -104,6 +148,28 @@ def _number(key, value, low=None, high=None, low_open=False):
 # ---------------------------------------------------------------- envelope objects
 
 def climate(env: dict):
+    """The site's wind-speed distribution: an IEC 61400-1 class or a Weibull.
+
+    Parameters
+    ----------
+    env : dict
+        The merged ``envelope`` section; its ``climate``: {iec_class: I|II|III} or {weibull: {shape,
+        scale_m_s}} (both > 0; scale in m/s).
+
+    Returns
+    -------
+    gearstudy.loads.wind.Weibull
+
+    Raises
+    ------
+    InputError
+        Neither form, or a Weibull value that is not a number > 0.
+
+    References
+    ----------
+    IEC 61400-1, Wind turbines – Part 1: Design requirements (wind classes I–III: Rayleigh with annual
+    mean 10, 8.5, 7.5 m/s at hub height; turbulence classes A, B, C).
+    """
     from gearstudy.loads import wind
 
     c = env["climate"] or {}
@@ -117,7 +183,28 @@ def climate(env: dict):
 
 
 def envelope_model(env: dict):
-    """The operating envelope: the standard controller of the named turbine or a table."""
+    """The operating envelope: the standard controller of the named turbine or a table.
+
+    Parameters
+    ----------
+    env : dict
+        The merged ``envelope`` section: its ``table`` ({wind_m_s, rotor_rpm, torque_N_m}) wins over
+        ``turbine`` (``nrel_5mw``, the only one).
+
+    Returns
+    -------
+    gearstudy.loads.wind.Turbine or gearstudy.loads.wind.TableEnvelope
+
+    Raises
+    ------
+    InputError
+        A table without one of its three lists or with values it refuses, or another turbine name.
+
+    References
+    ----------
+    Jonkman, J., Butterfield, S., Musial, W. and Scott, G. (2009). Definition of a 5-MW Reference Wind
+    Turbine for Offshore System Development. NREL/TP-500-38060.
+    """
     from gearstudy.loads import wind
 
     if env.get("table"):
@@ -135,8 +222,18 @@ def envelope_model(env: dict):
 
 
 def rated_torque_N_m(env: dict) -> float:
-    """The rotor torque that maps onto ``torque_at_rated_N_m``: the turbine's rated torque, or
-    the largest torque of a table."""
+    """The rotor torque that maps onto ``torque_at_rated_N_m``.
+
+    Parameters
+    ----------
+    env : dict
+        The merged ``envelope`` section (:func:`envelope_section`).
+
+    Returns
+    -------
+    float
+        The turbine's rated torque, or the largest torque of a table (N·m).
+    """
     model = envelope_model(env)
     if env.get("table"):
         return float(max(model.torque_N_m))
@@ -144,6 +241,25 @@ def rated_torque_N_m(env: dict) -> float:
 
 
 def operating_range(env: dict) -> tuple[float, float]:
+    """The wind speeds the turbine runs at: (cut-in, cut-out) in m/s.
+
+    The turbine's (a table: its first wind speed, and just above its last), unless
+    ``cut_in_m_s``/``cut_out_m_s`` are given (≥ 0).
+
+    Parameters
+    ----------
+    env : dict
+        The merged ``envelope`` section (:func:`envelope_section`).
+
+    Returns
+    -------
+    tuple of (float, float)
+
+    Raises
+    ------
+    InputError
+        A cut-in not below the cut-out, or a bound that is not a number ≥ 0.
+    """
     model = envelope_model(env)
     if env.get("table"):
         lo, hi = float(model.wind_m_s[0]), float(model.wind_m_s[-1]) + 1e-9
@@ -157,6 +273,25 @@ def operating_range(env: dict) -> tuple[float, float]:
 
 
 def bins(env: dict):
+    """The wind-speed bins of the envelope, with their probabilities (:func:`gearstudy.loads.wind.wind_bins`).
+
+    Over the operating range, ``bin_width_m_s`` wide (> 0), probabilities from the climate times
+    ``availability`` (in [0, 1]).
+
+    Parameters
+    ----------
+    env : dict
+        The merged ``envelope`` section (:func:`envelope_section`).
+
+    Returns
+    -------
+    gearstudy.loads.wind.WindBins
+
+    Raises
+    ------
+    InputError
+        A bin width ≤ 0, an availability outside [0, 1], or as :func:`operating_range` and :func:`climate`.
+    """
     from gearstudy.loads import wind
 
     lo, hi = operating_range(env)
@@ -166,17 +301,55 @@ def bins(env: dict):
 
 
 def n_bins(config: dict) -> int:
+    """The number of wind-speed bins (0 without an envelope).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+    """
     env = envelope_section(config)
     return len(bins(env).centre_m_s) if env else 0
 
 
 def envelope_chunks(config: dict) -> int:
+    """The number of envelope jobs: bins over ``envelope.chunk_bins`` (0 without an envelope).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+    """
     env = envelope_section(config)
     return math.ceil(n_bins(config) / int(env["chunk_bins"])) if env else 0
 
 
 def turbulence_bins(config: dict) -> list[int]:
-    """Indices of the bins with a turbulent run (``turbulence.wind_m_s``: bin centres)."""
+    """Indices of the bins with a turbulent run (``turbulence.wind_m_s``: bin centres).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    list of int
+        Sorted, unique; every bin when ``wind_m_s`` is null; [] without a turbulence or an envelope section.
+
+    Raises
+    ------
+    InputError
+        A ``wind_m_s`` value that is not a bin centre (the message lists them).
+    """
     tur = turbulence_section(config)
     env = envelope_section(config)
     if not tur or not env:
@@ -195,16 +368,49 @@ def turbulence_bins(config: dict) -> list[int]:
 
 
 def turbulence_chunks(config: dict) -> int:
+    """The number of turbulence jobs: turbulent bins over ``turbulence.chunk_bins`` (0 without).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+    """
     tur = turbulence_section(config)
     return math.ceil(len(turbulence_bins(config)) / int(tur["chunk_bins"])) if tur else 0
 
 
 def power_of_two(n: int) -> int:
+    """The smallest power of two ≥ n (n ≥ 1): the size of a Sobol' design.
+
+    Parameters
+    ----------
+    n : int
+
+    Returns
+    -------
+    int
+    """
     return 1 << (int(n) - 1).bit_length()
 
 
 def tolerance_parameters(config: dict) -> tuple[str, ...]:
-    """The parameters a tolerance may name: the pair's, or ``<mesh>.<key>`` for each mesh of a train."""
+    """The parameters a tolerance may name: the pair's, or ``<mesh>.<key>`` for each mesh of a train.
+
+    Keys: backlash_m, er, cm, km_var.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    tuple of str
+    """
     from gearstudy.config.study import is_train, study_train
 
     if not is_train(config):
@@ -221,22 +427,67 @@ def _allowed_text(config: dict) -> str:
 
 
 def tolerance_field(name: str) -> str:
-    """backlash_m of ``backlash_m`` or ``stage2.backlash_m``."""
+    """backlash_m of ``backlash_m`` or ``stage2.backlash_m``.
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    str
+    """
     return name.rpartition(".")[2]
 
 
 def tolerance_bounds(config: dict) -> dict:
-    """Physical bounds of each parameter a tolerance may name."""
+    """Physical bounds of each parameter a tolerance may name.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    dict
+        Name -> (lower, upper); every one ≥ 0 with no upper bound (None).
+    """
     return {name: PHYSICAL_BOUNDS[tolerance_field(name)] for name in tolerance_parameters(config)}
 
 
 def tolerance_names(config: dict) -> list[str]:
+    """The toleranced parameters of the config, sorted ([] without a tolerances section).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    list of str
+    """
     tol = tolerance_section(config)
     return sorted(tol["parameters"]) if tol and tol.get("parameters") else []
 
 
 def tolerance_rows(config: dict, kind: str) -> int:
-    """Model runs of the Monte Carlo design (``mc``) or the Sobol' design (``sobol``: N·(d + 2))."""
+    """Model runs of the Monte Carlo design (``mc``) or the Sobol' design (``sobol``: N·(d + 2)).
+
+    Sizes rounded up to powers of two (``samples``, ``sobol.n_base``); d toleranced parameters.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    kind : {"mc", "sobol"}
+
+    Returns
+    -------
+    int
+        0 without a tolerances section (or without ``sobol`` for ``sobol``).
+    """
     tol = tolerance_section(config)
     if not tol:
         return 0
@@ -248,6 +499,18 @@ def tolerance_rows(config: dict, kind: str) -> int:
 
 
 def tolerance_chunks(config: dict, kind: str) -> int:
+    """The number of tolerance jobs of one design: its rows over ``tolerances.chunk``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    kind : {"mc", "sobol"}
+
+    Returns
+    -------
+    int
+    """
     tol = tolerance_section(config)
     return math.ceil(tolerance_rows(config, kind) / int(tol["chunk"])) if tol else 0
 
@@ -263,7 +526,29 @@ def _torque_map(config: dict, pair):
 
 
 def pair_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
-    """The study's pair at an operating point of the envelope (module docstring)."""
+    """The study's pair at an operating point of the envelope (module docstring).
+
+    n1 = speed_ratio × rotor speed; T1 = torque_at_rated_N_m × T_rotor/T_rated (default: the study's
+    T1 at the rated torque) and T2 = T1 × (T2/T1 of the study's pair).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    rotor_rpm : float
+        Rotor speed (rpm).
+    rotor_torque_N_m : float
+        Rotor torque (N·m).
+
+    Returns
+    -------
+    GearPair
+
+    Raises
+    ------
+    InputError
+        A speed the pair refuses (0 rpm: a parked turbine).
+    """
     from gearstudy.config.study import base_pair
 
     env = envelope_section(config)
@@ -274,8 +559,24 @@ def pair_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
 
 
 def pair_torques(config: dict, rotor_torque_N_m):
-    """(T1, T2) arrays of the pair for rotor torques (the mapping of :func:`pair_at`, vectorised:
-    a turbulent series has thousands of knots)."""
+    """(T1, T2) arrays of the pair for rotor torques.
+
+    The mapping of :func:`pair_at`, vectorised: a turbulent series has thousands of knots.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    rotor_torque_N_m : array_like
+        Rotor torques (N·m).
+
+    Returns
+    -------
+    T1 : numpy.ndarray
+        Input torques (N·m).
+    T2 : numpy.ndarray
+        Output torques (N·m).
+    """
     import numpy as np
 
     from gearstudy.config.study import base_pair
@@ -286,8 +587,23 @@ def pair_torques(config: dict, rotor_torque_N_m):
 
 
 def input_torque_body(train) -> str:
-    """The body whose torque ``torque_at_rated_N_m`` sets: the speed body if the train file gives it a
-    torque, else the body with the largest |torque|."""
+    """The body whose torque ``torque_at_rated_N_m`` sets.
+
+    The speed body if the train file gives it a torque, else the body with the largest |torque|.
+
+    Parameters
+    ----------
+    train : Train
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        The train has no applied torque.
+    """
     given = {b: v for b, v in train.torques if v}
     if not given:
         raise InputError(f"{train.source}: the train has no applied torque for the envelope to scale")
@@ -295,8 +611,20 @@ def input_torque_body(train) -> str:
 
 
 def train_torque_scale(config: dict, train) -> float:
-    """The factor on every torque of the train file at the rotor's rated torque: 1, or what turns
-    the input body's torque into ``torque_at_rated_N_m`` (its sign kept)."""
+    """The factor on every torque of the train file at the rotor's rated torque.
+
+    1, or what turns the input body's torque into ``torque_at_rated_N_m`` (its sign kept).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    train : Train
+
+    Returns
+    -------
+    float
+    """
     env = envelope_section(config)
     if env.get("torque_at_rated_N_m") is None:
         return 1.0
@@ -305,9 +633,29 @@ def train_torque_scale(config: dict, train) -> float:
 
 
 def train_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
-    """The study's train at an operating point: the speed body at ``speed_ratio`` × rotor speed, every
-    applied torque of the train file scaled by T_rotor/T_rated (× :func:`train_torque_scale`), so
-    the train's torque balance is kept."""
+    """The study's train at an operating point.
+
+    The speed body at ``speed_ratio`` × rotor speed, every applied torque of the train file scaled by
+    T_rotor/T_rated (× :func:`train_torque_scale`), so the train's torque balance is kept.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    rotor_rpm : float
+        Rotor speed (rpm).
+    rotor_torque_N_m : float
+        Rotor torque (N·m).
+
+    Returns
+    -------
+    Train
+
+    Raises
+    ------
+    InputError
+        A speed the train refuses (0 rpm: a parked turbine).
+    """
     import dataclasses
 
     from gearstudy.config.study import study_train
@@ -320,15 +668,43 @@ def train_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
 
 
 def system_at(config: dict, rotor_rpm: float, rotor_torque_N_m: float):
-    """The study's pair (:func:`pair_at`) or train (:func:`train_at`) at an operating point."""
+    """The study's pair (:func:`pair_at`) or train (:func:`train_at`) at an operating point.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    rotor_rpm : float
+        Rotor speed (rpm).
+    rotor_torque_N_m : float
+        Rotor torque (N·m).
+
+    Returns
+    -------
+    GearPair or Train
+    """
     from gearstudy.config.study import is_train
 
     return (train_at if is_train(config) else pair_at)(config, rotor_rpm, rotor_torque_N_m)
 
 
 def torque_knots(config: dict, rotor_torque_N_m):
-    """(K, q): the applied torques (:func:`gearstudy.loads.turbulent.applied_torques`) of the study's
-    system at each rotor torque of a series, by the mapping of :func:`system_at`."""
+    """(K, q): the applied torques of the study's system at each rotor torque of a series.
+
+    By the mapping of :func:`system_at`; as :func:`gearstudy.loads.turbulent.applied_torques` takes them.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    rotor_torque_N_m : array_like
+        (K,) rotor torques (N·m).
+
+    Returns
+    -------
+    numpy.ndarray
+        (K, q) in N·m: a pair's (T1, T2), or every applied torque of the train file in its order.
+    """
     import numpy as np
 
     from gearstudy.config.study import is_train, study_train
@@ -342,7 +718,24 @@ def torque_knots(config: dict, rotor_torque_N_m):
 
 
 def check(config: dict) -> None:
-    """Physical checks of the three sections (the schema checks types and simple ranges)."""
+    """Physical checks of the three sections (the schema checks types and simple ranges).
+
+    ``envelope``: the bins, speed_ratio > 0, chunk_bins ≥ 1, and the system at every operating bin;
+    ``turbulence``: an envelope to run in, duration_s ≥ 1 s, 0 < dt_s ≤ duration_s/4, class A, B or
+    C, its bins, and no smooth stiffness wave (km_harmonics) in a train; ``tolerances``: a non-empty
+    mapping of parameters a tolerance may name, their distributions, 0 < level < 1, and a
+    ``wind_m_s`` in the operating range of an envelope.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Raises
+    ------
+    InputError
+        The first key that fails, naming it and the allowed range.
+    """
     from gearstudy.config.study import is_train, study_train
 
     if not has_envelope_study(config) and not config.get("turbulence"):
@@ -398,8 +791,19 @@ def check(config: dict) -> None:
 
 
 def tolerance_system(config):
-    """The pair or train at the tolerance study's operating point (``tolerances.wind_m_s``, else the
-    study's own)."""
+    """The pair or train at the tolerance study's operating point.
+
+    ``tolerances.wind_m_s``, else the study's own.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    GearPair or Train
+    """
     from gearstudy.config.study import base_pair, is_train, study_train
 
     tol = tolerance_section(config)

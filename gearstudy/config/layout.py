@@ -55,7 +55,23 @@ FIGURE_GROUP_INPUTS = {
 
 
 def figure_group(kind: str) -> str:
-    """The figures job that draws a figure of registry kind ``kind``."""
+    """The figures job that draws a figure of registry kind ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        A kind of :func:`gearstudy.config.study.figure_registry`.
+
+    Returns
+    -------
+    str
+        A key of ``FIGURE_GROUPS``: cases, maps, orbits or literature.
+
+    Raises
+    ------
+    KeyError
+        A kind in no group (a bug: every kind the registry makes has one).
+    """
     for group, kinds in FIGURE_GROUPS.items():
         if kind in kinds:
             return group
@@ -63,7 +79,29 @@ def figure_group(kind: str) -> str:
 
 
 class Layout:
-    """The files of one study (``config``: the merged, validated config)."""
+    """The files of one study (``config``: the merged, validated config).
+
+    Paths are strings under the study's output directories. A method with a wildcard argument
+    returns the Snakemake pattern when called without it (``layout.grid_chunk()`` →
+    ``results/chunks/grid_{chunk}.parquet``); multi-file products are dicts by name.
+
+    Parameters
+    ----------
+    config : dict
+        The merged, validated config.
+    results : str, optional
+        The results directory instead of the config's ``output.results`` (a results directory read by
+        hand).
+    resonance_speeds : list, optional
+        The contact resonances if already known (results/sanity.json): not recomputed.
+
+    Examples
+    --------
+    >>> from gearstudy.config import Layout, load_config
+    >>> layout = Layout(load_config("config/config.yaml"))   # doctest: +SKIP
+    >>> layout.figure_case("fig2")["spectrum"]                 # doctest: +SKIP
+    'results/figure_cases/fig2_spectrum.parquet'
+    """
 
     def __init__(self, config: dict, results: str | None = None, resonance_speeds: list | None = None):
         self.config = config
@@ -89,50 +127,83 @@ class Layout:
 
     # ---------------------------------------------------------------- helpers
     def r(self, rel: str) -> str:
+        """A path ``rel`` under the results directory."""
         return f"{self.results}/{rel}"
 
     def table(self, stem: str) -> dict[str, str]:
-        """A table written as parquet and csv: {"parquet": …, "csv": …}."""
+        """A table written as parquet and csv: {"parquet": …, "csv": …}.
+
+        Parameters
+        ----------
+        stem : str
+            The path under the results directory, without suffix.
+
+        Returns
+        -------
+        dict of str to str
+        """
         return {fmt: self.r(f"{stem}.{fmt}") for fmt in TABLE_FORMATS}
 
     def log(self, job: str) -> str:
+        """The log file of a job: ``<logs>/<job>.log``."""
         return f"{self.logs}/{job}.log"
 
     def benchmark(self, job: str) -> str:
+        """The Snakemake benchmark file of a job: ``<logs>/benchmarks/<job>.tsv``."""
         return f"{self.logs}/benchmarks/{job}.tsv"
 
     # ---------------------------------------------------------------- simulation products
     @property
     def numba_warm(self) -> str:
+        """The marker of the numba warm-up job: ``<logs>/numba_warm.done``."""
         return f"{self.logs}/numba_warm.done"
 
     def grid_chunk(self, chunk="{chunk}") -> str:
+        """One chunk of the backlash × damping grid (default: the pattern with ``{chunk}``)."""
         return self.r(f"chunks/grid_{chunk}.parquet")
 
     def speed_chunk(self, chunk="{chunk}") -> str:
+        """One chunk of the speed cases (default: the pattern with ``{chunk}``)."""
         return self.r(f"chunks/speed_{chunk}.parquet")
 
     def atlas_chunk(self, chunk="{chunk}") -> str:
+        """One chunk of the regime atlas (default: the pattern with ``{chunk}``)."""
         return self.r(f"chunks/atlas_{chunk}.parquet")
 
     def figure_case(self, fig="{fig}") -> dict[str, str]:
+        """The files of one figure case by kind: timeseries, spectrum, poincare, convergence and row.
+
+        Parameters
+        ----------
+        fig : str
+            The figure case's name (default: the pattern with ``{fig}``).
+
+        Returns
+        -------
+        dict of str to str
+        """
         return {kind: self.r(f"figure_cases/{fig}_{kind}.parquet") for kind in FIGURE_CASE_FILES}
 
     def sweep(self, name="{sweep}") -> str:
+        """The table of one bifurcation sweep, ``bifurcation/<name>.parquet`` (default: the pattern)."""
         return self.r(f"bifurcation/{name}.parquet")
 
     def continuation_chunk(self, run="{run}") -> dict[str, str]:
+        """The branches and bifurcations tables of one continuation run (default: the pattern with ``{run}``)."""
         return {t: self.r(f"chunks/continuation_{run}_{t}.parquet") for t in ORBIT_TABLES}
 
     @property
     def km_var(self) -> str:
+        """The table of the mesh-stiffness-wave cases."""
         return self.r("km_var_cases.parquet")
 
     def lit(self, name: str) -> str:
+        """A table of the literature study, ``literature/<name>.parquet``."""
         return self.r(f"literature/{name}.parquet")
 
     @property
     def literature_files(self) -> dict[str, str]:
+        """The literature study's tables by name (omega, portrait_timeseries, portrait_poincare)."""
         return {name: self.lit(name) for name in LITERATURE_FILES}
 
     @property
@@ -144,6 +215,7 @@ class Layout:
     # ---------------------------------------------------------------- tables, figures, report
     @property
     def tables(self) -> dict[str, dict[str, str]]:
+        """The merged case tables, each as {"parquet", "csv"}: figures, and cases (grid) and speed when on."""
         out = {"figures": self.table("figure_cases")}
         if self.has_grid:
             out["cases"] = self.table("cases")
@@ -152,32 +224,62 @@ class Layout:
         return out
 
     def orbit_tables(self, folder: str) -> dict[str, dict[str, str]]:
+        """The branches and bifurcations tables of the continuation in ``folder``, each as {"parquet", "csv"}.
+
+        Parameters
+        ----------
+        folder : str
+            ``continuation`` or ``literature``.
+
+        Returns
+        -------
+        dict of str to dict
+        """
         return {t: self.table(f"{folder}/{t}") for t in ORBIT_TABLES}
 
     @property
     def claims(self) -> str:
+        """The paper's claims (JSON)."""
         return self.r("claims.json")
 
     @property
     def atlas(self) -> dict[str, str]:
+        """The regime atlas table, as {"parquet", "csv"}."""
         return self.table("atlas")
 
     @property
     def basins(self) -> dict[str, str]:
+        """The literature study's basins table, as {"parquet", "csv"}."""
         return self.table("literature/basins")
 
     @property
     def resolved_config(self) -> str:
+        """The config as the study ran it (YAML)."""
         return self.r("config.resolved.yaml")
 
     @property
     def provenance(self) -> str:
+        """The provenance of the results (JSON)."""
         return self.r("provenance.json")
 
     def figure(self, name: str, ext: str = "svg") -> str:
+        """One figure's file.
+
+        Parameters
+        ----------
+        name : str
+            The figure's base name (a key of :meth:`figure_registry`).
+        ext : str
+            ``svg`` (the HTML report's) or ``png`` (the PDF's).
+
+        Returns
+        -------
+        str
+        """
         return self.r(f"figures/{name}.{ext}")
 
     def figure_registry(self) -> dict[str, dict]:
+        """The study's figures (:func:`gearstudy.config.study.figure_registry`), computed once."""
         if not hasattr(self, "_registry"):
             self._registry = study_config.figure_registry(self.config, self.resonance_speeds)
         return self._registry
@@ -200,16 +302,29 @@ class Layout:
 
     @property
     def report_html(self) -> str:
+        """The HTML report."""
         return f"{self.report_dir}/report.html"
 
     @property
     def report_pdf(self) -> str:
+        """The PDF report."""
         return f"{self.report_dir}/report.pdf"
 
     def report_inputs(self, every: bool = False) -> dict[str, list[str]]:
-        """Every file the report reads, by name (lists: empty when the section is off). The keys are
-        the fields of :class:`gearstudy.report.ReportInputs`. ``every``: also the files of sections
-        this config switches off (for a results directory read by hand, which keeps what exists)."""
+        """Every file the report reads, by name (lists: empty when the section is off).
+
+        The keys are the fields of :class:`gearstudy.report.ReportInputs`.
+
+        Parameters
+        ----------
+        every : bool
+            Also the files of sections this config switches off (for a results directory read by hand,
+            which keeps what exists).
+
+        Returns
+        -------
+        dict of str to list of str
+        """
         def on(flag):
             return bool(flag) or every
 

@@ -24,7 +24,23 @@ MISSING = object()
 
 @dataclasses.dataclass(frozen=True)
 class Key:
-    """One documented key of a schema."""
+    """One documented key of a schema.
+
+    Attributes
+    ----------
+    path : str
+        Dotted path: ``solver.rtol``, ``figures[].name``, ``bifurcation.<parameter>.from``.
+    kind : str
+        Type text: number, integer, object or null, one of always | contact, ...
+    allowed : str
+        Bounds, pattern, sizes ("" if none).
+    required : bool
+        Required in its object.
+    default : object
+        The default, ``MISSING`` if none.
+    description : str
+        The schema's description, whitespace collapsed ("" if it has none).
+    """
 
     path: str            # dotted path: solver.rtol, figures[].name, bifurcation.<parameter>.from
     kind: str            # type text: number, integer, object or null, one of always | contact, ...
@@ -35,6 +51,19 @@ class Key:
 
 
 def load_schema(name: str, root: Path = ROOT) -> dict:
+    """A workflow schema by name, with its ``x-include`` schemas joined (:func:`gearstudy.config.study.read_schema`).
+
+    Parameters
+    ----------
+    name : {"pair", "train"}
+        A key of ``SCHEMAS``.
+    root : pathlib.Path
+        The repository's root (default: this checkout's).
+
+    Returns
+    -------
+    dict
+    """
     from gearstudy.config.study import read_schema
 
     return read_schema(root / SCHEMAS[name])
@@ -113,8 +142,23 @@ def _lookup(defaults, path: tuple):
 
 
 def schema_keys(schema: dict, defaults: dict | None = None) -> list[Key]:
-    """Every key of the schema, depth first in the schema's order.  ``defaults``: a config whose values
-    are the defaults (a pair study's config/config.yaml); otherwise the schema's ``default`` entries."""
+    """Every key of the schema, depth first in the schema's order.
+
+    ``$ref`` to ``#/$defs`` resolved, ``anyOf [X, null]`` read as a nullable X; a mapping of free names
+    (``additionalProperties``) as ``<name>``, the items of a list of objects as ``[]``.
+
+    Parameters
+    ----------
+    schema : dict
+        A JSON schema (:func:`load_schema`).
+    defaults : dict, optional
+        A config whose values are the defaults (a pair study's config/config.yaml); otherwise the
+        schema's ``default`` entries.
+
+    Returns
+    -------
+    list of Key
+    """
     defs = schema.get("$defs", {})
     keys: list[Key] = []
 
@@ -162,6 +206,16 @@ def _cell(text: str) -> str:
 
 
 def keys_table(keys: list[Key]) -> str:
+    """Keys as one Markdown table: key (required marked), type, allowed, default, description.
+
+    Parameters
+    ----------
+    keys : list of Key
+
+    Returns
+    -------
+    str
+    """
     lines = ["| key | type | allowed | default | description |", "|---|---|---|---|---|"]
     for k in keys:
         name = f"`{k.path}`" + (" (required)" if k.required else "")
@@ -178,7 +232,20 @@ def _sections(keys: list[Key]) -> dict[str, list[Key]]:
 
 
 def schema_markdown(name: str, root: Path = ROOT, level: int = 2) -> str:
-    """One schema as Markdown: its description, then one table per top-level key."""
+    """One schema as Markdown: its description, then one table per top-level key.
+
+    Parameters
+    ----------
+    name : {"pair", "train"}
+    root : pathlib.Path
+        The repository's root.
+    level : int
+        Heading level of the sections.
+
+    Returns
+    -------
+    str
+    """
     schema = load_schema(name, root)
     defaults = None
     if name == "pair":
@@ -197,7 +264,18 @@ def schema_markdown(name: str, root: Path = ROOT, level: int = 2) -> str:
 
 
 def config_reference_markdown(root: Path = ROOT) -> str:
-    """The page docs/config_reference.md of the documentation site (generated at build time)."""
+    """The page docs/config_reference.md of the documentation site (generated at build time).
+
+    Parameters
+    ----------
+    root : pathlib.Path
+        The repository's root.
+
+    Returns
+    -------
+    str
+        Markdown: the pair study's keys, then the train study's.
+    """
     return "\n\n".join([
         "# Configuration reference",
         "Generated when the documentation is built, from the descriptions, bounds and defaults in "

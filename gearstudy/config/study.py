@@ -33,10 +33,24 @@ _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
 
 
 def normalize_numbers(obj, key=None):
-    """The config with numbers written as strings by YAML 1.1 (``1e5``, ``1.0e5``: YAML 1.1 needs
-    a dot *and* a signed exponent, ``1.0e+5``, to read a float) turned into numbers, recursively;
-    free-text keys (:data:`TEXT_KEYS`) are left alone. Any other string stays a string, so the
-    schema then names the key that is wrong."""
+    """The config with numbers written as strings by YAML 1.1 turned into numbers, recursively.
+
+    ``1e5``, ``1.0e5``: YAML 1.1 needs a dot *and* a signed exponent, ``1.0e+5``, to read a float.
+    Free-text keys (:data:`TEXT_KEYS`) are left alone. Any other string stays a string, so the
+    schema then names the key that is wrong.
+
+    Parameters
+    ----------
+    obj : object
+        A config, a section or a value.
+    key : str, optional
+        The key ``obj`` is the value of (a list's items take their list's key).
+
+    Returns
+    -------
+    object
+        ``obj`` with such strings as ``int`` (no dot, no exponent) or ``float``.
+    """
     if isinstance(obj, dict):
         return {k: normalize_numbers(v, k) for k, v in obj.items()}
     if isinstance(obj, list):
@@ -48,8 +62,20 @@ def normalize_numbers(obj, key=None):
 
 
 def load_config(source) -> dict:
-    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule);
-    numbers written as ``1e5`` are read as numbers (:func:`normalize_numbers`)."""
+    """A config given as a YAML file path or as a JSON object string (from a Snakemake rule).
+
+    Numbers written as ``1e5`` are read as numbers (:func:`normalize_numbers`). Not validated:
+    :func:`validate`, then :func:`check_config`.
+
+    Parameters
+    ----------
+    source : str or os.PathLike
+        A path, or text starting with ``{`` (JSON).
+
+    Returns
+    -------
+    dict
+    """
     text = str(source)
     if text.lstrip().startswith("{"):
         return normalize_numbers(json.loads(text))
@@ -58,8 +84,20 @@ def load_config(source) -> dict:
 
 
 def read_schema(schema_path) -> dict:
-    """A workflow schema (YAML) with the properties of the schemas its ``x-include`` names (same
-    directory) joined to its own: sections that pair and train studies share are written once."""
+    """A workflow schema (YAML) with the properties of the schemas its ``x-include`` names joined to its own.
+
+    Sections that pair and train studies share are written once (``x-include``: file names in the
+    same directory, read recursively).
+
+    Parameters
+    ----------
+    schema_path : str or os.PathLike
+
+    Returns
+    -------
+    dict
+        The JSON schema, without ``x-include``.
+    """
     path = Path(schema_path)
     schema = yaml.load(path.read_text(encoding="utf-8"), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     for name in schema.pop("x-include", ()):
@@ -68,10 +106,30 @@ def read_schema(schema_path) -> dict:
 
 
 def validate(config: dict, schema_path) -> dict:
-    """Validate ``config`` against the JSON schema at ``schema_path`` (YAML) and fill in the schema's
-    ``default`` values, in place, as snakemake.utils.validate does; a section switched off
-    (``null``) gets no defaults. The schema is read with libyaml when present: the Snakefile
-    validates at every start, and pure-Python YAML made that a visible part of a no-op rerun."""
+    """Validate ``config`` against the JSON schema at ``schema_path`` (YAML) and fill in its defaults.
+
+    The schema's ``default`` values are filled in, in place, as snakemake.utils.validate does; a
+    section switched off (``null``) gets no defaults. The schema is read with libyaml when present:
+    the Snakefile validates at every start, and pure-Python YAML made that a visible part of a no-op
+    rerun.
+
+    Parameters
+    ----------
+    config : dict
+        Changed in place.
+    schema_path : str or os.PathLike
+        ``workflow/schemas/config.schema.yaml`` (a pair study) or ``train.schema.yaml``.
+
+    Returns
+    -------
+    dict
+        ``config``.
+
+    Raises
+    ------
+    jsonschema.ValidationError
+        A wrong type, an out-of-range value or an unknown key (what the schema states).
+    """
     import jsonschema
     from jsonschema import Draft202012Validator
 
@@ -91,32 +149,90 @@ def validate(config: dict, schema_path) -> dict:
 
 
 def section(config: dict, name: str):
-    """An optional section, or None if it is absent or switched off (``name: null``)."""
+    """An optional section, or None if it is absent or switched off (``name: null``).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    name : str
+
+    Returns
+    -------
+    object or None
+        The section; None also for an empty one.
+    """
     value = config.get(name)
     return value if value else None
 
 
 def sweeps(config: dict) -> dict:
-    """The bifurcation sweeps that are switched on (a sweep set to null is off)."""
+    """The bifurcation sweeps that are switched on (a sweep set to null is off).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict
+        Swept parameter -> its spec ({from, to, points, ...}).
+    """
     return {k: v for k, v in (section(config, "bifurcation") or {}).items() if v}
 
 
 def output_dirs(config: dict) -> dict:
-    """Per-study output directories: {"results", "report", "logs"} (config key `output`)."""
+    """Per-study output directories: {"results", "report", "logs"} (config key `output`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict
+        Each as a string without a trailing ``/``; defaults ``results``, ``report/output``, ``logs``.
+    """
     out = dict(DEFAULT_OUTPUT)
     out.update({k: v for k, v in (config.get("output") or {}).items() if v})
     return {k: str(v).rstrip("/") for k, v in out.items()}
 
 
 def claims_mode(config: dict) -> str:
+    """The config's ``report.claims``: ``auto`` (default), ``always`` or ``never``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    str
+        As written (:func:`check_config` refuses any other value).
+    """
     return ((config.get("report") or {}).get("claims")) or "auto"
 
 
 def paper_study(config: dict) -> dict:
-    """Is this study the paper's gear pair? Decided by computing: every parameter the paper gives
-    (source "paper" in params.SPEC) has the paper's value, the model extensions are off, the
-    mesh-damping law is eq. (6)'s, and the figure backlash values are the paper's three.
-    Returns {"is_paper": bool, "differences": [text, ...]} (the speed is an assumption: any)."""
+    """Is this study the paper's gear pair? Decided by computing.
+
+    Every parameter the paper gives (source "paper" in params.SPEC) has the paper's value, the
+    model extensions are off, the mesh-damping law is eq. (6)'s, and the figure backlash values are
+    the paper's three. The speed is an assumption: any.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict
+        {"is_paper": bool, "differences": [text, ...]}.
+    """
     from gearstudy.gearbox.params import SPEC
 
     pair = base_pair(config)
@@ -139,8 +255,19 @@ def paper_study(config: dict) -> dict:
 
 
 def claims_wanted(config: dict) -> bool:
-    """Whether the paper's claims are tested: `report.claims` always / never, or auto (only for
-    the paper's pair). They need the grid and the speed tables."""
+    """Whether the paper's claims are tested: `report.claims` always / never, or auto (only for the paper's pair).
+
+    They need the grid and the speed tables; a train study has none (the claims are about the pair).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    bool
+    """
     mode = claims_mode(config)
     if is_train(config) or not (section(config, "grid") and section(config, "speed")):
         return False  # the paper's claims are about its pair
@@ -148,7 +275,24 @@ def claims_wanted(config: dict) -> bool:
 
 
 def check_config(config: dict) -> None:
-    """Physical checks the schema cannot express; raises InputError naming the key."""
+    """Physical checks the schema cannot express; raises InputError naming the key.
+
+    A pair study: every pair the config implies is built (figures, km_var values, the literature and
+    continuation pairs, the atlas's largest backlash), every axis runs from < to, the continuation
+    windows lie above 0 rpm, figure names are unique. A train study: the train and every key the
+    figure cases, grid, sweeps and atlas name; a continuation needs a fundamental period short
+    enough for shooting (or ``continuation.reduce_to``).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Raises
+    ------
+    InputError
+        The first key that fails, with its value and what is allowed.
+    """
     if is_train(config):
         return _check_train_config(config)
     base_pair(config)
@@ -221,11 +365,24 @@ STUDY_FIGURES = ("regime_map", "lle_map", "motion_map", "amplitude_vs_backlash",
 
 
 def figure_registry(config: dict, resonance_speeds: list | None = None) -> dict[str, dict]:
-    """The one list of figures: base name -> {"kind", "subject"}. The `figures` rule declares
-    these as outputs and the figures stage draws exactly these. Kinds: "case" (one per figure
-    case, subject = its name), "bifurcation" (one per sweep, subject = the swept parameter) and
-    each of :data:`STUDY_FIGURES`. ``resonance_speeds``: the contact resonances if already known
-    (results/sanity.json), else computed from the parameters."""
+    """The one list of figures: base name -> {"kind", "subject"}.
+
+    The `figures` rule declares these as outputs and the figures stage draws exactly these. Kinds:
+    "case" (one per figure case, subject = its name), "bifurcation" (one per sweep, subject = the
+    swept parameter) and each of :data:`STUDY_FIGURES` (a train study: its own kinds).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    resonance_speeds : list, optional
+        The contact resonances if already known (results/sanity.json), else computed from the
+        parameters.
+
+    Returns
+    -------
+    dict of str to dict
+    """
     reg = {f["name"]: {"kind": "case", "subject": f["name"]} for f in config["figures"]}
     if is_train(config):
         return _train_figure_registry(config, reg)
@@ -274,13 +431,32 @@ def _train_figure_registry(config: dict, reg: dict) -> dict:
 
 
 def slug(name: str) -> str:
-    """A parameter key as a file-name part: stage2.backlash_m -> stage2-backlash_m."""
+    """A parameter key as a file-name part: stage2.backlash_m -> stage2-backlash_m.
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    str
+    """
     return name.replace(".", "-")
 
 
 def continuation_backlash(config: dict) -> list[float]:
-    """The backlash values continued in speed: ``continuation.backlash_m`` ("figures": the figure
-    cases' values, in config order)."""
+    """The backlash values continued in speed (m): ``continuation.backlash_m``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    list of float
+        ``"figures"`` (the default): the figure cases' values, in config order; [] without the section.
+    """
     cont = section(config, "continuation")
     if not cont:
         return []
@@ -291,8 +467,19 @@ def continuation_backlash(config: dict) -> list[float]:
 
 
 def continuation_runs(config: dict) -> dict[str, float]:
-    """One continuation job per backlash value: run name -> backlash (figure names when the
-    values come from the figures, else b0, b1, ...)."""
+    """One continuation job per backlash value: run name -> backlash (m).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict of str to float
+        Figure names when the values come from the figures, else b0, b1, ...; a train study: its
+        figure cases, with NaN.
+    """
     cont = section(config, "continuation")
     if not cont:
         return {}
@@ -304,8 +491,20 @@ def continuation_runs(config: dict) -> dict[str, float]:
 
 
 def resonance_speeds_rpm(config: dict) -> list[float]:
-    """Input speeds (rpm) at which the mesh frequency equals a contact natural frequency (computed
-    from the parameters, as :func:`speed_axis` does): the primary contact resonances."""
+    """Input speeds (rpm) at which the mesh frequency equals a contact natural frequency.
+
+    Computed from the parameters, as :func:`speed_axis` does: the primary contact resonances
+    60 f_n/z1 of the study's pair.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    list of float
+    """
     from gearstudy.gearbox.model import natural_frequencies_hz
 
     pair = base_pair(config)
@@ -313,7 +512,18 @@ def resonance_speeds_rpm(config: dict) -> list[float]:
 
 
 def continuation_windows(config: dict) -> list[tuple[float, float]]:
-    """The speed windows continued: n_res·(1 ± band) around each primary contact resonance."""
+    """The speed windows continued: n_res·(1 ± band) around each primary contact resonance.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    list of (float, float)
+        (from, to) in rpm; [] without a continuation section.
+    """
     cont = section(config, "continuation")
     if not cont:
         return []
@@ -322,19 +532,59 @@ def continuation_windows(config: dict) -> list[tuple[float, float]]:
 
 
 def atlas_chunks(config: dict) -> int:
+    """The number of atlas jobs: backlash points over ``atlas.chunk_rows`` (0 without an atlas).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+    """
     a = section(config, "atlas")
     return math.ceil(a["backlash_m"]["points"] / a["chunk_rows"]) if a else 0
 
 
 def literature_continuation(config: dict):
-    """The literature pair's continuation section (``literature.continuation``), or None."""
+    """The literature pair's continuation section (``literature.continuation``), or None.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    dict or None
+    """
     lit = section(config, "literature")
     return section(lit, "continuation") if lit else None
 
 
 def literature_continuation_pair(config: dict, Omega: float) -> GearPair:
-    """The free-shaft pair continued in Ω: ``literature.continuation.nondim`` (default: the
-    literature study's ``nondim``) at frequency ratio Ω."""
+    """The free-shaft pair continued in Ω.
+
+    ``literature.continuation.nondim`` (default: the literature study's ``nondim``) at frequency
+    ratio Ω, on the study's pair (:func:`gearstudy.gearbox.nondim.from_dimensionless`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    Omega : float
+        Frequency ratio Ω = ω/ω_n, > 0.
+
+    Returns
+    -------
+    GearPair
+
+    Raises
+    ------
+    InputError
+        As :func:`gearstudy.gearbox.nondim.from_dimensionless`.
+    """
     from gearstudy.gearbox.nondim import from_dimensionless
 
     lc = literature_continuation(config) or {}
@@ -344,7 +594,18 @@ def literature_continuation_pair(config: dict, Omega: float) -> GearPair:
 
 
 def figure_names(config: dict) -> list[str]:
-    """Base names of every figure the figures stage writes (the rule's declared outputs)."""
+    """Base names of every figure the figures stage writes (the rule's declared outputs).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    list of str
+        The keys of :func:`figure_registry`, in its order.
+    """
     return list(figure_registry(config))
 
 
@@ -352,9 +613,24 @@ SHARED_SECTIONS = ("params", "speed_rpm", "mesh_damping", "solver", "train", "tr
 
 
 def stage_config(config: dict, *sections, **only) -> dict:
-    """The config a stage reads: the shared sections, ``sections`` whole, and for each
-    ``only={section: key}`` one entry of that section (one sweep, one figure case), so that editing
-    anything else does not rerun the stage."""
+    """The config a stage reads, so that editing anything else does not rerun the stage.
+
+    The shared sections (``SHARED_SECTIONS``), ``sections`` whole, and for each
+    ``only={section: key}`` one entry of that section (one sweep, one figure case).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    *sections : str
+        Sections passed whole.
+    **only : str
+        Section -> the one key of it passed (``figures=NAME``: that figure case).
+
+    Returns
+    -------
+    dict
+    """
     out = {k: config[k] for k in SHARED_SECTIONS + sections if k in config}
     for section, key in only.items():
         if section == "figures":
@@ -365,9 +641,21 @@ def stage_config(config: dict, *sections, **only) -> dict:
 
 
 def report_files(config: dict | None = None) -> dict[str, str]:
-    """The report's template (a train study has its own) and stylesheet, shipped as package data
-    (an editable install points into the checkout, a plain one into site-packages); the `report`
-    rule declares them."""
+    """The report's template (a train study has its own) and stylesheet, shipped as package data.
+
+    An editable install points into the checkout, a plain one into site-packages; the `report` rule
+    declares them.
+
+    Parameters
+    ----------
+    config : dict, optional
+        The study's config (a train study: its template).
+
+    Returns
+    -------
+    dict
+        {"template": path, "style": path}.
+    """
     from importlib.resources import files
 
     root = files("gearstudy") / "report" / "templates"
@@ -376,6 +664,22 @@ def report_files(config: dict | None = None) -> dict[str, str]:
 
 
 def base_pair(config: dict) -> GearPair:
+    """The study's pair: ``params`` over the paper's values, with ``speed_rpm`` and ``mesh_damping``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    GearPair
+
+    Raises
+    ------
+    InputError
+        An unknown parameter or a value out of range.
+    """
     values = dict(config.get("params") or {})
     values["speed_rpm"] = config["speed_rpm"]
     values["mesh_damping"] = config.get("mesh_damping", "always")
@@ -383,17 +687,50 @@ def base_pair(config: dict) -> GearPair:
 
 
 def solver_options(config: dict) -> dict:
+    """The config's ``solver`` section as keyword arguments (a copy; {} without one).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict
+        For ``gearstudy.dynamics.solver.SolverOptions(**...)``, which holds the defaults and bounds.
+    """
     return dict(config.get("solver") or {})
 
 
 def axis(spec: dict) -> np.ndarray:
-    """A grid axis: {from, to, points} linear, or {values: [...]}."""
+    """A grid axis: {from, to, points} linear, or {values: [...]}.
+
+    Parameters
+    ----------
+    spec : dict
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     if "values" in spec:
         return np.array(spec["values"], dtype=float)
     return np.linspace(spec["from"], spec["to"], spec["points"])
 
 
 def grid_chunks(config) -> int:
+    """The number of grid jobs: rows (a pair: the damping axis; a train: grid.y) over ``grid.chunk_rows``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+        0 without a grid.
+    """
     g = section(config, "grid")
     if not g:
         return 0
@@ -402,14 +739,45 @@ def grid_chunks(config) -> int:
 
 
 def speed_chunks(config) -> int:
+    """The number of speed jobs: the speed axis (:func:`speed_axis`) over ``speed.chunk``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    int
+        0 without a speed section.
+    """
     s = section(config, "speed")
     return math.ceil(len(speed_axis(config, s)) / s["chunk"]) if s else 0
 
 
 def literature_pair(config: dict, Omega: float) -> GearPair:
-    """The free-shaft pair of the literature study at frequency ratio Ω: the dimensionless
-    (ζ, F, ε) of ``literature.nondim`` mapped through :func:`gearstudy.gearbox.nondim.from_dimensionless`
-    onto the study's pair (its inertias, radii, k_m and torques)."""
+    """The free-shaft pair of the literature study at frequency ratio Ω.
+
+    The dimensionless (ζ, F, ε) of ``literature.nondim`` mapped through
+    :func:`gearstudy.gearbox.nondim.from_dimensionless` onto the study's pair (its inertias, radii,
+    k_m and torques).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    Omega : float
+        Frequency ratio Ω = ω/ω_n, > 0.
+
+    Returns
+    -------
+    GearPair
+
+    Raises
+    ------
+    InputError
+        As :func:`gearstudy.gearbox.nondim.from_dimensionless`.
+    """
     from gearstudy.gearbox.nondim import from_dimensionless
 
     nd = config["literature"]["nondim"]
@@ -418,13 +786,40 @@ def literature_pair(config: dict, Omega: float) -> GearPair:
 
 
 def literature_omega_axis(config: dict) -> np.ndarray:
+    """The literature study's Ω axis (``literature.Omega``, :func:`axis`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     return axis(config["literature"]["Omega"])
 
 
 def speed_axis(config: dict, spec: dict) -> np.ndarray:
-    """Speeds (rpm): the linear axis plus `resonance_points` speeds within ±`resonance_band`
-    of each primary resonance (mesh frequency = a contact natural frequency, computed from
-    the parameters), which a uniform axis would step over (the peaks are a few rpm wide)."""
+    """Speeds (rpm): the linear axis plus speeds around each primary resonance.
+
+    ``resonance_points`` speeds within ±``resonance_band`` (default 0.05) of each primary resonance
+    (mesh frequency = a contact natural frequency, computed from the parameters; a train: of every
+    mesh, :func:`gearstudy.gearbox.model.resonance_speeds`), which a uniform axis would step over (the
+    peaks are a few rpm wide).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    spec : dict
+        The axis: {from, to, points} or {values}, with ``resonance_points`` and ``resonance_band``.
+
+    Returns
+    -------
+    numpy.ndarray
+        In rpm; with resonance points sorted and kept within from–to.
+    """
     from gearstudy.gearbox.model import natural_frequencies_hz, resonance_speeds
 
     values = axis(spec)
@@ -448,12 +843,36 @@ TRAIN_STUDY_FIGURES = ("convergence",)
 
 
 def is_train(config: dict) -> bool:
-    """A gear-train study: the config names a train file (``train:``)."""
+    """A gear-train study: the config names a train file (``train:``).
+
+    Parameters
+    ----------
+    config : dict
+
+    Returns
+    -------
+    bool
+    """
     return bool(config.get("train"))
 
 
 def read_train_file(path) -> dict:
-    """A train file's mapping (numbers written 1e5 read as numbers), checked by loading it."""
+    """A train file's mapping (numbers written 1e5 read as numbers), checked by loading it.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    dict
+        ``Train.as_dict()`` of the loaded train.
+
+    Raises
+    ------
+    InputError
+        As :func:`gearstudy.gearbox.train_file.load_train`.
+    """
     from gearstudy.gearbox.train_file import load_train
 
     train = load_train(path)
@@ -461,9 +880,26 @@ def read_train_file(path) -> dict:
 
 
 def study_train(config: dict):
-    """The study's Train: ``train_spec`` (the train file's content, put into the config when the
-    workflow loads it, so that editing the file reruns what depends on it) or the file ``train``,
-    with ``train_set`` applied (keys as ``gearstudy case --set``)."""
+    """The study's Train.
+
+    ``train_spec`` (the train file's content, put into the config when the workflow loads it, so that
+    editing the file reruns what depends on it) or the file ``train``, with ``train_set`` applied
+    (keys as ``gearstudy case --set``).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    Train
+
+    Raises
+    ------
+    InputError
+        A bad train file, or a ``train_set`` key or value the train refuses.
+    """
     from gearstudy.gearbox.train_file import load_train, train_from_mapping
 
     if config.get("train_spec"):
@@ -476,13 +912,40 @@ def study_train(config: dict):
 
 
 def train_figures(config: dict) -> dict[str, dict]:
-    """name -> {"label", "set"} of the train study's figure cases."""
+    """name -> {"label", "set"} of the train study's figure cases.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+
+    Returns
+    -------
+    dict
+    """
     return {f["name"]: {"label": f.get("label", f["name"]), "set": dict(f.get("set") or {})}
             for f in config["figures"]}
 
 
 def figure_train(config: dict, name: str):
-    """The study's train with the figure case's ``set`` applied."""
+    """The study's train with the figure case's ``set`` applied.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    name : str
+        A figure case.
+
+    Returns
+    -------
+    Train
+
+    Raises
+    ------
+    InputError
+        A ``set`` key or value the train refuses.
+    """
     train = study_train(config)
     for key, value in train_figures(config)[name]["set"].items():
         train = train.with_value(key, value)
@@ -490,8 +953,27 @@ def figure_train(config: dict, name: str):
 
 
 def continuation_model(config: dict, train=None):
-    """(the train continued, its speed body's rpm per rpm of the study's): the study's train, or
-    with ``continuation.reduce_to`` the reduced model of that stage (:mod:`gearstudy.gearbox.reduction`)."""
+    """(the train continued, its speed body's rpm per rpm of the study's).
+
+    The study's train, or with ``continuation.reduce_to`` the reduced model of that stage
+    (:mod:`gearstudy.gearbox.reduction`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    train : Train, optional
+        The study's train, if already built.
+
+    Returns
+    -------
+    tuple of (Train, float)
+
+    Raises
+    ------
+    InputError
+        ``reduce_to`` names no stage or parallel mesh (:func:`gearstudy.gearbox.reduction.stage_model`).
+    """
     from gearstudy.gearbox.reduction import stage_model
 
     train = train or study_train(config)
@@ -500,9 +982,23 @@ def continuation_model(config: dict, train=None):
 
 
 def resonance_windows(config: dict, train=None) -> list[tuple[float, float, str]]:
-    """Continuation windows n_res·(1 ± band) around every contact resonance of the train (of the
-    mesh-frequency harmonics ``continuation.harmonics``; with ``reduce_to`` of the reduced model),
-    merged where they overlap: (from, to in the study's speed, the resonances inside)."""
+    """Continuation windows n_res·(1 ± band) around every contact resonance of the train, merged where they overlap.
+
+    Of the mesh-frequency harmonics ``continuation.harmonics`` (default 1); with ``reduce_to`` of the
+    reduced model; clipped to ``continuation.speed_rpm.from``/``to``.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (merged and validated).
+    train : Train, optional
+        The study's train, if already built.
+
+    Returns
+    -------
+    list of (float, float, str)
+        (from, to in the study's speed (rpm), the resonances inside); [] without a continuation section.
+    """
     cont = section(config, "continuation")
     if not cont:
         return []
