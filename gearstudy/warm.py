@@ -12,11 +12,32 @@ by the time it needs it.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import subprocess
 import sys
 import time
+from importlib import metadata
+from pathlib import Path
 
 LOOP_HELPERS_DONE = "loop helpers compiled"
+# the modules numba compiles (cache=True: their compiled code is cached beside them)
+COMPILED = ("dynamics/kernel.py", "dynamics/lyapunov.py", "gearbox/model.py")
+
+
+def cache_key(root: Path | None = None) -> str:
+    """What numba's on-disk cache of the kernels depends on: the compiled modules' paths and
+    sources, and numba's version (a short hex digest).
+
+    The pipeline's warm rule takes it as a parameter, so a change of any of them (a module moved,
+    a kernel edited, numba upgraded) reruns the warm job, while the jobs downstream, which take the
+    warm job's sentinel as ``ancient()``, are not rerun for it. Reading three files: cheap enough
+    for the Snakefile's DAG build.
+    """
+    root = Path(__file__).resolve().parent if root is None else Path(root)
+    digest = hashlib.sha256(metadata.version("numba").encode())
+    for name in COMPILED:
+        digest.update(name.encode() + b"\0" + (root / name).read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def main(argv=None) -> int:

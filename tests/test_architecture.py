@@ -169,7 +169,7 @@ def test_every_module_is_in_a_layer():
 
 
 @pytest.mark.parametrize("module", ["gearstudy", "gearstudy.config.study", "gearstudy.config.envelope",
-                                    "gearstudy.config.layout"])
+                                    "gearstudy.config.layout", "gearstudy.warm"])
 def test_the_face_and_the_config_import_nothing_compiled(module):
     """`import gearstudy` and the config the Snakefile's DAG build reads load neither numba nor scipy."""
     code = (f"import sys, {module}; heavy = [m for m in ('numba', 'scipy', 'pandas', 'matplotlib') "

@@ -208,6 +208,42 @@ def test_one_config_change_reruns_only_what_depends_on_it(study):
     assert not rules & {"simulate_grid", "speed_sweep", "bifurcation"}, rules
 
 
+def test_a_results_tree_from_other_compiled_code_reruns_only_the_warm_job(study):
+    """After a kernel edit, a module move or a numba upgrade numba's cache is empty: the warm job
+    must run again (its sentinel records the compiled code's key), the results need not."""
+    from gearstudy import warm
+
+    workdir, _ = study
+    [record] = [p for p in (workdir / ".snakemake/metadata").iterdir()
+                if json.loads(p.read_text()).get("rule") == "numba_warm"]
+    meta = json.loads(record.read_text())
+
+    assert repr(warm.cache_key()) in meta["params"]
+    original = record.read_text()
+    try:
+        meta["params"] = [p for p in meta["params"] if p != repr(warm.cache_key())] + ["'0123456789abcdef'"]
+        record.write_text(json.dumps(meta))
+        proc = _run(workdir, "--configfile", "config/test.yaml", "-n")
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        simulated = {j.split()[0] for j in _jobs(proc.stdout)}
+        assert "numba_warm" in simulated
+        assert not simulated & {"simulate_grid", "speed_sweep", "figure_case", "bifurcation", "tables"}, simulated
+    finally:
+        record.write_text(original)
+
+
+def test_the_cache_key_follows_the_compiled_modules(tmp_path):
+    from gearstudy import warm
+
+    pkg = Path(warm.__file__).resolve().parent
+    for name in warm.COMPILED:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_bytes((pkg / name).read_bytes())
+    assert warm.cache_key(tmp_path) == warm.cache_key()
+    (tmp_path / warm.COMPILED[0]).write_bytes(b"# edited\n" + (pkg / warm.COMPILED[0]).read_bytes())
+    assert warm.cache_key(tmp_path) != warm.cache_key()
+
+
 BAD = {
     "wrong type": ({"speed_rpm": "fast"}, "speed_rpm"),
     "out of range": ({"grid": {"damping_axis": "cm", "backlash_m": {"from": 0.0, "to": 1e-4, "points": 1},

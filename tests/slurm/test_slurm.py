@@ -5,12 +5,14 @@ directory, runs config/test.yaml once with ``snakemake --cores 2`` and once
 through snakemake-executor-plugin-slurm on a one-node SLURM cluster started by
 ``tests/slurm/run_local_cluster.sh``, and compares every ``results/**/*.csv``.
 
-Needs root and apt-get (to install slurm-wlm and munge) or an existing
-slurm-wlm/munge installation; without them it is skipped with the reason, unless
-``CI`` is set: CI must prove SLURM, so there it fails instead. Set
-``GEARSTUDY_SKIP_SLURM=1`` to skip it on purpose.
+It runs in CI (``CI`` set, as ``.ci/run`` does) and on request (``GEARSTUDY_SLURM=1``); the
+README's test command on a workstation skips it with that reason (it takes about 3 minutes of the
+suite's 8). Needs root and apt-get (to install slurm-wlm and munge) or an existing slurm-wlm/munge
+installation; without them it is skipped with the reason, unless ``CI`` is set: CI must prove
+SLURM, so there it fails instead. ``GEARSTUDY_SKIP_SLURM=1`` skips it even in CI.
 
 Environment:
+  GEARSTUDY_SLURM=1               run it outside CI
   GEARSTUDY_SKIP_SLURM=1          skip (reported as skipped, with this reason)
   GEARSTUDY_SLURM_REPO=DIR        take the workflow from DIR instead of this repository
   GEARSTUDY_SLURM_TIMEOUT=SECONDS limit for each of the two runs (default 1800)
@@ -28,10 +30,12 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.skipif(  # the slurm and slow markers are set in tests/conftest.py
-    os.environ.get("GEARSTUDY_SKIP_SLURM") == "1",
-    reason="GEARSTUDY_SKIP_SLURM=1: SLURM end-to-end test skipped on request",
-)
+pytestmark = [  # the slurm and slow markers are set in tests/conftest.py
+    pytest.mark.skipif(os.environ.get("GEARSTUDY_SKIP_SLURM") == "1",
+                       reason="GEARSTUDY_SKIP_SLURM=1: SLURM end-to-end test skipped on request"),
+    pytest.mark.skipif(not (os.environ.get("CI") or os.environ.get("GEARSTUDY_SLURM") == "1"),
+                       reason="the SLURM end-to-end test runs in CI (CI=1) or on request (GEARSTUDY_SLURM=1)"),
+]
 
 HERE = Path(__file__).resolve().parent
 SCRIPT = HERE / "run_local_cluster.sh"

@@ -3,6 +3,7 @@ import json
 
 from snakemake.exceptions import WorkflowError
 
+from gearstudy import warm
 from gearstudy.config import study as study_config
 
 # YAML 1.1 reads 1e5 and 1.0e5 as strings: numbers they are (free-text keys excepted)

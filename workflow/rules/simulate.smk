@@ -6,7 +6,8 @@
 
 rule numba_warm:
     # compiles the kernels into numba's cache (beside the package) once; the simulation jobs wait
-    # for it and load the cache instead of compiling side by side (ancient: its time never reruns them)
+    # for it and load the cache instead of compiling side by side (ancient: its time never reruns them;
+    # params.cache reruns it when the compiled code changes, so a results tree from before cannot skip it)
     output:
         NUMBA_WARM,
     conda:
@@ -18,6 +19,8 @@ rule numba_warm:
     params:
         # the torque-ramp driver only where this study runs turbulent wind (a rerun when that changes)
         ramp="" if config.get("turbulence") else "--no-ramp",
+        # the compiled modules and numba's version: a code change reruns this job (not the ones after it)
+        cache=warm.cache_key(),
     threads: 1
     shell:
         "NUMBA_NUM_THREADS={threads} gearstudy warm {params.ramp} 2> {log} && touch {output}"
