@@ -76,3 +76,49 @@ def on_page_markdown(markdown, page, config, files):
     markdown = CLI_HELP.sub(lambda m: _cli_help(m.group(1)), markdown)
     markdown = INCLUDE.sub(lambda m: f"```yaml\n{(ROOT / m.group(1)).read_text(encoding='utf-8').rstrip()}\n```", markdown)
     return markdown.replace("<!-- train-mesh-keys -->", _mesh_keys())
+
+
+# Sphinx roles in docstrings (``:func:`simulate```, ``:class:`~gearstudy.gearbox.train.Train```):
+# mkdocstrings leaves them as text, so they become links here (mkdocs-autorefs resolves the marker
+# after every page is rendered; an identifier it does not know stays plain code).
+ROLE = re.compile(r":(?:func|class|mod|meth|attr|data|obj|exc):<code>(~?)([\w.]+)</code>")
+
+
+def _public_names() -> dict[str, list[str]]:
+    """Every module of the package and every name defined in one, by dotted suffix."""
+    import importlib
+    import pkgutil
+
+    index: dict[str, list[str]] = {}
+    for info in pkgutil.walk_packages(gearstudy.__path__, "gearstudy."):
+        if info.name.endswith("__main__"):
+            continue
+        try:
+            module = importlib.import_module(info.name)
+        except Exception:  # noqa: BLE001 - a module that needs an optional extra is not linked
+            continue
+        full = [info.name] + [f"{info.name}.{n}" for n, v in vars(module).items()
+                              if not n.startswith("_") and getattr(v, "__module__", None) == info.name]
+        for ident in full:
+            parts = ident.split(".")
+            for i in range(1, len(parts)):
+                index.setdefault(".".join(parts[i:]), []).append(ident)
+    return index
+
+
+_INDEX: dict[str, list[str]] = {}
+
+
+def _role_link(match) -> str:
+    short, target = match.group(1), match.group(2)
+    shown = target.rsplit(".", 1)[-1] if short else target.lstrip(".")
+    if not _INDEX:
+        _INDEX.update(_public_names())
+    candidates = [target] if target.startswith("gearstudy.") else _INDEX.get(target.lstrip("."), [])
+    if len(set(candidates)) != 1:
+        return f"<code>{shown}</code>"
+    return f'<autoref identifier="{candidates[0]}" optional><code>{shown}</code></autoref>'
+
+
+def on_page_content(html, page, config, files):
+    return ROLE.sub(_role_link, html)
