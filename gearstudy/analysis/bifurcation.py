@@ -22,8 +22,48 @@ DIRECTIONS = ("up", "down", "both")
 
 def sweep(system, param: str, values, direction: str = "both", progress=None,
           **simulate_kw) -> pd.DataFrame:
-    """Tidy table, one row per point per direction (a train: per point, direction and mesh), with
-    `poincare_dte_m` (list per row)."""
+    """Sweep one parameter up and down: a tidy table of the steady states, with stroboscopic δ.
+
+    Each point starts from the final state of the previous point of its direction (a failed case
+    passes its own start on), so a run follows one attractor until it disappears; each direction
+    starts from the static equilibrium. Running both directions exposes jumps and coexisting
+    responses (hysteresis).
+
+    Parameters
+    ----------
+    system : GearPair or Train
+        The pair (the paper's eq. (6)) or gear train swept; not changed.
+    param : str
+        The swept parameter (:func:`gearstudy.gearbox.apply.apply_param`). A pair: ``backlash_m``
+        (m), ``cm`` (N·s/m), ``speed_rpm`` (rpm) or ``damping_scale`` (–, scales ct1, ct2 and cm);
+        a train: ``speed_rpm``, ``<mesh>.<key>`` or ``<body>.inertia``.
+    values : array_like of float
+        At least 2 strictly increasing values of ``param``, in its SI unit.
+    direction : {"both", "up", "down"}
+        ``"up"``: increasing values; ``"down"``: decreasing; ``"both"``: up, then down.
+    progress : callable, optional
+        ``progress(done, total)`` after each point (``total``: points × directions).
+    **simulate_kw
+        Passed to :func:`gearstudy.dynamics.solver.simulate`: ``options`` or
+        :class:`~gearstudy.dynamics.solver.SolverOptions` fields (``rtol=1e-10``, ...).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per point per direction (a train: per point, direction and mesh): the columns of
+        :func:`gearstudy.analysis.rows.case_row` (a pair; ``damping_scale`` is the swept value
+        when ``param`` is ``damping_scale``, else 1.0) or :func:`gearstudy.analysis.rows.train_rows`
+        (a train), the labels ``sweep`` (``param``), ``value``, ``direction`` (``"up"`` or
+        ``"down"``) and ``point`` (index within its direction), and ``poincare_dte_m`` (list per
+        row: δ (m) at each stroboscopic point of the steady window; a train: that mesh's δ).
+
+    Raises
+    ------
+    InputError
+        ``direction`` not one of up, down, both; ``values`` not at least 2 increasing numbers; a
+        ``param`` that cannot be set, or a first or last value out of its range (checked before
+        anything is simulated); an unknown solver option.
+    """
     if direction not in DIRECTIONS:
         raise InputError(f"direction {direction!r}: allowed one of {', '.join(DIRECTIONS)}")
     values = np.asarray(values, dtype=float)

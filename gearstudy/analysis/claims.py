@@ -24,13 +24,40 @@ def _trend(df: pd.DataFrame, by: str, x: str, y: str) -> pd.Series:
 
 def trend_of(rho: float) -> str:
     """The one rule for a monotone trend: "increases" if ρ > TREND, "decreases" if ρ < −TREND,
-    else "none". The claims below and the report's sentences both use it."""
+    else "none". The claims below and the report's sentences both use it.
+
+    Parameters
+    ----------
+    rho : float
+        A Spearman rank correlation, in [−1, 1] (NaN: "none").
+
+    Returns
+    -------
+    str
+        ``"increases"``, ``"decreases"`` or ``"none"``.
+    """
     return "increases" if rho > TREND else ("decreases" if rho < -TREND else "none")
 
 
 def backlash_trend(cases: pd.DataFrame, by: str, y: str = "dte_amp_m") -> pd.Series:
     """Spearman ρ of ``y`` against backlash at each level of ``by`` (ok cases only); classify each
-    with :func:`trend_of`."""
+    with :func:`trend_of`.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        The case grid: columns ``status``, ``backlash_m``, ``by`` and ``y``.
+    by : str
+        The column whose levels are judged one by one (the damping axis, ``cm`` or
+        ``damping_scale``).
+    y : str
+        The response column (non-finite values are left out).
+
+    Returns
+    -------
+    pandas.Series
+        ρ per level of ``by`` (levels without a ρ, e.g. one backlash value, dropped).
+    """
     return _trend(cases, by, "backlash_m", y)
 
 
@@ -65,7 +92,23 @@ def coexistence(branches: pd.DataFrame, tol: float = COEXIST_TOL) -> pd.DataFram
     stable point, the stable segments (both ends stable) of all branches of its run and window
     spanning its parameter are interpolated; an orbit counts as distinct when its DTE maximum or
     minimum differs by more than ``tol`` of the DTE scale. Returns one row per such point:
-    run, window, value, orbits (number of distinct stable orbits there)."""
+    run, window, value, orbits (number of distinct stable orbits there).
+
+    Parameters
+    ----------
+    branches : pandas.DataFrame or None
+        The branch table (columns ``run``, ``window``, ``branch``, ``point``, ``value``,
+        ``stable``, ``dte_min_m``, ``dte_max_m``).
+    tol : float
+        Fraction of the DTE scale (the largest |δ| extreme of the table) by which distinct
+        orbits differ.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``run``, ``window``, ``value``, ``orbits``; empty (with those columns) for no
+        table.
+    """
     cols = ["run", "window", "value", "orbits"]
     if branches is None or not len(branches):
         return pd.DataFrame(columns=cols)
@@ -100,7 +143,27 @@ def _list(values, unit="rpm") -> str:
 
 def continuation_claim(branches: pd.DataFrame, bifurcations: pd.DataFrame) -> dict:
     """What continuation shows: is the steady state unique (no fold, hence no jump, and no two
-    stable orbits at one speed) over the continued windows? Verdict from the two tables."""
+    stable orbits at one speed) over the continued windows? Verdict from the two tables.
+
+    Parameters
+    ----------
+    branches : pandas.DataFrame
+        The branch table of the continuation runs (:func:`coexistence`'s columns and
+        ``backlash_m``).
+    bifurcations : pandas.DataFrame
+        The bifurcation table (columns ``type``, ``value``).
+
+    Returns
+    -------
+    dict
+        ``{claim, paper_says, finding, holds, conditions}``; ``holds`` is ``"yes"`` when there is
+        no fold and no coexisting stable orbits, else ``"no"``.
+
+    References
+    ----------
+    * "Dynamic characteristics of a spur gear transmission system for a wind turbine", the paper
+      (:data:`gearstudy.config.study.PAPER`): its abstract, Figs. 2–4, body text and conclusion.
+    """
     folds = bifurcations[bifurcations["type"] == "fold"]
     pds = bifurcations[bifurcations["type"] == "period-doubling"]
     ns = bifurcations[bifurcations["type"] == "neimark-sacker"]
@@ -131,7 +194,20 @@ PAPER_STATES = frozenset({"no-impact", "single-sided", "double-sided"})  # the p
 
 def state_flags(regimes) -> tuple[bool, bool]:
     """For the regimes at the figure backlash values at one speed (a case that is not ok counts
-    as "not ok"): whether they are all different, and whether they are the paper's three."""
+    as "not ok"): whether they are all different, and whether they are the paper's three.
+
+    Parameters
+    ----------
+    regimes : iterable of str
+        One regime per figure backlash value, or ``"not ok"``.
+
+    Returns
+    -------
+    distinct : bool
+        All different, none ``"not ok"``.
+    as_paper : bool
+        Distinct and exactly PAPER_STATES (no-impact, single-sided, double-sided).
+    """
     regimes = list(regimes)
     distinct = len(set(regimes)) == len(regimes) and "not ok" not in regimes
     return distinct, distinct and set(regimes) == PAPER_STATES
@@ -141,7 +217,23 @@ def three_states(atlas: pd.DataFrame, figure_backlash: dict, rtol: float = 1e-6)
     """Per atlas speed: the regime at each figure backlash (the atlas row at that backlash, within
     ``rtol`` of the backlash axis range) and whether they are all different (``distinct``) and the
     paper's three, no-impact, single-sided and double-sided (``as_paper``). Rows: speed_rpm, one
-    column per figure label, distinct, as_paper. Figure values not on the atlas axis are left out."""
+    column per figure label, distinct, as_paper. Figure values not on the atlas axis are left out.
+
+    Parameters
+    ----------
+    atlas : pandas.DataFrame
+        The regime atlas (columns ``speed_rpm``, ``backlash_m``, ``status``, ``regime``).
+    figure_backlash : dict
+        Figure label → backlash (m).
+    rtol : float
+        Tolerance relative to the range of the atlas's backlash axis.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``speed_rpm``, one per figure label (regime or ``"not ok"``), ``distinct``,
+        ``as_paper``; one row per atlas speed.
+    """
     b_axis = np.unique(atlas["backlash_m"].to_numpy(float))
     tol = rtol * (b_axis.max() - b_axis.min() or 1.0)
     cols = {}
@@ -164,7 +256,42 @@ def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path, bran
              bifurcations: Path | None = None) -> list[dict]:
     """Each claim as {claim, paper_says, finding, holds, conditions}, from the three tables
     (paths) and, when continuation ran, the branch and bifurcation tables; ``config`` gives the
-    damping axis and the speed."""
+    damping axis and the speed.
+
+    The claims: three backlash values give three different states; the response amplitude
+    increases with backlash, and (the body text) decreases; larger backlash makes the response
+    less nonlinear (harmonic ratio); decreasing the backlash controls the vibration (peak mesh
+    force); damping influences the response; impacting responses are unstable (LLE); with
+    continuation, one steady state per backlash (:func:`continuation_claim`). Trends are
+    Spearman ρ along backlash per damping level (:func:`backlash_trend`, :func:`trend_of`).
+
+    Parameters
+    ----------
+    config : dict
+        The resolved study config (``grid.damping_axis``, ``speed_rpm``).
+    cases : path
+        The case grid (parquet): ``status``, ``regime``, ``backlash_m``, the damping-axis column,
+        ``dte_amp_m``, ``harmonic_ratio``, ``force_max_N``, ``lle_per_s``, ``lle_error_per_s``,
+        ``impacts_drive``, ``impacts_back``.
+    speed : path
+        The speed grid (parquet): ``speed_rpm``, ``status``, ``regime``.
+    figure_cases : path
+        The figure cases (parquet): ``figure``, ``backlash_m``, ``regime``.
+    branches, bifurcations : path, optional
+        The continuation tables (parquet); the continuation claim only with both.
+
+    Returns
+    -------
+    list of dict
+        One per claim: ``claim``, ``paper_says``, ``finding`` (from the tables), ``holds``
+        (``"yes"``, ``"no"``, ``"partly"`` or ``"n/a"``) and ``conditions``.
+
+    References
+    ----------
+    * "Dynamic characteristics of a spur gear transmission system for a wind turbine", the paper
+      (:data:`gearstudy.config.study.PAPER`): its abstract, Figs. 2–4, body text and conclusion.
+    * Its ref. [16], as the paper reads it: impacts mean an unstable motion state.
+    """
     cases = pd.read_parquet(cases)
     speed = pd.read_parquet(speed)
     figs = pd.read_parquet(figure_cases)

@@ -6,7 +6,8 @@ map of the exact propagator, p one scalar parameter.  The unknowns Y = (x·s/u_r
 continued) are followed along the branch by predictor (tangent) and corrector (Newton on
 F = 0 and the arclength condition), with adaptive steps, through folds and in both
 directions.  F_x = M − I comes from the monodromy matrix M (saltation included); F_p is
-a central difference in p.
+a forward difference in p (one more map evaluation, relative step FD_REL), kept over a
+corrector's Newton iterations (a chord in p).
 
 Along a branch every point carries its Floquet multipliers (stable: all |μ| < 1) and its
 exact DTE extremes.  Between points, a change of sign of a test function is located by
@@ -21,6 +22,21 @@ bisection along the step (re-corrected at each trial) to LOCATE_TOL of the step:
 The loop knows nothing of gears beyond ``_Orbit``: a problem object with residual,
 Jacobians, multipliers and extremes (cf. BifurcationKit's ShootingProblem, COCO's
 hybrid toolbox).
+
+References
+----------
+* H. B. Keller, "Numerical solution of bifurcation and nonlinear eigenvalue problems", in
+  P. H. Rabinowitz (ed.), Applications of Bifurcation Theory, Academic Press, New York (1977),
+  359-384: pseudo-arclength continuation (the arclength condition, through folds).
+* E. L. Allgower, K. Georg, Numerical Continuation Methods: An Introduction, Springer (1990);
+  SIAM Classics in Applied Mathematics 45 (2003): predictor-corrector continuation, the tangent
+  as the kernel of the Jacobian, step-length control.
+* R. Seydel, Practical Bifurcation and Stability Analysis, 3rd ed., Springer (2010): stability
+  of periodic orbits by the Floquet multipliers of the monodromy matrix, test functions and
+  their location by bisection, branch switching at a period doubling.
+* A. B. Nordmark, "Non-periodic motion caused by grazing incidence in an impact oscillator",
+  J. Sound Vib. 145(2), 279-297 (1991): grazing, where an orbit's extremum touches a contact
+  surface and the map is not smooth.
 """
 from __future__ import annotations
 
@@ -47,7 +63,21 @@ FD_REL = 1e-6            # relative step of the central difference in p
 
 @dataclasses.dataclass(frozen=True)
 class MeshPoint:
-    """One mesh's extremes, regime and contact onsets per mesh period on a branch point."""
+    """One mesh's extremes, regime and contact onsets per mesh period on a branch point.
+
+    Attributes
+    ----------
+    name : str
+        The mesh's name (the pair's one mesh: ``"mesh"``).
+    dte_min_m, dte_max_m : float
+        Exact extremes of that mesh's δ over the k periods of the orbit (m).
+    regime : str
+        Contact regime over the orbit (:func:`gearstudy.dynamics.solver.classify_regime`):
+        ``no-contact``, ``no-impact``, ``single-sided`` or ``double-sided``.
+    impacts : dict
+        ``{"drive": float, "back": float}``: contact onsets on the drive and the back flank per
+        period of that mesh.
+    """
 
     name: str
     dte_min_m: float
@@ -58,6 +88,28 @@ class MeshPoint:
 
 @dataclasses.dataclass
 class Point:
+    """One periodic orbit on a branch: its section state, stability and extremes.
+
+    Attributes
+    ----------
+    param : float
+        Value of the continued parameter (its SI unit).
+    x : numpy.ndarray
+        State on the section t = 0, shape (n,) (the model's state vector).
+    stable : bool
+        All Floquet multipliers inside the unit circle, max |μ| < 1.
+    multipliers : numpy.ndarray
+        Floquet multipliers, complex, shape (n,): the eigenvalues of the monodromy matrix of
+        P^k (saltation included), by decreasing modulus.
+    meshes : tuple of MeshPoint
+        One per mesh (the pair: one).
+    dte_min_m, dte_max_m : float
+        The pair's scalars (read-only): mesh 0's extremes of δ (m).
+    regime : str
+        Mesh 0's contact regime (read-only).
+    impacts : dict
+        Mesh 0's contact onsets per mesh period, ``{"drive", "back"}`` (read-only).
+    """
     param: float
     x: np.ndarray
     stable: bool
@@ -73,6 +125,18 @@ class Point:
 
 @dataclasses.dataclass
 class Branch:
+    """One continued branch of period-k orbits.
+
+    Attributes
+    ----------
+    id : int
+        The branch's number in the study (:attr:`Bifurcation.branch` refers to it).
+    period : int
+        k: the orbit's period in periods of the stroboscopic map (the pair: mesh periods; a
+        train: its fundamental period T0).
+    points : list of Point
+        In order along the branch, from one end through the seed to the other.
+    """
     id: int
     period: int
     points: list
@@ -80,6 +144,35 @@ class Branch:
 
 @dataclasses.dataclass
 class Bifurcation:
+    """A located bifurcation (or grazing) on a branch: a sign change of a test function between
+    two consecutive points, located by bisection along the step.
+
+    Attributes
+    ----------
+    type : str
+        ``"fold"`` (dp/ds changes sign, or a real multiplier passes +1), ``"period-doubling"``
+        (a real multiplier passes −1), ``"neimark-sacker"`` (a complex pair crosses the unit
+        circle) or ``"grazing"`` (δ_min − b, δ_min + b or δ_max − b of a mesh changes sign).
+    param : float
+        The located value of the continued parameter (its SI unit).
+    branch : int
+        :attr:`Branch.id` of the branch it lies on.
+    tolerance : float
+        Width of the final bisection bracket in the parameter, |dp/ds|·Δs·p_ref (its SI unit);
+        the located point is an end of that bracket.
+    multipliers : numpy.ndarray
+        Floquet multipliers at the located point, by decreasing modulus.
+    point : Point
+        The orbit at the located point.
+    mesh : str or None
+        A grazing: the mesh whose δ touches ±b; otherwise None.
+
+    References
+    ----------
+    * R. Seydel, Practical Bifurcation and Stability Analysis, 3rd ed., Springer (2010): test
+      functions, Floquet multipliers.
+    * A. B. Nordmark, J. Sound Vib. 145(2), 279-297 (1991): grazing.
+    """
     type: str
     param: float
     branch: int
@@ -171,8 +264,21 @@ class _Orbit:
 
 
 def check_param(family, param: str) -> None:
-    """A continuation parameter of this pair (CONTINUATION_PARAMS) or train (speed_rpm,
-    <mesh>.<key>, <body>.inertia), or InputError naming the allowed ones."""
+    """Check that ``param`` is a continuation parameter of this pair or train.
+
+    Parameters
+    ----------
+    family : GearPair or Train
+        The pair or train continued.
+    param : str
+        A pair: one of CONTINUATION_PARAMS; a train: ``speed_rpm``, ``<mesh>.<key>`` or
+        ``<body>.inertia`` (:meth:`gearstudy.gearbox.train.Train.parameter_keys`).
+
+    Raises
+    ------
+    InputError
+        ``param`` is none of them; the message names the allowed ones.
+    """
     if isinstance(family, Train):
         if param not in family.parameter_keys():
             raise InputError(f"continuation parameter {param!r}: allowed speed_rpm, <mesh>.<key> (mesh "
@@ -292,8 +398,57 @@ def _locate(orbit, kind, index, Ya, ta, ds, Yb, branch_id):
 def continue_branch(orbit: _Orbit, x0, p0, p_min, p_max, branch_id=0, direction=1.0, max_points=400,
                     ds_max=DS_MAX):
     """One branch from the orbit (x0, p0) in one direction until p leaves [p_min, p_max].
-    ds_max: the largest step (scaled arclength; p alone moves ≤ ds_max·(p_max − p_min)).
-    Returns (points, bifurcations, tangents)."""
+
+    Pseudo-arclength continuation. The seed is first corrected at fixed p0 (Newton on x alone);
+    then each step predicts along the unit tangent (the null vector of [G_x, G_p], by SVD, its
+    sign kept from step to step), corrects by Newton on G = 0 and t·(Y − Y_pred) = 0, and adapts
+    its length: halved when the corrector fails or wanders further than 2·ds from the predictor
+    (another branch) or when the tangent turns by more than MAX_TURN_RAD, grown ×1.5 (up to
+    ``ds_max``) when it turns by less than a quarter of that. The branch ends at the first point
+    outside [p_min, p_max] (kept), after ``max_points`` points, or when the step falls below
+    DS_MIN. Between consecutive points a sign change of a test function (dp/ds; the number of
+    multipliers outside the unit circle; a grazing margin) is located by bisection along the
+    step (:class:`Bifurcation`).
+
+    Parameters
+    ----------
+    orbit : _Orbit
+        The problem P^k(x; p) − x of one pair or train family in scaled unknowns (its parameter,
+        period k, parameter scale p_ref and samples per period).
+    x0 : array_like of float
+        Seed state on the section t = 0, shape (n,), near a period-k orbit at ``p0``.
+    p0 : float
+        Parameter value of the seed (its SI unit).
+    p_min, p_max : float
+        The parameter range followed.
+    branch_id : int
+        Written into the bifurcations found (:attr:`Bifurcation.branch`).
+    direction : float
+        +1: the first step towards increasing p; −1: towards decreasing p.
+    max_points : int
+        Most points on the branch, the seed included.
+    ds_max : float
+        The largest step (scaled arclength; p alone moves ≤ ds_max·(p_max − p_min)).
+
+    Returns
+    -------
+    points : list of Point
+        The branch from the seed on, in order.
+    bifurcations : list of Bifurcation
+        Those located between its points.
+    tangents : list of numpy.ndarray
+        The unit tangent (scaled (x, p)) at each point.
+
+    Raises
+    ------
+    ArithmeticError
+        No period-k orbit near the seed (the corrector at fixed p0 fails).
+
+    References
+    ----------
+    * H. B. Keller, in Applications of Bifurcation Theory, Academic Press (1977), 359-384.
+    * E. L. Allgower, K. Georg, Numerical Continuation Methods: An Introduction, Springer (1990).
+    """
     Y = orbit.Y_of(np.asarray(x0, float), p0)
     res = _correct(orbit, Y, np.concatenate([np.zeros(len(Y) - 1), [1.0]]))  # fix p: solve for x
     if res is None:
@@ -333,7 +488,26 @@ def continue_branch(orbit: _Orbit, x0, p0, p_min, p_max, branch_id=0, direction=
 
 
 def switch_period_doubling(orbit: _Orbit, ev: Bifurcation):
-    """Seed of the period-2k branch at a period-doubling point: (x, p) or None."""
+    """Seed of the period-2k branch at a period-doubling point: (x, p) or None.
+
+    The seed is the doubling point's state moved along the eigenvector of the multiplier nearest
+    −1 (by 1e-2 and 1e-3 of u_ref), at p ± 1e-3·p_ref, corrected at fixed p as a period-2k orbit;
+    the first that is truly period 2k (its P(x) differs from x by more than 1e-6·u_ref) is
+    returned.
+
+    Parameters
+    ----------
+    orbit : _Orbit
+        The period-k problem the doubling was found on.
+    ev : Bifurcation
+        The period-doubling point.
+
+    Returns
+    -------
+    tuple of (numpy.ndarray, float) or None
+        (x, p): a state on the period-2k orbit and its parameter value; None if no trial
+        converged onto one.
+    """
     mu, _ = np.linalg.eig(_monodromy_at(orbit, ev.point.x, ev.point.param))
     M = _monodromy_at(orbit, ev.point.x, ev.point.param)
     w, V = np.linalg.eig(M)
@@ -397,9 +571,48 @@ def _on_branch(orbit, branches, x, p, period):
 def find_branches(family, param: str, p_from: float, p_to: float, seeds=(), *,
                   max_period: int = 4, switch_branches: bool = True, max_points: int = 400,
                   samples_per_period: int = SolverOptions.samples_per_period, ds_max: float = DS_MAX):
-    """Continue every seed (x, p, period) in both directions over [p_from, p_to], switch onto
-    period-doubled branches, merge branches that retrace one another (:func:`merge_branches`).
-    Returns (branches, bifurcations)."""
+    """Continue every seed in both directions over [p_from, p_to]: branches and bifurcations.
+
+    Each seed (x, p, period) is continued in both directions (:func:`continue_branch`) unless one
+    of its k section points lies on a branch already followed; at each period doubling the
+    period-2k branch is seeded (:func:`switch_period_doubling`) and queued, up to ``max_period``.
+    A period-2k branch born at a doubling turns back there (the pitchfork of P^2k): that fold is
+    dropped. Branches that retrace one another are merged (:func:`merge_branches`).
+
+    Parameters
+    ----------
+    family : GearPair or Train
+        The pair or train continued.
+    param : str
+        The continued parameter (:func:`check_param`).
+    p_from, p_to : float
+        The range, ``p_from < p_to`` (the parameter's SI unit); p_ref = p_to − p_from.
+    seeds : iterable of tuple
+        ``(x, p, period)``: a state on the section t = 0, its parameter value, its period k
+        (:func:`seeds_from_simulation`).
+    max_period : int
+        Longest period followed; longer seeds and doubled branches are dropped.
+    switch_branches : bool
+        Seed and follow the period-doubled branches.
+    max_points : int
+        Most points per direction of a branch.
+    samples_per_period : int
+        Sample steps per mesh period of the propagator.
+    ds_max : float
+        The largest step (scaled arclength).
+
+    Returns
+    -------
+    branches : list of Branch
+        The distinct branches followed.
+    bifurcations : list of Bifurcation
+        Their bifurcations, sorted by (branch, parameter).
+
+    Raises
+    ------
+    InputError
+        ``p_from`` not smaller than ``p_to``; ``param`` not a continuation parameter.
+    """
     if not p_from < p_to:
         raise InputError(f"--from {p_from:g} must be smaller than --to {p_to:g}")
     p_ref = p_to - p_from
@@ -465,9 +678,27 @@ def _same_branch(a: Branch, b: Branch, scale: float, p_range: float, tol: float 
 
 
 def merge_branches(branches, events):
-    """The branches with one that retraces an earlier one (the same orbit continued from another
-    seed) dropped with its events, and repeated events (same type, branch and parameter to 1e-9
-    of the range) kept once."""
+    """Drop the branches that retrace an earlier one, and repeated events.
+
+    A branch that retraces an earlier one (the same orbit continued from another seed: same
+    period, ≥ 90 % of its points within 5e-3 of the earlier one's polyline in scaled parameter
+    and δ extremes) is dropped with its events, and repeated events (same type, branch and
+    parameter to 1e-9 of the range) are kept once.
+
+    Parameters
+    ----------
+    branches : list of Branch
+        In the order found (an earlier branch is kept over a later one).
+    events : list of Bifurcation
+        The bifurcations of those branches.
+
+    Returns
+    -------
+    branches : list of Branch
+        The branches kept.
+    events : list of Bifurcation
+        The events of the kept branches, each once.
+    """
     if not branches:
         return [], []
     scale = max(max(abs(m.dte_max_m), abs(m.dte_min_m)) for br in branches for p in br.points
@@ -489,7 +720,31 @@ def merge_branches(branches, events):
 
 def seeds_from_simulation(family, param: str, values, starts=None, **solver_options):
     """Periodic steady states (x, p, period) found by simulate at the given parameter values,
-    from the static equilibrium and from the final states of an up and a down sweep."""
+    from the static equilibrium and from the final states of an up and a down sweep.
+
+    At each value of an up and then a down run, :func:`gearstudy.dynamics.solver.simulate` starts
+    from the previous value's final state (the first: the static equilibrium) and from each of
+    ``starts``; every periodic case with status ok is a seed.
+
+    Parameters
+    ----------
+    family : GearPair or Train
+        The pair or train.
+    param : str
+        The parameter set at each value (:func:`gearstudy.gearbox.apply.apply_param`).
+    values : numpy.ndarray
+        The parameter values, increasing (the up run; reversed for the down run).
+    starts : iterable of array_like, optional
+        Further start states at t = 0 tried at every value.
+    **solver_options
+        :class:`~gearstudy.dynamics.solver.SolverOptions` fields passed to simulate.
+
+    Returns
+    -------
+    list of tuple
+        ``(x, p, period)``: the final state (on the section t = 0), the parameter value, the
+        period k in mesh periods.
+    """
     from gearstudy.dynamics.solver import simulate
 
     seeds = []
@@ -508,9 +763,58 @@ def seeds_from_simulation(family, param: str, values, starts=None, **solver_opti
 
 def continue_study(family, param: str, p_from: float, p_to: float, *, seed_points: int = 6,
                    max_period: int = 4, ds_max: float = DS_MAX, **solver_options):
-    """Seeds from brute-force up and down sweeps at `seed_points` values, every seed continued
-    (with the solver's samples per period), duplicates merged, period doublings switched:
-    (branches, bifurcations)."""
+    """Periodic orbits over a parameter range: stable and unstable branches and their bifurcations.
+
+    Seeds from brute-force up and down sweeps at `seed_points` values
+    (:func:`seeds_from_simulation`), every seed continued (with the solver's samples per period),
+    duplicates merged, period doublings switched (:func:`find_branches`).
+
+    Parameters
+    ----------
+    family : GearPair or Train
+        The pair (the paper's eq. (6)) or gear train; not changed.
+    param : str
+        The continued parameter. A pair: a name of CONTINUATION_PARAMS that
+        :func:`gearstudy.gearbox.apply.apply_param` sets, ``speed_rpm`` (rpm), ``backlash_m`` (m;
+        ``backlash`` is accepted too), ``cm`` (N·s/m) or ``damping_scale`` (–); a train:
+        ``speed_rpm``, ``<mesh>.<key>`` or ``<body>.inertia``.
+    p_from, p_to : float
+        The range continued, ``p_from < p_to``, in the parameter's SI unit.
+    seed_points : int
+        Parameter values (evenly spaced over the range, ends included) of the seeding sweeps.
+    max_period : int
+        Longest orbit period followed (mesh periods; a train: periods T0).
+    ds_max : float
+        The largest continuation step (scaled arclength; p alone moves ≤ ds_max·(p_to − p_from)).
+    **solver_options
+        :class:`~gearstudy.dynamics.solver.SolverOptions` fields for the seeding simulations;
+        ``samples_per_period`` is also the continuation's.
+
+    Returns
+    -------
+    branches : list of Branch
+        The distinct branches, each a list of :class:`Point` with stability and δ extremes.
+    bifurcations : list of Bifurcation
+        Folds, period doublings, Neimark–Sacker points and grazings, sorted by (branch, parameter).
+
+    Raises
+    ------
+    InputError
+        ``param`` not a continuation parameter (:func:`check_param`) or one that
+        :func:`gearstudy.gearbox.apply.apply_param` refuses (for a pair it sets only ``backlash_m``,
+        ``cm``, ``speed_rpm``, ``damping_scale``); ``p_from`` not smaller than ``p_to``; ``p_from``
+        or ``p_to`` out of the parameter's range (checked before anything is simulated); an
+        unknown solver option.
+
+    References
+    ----------
+    * H. B. Keller, in Applications of Bifurcation Theory, Academic Press (1977), 359-384:
+      pseudo-arclength continuation.
+    * E. L. Allgower, K. Georg, Numerical Continuation Methods: An Introduction, Springer (1990).
+    * R. Seydel, Practical Bifurcation and Stability Analysis, 3rd ed., Springer (2010):
+      bifurcations from the Floquet multipliers, branch switching.
+    * A. B. Nordmark, J. Sound Vib. 145(2), 279-297 (1991): grazing.
+    """
     if param == "backlash" and not isinstance(family, Train):
         param = "backlash_m"
     check_param(family, param)
@@ -531,7 +835,28 @@ def _multipliers(mu) -> list:
 def to_json(param: str, branches, events, train: bool = False) -> dict:
     """The `gearstudy continue --json` object; for a train each point and bifurcation carries
     `meshes` (name, regime, dte_min, dte_max) instead of the pair's scalars, and a grazing names
-    its mesh."""
+    its mesh.
+
+    Parameters
+    ----------
+    param : str
+        The continued parameter: the key of the parameter value in each point and bifurcation.
+    branches : list of Branch
+        From :func:`continue_study`.
+    events : list of Bifurcation
+        From :func:`continue_study`.
+    train : bool
+        Per-mesh entries (``meshes``; each with ``impacts_per_period`` too) instead of mesh 0's
+        scalars.
+
+    Returns
+    -------
+    dict
+        ``{"param", "branches": [{"id", "period", "points"}], "bifurcations"}``; a point has
+        ``param``'s value, ``stable``, ``dte_min``, ``dte_max`` (m), ``regime``,
+        ``impacts_per_period`` and ``multipliers`` as [re, im] pairs; a bifurcation ``type``, the
+        value, ``branch``, ``tolerance``, δ extremes and ``multipliers``.
+    """
     def meshes(pt):
         return [{"name": m.name, "regime": m.regime, "dte_min": m.dte_min_m, "dte_max": m.dte_max_m,
                  "impacts_per_period": m.impacts} for m in pt.meshes]
@@ -565,10 +890,41 @@ def _mu_abs(mu) -> float:
 
 
 def branch_rows(branches, events, param: str, value_of=lambda p: p, mesh_columns: bool = False, **labels):
-    """Tidy rows: one per branch point, one per bifurcation. ``value_of`` maps the continued
-    parameter to the value tabulated (e.g. speed → Ω); ``labels`` go into every row.  The pair's
-    columns (δ extremes, regime, impacts) are those of mesh 0; a train (or with mesh_columns any
-    system, as a train study's tables have them) adds ``<mesh>.…`` columns."""
+    """Tidy rows: one per branch point, one per bifurcation.
+
+    ``value_of`` maps the continued parameter to the value tabulated (e.g. speed → Ω); ``labels``
+    go into every row.  The pair's columns (δ extremes, regime, impacts) are those of mesh 0; a
+    train (or with mesh_columns any system, as a train study's tables have them) adds
+    ``<mesh>.…`` columns.
+
+    Parameters
+    ----------
+    branches : list of Branch
+        From :func:`continue_study`.
+    events : list of Bifurcation
+        From :func:`continue_study`.
+    param : str
+        The continued parameter's name (column ``param``).
+    value_of : callable
+        Continued parameter → tabulated value (column ``value``); also maps ``tolerance``.
+    mesh_columns : bool
+        Add the ``<mesh>.`` columns for a single-mesh system too.
+    **labels
+        Columns added to every row (e.g. ``run``, ``window``, ``backlash_m``).
+
+    Returns
+    -------
+    points : list of dict
+        Per branch point: the labels, ``branch``, ``period``, ``point``, ``param``, ``value``,
+        ``stable``, ``dte_min_m``, ``dte_max_m``, ``regime``, ``mu_max_abs`` (max |μ|),
+        ``unstable_multipliers``, ``impacts_drive``, ``impacts_back`` (per mesh period),
+        ``section_state`` (list), and per mesh ``<mesh>.dte_min_m``, ``<mesh>.dte_max_m``,
+        ``<mesh>.regime``, ``<mesh>.impacts_drive``, ``<mesh>.impacts_back``.
+    bifurcations : list of dict
+        Per bifurcation: the labels, ``branch``, ``period``, ``type``, ``param``, ``value``,
+        ``tolerance`` (in the tabulated value), ``dte_min_m``, ``dte_max_m``, ``regime``,
+        ``mu_max_abs``, ``mesh`` (the grazing mesh, else ""), and the ``<mesh>.`` columns.
+    """
     period = {br.id: br.period for br in branches}
     points, bifs = [], []
 

@@ -34,7 +34,25 @@ PARAM_COLUMNS = {
 
 def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
     """One tidy row: the original columns (CASE_COLUMNS, unchanged), then the honest
-    statistics (oscillating RMS, mean, dynamic peak), then the gear parameters."""
+    statistics (oscillating RMS, mean, dynamic peak), then the gear parameters.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair simulated.
+    res : CaseResult
+        Its result (:func:`gearstudy.dynamics.solver.simulate`).
+    **labels
+        Columns added last (``case_id``, sweep labels, ...); they override.
+
+    Returns
+    -------
+    dict
+        CASE_COLUMNS but ``case_id`` (``period`` 0 if not periodic; ``damping_scale`` 1.0), then
+        ``dte_mean_m``, ``dte_rms_osc_m``, the force statistics (``CaseResult.force_stats``),
+        ``method``, ``samples_per_period``, the parameters of PARAM_COLUMNS (units in the names)
+        and ``labels``.
+    """
     row = {
         "backlash_m": pair.backlash_m, "cm": pair.cm, "damping_scale": 1.0,
         "speed_rpm": pair.speed_rpm, "mesh_hz": pair.mesh_hz, "status": res.status,
@@ -57,7 +75,27 @@ def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
 def train_rows(train, res: CaseResult, **labels) -> list[dict]:
     """Tidy rows of a train case, one per mesh: the case's columns (status, motion, period,
     exponents, the fundamental frequency, speed of the speed body) and the mesh's (name, mesh
-    frequency, regime, impacts per period of that mesh, δ statistics, force)."""
+    frequency, regime, impacts per period of that mesh, δ statistics, force).
+
+    Parameters
+    ----------
+    train : Train
+        The train simulated.
+    res : CaseResult
+        Its result.
+    **labels
+        Columns put first in every row.
+
+    Returns
+    -------
+    list of dict
+        Per mesh: ``labels``, ``speed_rpm``, ``fundamental_hz``, ``status``, ``motion``,
+        ``period``, ``lle_per_s``, ``lle_error_per_s``, ``transient_s``, ``method``,
+        ``samples_per_period``, ``samples_per_section``, ``mesh``, ``mesh_hz``, ``regime``,
+        ``impacts_drive``, ``impacts_back``, ``dte_min_m``, ``dte_max_m``, ``dte_rms_m``,
+        ``dte_amp_m``, ``force_rms_N``, ``force_max_N``, ``backlash_m``, ``cm``, ``km_N_per_m``,
+        ``er_m``, ``em_m``.
+    """
     case = {"speed_rpm": train.speed_rpm, "fundamental_hz": res.fundamental_hz, "status": res.status,
             "motion": res.motion, "period": res.period or 0, "lle_per_s": res.lle_per_s,
             "lle_error_per_s": res.lle_error_per_s, "transient_s": res.transient_s, "method": res.method,
@@ -74,7 +112,23 @@ def train_rows(train, res: CaseResult, **labels) -> list[dict]:
 
 def harmonic_ratio(res: CaseResult, pair: GearPair) -> float:
     """The δ spectrum's distance from a sinusoid (:func:`gearstudy.analysis.spectra.harmonic_ratio`)
-    over a case's steady window; NaN for a case that is not ok or too short to have a spectrum."""
+    over a case's steady window; NaN for a case that is not ok or too short to have a spectrum.
+
+    A periodic record spans whole orbit periods and gets the rectangular window, anything else
+    the Hann window.
+
+    Parameters
+    ----------
+    res : CaseResult
+        The case (its steady window ``t_s``, ``dte_m``).
+    pair : GearPair
+        Its pair (the mesh frequency).
+
+    Returns
+    -------
+    float
+        √(Σ A_k², k = 2..6) / A_1 (–), or NaN.
+    """
     from gearstudy.analysis import spectra
 
     if res.status != "ok" or len(res.dte_m) < 8:
@@ -87,7 +141,20 @@ def mean_trace_per_s(pair: GearPair, contact: float) -> float:
     """The orbit-averaged trace the Lyapunov sum must equal (:func:`gearstudy.gearbox.model.mean_trace_per_s`);
     under eq. (6)'s mesh damping the trace is the same in every contact state and the pair's closed
     form gives it (``GearPair.trace_per_s()``, the value the default study has always reported, to
-    the last bit)."""
+    the last bit).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    contact : float
+        Fraction of time in contact (:func:`gearstudy.analysis.spectra.contact_fraction`).
+
+    Returns
+    -------
+    float
+        The mean trace (1/s); NaN for a non-finite ``contact`` where it is needed.
+    """
     from gearstudy.gearbox import model
 
     if pair.mesh_damping == "always" and not pair.free_shafts:
@@ -96,45 +163,143 @@ def mean_trace_per_s(pair: GearPair, contact: float) -> float:
 
 
 def pair_row(pair: GearPair, res: CaseResult, **labels) -> dict:
-    """:func:`case_row` with the case's :func:`harmonic_ratio` (the rows of the pair's studies)."""
+    """:func:`case_row` with the case's :func:`harmonic_ratio` (the rows of the pair's studies).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair simulated.
+    res : CaseResult
+        Its result (:func:`gearstudy.dynamics.solver.simulate`).
+    **labels
+        As for :func:`case_row`.
+
+    Returns
+    -------
+    dict
+        The row, with ``harmonic_ratio``.
+    """
     row = case_row(pair, res, **labels)
     row["harmonic_ratio"] = harmonic_ratio(res, pair)
     return row
 
 
 def pair_rows(pair: GearPair, res: CaseResult, **labels) -> list[dict]:
-    """The one row of a pair case, as a list (the shape :func:`train_rows` has)."""
+    """The one row of a pair case, as a list (the shape :func:`train_rows` has).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair simulated.
+    res : CaseResult
+        Its result (:func:`gearstudy.dynamics.solver.simulate`).
+    **labels
+        As for :func:`case_row`.
+
+    Returns
+    -------
+    list of dict
+        ``[pair_row(pair, res, **labels)]``.
+    """
     return [pair_row(pair, res, **labels)]
 
 
 def km_var_rows(pair: GearPair, res: CaseResult, **labels) -> list[dict]:
     """A pair case of the mesh-stiffness wave: :func:`pair_row` with the stiffness-wave columns and
-    the δ range."""
+    the δ range.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair simulated.
+    res : CaseResult
+        Its result (:func:`gearstudy.dynamics.solver.simulate`).
+    **labels
+        As for :func:`case_row`.
+
+    Returns
+    -------
+    list of dict
+        One row: :func:`pair_row` with ``km_var``, ``contact_ratio`` and ``dte_range_m``
+        (δ_max − δ_min, m).
+    """
     row = pair_row(pair, res, **labels)
     row.update(km_var=pair.km_var, contact_ratio=pair.contact_ratio, dte_range_m=res.dte_max_m - res.dte_min_m)
     return [row]
 
 
 def ordered(df: pd.DataFrame) -> pd.DataFrame:
-    """The columns of :data:`CASE_COLUMNS` first, in their order, then the rest as they come."""
+    """The columns of :data:`CASE_COLUMNS` first, in their order, then the rest as they come.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A table of case rows.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The same columns, reordered.
+    """
     first = [c for c in CASE_COLUMNS if c in df.columns]
     return df[first + [c for c in df.columns if c not in first]]
 
 
 def sweep_case_ids(name: str, df: pd.DataFrame) -> list[str]:
-    """``bif-<param>-<direction>-<point>``: the case ids of a bifurcation sweep's rows."""
+    """``bif-<param>-<direction>-<point>``: the case ids of a bifurcation sweep's rows.
+
+    Parameters
+    ----------
+    name : str
+        The swept parameter.
+    df : pandas.DataFrame
+        The sweep's rows (columns ``direction``, ``point``).
+
+    Returns
+    -------
+    list of str
+        One id per row (the point four digits wide).
+    """
     return [f"bif-{name}-{d}-{p:04d}" for d, p in zip(df["direction"], df["point"])]
 
 
 def grazing_margins(dte_min_m: float, dte_max_m: float, backlash_m: float) -> dict:
     """The distances of a mesh's δ extremes from ±b (zero: grazing): δ_min − b (< 0: it leaves the
-    drive flank), δ_min + b (< 0: it reaches the back flank), δ_max − b (≤ 0: no contact)."""
+    drive flank), δ_min + b (< 0: it reaches the back flank), δ_max − b (≤ 0: no contact).
+
+    Parameters
+    ----------
+    dte_min_m, dte_max_m : float
+        The extremes of δ (m).
+    backlash_m : float
+        Backlash b (m).
+
+    Returns
+    -------
+    dict
+        ``margin_drive_m``, ``margin_back_m``, ``margin_contact_m`` (m).
+    """
     return {"margin_drive_m": dte_min_m - backlash_m, "margin_back_m": dte_min_m + backlash_m,
             "margin_contact_m": dte_max_m - backlash_m}
 
 
 def atlas_rows(train, res: CaseResult, **labels) -> list[dict]:
-    """:func:`train_rows` with each mesh's :func:`grazing_margins` (the rows of a train's atlas)."""
+    """:func:`train_rows` with each mesh's :func:`grazing_margins` (the rows of a train's atlas).
+
+    Parameters
+    ----------
+    train : Train
+        The train simulated.
+    res : CaseResult
+        Its result.
+    **labels
+        As for :func:`train_rows`.
+
+    Returns
+    -------
+    list of dict
+        Per mesh: the :func:`train_rows` row with the three margins (m).
+    """
     rows = train_rows(train, res, **labels)
     for row in rows:
         row.update(grazing_margins(row["dte_min_m"], row["dte_max_m"], row["backlash_m"]))
@@ -144,7 +309,24 @@ def atlas_rows(train, res: CaseResult, **labels) -> list[dict]:
 def case_tables(system, res, phase: float = 0.0) -> dict[str, pd.DataFrame]:
     """The arrays of a train case: the steady window (column groups per body and mesh), the δ
     spectrum of every mesh (long: mesh, freq_hz, order of that mesh's frequency, amp_m), the
-    stroboscopic points per mesh, and a table of the meshes (name, mesh_hz, backlash_m)."""
+    stroboscopic points per mesh, and a table of the meshes (name, mesh_hz, backlash_m).
+
+    Parameters
+    ----------
+    system : Train or System
+        The train simulated.
+    res : CaseResult
+        Its result.
+    phase : float
+        Section phase in [0, 1): the points at t = (j + phase)·T0.
+
+    Returns
+    -------
+    dict of pandas.DataFrame
+        ``timeseries`` (``CaseResult.timeseries``), ``spectrum`` (``mesh``, ``freq_hz``, ``order``,
+        ``amp_m``), ``poincare`` (``mesh``, ``point``, ``dte_m``, ``dte_rate_m_s``) and ``meshes``
+        (``mesh``, ``mesh_hz``, ``backlash_m``).
+    """
     from gearstudy.analysis import spectra
     from gearstudy.gearbox import model
 

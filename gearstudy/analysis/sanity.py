@@ -64,7 +64,27 @@ def _matrices(pair: GearPair, contact: bool):
 
 
 def modes(pair: GearPair, contact: bool) -> dict:
-    """Modes of the damped linear system in contact (True) or without contact (False)."""
+    """Modes of the damped linear system in contact (True) or without contact (False).
+
+    From the eigenvalues λ of ẋ = A x (x = [θ1, θ2, θ̇1, θ̇2], mean mesh stiffness): a conjugate
+    pair is an underdamped mode, ω_n = |λ|, ζ = −Re λ / |λ|; a pair of real eigenvalues λa, λb is
+    an overdamped mode, ω_n = √(λa λb), ζ = −(λa + λb) / (2 ω_n) (paired to match the undamped
+    frequencies); the remaining real eigenvalues are rigid-body rates (module docstring).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    contact : bool
+        True: k_m acts (either flank); False: |δ| ≤ b, only the shaft springs (and c_m under
+        ``mesh_damping: always``) act.
+
+    Returns
+    -------
+    dict
+        ``modes``: list of ``{"undamped_hz", "damped_hz", "damping_ratio"}`` by undamped
+        frequency (Hz, Hz, –); ``rigid_body_rates_per_s``: the rigid-body rates |λ| (1/s).
+    """
     M, K, C = _matrices(pair, contact)
     s = 1.0 / np.sqrt(M)
     w2 = np.linalg.eigvalsh(K * s[:, None] * s[None, :])
@@ -111,7 +131,24 @@ def modes(pair: GearPair, contact: bool) -> dict:
 
 
 def static_load(pair: GearPair) -> dict:
-    """The static load path (see the module docstring)."""
+    """The static load path (see the module docstring).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+
+    Returns
+    -------
+    dict
+        ``state`` (contact state at the static equilibrium, or the free shafts' motion),
+        ``T1_to_ground_share`` (kt1·θ1 / T1), ``T1_through_mesh_share`` (rb1·F / T1),
+        ``mesh_force_N``, ``dte_m`` (static δ), ``T1_increment_to_ground_share`` (of a change of
+        T1, stiffnesses only), ``T1_to_ground_damping_share`` (free shafts: ct1·ω / T1) and
+        ``rotation_rad_s`` (free shafts' steady pinion rate; 0 grounded, NaN accelerating);
+        grounded shafts also ``theta1_rad`` and ``theta2_rad``. Shares are fractions (NaN if
+        T1 = 0).
+    """
     if pair.free_shafts:
         from gearstudy.gearbox.nondim import mean_mesh_force_N
 
@@ -146,10 +183,39 @@ def static_load(pair: GearPair) -> dict:
 
 
 def rb_share(pair: GearPair, F: float) -> float:
+    """Share of T1 carried by the mesh, rb1·F / T1 (NaN if T1 = 0).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    F : float
+        Mesh force (N).
+
+    Returns
+    -------
+    float
+        The share (–).
+    """
     return pair.rb1 * F / pair.T1 if pair.T1 != 0 else math.nan
 
 
 def geometry(pair: GearPair) -> dict:
+    """Base radii against the standard involute r_b = z·m/2·cos α (α = 20°), and rb2/rb1 against
+    z2/z1 (module docstring).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+
+    Returns
+    -------
+    dict
+        ``pressure_angle_deg``; per gear i = 1, 2 ``rb{i}_m``, ``rb{i}_standard_m`` and
+        ``rb{i}_rel_diff``; ``ratio_rb``, ``ratio_z``, ``ratio_rel_diff``; ``ok`` (every relative
+        difference within GEOMETRY_TOLERANCE).
+    """
     cos_a = math.cos(math.radians(PRESSURE_ANGLE_DEG))
     out = {"pressure_angle_deg": PRESSURE_ANGLE_DEG}
     for i, (z, rb) in enumerate(((pair.z1, pair.rb1), (pair.z2, pair.rb2)), start=1):
@@ -170,7 +236,24 @@ def _clean(freqs) -> list:
 
 
 def sanity_panel(pair: GearPair, result=None) -> dict:
-    """Natural frequencies, modal damping, static load path, geometry check, warnings, notes."""
+    """Natural frequencies, modal damping, static load path, geometry check, warnings, notes.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    result : CaseResult, optional
+        A simulated case of ``pair``: adds the case-specific note (a no-contact case under
+        ``mesh_damping: always`` still transmits c_m δ̇ across the gap).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``natural_frequencies_hz`` and ``damping_ratios`` (each ``{"contact",
+        "no_contact"}``: lists, Hz and –), ``modes`` (``{"contact", "no_contact"}``, :func:`modes`),
+        ``static_load`` (:func:`static_load`), ``geometry`` (:func:`geometry`), ``warnings`` and
+        ``notes`` (lists of str); see the module docstring.
+    """
     contact, free = modes(pair, True), modes(pair, False)
     geo = geometry(pair)
     load = static_load(pair)
@@ -225,7 +308,19 @@ def sanity_panel(pair: GearPair, result=None) -> dict:
 
 
 def format_panel(panel: dict) -> str:
-    """The panel as a few lines of text (``gearstudy case`` without ``--json``)."""
+    """The panel as a few lines of text (``gearstudy case`` without ``--json``).
+
+    Parameters
+    ----------
+    panel : dict
+        From :func:`sanity_panel`.
+
+    Returns
+    -------
+    str
+        Natural frequencies, damping ratios, the static load path, then one line per warning and
+        note.
+    """
     nf = panel["natural_frequencies_hz"]
     dr = panel["damping_ratios"]
     load = panel["static_load"]
@@ -246,10 +341,27 @@ def format_panel(panel: dict) -> str:
 # ---------------------------------------------------------------- gear trains
 
 def train_panel(train) -> dict:
-    """The sanity panel of a gear train: natural frequencies with every mesh in contact and which
-    mesh's strain energy dominates each mode (the meshes' and the shafts' shares of it), the static load through each mesh and
-    the flank that carries it (a warning when it is the back flank), base radii against
-    z·m/2·cos 20° where a module is given."""
+    """The sanity panel of a gear train: modes, static load per mesh, geometry.
+
+    Natural frequencies with every mesh in contact and which mesh's strain energy dominates each
+    mode (the meshes' and the shafts' shares of it), the static load through each mesh and the
+    flank that carries it (a warning when it is the back flank), base radii against z·m/2·cos 20°
+    where a module is given.
+
+    Parameters
+    ----------
+    train : Train or System
+        The gear train.
+
+    Returns
+    -------
+    dict
+        ``natural_frequencies_hz`` (list, Hz); ``modes`` (per mode ``frequency_hz``,
+        ``rigid_body``, ``energy_share`` {mesh: share}, ``shaft_energy_share``, ``dominant``);
+        ``static_load`` (per mesh ``mesh``, ``dte_m``, ``force_N``, ``flank``: drive, back or
+        none); ``geometry`` and ``iso6336`` (:func:`mesh_geometry_rows`); ``state_kind``;
+        ``warnings`` (list of str).
+    """
     s = model.as_system(train)
     t = s.train
     inertia, K0, L = t.inertia, t.stiffness, t.lines
@@ -293,10 +405,32 @@ def train_panel(train) -> dict:
 
 
 def mesh_geometry_rows(train, warnings: list) -> tuple[list, list]:
-    """Per mesh with a module (a ``geometry`` block, or ``module_m``: then a standard 20° rack):
+    """Geometry rows of the meshes with a module: base radii and the ISO 6336-1 view of k_m.
+
+    Per mesh with a module (a ``geometry`` block, or ``module_m``: then a standard 20° rack):
     base radii against z·m/2·cos α (rows per gear, a warning beyond 5 %), and the ISO 6336-1
     Method B view of its stiffness (a row per mesh): ε_α, c′ and c_γα, and either the face width
-    the block gives or — k_m typed in — the face width ISO 6336 would need for that k_m."""
+    the block gives or — k_m typed in — the face width ISO 6336 would need for that k_m (a
+    warning below 2 modules).
+
+    Parameters
+    ----------
+    train : Train
+        The gear train (its meshes).
+    warnings : list of str
+        Appended to, in place.
+
+    Returns
+    -------
+    geometry_rows : list of dict
+        Per gear: ``mesh``, ``gear`` (driver, driven), ``z``, ``module_m``,
+        ``pressure_angle_deg``, ``rb_m``, ``rb_standard_m``, ``rel_diff``.
+    iso_rows : list of dict
+        Per mesh: ``mesh``, ``z_driver``, ``z_driven``, ``module_m``, ``pressure_angle_deg``,
+        ``internal``, ``contact_ratio_iso``, ``c_prime_N_per_mm_um``,
+        ``c_gamma_alpha_N_per_mm_um``, ``km_N_per_m``, ``km_source`` (typed or geometry),
+        ``face_width_m``, ``face_width_over_module``.
+    """
     from gearstudy.gearbox.train import GEOMETRY_SPEC, mesh_geometry
 
     geometry_rows, iso_rows = [], []
@@ -345,6 +479,19 @@ def mesh_geometry_rows(train, warnings: list) -> tuple[list, list]:
 
 
 def format_train_panel(panel: dict) -> str:
+    """The train's panel as a few lines of text (``gearstudy case --train`` without ``--json``).
+
+    Parameters
+    ----------
+    panel : dict
+        From :func:`train_panel`.
+
+    Returns
+    -------
+    str
+        Natural frequencies with each mode's dominant mesh, the static load per mesh, the
+        ISO 6336-1 lines, then one line per warning.
+    """
     lines = ["natural frequencies, all meshes in contact (Hz; the mesh whose strain energy dominates): " + ", ".join(
         "0 (rigid body)" if m["rigid_body"] else f"{m['frequency_hz']:.4g} ({m['dominant']} "
         f"{100 * m['energy_share'][m['dominant']]:.0f} %)" for m in panel["modes"])]

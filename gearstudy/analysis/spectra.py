@@ -80,8 +80,16 @@ def amplitude_spectrum(dte_m, dt_s: float, mesh_hz: float, window="hann") -> pd.
 
     Returns
     -------
-    DataFrame with columns ``freq_hz`` (k / (N dt), k = 0 … N//2), ``order`` (freq_hz / mesh_hz)
-    and ``amp_m`` (metres, >= 0).
+    pandas.DataFrame
+        Columns ``freq_hz`` (k / (N dt), k = 0 … N//2), ``order`` (freq_hz / mesh_hz) and
+        ``amp_m`` (metres, >= 0).
+
+    Raises
+    ------
+    ValueError
+        ``dte_m`` not one-dimensional, shorter than 2 samples or not finite; ``dt_s`` or
+        ``mesh_hz`` not a finite number > 0; an unknown window name, or an array window of the
+        wrong shape, not finite or with a sum ≤ 0.
 
     Notes
     -----
@@ -115,8 +123,24 @@ def amplitude_spectrum(dte_m, dt_s: float, mesh_hz: float, window="hann") -> pd.
 def harmonic_amplitudes(spectrum: pd.DataFrame, orders=(1, 2, 3, 4, 5, 6)) -> pd.DataFrame:
     """Amplitude at the spectral line nearest to each requested mesh order.
 
-    Returns DataFrame(order, freq_hz, amp_m) with one row per requested order (``order`` is the
-    requested value, ``freq_hz`` the frequency of the line actually read).
+    Parameters
+    ----------
+    spectrum : pandas.DataFrame
+        Columns ``freq_hz``, ``order``, ``amp_m`` (:func:`amplitude_spectrum`).
+    orders : sequence of float
+        The mesh orders read (1: the mesh frequency).
+
+    Returns
+    -------
+    pandas.DataFrame
+        DataFrame(order, freq_hz, amp_m) with one row per requested order (``order`` is the
+        requested value, ``freq_hz`` the frequency of the line actually read (Hz), ``amp_m`` its
+        amplitude (m)).
+
+    Raises
+    ------
+    ValueError
+        A column of ``spectrum`` is missing.
     """
     for col in ("freq_hz", "order", "amp_m"):
         if col not in spectrum.columns:
@@ -136,16 +160,55 @@ def harmonic_amplitudes(spectrum: pd.DataFrame, orders=(1, 2, 3, 4, 5, 6)) -> pd
 
 
 def harmonic_ratio(dte_m, dt_s: float, mesh_hz: float, window="hann") -> float:
-    """√(Σ A_k², k = 2..6) / A_1 of the δ spectrum: how far from a sinusoid the response is."""
+    """√(Σ A_k², k = 2..6) / A_1 of the δ spectrum: how far from a sinusoid the response is.
+
+    A_k is the amplitude at the line nearest the k-th mesh harmonic (:func:`harmonic_amplitudes`
+    of :func:`amplitude_spectrum`).
+
+    Parameters
+    ----------
+    dte_m : array_like of float
+        δ(t) in metres, uniformly sampled.
+    dt_s : float
+        Sample step (s, > 0).
+    mesh_hz : float
+        Mesh frequency (Hz, > 0).
+    window : str or array
+        As for :func:`amplitude_spectrum`.
+
+    Returns
+    -------
+    float
+        The ratio (–); NaN when A_1 = 0.
+
+    Raises
+    ------
+    ValueError
+        Bad input to :func:`amplitude_spectrum`.
+    """
     amps = harmonic_amplitudes(amplitude_spectrum(dte_m, dt_s, mesh_hz, window=window),
                                orders=(1, 2, 3, 4, 5, 6))["amp_m"].to_numpy()
     return float(np.sqrt(np.sum(amps[1:] ** 2)) / amps[0]) if amps[0] > 0 else math.nan
 
 
 def contact_fraction(dte_m, backlash_m: float) -> float:
-    """Fraction of the (uniformly sampled) steady window with the teeth in contact, |δ| > b, the
-    crossing instants interpolated linearly between samples. The window spans whole periods
-    (its end is its start), so the last sample closes the loop to the first."""
+    """Fraction of the (uniformly sampled) steady window with the teeth in contact, |δ| > b.
+
+    The crossing instants are interpolated linearly between samples. The window spans whole
+    periods (its end is its start), so the last sample closes the loop to the first.
+
+    Parameters
+    ----------
+    dte_m : array_like of float
+        δ over the steady window (m), uniformly sampled.
+    backlash_m : float
+        Backlash b (m), half-width of the dead zone.
+
+    Returns
+    -------
+    float
+        Fraction of time in contact, in [0, 1]; NaN for an empty series.
+    """
     d = np.abs(np.asarray(dte_m, dtype=float)) - backlash_m
     if len(d) < 2:
         return float(np.mean(d > 0)) if len(d) else math.nan
@@ -161,7 +224,22 @@ def contact_fraction(dte_m, backlash_m: float) -> float:
 
 def frequency_groups(names, mesh_hz, rel_tol: float = 1e-9) -> list[tuple[float, list[str]]]:
     """(frequency, meshes) for each distinct mesh frequency, in first-seen order (the planets of a
-    stage, its sun and ring meshes share one)."""
+    stage, its sun and ring meshes share one).
+
+    Parameters
+    ----------
+    names : iterable of str
+        Mesh names.
+    mesh_hz : iterable of float
+        Their mesh frequencies (Hz).
+    rel_tol : float
+        Frequencies equal to this relative tolerance are one.
+
+    Returns
+    -------
+    list of tuple
+        ``(frequency_hz, [mesh names])`` per distinct frequency.
+    """
     groups: list[tuple[float, list[str]]] = []
     for name, f in zip(names, mesh_hz):
         same = [g for g in groups if math.isclose(g[0], float(f), rel_tol=rel_tol)]
@@ -173,10 +251,31 @@ def frequency_groups(names, mesh_hz, rel_tol: float = 1e-9) -> list[tuple[float,
 
 
 def cross_excitation(spectrum: pd.DataFrame, meshes: pd.DataFrame, rel_tol: float = 1e-9) -> pd.DataFrame:
-    """For every mesh i and every other mesh frequency f: the amplitude of δ_i at f over δ_i's
+    """How strongly the other stages excite each mesh: amplitude ratios of δ_i at the other mesh
+    frequencies.
+
+    For every mesh i and every other mesh frequency f: the amplitude of δ_i at f over δ_i's
     amplitude at its own mesh frequency, how strongly the other stages excite mesh i.  Meshes that
     share a mesh frequency (the planets of one stage, its sun and ring meshes) are one column
-    (``at_mesh`` names them); a frequency equal to i's own is not a cross term."""
+    (``at_mesh`` names them); a frequency equal to i's own is not a cross term.  Each amplitude is
+    read at the spectral line nearest the frequency.
+
+    Parameters
+    ----------
+    spectrum : pandas.DataFrame
+        The δ spectra of all meshes, long: columns ``mesh``, ``freq_hz``, ``amp_m``.
+    meshes : pandas.DataFrame
+        Columns ``mesh`` and ``mesh_hz`` (Hz), one row per mesh.
+    rel_tol : float
+        Mesh frequencies equal to this relative tolerance are one.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``mesh``, ``at_mesh`` (the meshes of frequency f), ``at_hz`` (f, Hz), ``amp_m``
+        (δ_i at f, m), ``own_amp_m`` (δ_i at its own mesh frequency, m) and ``ratio``
+        (amp_m / own_amp_m; NaN if own_amp_m is 0).
+    """
     hz = meshes["mesh_hz"].to_numpy(dtype=float)
     groups = frequency_groups(meshes["mesh"], hz, rel_tol)
     rows = []
