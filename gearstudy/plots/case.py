@@ -23,8 +23,39 @@ def figure_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame
     (c) phase diagram δ (µm) vs dδ/dt (m/s) — the last ``max_phase_points`` samples of ``ts`` — with
         ±b dashed and the Poincaré (once-per-mesh-period) points as red dots.
 
-    ts: DataFrame(t_s, dte_m, dte_rate_m_s); spectrum: DataFrame(freq_hz, order, amp_m);
-    poincare: DataFrame(dte_m, dte_rate_m_s) (may be empty).
+    Parameters
+    ----------
+    ts : pandas.DataFrame
+        The steady window: DataFrame(t_s, dte_m, dte_rate_m_s) (s, m, m/s).
+    spectrum : pandas.DataFrame
+        DataFrame(freq_hz, order, amp_m) (Hz, –, m; :func:`gearstudy.analysis.spectra.amplitude_spectrum`);
+        ``freq_hz`` and ``amp_m`` are read.
+    poincare : pandas.DataFrame
+        DataFrame(dte_m, dte_rate_m_s) (m, m/s) (may be empty).
+    backlash_m : float
+        Backlash b (m), drawn as ±b.
+    mesh_hz : float
+        Mesh frequency (Hz, > 0).
+    title : str, optional
+        Figure title.
+    n_periods : int
+        Mesh periods shown in (a).
+    max_order : float
+        Highest mesh order shown in (b).
+    max_phase_points : int
+        Samples of ``ts`` (the last ones) drawn in (c).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, a ``poincare`` without its columns, ``mesh_hz`` not > 0.
     """
     require_columns(ts, ["t_s", "dte_m", "dte_rate_m_s"], "figure_case ts")
     require_columns(spectrum, ["freq_hz", "amp_m"], "figure_case spectrum")

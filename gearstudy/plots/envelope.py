@@ -18,7 +18,19 @@ _ORDER = list(REGIMES) + ["unclassified", PARKED]
 
 
 def regime_strip(bins: pd.DataFrame):
-    """One strip per mesh: each wind bin [lower, upper) coloured by the regime of its steady state."""
+    """One strip per mesh: each wind bin [lower, upper) coloured by the regime of its steady state.
+
+    Parameters
+    ----------
+    bins : pandas.DataFrame
+        The envelope's bins (stage ``envelope-bins``): columns ``mesh``, ``lower_m_s``,
+        ``upper_m_s`` (wind at hub, m/s) and ``regime`` (also ``unclassified``, ``parked/idling``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas; save it with :func:`gearstudy.plots.save`.
+    """
     meshes = list(dict.fromkeys(bins["mesh"]))
     with style():
         row_in = 0.55 if len(meshes) <= GROUPED else 0.3   # many meshes: thinner strips, one page
@@ -44,7 +56,19 @@ def regime_strip(bins: pd.DataFrame):
 
 def hours_bars(hours: pd.DataFrame):
     """Hours per year in each regime: one group of bars per regime, a bar per mesh (up to
-    :data:`GROUPED` meshes); more meshes: one stacked bar per mesh."""
+    :data:`GROUPED` meshes); more meshes: one stacked bar per mesh.
+
+    Parameters
+    ----------
+    hours : pandas.DataFrame
+        The hours summary (:func:`gearstudy.stages.envelope.hours_summary`): columns ``mesh``,
+        ``regime`` and ``hours_per_year`` (h).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas; save it with :func:`gearstudy.plots.save`.
+    """
     meshes = list(dict.fromkeys(hours["mesh"]))
     if len(meshes) > GROUPED:
         return _hours_stacked(hours, meshes, [r for r in _ORDER if r in set(hours[hours["hours_per_year"] > 0]["regime"])])
@@ -94,7 +118,22 @@ def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
     """Impacts per second on each flank over wind speed: steady state per bin (steps over the bin),
     turbulent runs (markers). Meshes whose steady curves are equal share a colour and one legend
     entry (identical planets; their turbulent runs, which differ, are each a marker), the flank is
-    the line style and marker, and flanks without any impact are left out (the title counts them)."""
+    the line style and marker, and flanks without any impact are left out (the title counts them).
+
+    Parameters
+    ----------
+    bins : pandas.DataFrame
+        The envelope's bins: columns ``mesh``, ``regime``, ``wind_m_s`` (m/s),
+        ``impacts_per_s_drive`` and ``impacts_per_s_back`` (1/s).
+    turbulence : pandas.DataFrame, optional
+        The turbulent runs: columns ``status``, ``mesh``, ``wind_m_s`` and the two
+        ``impacts_per_s_`` columns (ok runs only are drawn).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas; save it with :func:`gearstudy.plots.save`.
+    """
     from matplotlib.lines import Line2D
 
     from gearstudy.gearbox.train import mesh_group_label
@@ -175,7 +214,19 @@ SOBOL_PANELS = 12   # panels of the Sobol' figure at most (the table lists every
 
 def sobol_bars(sobol: pd.DataFrame | None):
     """S1 and ST with their bootstrap intervals, one panel per mesh and output (at most
-    :data:`SOBOL_PANELS`, three to a row)."""
+    :data:`SOBOL_PANELS`, three to a row).
+
+    Parameters
+    ----------
+    sobol : pandas.DataFrame or None
+        The Sobol' indices: columns ``mesh``, ``output_label``, ``parameter``, ``S1``, ``S1_conf``,
+        ``ST``, ``ST_conf`` (–); None or empty: a figure that says so.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas; save it with :func:`gearstudy.plots.save`.
+    """
     with style():
         if sobol is None or not len(sobol):
             fig = new_figure(figsize=(6.5, 3.0), layout="constrained")
@@ -223,7 +274,24 @@ def sobol_bars(sobol: pd.DataFrame | None):
 def turbulence_series(series: pd.DataFrame | None, bins: pd.DataFrame | None = None, config: dict | None = None):
     """Per turbulent run (columns): the input torque T1 (a train: its input body's) over the record
     (top) and the range of the DTE δ in each piece between torque knots against ±b (bottom; the
-    first mesh, named in the legend)."""
+    first mesh, named in the legend).
+
+    Parameters
+    ----------
+    series : pandas.DataFrame or None
+        The per-knot series (stage ``turbulence``): columns ``bin``, ``wind_bin_m_s`` (m/s),
+        ``mesh``, ``t_s`` (s), ``T1`` (N·m), ``dte_min_m`` and ``dte_max_m`` (m); None or empty: a
+        figure that says so.
+    bins : pandas.DataFrame, optional
+        Not read.
+    config : dict, optional
+        The study config: the backlash of the mesh drawn (±b); without it no ±b lines.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas; save it with :func:`gearstudy.plots.save`.
+    """
     with style():
         if series is None or not len(series):
             fig = new_figure(figsize=(6.5, 2.0), layout="constrained")

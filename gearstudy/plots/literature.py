@@ -34,7 +34,29 @@ def _regime_strip(ax, x, regimes, ok):
 def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
     """The dimensionless free-shaft gear pair over the frequency ratio Ω: contact regime along the
     upward sweep (band), stroboscopic x = δ/b of both sweeps (the route to chaos), and the largest
-    Lyapunov exponent per unit dimensionless time, λ₁/ω_n."""
+    Lyapunov exponent per unit dimensionless time, λ₁/ω_n.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        The Ω sweep (stage ``literature-omega``): columns ``Omega`` (–), ``direction``,
+        ``poincare_x`` (δ/b, list per row), ``lle_per_s`` (1/s), ``mesh_hz`` (Hz; ω_n = 2π·mesh_hz/Ω)
+        and ``regime``; optional ``status``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(sweep, ["Omega", "direction", "poincare_x", "lle_per_s", "mesh_hz", "regime"], "literature_omega")
     ok = ok_rows(sweep)
     om = sweep["Omega"].to_numpy(dtype=float)
@@ -87,7 +109,33 @@ def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure
 def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: float, title: str | None = None,
                         max_phase_points: int = 6000) -> Figure:
     """Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
-    (Poincaré) section, left, and the section alone, right."""
+    (Poincaré) section, left, and the section alone, right.
+
+    Parameters
+    ----------
+    ts : pandas.DataFrame
+        The steady window: columns ``x`` and ``x_rate`` (–).
+    poincare : pandas.DataFrame
+        The section points: columns ``x`` and ``x_rate`` (–).
+    Omega : float
+        The frequency ratio Ω = ω/ω_n (–), for the title.
+    title : str, optional
+        Figure title.
+    max_phase_points : int
+        Samples of ``ts`` (the first ones) drawn as the trajectory.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(ts, ["x", "x_rate"], "literature_portrait")
     require_columns(poincare, ["x", "x_rate"], "literature_portrait")
     x, v = ts["x"].to_numpy(dtype=float), ts["x_rate"].to_numpy(dtype=float)
@@ -115,7 +163,28 @@ def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: floa
 
 
 def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """The paper's pair over input speed for several km_var: DTE amplitude (µm) and λ₁ (1/s)."""
+    """The paper's pair over input speed for several km_var: DTE amplitude (µm) and λ₁ (1/s).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The speed sweeps: columns ``speed_rpm`` (rpm), ``km_var`` (–), ``dte_amp_m`` (m) and
+        ``lle_per_s`` (1/s); optional ``status`` (ok cases only are drawn).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(df, ["speed_rpm", "km_var", "dte_amp_m", "lle_per_s"], "literature_km_var")
     with style():
         fig = new_figure(figsize=(WIDTH_IN, 4.2), layout="constrained")
@@ -143,7 +212,33 @@ def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, 
                             title: str | None = None) -> Figure:
     """The literature pair's periodic orbits against Ω: x_max and x_min (δ/b) of every continued
     branch, stable solid, unstable dashed, bifurcations as symbols; the hysteresis loop between
-    folds (two stable orbits) shaded, the Ω of the basin plot dotted."""
+    folds (two stable orbits) shaded, the Ω of the basin plot dotted.
+
+    Parameters
+    ----------
+    branches : pandas.DataFrame
+        The branch table in Ω: columns ``branch``, ``period``, ``point``, ``value`` (Ω), ``stable``,
+        ``dte_min_m``, ``dte_max_m`` and ``backlash_m`` (m), and ``run`` and ``window`` (the
+        coexistence shading, :func:`gearstudy.analysis.claims.coexistence`).
+    bifurcations : pandas.DataFrame or None
+        Columns ``type``, ``value``, ``dte_min_m``, ``dte_max_m``.
+    basins_Omega : float, optional
+        The Ω of the basin plot (a dash-dotted line).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(branches, ["branch", "period", "point", "value", "stable", "dte_min_m", "dte_max_m", "backlash_m"],
              "literature_continuation")
     from gearstudy.analysis.claims import coexistence
@@ -179,7 +274,30 @@ def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, 
 def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figure:
     """Basins of attraction on the stroboscopic section (x = δ/b, x' = δ'/(b ω_n)): each start
     coloured by the attractor it reaches (regime colours; grey: none within the time allowed),
-    the fractions in the legend."""
+    the fractions in the legend.
+
+    Parameters
+    ----------
+    basins : pandas.DataFrame
+        One row per start (stage ``literature-basins``): columns ``x``, ``x_rate`` (–), ``label``
+        (attractor index, −1 none), ``attractor_regime``, ``attractor_period``; optional
+        ``attractor_x``, ``attractor_x_rate`` (the attractors' section points, starred) and
+        ``Omega``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, non-finite or repeated (x, x_rate) starts.
+    """
     require_columns(basins, ["x", "x_rate", "label", "attractor_regime", "attractor_period"], "literature_basins")
     labels = sorted(set(int(v) for v in basins["label"]))
     frac = basins["label"].value_counts(normalize=True)

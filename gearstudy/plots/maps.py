@@ -116,6 +116,28 @@ def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     the legend always lists all four regimes plus the grey hatched "not converged / failed"
     (``status != "ok"``). Columns ending in ``_m`` are shown in µm; a geometrically spaced axis
     spanning a decade or more is drawn logarithmic. Missing grid cells stay blank.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        One row per grid cell: columns ``x``, ``y`` and ``regime``; ``status`` (optional: all ok without
+        it).
+    x, y : str
+        The grid's columns (default backlash × mesh damping ``cm``).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell, an ok row whose regime is not one of REGIMES.
     """
     require_columns(cases, [x, y, "regime"], "regime_map")
     with style():
@@ -139,6 +161,28 @@ def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     Categories in legend order: period-1, period-2 (always listed), any other period-k present
     (sorted by k), quasi-periodic, chaotic (always listed), not converged / failed (grey hatched,
     ``status != "ok"``). Colours are fixed per category, so maps are comparable across figures.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        One row per grid cell: columns ``x``, ``y`` and ``motion``; ``status`` (optional: all ok without
+        it).
+    x, y : str
+        The grid's columns (default backlash × mesh damping ``cm``).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell, an ok row whose motion is not period-k, quasi-periodic or chaotic.
     """
     require_columns(cases, [x, y, "motion"], "motion_map")
     ok = ok_rows(cases)
@@ -158,6 +202,28 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     chaotic); each side of zero is scaled to its own extreme, with its own colourbar ticks. When
     all exponents have one sign only that half of the map is used (white still means λ₁ = 0).
     Cells with ``status != "ok"`` or a non-finite exponent are grey hatched.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        One row per grid cell: columns ``x``, ``y`` and ``lle_per_s`` (1/s); ``status`` (optional: all ok without
+        it).
+    x, y : str
+        The grid's columns (default backlash × mesh damping ``cm``).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell.
     """
     require_columns(cases, [x, y, "lle_per_s"], "lle_map")
     lle = cases["lle_per_s"].to_numpy(dtype=float)

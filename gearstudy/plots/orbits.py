@@ -94,6 +94,37 @@ def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, wi
     (:data:`BIFURCATION_MARKERS`), ±b dotted. Validation: brute-force points of the speed grid
     (``speed`` table, open circles) and of the up/down speed sweep (``sweep``, + and ×) at the same
     backlash inside the window.
+
+    Parameters
+    ----------
+    branches : pandas.DataFrame
+        The branch table: columns ``window``, ``backlash_m`` (m), ``branch``, ``period``, ``point``,
+        ``value`` (speed, rpm), ``stable``, ``dte_min_m`` and ``dte_max_m`` (m).
+    bifurcations : pandas.DataFrame or None
+        The bifurcation table: columns ``window``, ``backlash_m``, ``type``, ``value``,
+        ``dte_min_m``, ``dte_max_m``; None or empty: no symbols.
+    window : int
+        The continuation window drawn.
+    speed : pandas.DataFrame, optional
+        The speed grid (columns ``speed_rpm``, ``backlash_m``, ``status``, ``dte_min_m``,
+        ``dte_max_m``).
+    sweep : pandas.DataFrame, optional
+        The up/down speed sweep (columns ``value``, ``backlash_m``, ``status``, ``direction``,
+        ``dte_min_m``, ``dte_max_m``).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, no branch points in ``window``.
     """
     require_columns(branches, ["window", "backlash_m", "branch", "period", "point", "value", "stable",
                         "dte_min_m", "dte_max_m"], "frequency_response")
@@ -152,7 +183,33 @@ def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, sp
     """Regime over speed × backlash (colours of :data:`REGIME_COLORS`), the grazing boundaries as the
     zero contours of the margins δ_min − b (no-impact edge), δ_min + b (double-sided edge) and
     δ_max − b (no-contact edge), the figure backlash values as horizontal lines and, in a strip
-    below, the speeds where the figure values have three different states (:func:`three_states`)."""
+    below, the speeds where the figure values have three different states (:func:`three_states`).
+
+    Parameters
+    ----------
+    atlas : pandas.DataFrame
+        The regime atlas (:func:`gearstudy.analysis.basins.regime_atlas`): columns ``speed_rpm``
+        (rpm), ``backlash_m`` (m), ``regime``, ``margin_drive_m``, ``margin_back_m`` and
+        ``margin_contact_m`` (m); optional ``status`` (not-ok cells grey).
+    figure_backlash : dict, optional
+        Figure label → backlash (m): the lines and the three-states strip.
+    speed_rpm : float, optional
+        The study's speed (rpm), drawn dash-dotted when inside the axis.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, non-finite axis values, two rows in one grid cell, an ok row whose regime is not one of REGIMES.
+    """
     require_columns(atlas, ["speed_rpm", "backlash_m", "regime", "margin_drive_m", "margin_back_m", "margin_contact_m"],
              "regime_atlas")
     figure_backlash = figure_backlash or {}

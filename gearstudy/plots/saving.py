@@ -47,6 +47,27 @@ def save(fig: Figure, path_without_ext, formats=("svg", "png"), dpi: int = 150) 
     never sees a half-written figure, and a failed save leaves the previous file as it was. The
     first save freezes the figure's constrained layout (see :func:`_freeze_layout`), so finish
     editing the figure before it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (from a figure function of :mod:`gearstudy.plots`).
+    path_without_ext : str or path
+        The target without extension; ``.<fmt>`` is appended for each format.
+    formats : sequence of str
+        ``"svg"``, ``"png"`` and/or ``"pdf"`` (case and a leading dot ignored).
+    dpi : int
+        Resolution of the PNG and of raster parts (dots per inch).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of ``formats``.
+
+    Raises
+    ------
+    ValueError
+        A format other than svg, png, pdf (the formats before it are written).
     """
     base = Path(path_without_ext)
     base.parent.mkdir(parents=True, exist_ok=True)

@@ -77,7 +77,13 @@ CHAOS_COLOR = "#222222"  # near black
 
 def style():
     """The house style as a context: ``with style(): ...`` (``matplotlib.rc_context``; the
-    previous rcParams come back on exit, also after an exception)."""
+    previous rcParams come back on exit, also after an exception).
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        ``matplotlib.rc_context(_STYLE)``.
+    """
     return mpl.rc_context(_STYLE)
 
 
@@ -91,7 +97,19 @@ class _Canvas(FigureCanvasAgg):
 
 
 def new_figure(**kwargs) -> Figure:
-    """A :class:`~matplotlib.figure.Figure` (same arguments) on its own house-style Agg canvas."""
+    """A :class:`~matplotlib.figure.Figure` (same arguments) on its own house-style Agg canvas.
+
+    Parameters
+    ----------
+    **kwargs
+        Arguments of :class:`matplotlib.figure.Figure` (``figsize`` in inches, ``layout``, ...).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        With a canvas that writes in the house style (a plain ``fig.savefig`` too); no pyplot
+        state.
+    """
     fig = Figure(**kwargs)
     _Canvas(fig)
     return fig

@@ -48,6 +48,27 @@ def speed_regimes(speed_cases: pd.DataFrame, *, title: str | None = None) -> Fig
     filled in the regime colour. Cases with ``status != "ok"`` get a grey hatched band and a grey
     cross. Rows share the speed axis; when ``mesh_hz`` is present the top axis shows the mesh
     frequency. The legend always lists the four regimes.
+
+    Parameters
+    ----------
+    speed_cases : pandas.DataFrame
+        The speed grid: columns ``speed_rpm`` (rpm), ``backlash_m`` (m), ``regime`` and
+        ``dte_amp_m`` (m); optional ``status`` and ``mesh_hz`` (Hz; the top axis when proportional to
+        the speed).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, an ok row whose regime is not one of REGIMES.
     """
     require_columns(speed_cases, ["speed_rpm", "backlash_m", "regime", "dte_amp_m"], "speed_regimes")
     df = speed_cases.sort_values(["backlash_m", "speed_rpm"], kind="mergesort").reset_index(drop=True)
@@ -122,6 +143,31 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
     The x values are ``value * x_scale``; by default ``x_scale`` is 1e6 when the swept parameter
     (column ``sweep``) ends in ``_m`` (metres shown in µm) and 1 otherwise. ``param_label``
     defaults to a label derived from the parameter name; pass one in the displayed units.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        One sweep (:func:`gearstudy.analysis.bifurcation.sweep`): columns ``value``, ``direction``
+        (``up``/``down``), ``poincare_dte_m`` (m, list per row) and ``lle_per_s`` (1/s); optional
+        ``sweep`` (one parameter name), ``backlash_m`` (m) and ``status``.
+    param_label : str, optional
+        The x-axis label, in the displayed units.
+    x_scale : float, optional
+        Display scale of ``value`` (default 1e6 for a parameter in metres, else 1).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, a direction other than up or down, several sweeps in one table.
     """
     require_columns(sweep, ["value", "direction", "poincare_dte_m", "lle_per_s"], "bifurcation")
     dirs = set(sweep["direction"].astype(object))
@@ -217,6 +263,28 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
     marker shapes; markers are filled with the regime colour (four fixed colours, grey cross for
     ``status != "ok"``; lines join the ok cases only). Legends outside the axes: regimes on top
     (always all four), damping levels on the right.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        The case grid: columns ``backlash_m`` (m), ``dte_amp_m`` (m), ``regime`` and ``by`` (or
+        ``cm``/``damping_scale``); optional ``status``.
+    by : str, optional
+        The column of the damping levels.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, no ``cm`` or ``damping_scale`` column (``by`` not given), an ok row whose regime is not one of REGIMES.
     """
     require_columns(cases, ["backlash_m", "dte_amp_m", "regime"], "amplitude_vs_backlash")
     if by is None:
@@ -274,7 +342,22 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
 
 def convergence(histories: dict) -> Figure:
     """The approach from rest to the steady orbit: distance of the section points from the orbit's
-    (m on the line of action) vs time, one line per case; the slope is the largest Floquet exponent."""
+    (m on the line of action) vs time, one line per case; the slope is the largest Floquet exponent.
+
+    Built outside the house style's context (matplotlib's default fonts and sizes; the house
+    style applies when it is saved), as it always was.
+
+    Parameters
+    ----------
+    histories : dict
+        Case name → DataFrame(t_s, residual_m) (s, m; the figure cases' ``convergence`` tables,
+        :func:`gearstudy.dynamics.solver.approach_history`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+    """
     # Built outside ``style()``, as it always was (the module's old ``_style()`` call here was never
     # entered, so it did nothing): matplotlib's default fonts and sizes at creation, the house
     # style only at save time. Wrapping it in ``with style():`` would change the figure
@@ -298,7 +381,29 @@ def convergence(histories: dict) -> Figure:
 
 def km_var_cases(df: pd.DataFrame, *, title: str | None = None) -> Figure:
     """The mesh-stiffness wave at the figure cases: DTE min…max (µm, bar) against km_var, one
-    panel per figure case, markers coloured by the contact regime; ±b dashed."""
+    panel per figure case, markers coloured by the contact regime; ±b dashed.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The km_var cases (:func:`gearstudy.analysis.rows.km_var_rows`): columns ``figure``,
+        ``backlash_m`` (m), ``km_var`` (–), ``dte_min_m``, ``dte_max_m`` (m) and ``regime``;
+        optional ``status``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(df, ["figure", "backlash_m", "km_var", "dte_min_m", "dte_max_m", "regime"], "km_var_cases")
     figs = list(pd.unique(df["figure"].astype(object)))
     with style():

@@ -41,8 +41,37 @@ def train_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame,
     other's spectrum); (c) the phase diagram δ_j against dδ_j/dt with the points on the section
     t = j·T0 (red).
 
-    ts: the window with ``<mesh>.dte_m`` and ``<mesh>.dte_rate_m_s`` columns; spectrum:
-    (mesh, freq_hz, amp_m); poincare: (mesh, dte_m, dte_rate_m_s); meshes: (mesh, mesh_hz, backlash_m).
+    Parameters
+    ----------
+    ts : pandas.DataFrame
+        The window: ``t_s`` (s) and per mesh the ``<mesh>.dte_m`` (m) and ``<mesh>.dte_rate_m_s``
+        (m/s) columns (:func:`gearstudy.analysis.rows.case_tables`).
+    spectrum : pandas.DataFrame
+        (mesh, freq_hz, amp_m): every mesh's δ spectrum, long.
+    poincare : pandas.DataFrame
+        (mesh, dte_m, dte_rate_m_s): the section points per mesh.
+    meshes : pandas.DataFrame
+        (mesh, mesh_hz, backlash_m): the meshes drawn, one row each, in order.
+    title : str, optional
+        Figure title.
+    n_periods : int
+        Periods of each mesh shown in (a).
+    max_order : float
+        Spectrum up to this × the fastest mesh frequency.
+    max_phase_points : int
+        Samples (the last ones) drawn in (c).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
     """
     require_columns(meshes, ["mesh", "mesh_hz", "backlash_m"], "train_case meshes")
     require_columns(spectrum, ["mesh", "freq_hz", "amp_m"], "train_case spectrum")
@@ -153,7 +182,30 @@ def _regime_panels(df: pd.DataFrame, x: str, y: str, title: str | None, what: st
 
 
 def train_regime_maps(cases: pd.DataFrame, grid: dict, *, title: str | None = None) -> Figure:
-    """The grid over two parameters of one mesh: the regime of every mesh."""
+    """The grid over two parameters of one mesh: the regime of every mesh.
+
+    Parameters
+    ----------
+    cases : pandas.DataFrame
+        The train grid (stage ``grid``): columns ``mesh``, ``x``, ``y`` and ``regime``; optional
+        ``status``.
+    grid : dict
+        The config's ``grid`` section: ``mesh`` and the keys ``x``, ``y`` of the two parameters.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, an ok row whose regime is not one of REGIMES.
+    """
     mesh, x, y = grid["mesh"], grid["x"], grid["y"]
     axes_of = {c: (f"{mesh}: {column_axis(k)[0]}", column_axis(k)[1]) for c, k in (("x", x), ("y", y))}
     return _regime_panels(cases, "x", "y", title or f"Regime of every mesh over the {mesh} grid",
@@ -163,7 +215,31 @@ def train_regime_maps(cases: pd.DataFrame, grid: dict, *, title: str | None = No
 def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, title: str | None = None) -> Figure:
     """Over the speed of the speed body, per figure case (a row of panels under its label) and
     mesh (columns): the DTE range [δ_min, δ_max] (µm) coloured by the mesh's regime, ±b dashed
-    where near."""
+    where near.
+
+    Parameters
+    ----------
+    speed : pandas.DataFrame
+        The train's speed grid: columns ``mesh``, ``figure_name``, ``speed_rpm`` (rpm),
+        ``regime``, ``dte_min_m``, ``dte_max_m`` and ``backlash_m`` (m); optional ``figure`` (the
+        row labels) and ``status``.
+    speed_body : str, optional
+        The body whose speed is on the x axis (its name in the label).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(speed, ["mesh", "figure_name", "speed_rpm", "regime", "dte_min_m", "dte_max_m", "backlash_m"],
              "train_speed_regimes")
     meshes, figs = _meshes(speed), list(dict.fromkeys(speed["figure_name"]))
@@ -203,7 +279,28 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
 
 def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
     """A continuation sweep: the stroboscopic δ of every mesh against the swept parameter, up and
-    down (each point starts from the previous point's state), the mesh's regime as a strip."""
+    down (each point starts from the previous point's state), the mesh's regime as a strip.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        A train sweep (:func:`gearstudy.analysis.bifurcation.sweep`): columns ``mesh``, ``value``,
+        ``direction``, ``poincare_dte_m`` (m, list per row), ``regime`` and ``sweep``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table.
+    """
     require_columns(sweep, ["mesh", "value", "direction", "poincare_dte_m", "regime", "sweep"], "train_bifurcation")
     from gearstudy.plots.helpers import as_list
 
@@ -240,7 +337,34 @@ def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame,
                              backlash_m: dict | None = None) -> Figure:
     """Continued periodic orbits of one figure case over speed: δ_max and δ_min of every mesh
     (stable solid, unstable dashed), one panel per mesh, bifurcations marked (a grazing at the
-    mesh that grazes, on the extreme that touches ±b); ±b dotted where the extremes reach near it."""
+    mesh that grazes, on the extreme that touches ±b); ±b dotted where the extremes reach near it.
+
+    Parameters
+    ----------
+    branches : pandas.DataFrame
+        The train's branch table: columns ``run``, ``window``, ``branch``, ``point``, ``value``
+        (rpm), ``stable`` and per mesh ``<mesh>.dte_min_m``, ``<mesh>.dte_max_m`` (m).
+    bifurcations : pandas.DataFrame
+        Columns ``run``, ``type``, ``value``, ``mesh`` and the ``<mesh>.`` extremes (may be empty).
+    run : str
+        The figure case drawn.
+    speed_body : str, optional
+        The body whose speed is on the x axis.
+    title : str, optional
+        Figure title.
+    backlash_m : dict, optional
+        Mesh → backlash (m): the ±b lines and the grazing extremes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    ValueError
+        No branch points for ``run``.
+    """
     br = branches[branches["run"] == run]
     if br.empty:
         raise ValueError(f"train_frequency_response: no branch points for run {run!r}")
@@ -293,7 +417,34 @@ def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame,
 
 def train_atlas(atlas: pd.DataFrame, mesh: str, *, speed_rpm: float | None = None, speed_body: str | None = None,
                 title: str | None = None) -> Figure:
-    """The regime of every mesh over speed × the backlash of ``mesh``; the study's speed dotted."""
+    """The regime of every mesh over speed × the backlash of ``mesh``; the study's speed dotted.
+
+    Parameters
+    ----------
+    atlas : pandas.DataFrame
+        The train's atlas (stage ``atlas``): columns ``mesh``, ``speed_rpm`` (rpm),
+        ``atlas_backlash_m`` (m) and ``regime``; optional ``status``.
+    mesh : str
+        The mesh whose backlash is on the y axis.
+    speed_rpm : float, optional
+        The study's speed (rpm).
+    speed_body : str, optional
+        The body whose speed is on the x axis.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        On its own house-style Agg canvas (:func:`new_figure`); save it with :func:`save`.
+
+    Raises
+    ------
+    TypeError
+        A table that is not a pandas DataFrame.
+    ValueError
+        A required column missing, an empty table, an ok row whose regime is not one of REGIMES.
+    """
     axes_of = {"speed_rpm": (f"speed of {speed_body} (rpm)" if speed_body else "speed (rpm)", 1.0),
                "atlas_backlash_m": (f"backlash of {mesh} (µm)", 1e6)}
     fig = _regime_panels(atlas, "speed_rpm", "atlas_backlash_m", title or f"Regime atlas over speed × {mesh} backlash",
