@@ -122,8 +122,10 @@ def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     cases : pandas.DataFrame
         One row per grid cell: columns ``x``, ``y`` and ``regime``; ``status`` (optional: all ok without
         it).
-    x, y : str
-        The grid's columns (default backlash × mesh damping ``cm``).
+    x : str
+        The grid's x column (default the backlash, µm on the axis).
+    y : str
+        The grid's y column (default the mesh damping ``cm``, N·s/m).
     title : str, optional
         Figure title.
 
@@ -167,8 +169,10 @@ def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     cases : pandas.DataFrame
         One row per grid cell: columns ``x``, ``y`` and ``motion``; ``status`` (optional: all ok without
         it).
-    x, y : str
-        The grid's columns (default backlash × mesh damping ``cm``).
+    x : str
+        The grid's x column (default the backlash, µm on the axis).
+    y : str
+        The grid's y column (default the mesh damping ``cm``, N·s/m).
     title : str, optional
         Figure title.
 
@@ -208,8 +212,10 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     cases : pandas.DataFrame
         One row per grid cell: columns ``x``, ``y`` and ``lle_per_s`` (1/s); ``status`` (optional: all ok without
         it).
-    x, y : str
-        The grid's columns (default backlash × mesh damping ``cm``).
+    x : str
+        The grid's x column (default the backlash, µm on the axis).
+    y : str
+        The grid's y column (default the mesh damping ``cm``, N·s/m).
     title : str, optional
         Figure title.
 
