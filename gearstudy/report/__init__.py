@@ -22,6 +22,28 @@ __all__ = ["ReportInputs", "build_report", "build_context", "render_html", "rend
 
 
 def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None):
+    """Render the report to a self-contained HTML file and an A4 PDF.
+
+    :func:`gearstudy.report.render.build_report`; on import this docstring is replaced by that one.
+
+    Parameters
+    ----------
+    inputs : ReportInputs or path
+        The files the report reads, or a results directory of the pipeline's layout.
+    out_html : path
+        The HTML file written.
+    out_pdf : path, optional
+        The PDF file written; None: no PDF.
+    template : path, optional
+        Jinja2 template (default the package's).
+    style : path, optional
+        Stylesheet (default the package's).
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        (html, pdf); pdf None when not asked for.
+    """
     return render.build_report(inputs, out_html, out_pdf, template=template, style=style)
 
 
@@ -29,6 +51,20 @@ build_report.__doc__ = render.build_report.__doc__
 
 
 def main(argv=None) -> int:
+    """``python -m gearstudy.report RESULTS_DIR OUT_HTML OUT_PDF [--template T] [--style S]``.
+
+    Builds the report of a results directory (:func:`build_report`) and prints the two paths.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 (exit status).
+    """
     ap = argparse.ArgumentParser(prog="python -m gearstudy.report",
                                  description="Build the gearstudy report (HTML + PDF) from a results directory.")
     ap.add_argument("results_dir", help="results directory written by the pipeline")

@@ -41,7 +41,18 @@ def _motion_or_status(r) -> str:
 
 
 def km_var_context(data) -> dict | None:
-    """The mesh-stiffness wave at each figure case: one row per (figure case, km_var)."""
+    """The mesh-stiffness wave at each figure case: one row per (figure case, km_var).
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`gearstudy.report.load.load_results` (its ``km_var`` table).
+
+    Returns
+    -------
+    dict or None
+        The section's rows and sentences; None without a km_var table.
+    """
     df = data.get("km_var")
     if df is None or df.empty:
         return None
@@ -118,6 +129,22 @@ def _omega_sweep(sw: pd.DataFrame) -> dict:
 
 
 def literature_context(data, config) -> dict | None:
+    """The literature study: the free-shaft pair over Ω (its dimensionless parameters mapped to
+    physical ones, regimes and motions along Ω, the route to chaos), its phase portrait and
+    km_var on the paper's pair.
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`gearstudy.report.load.load_results` (``literature``, ``literature_km_var``).
+    config : dict
+        The resolved config (its ``literature`` section).
+
+    Returns
+    -------
+    dict or None
+        The section's rows and sentences; None without a ``literature`` section or its Ω sweep.
+    """
     lit_cfg = config.get("literature")
     tables = data.get("literature") or {}
     if not lit_cfg or "omega" not in tables:

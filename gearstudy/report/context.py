@@ -540,6 +540,21 @@ def _summary(data, axis, fig_items, maps, sweeps, claims_tally, claim_rows, clai
 
 
 def provenance_context(prov: dict, cfg: dict) -> dict:
+    """The provenance section: one row per provenance key, the package versions.
+
+    Parameters
+    ----------
+    prov : dict
+        The content of provenance.json (:mod:`gearstudy.stages.provenance`).
+    cfg : dict
+        The resolved config.
+
+    Returns
+    -------
+    dict
+        ``rows`` ((label, text) pairs; unknown keys too, as JSON), ``packages`` ((name, version)
+        pairs), ``dirty`` (bool) and ``commit_short`` (12 characters).
+    """
     known = ("git_commit", "git_dirty", "packages", "versions", "config_sha256", "platform", "python",
              "run_date_utc", "wall_time_s", "numba_threads", "cpu_count", "jobs", "job_time_s")
     dirty = prov.get("git_dirty")
@@ -568,7 +583,18 @@ def provenance_context(prov: dict, cfg: dict) -> dict:
 
 
 def table_of_contents(entries) -> list[dict]:
-    """Number the sections that this study has (a switched-off section has no number)."""
+    """Number the sections that this study has (a switched-off section has no number).
+
+    Parameters
+    ----------
+    entries : iterable of tuple
+        ``(id, title, children)`` per section, children ``(id, title)`` pairs.
+
+    Returns
+    -------
+    list of dict
+        ``{"id", "num", "title", "children"}`` per section, numbered 1, 2, … and 1.1, 1.2, ….
+    """
     toc = []
     for k, (sid, title, children) in enumerate(entries, start=1):
         toc.append({"id": sid, "num": str(k), "title": title,
@@ -577,7 +603,29 @@ def table_of_contents(entries) -> list[dict]:
 
 
 def build_context(data: dict) -> dict:
-    """Everything the template shows, as formatted strings (and Markup for trusted snippets)."""
+    """Everything the template shows, as formatted strings (and Markup for trusted snippets).
+
+    Missing or undefined values (NaN, status not ok) become "—" with a note, never "nan"; the
+    backlash-trend sentence uses the claims' rule (:func:`gearstudy.analysis.claims.backlash_trend`).
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`gearstudy.report.load.load_results`.
+
+    Returns
+    -------
+    dict
+        The template's context: ``title``, ``paper``, ``toc`` and ``sec``, ``summary``, ``params``,
+        ``sanity``, ``assume``, ``fig_items``, ``claims``, ``maps``, ``sweeps``, ``influence``,
+        ``km_var``, ``literature``, ``orbits``, ``envelope``, ``verification``, ``provenance``,
+        ``run_date`` and more; sections a study switched off are None or empty.
+
+    Raises
+    ------
+    FileNotFoundError
+        No sanity panel (results/sanity.json) in ``data``.
+    """
     cfg, cases = data["config"], data["cases"]
     axis = _damping_axis(cases, cfg)
     study = paper_study(cfg)

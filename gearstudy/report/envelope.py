@@ -257,6 +257,20 @@ def _tolerances(tables, cfg) -> dict | None:
 
 
 def envelope_context(data: dict) -> dict | None:
+    """The chapter "Operating envelope and tolerances" (templates/envelope.html.j2).
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`gearstudy.report.load.load_results` (``envelope``: the study's tables and
+        figures; ``config``).
+
+    Returns
+    -------
+    dict or None
+        ``bins``, ``turbulence``, ``tolerances`` (each None if that part did not run), ``toc``,
+        ``words``, ``figures`` and the sentences; None when no part ran.
+    """
     en = data.get("envelope")
     if not en:
         return None

@@ -49,6 +49,18 @@ _SUPERSCRIPT = str.maketrans("0123456789-+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺"
 
 
 def finite(x) -> bool:
+    """Whether ``x`` is a finite number (not None, str or bool).
+
+    Parameters
+    ----------
+    x : object
+        Anything.
+
+    Returns
+    -------
+    bool
+        True for a finite number.
+    """
     try:
         return x is not None and not isinstance(x, (str, bool)) and math.isfinite(float(x))
     except (TypeError, ValueError):
@@ -59,7 +71,30 @@ def fmt_num(x, sig: int = 3, unit: str | None = None, scale: float = 1.0, sci_lo
             sci_high: float = 1e5, sign: bool = False, exact: bool = False) -> str:
     """Format a number with ``sig`` significant digits (Unicode minus, ``× 10ⁿ`` outside
     [sci_low, sci_high)); "—" for None/NaN/inf. ``scale`` multiplies first (e.g. 1e6 for µm);
-    ``exact`` strips trailing zeros (parameter values); ``sign`` forces a leading "+"."""
+    ``exact`` strips trailing zeros (parameter values); ``sign`` forces a leading "+".
+
+    Parameters
+    ----------
+    x : float
+        The number (SI).
+    sig : int
+        Significant digits.
+    unit : str, optional
+        Appended after a no-break space.
+    scale : float
+        Multiplies ``x`` first (1e6: m → µm).
+    sci_low, sci_high : float
+        Outside [sci_low, sci_high) the number is written as m × 10ⁿ.
+    sign : bool
+        A leading "+" for positive numbers.
+    exact : bool
+        Trailing zeros stripped.
+
+    Returns
+    -------
+    str
+        The text ("—" for a missing number).
+    """
     if not finite(x):
         return DASH
     v = float(x) * scale
@@ -92,7 +127,22 @@ def fmt_num(x, sig: int = 3, unit: str | None = None, scale: float = 1.0, sci_lo
 def fmt_pm(value, error, unit: str | None = None, max_sig: int = 6) -> tuple[str, str]:
     """(value, error) strings: the error to 2 significant digits and the value to the same decimal
     place, as long as that needs at most ``max_sig`` digits of the value; otherwise (or when the
-    error is missing/zero) each is formatted on its own."""
+    error is missing/zero) each is formatted on its own.
+
+    Parameters
+    ----------
+    value, error : float
+        The value and its (standard) error.
+    unit : str, optional
+        Appended to the value.
+    max_sig : int
+        Most significant digits of the value.
+
+    Returns
+    -------
+    tuple of str
+        (value text, error text).
+    """
     if not finite(value):
         return DASH, fmt_num(error, 2)
     v, err = float(value), float(error) if finite(error) else math.nan
@@ -107,15 +157,52 @@ def fmt_pm(value, error, unit: str | None = None, max_sig: int = 6) -> tuple[str
 
 
 def fmt_pct(x, sig: int = 2) -> str:
+    """A fraction as a percentage ("—" if missing).
+
+    Parameters
+    ----------
+    x : float
+        The fraction (0.5 → "50 %").
+    sig : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     return DASH if not finite(x) else fmt_num(100.0 * float(x), sig=sig, sci_low=1e-2) + " %"
 
 
 def fmt_int(x) -> str:
+    """A number rounded to an integer ("—" if missing).
+
+    Parameters
+    ----------
+    x : float
+        The number.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     return str(int(round(float(x)))) if finite(x) else DASH
 
 
 def fmt_count(x) -> str:
-    """Impacts per period: whole numbers as integers, otherwise 3 significant digits."""
+    """Impacts per period: whole numbers as integers, otherwise 3 significant digits.
+
+    Parameters
+    ----------
+    x : float
+        The count.
+
+    Returns
+    -------
+    str
+        The text ("—" if missing).
+    """
     if not finite(x):
         return DASH
     v = float(x)
@@ -123,6 +210,18 @@ def fmt_count(x) -> str:
 
 
 def fmt_duration(seconds) -> str:
+    """A duration: seconds below a minute, else "m min ss s" or "h h mm min".
+
+    Parameters
+    ----------
+    seconds : float
+        The duration (s).
+
+    Returns
+    -------
+    str
+        The text ("—" if missing).
+    """
     if not finite(seconds):
         return DASH
     s = float(seconds)
@@ -136,12 +235,41 @@ def fmt_duration(seconds) -> str:
 
 
 def fmt_axis(col: str, v, unit: bool = True) -> str:
-    """A grid/sweep coordinate (b in µm, cm in N·s/m, n1 in rpm), trailing zeros stripped."""
+    """A grid/sweep coordinate (b in µm, cm in N·s/m, n1 in rpm), trailing zeros stripped.
+
+    Parameters
+    ----------
+    col : str
+        The column (a key of AXES: its unit, scale and digits).
+    v : float
+        The value (SI).
+    unit : bool
+        Append the unit.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     _, u, scale, sig = AXES.get(col, ("", "", 1.0, 3))
     return fmt_num(v, sig, (u or None) if unit else None, scale, exact=True)
 
 
 def fmt_range(col: str, values) -> str:
+    """The range of a coordinate's values, "lo–hi unit" (one value: that value).
+
+    Parameters
+    ----------
+    col : str
+        The column (:func:`fmt_axis`).
+    values : iterable of float
+        The values (non-finite ones left out).
+
+    Returns
+    -------
+    str
+        The text ("—" if there is no finite value).
+    """
     vals = [float(v) for v in values if finite(v)]
     if not vals:
         return DASH
@@ -152,7 +280,18 @@ def fmt_range(col: str, values) -> str:
 
 
 def as_text(x) -> str:
-    """A label from a table cell; '—' for missing."""
+    """A label from a table cell; '—' for missing.
+
+    Parameters
+    ----------
+    x : object
+        The cell (None, NaN, "", "nan", "none" and "null" are missing).
+
+    Returns
+    -------
+    str
+        The stripped text.
+    """
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return DASH
     s = str(x).strip()
@@ -160,14 +299,50 @@ def as_text(x) -> str:
 
 
 def regime_label(r) -> str:
+    """The regime's label (REGIME_LABELS), or the cell as text.
+
+    Parameters
+    ----------
+    r : str
+        A regime.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     return REGIME_LABELS.get(r, as_text(r))
 
 
 def ok_mask(df: pd.DataFrame) -> pd.Series:
+    """The rows whose ``status`` is "ok".
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A table with a ``status`` column.
+
+    Returns
+    -------
+    pandas.Series
+        Boolean, per row.
+    """
     return df["status"].astype(str).eq("ok")
 
 
 def rel_diff(a, b):
+    """|a − b| / max(|a|, |b|) (0 if both are 0; NaN if either is missing).
+
+    Parameters
+    ----------
+    a, b : float
+        The two numbers.
+
+    Returns
+    -------
+    float
+        The relative difference.
+    """
     if not (finite(a) and finite(b)):
         return math.nan
     a, b = float(a), float(b)
@@ -176,13 +351,44 @@ def rel_diff(a, b):
 
 
 def ordinal(k: int) -> str:
+    """1st, 2nd, 3rd, 4th, …, 11th, 12th, 13th, 21st.
+
+    Parameters
+    ----------
+    k : int
+        The number.
+
+    Returns
+    -------
+    str
+        The ordinal.
+    """
     suffix = "th" if 10 <= k % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(k % 10, "th")
     return f"{k}{suffix}"
 
 
 def intervals(df: pd.DataFrame, x: str, label_fn, unit_col: str | None = None, max_runs: int = 12) -> str:
     """'300–750 rpm: no impact; 900 rpm: single-sided impact; …' over the sorted column x
-    (formatted with the units of ``unit_col``, default x)."""
+    (formatted with the units of ``unit_col``, default x).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The rows.
+    x : str
+        The column sorted by and shown as ranges.
+    label_fn : callable
+        Row (a namedtuple) → its label; consecutive rows with one label are one run.
+    unit_col : str, optional
+        The column whose units format the ranges (:func:`fmt_range`).
+    max_runs : int
+        Runs shown; the rest are counted.
+
+    Returns
+    -------
+    str
+        The runs joined by "; ".
+    """
     d = df.sort_values(x)
     runs = []
     for v, lab in zip(d[x], (label_fn(r) for r in d.itertuples(index=False))):

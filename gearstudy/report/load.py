@@ -39,7 +39,48 @@ SWEEP_ORDER = ("backlash_m", "cm", "speed_rpm")
 class ReportInputs:
     """Every file the report reads, by name (the names of :meth:`gearstudy.config.layout.Layout.report_inputs`).
     ``sweeps``: ``<name>.parquet`` per bifurcation sweep; ``arrays``: ``<slug>_<kind>.parquet`` per
-    figure case; ``figures``: ``<name>.svg|png``."""
+    figure case; ``figures``: ``<name>.svg|png``.
+
+    A study may switch the grid, speed, sweeps, claims, km_var and literature sections off: only
+    ``figure_cases``, ``provenance`` and ``config`` are required (REQUIRED).
+
+    Attributes
+    ----------
+    cases : pathlib.Path or None
+        ``cases.parquet``: the backlash × damping grid.
+    figure_cases : pathlib.Path
+        ``figure_cases.parquet``: one row per figure case with the verification columns.
+    claims : pathlib.Path or None
+        ``claims.json``.
+    provenance : pathlib.Path
+        ``provenance.json``.
+    config : pathlib.Path
+        ``config.resolved.yaml``.
+    speed : pathlib.Path or None
+        ``speed.parquet``: the speed grid.
+    sweeps : tuple of pathlib.Path
+        ``<name>.parquet`` per bifurcation sweep.
+    arrays : tuple of pathlib.Path
+        ``<slug>_<kind>.parquet`` per figure case (timeseries, spectrum, poincare, convergence).
+    figures : tuple of pathlib.Path
+        ``<name>.svg|png``.
+    km_var : pathlib.Path or None
+        ``km_var_cases.parquet``.
+    literature : tuple of pathlib.Path
+        ``omega.parquet``, ``portrait_timeseries.parquet``, ``portrait_poincare.parquet``.
+    literature_km_var : pathlib.Path or None
+        The km_var speed sweeps of the literature study.
+    branches, bifurcations : pathlib.Path or None
+        ``continuation/branches.parquet``, ``continuation/bifurcations.parquet``.
+    atlas : pathlib.Path or None
+        The regime atlas.
+    literature_branches, literature_bifurcations, literature_basins : pathlib.Path or None
+        The literature pair's continuation tables and basins.
+    envelope : tuple of pathlib.Path
+        ``envelope/…``: tables and figures of the envelope study (issue 21).
+    sanity : pathlib.Path or None
+        ``sanity.json`` (stage `sanity`): the pair's modes and resonances.
+    """
 
     cases: Path | None
     figure_cases: Path
@@ -72,7 +113,23 @@ class ReportInputs:
     @classmethod
     def from_named(cls, named: dict) -> "ReportInputs":
         """From {name: [paths]} (the `report` rule's named inputs, or a layout's); the figure-case
-        arrays come as one list per kind (timeseries, spectrum, ...) or as ``arrays``."""
+        arrays come as one list per kind (timeseries, spectrum, ...) or as ``arrays``.
+
+        Parameters
+        ----------
+        named : dict
+            Input name → list of paths (a name of SINGLE: at most one).
+
+        Returns
+        -------
+        ReportInputs
+            The inputs.
+
+        Raises
+        ------
+        ValueError
+            An unknown input name, or more than one file for a single input.
+        """
         from gearstudy.config.layout import ARRAY_KINDS
 
         def one(key):
@@ -91,7 +148,23 @@ class ReportInputs:
     @classmethod
     def from_results_dir(cls, results_dir) -> "ReportInputs":
         """The files of a results directory in the pipeline's layout (:mod:`gearstudy.config.layout`, for
-        the study of its config.resolved.yaml; optional files only if present)."""
+        the study of its config.resolved.yaml; optional files only if present).
+
+        Parameters
+        ----------
+        results_dir : str or path
+            The results directory (with ``config.resolved.yaml``).
+
+        Returns
+        -------
+        ReportInputs
+            The inputs; required files are named even when missing (:meth:`check` says so).
+
+        Raises
+        ------
+        FileNotFoundError
+            No ``config.resolved.yaml`` in ``results_dir``.
+        """
         from gearstudy.config.layout import Layout
         from gearstudy.config.study import normalize_numbers
 
@@ -105,12 +178,40 @@ class ReportInputs:
         return cls.from_named(named)
 
     def check(self) -> None:
+        """Check that the required files exist.
+
+        Raises
+        ------
+        FileNotFoundError
+            Naming the required files (REQUIRED) that are missing.
+        """
         missing = [str(getattr(self, k)) for k in self.REQUIRED if not Path(getattr(self, k)).is_file()]
         if missing:
             raise FileNotFoundError(f"report inputs missing: {', '.join(missing)}")
 
 
 def read_table(path: Path, columns, what: str) -> pd.DataFrame:
+    """A parquet table with the columns the report reads.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The parquet file.
+    columns : iterable of str
+        Columns it must have.
+    what : str
+        What the table is, for the error message.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table.
+
+    Raises
+    ------
+    ValueError
+        Naming the missing columns.
+    """
     df = pd.read_parquet(path)
     missing = [c for c in columns if c not in df.columns]
     if missing:
@@ -121,7 +222,31 @@ def read_table(path: Path, columns, what: str) -> pd.DataFrame:
 def load_results(inputs) -> dict:
     """Read every file the report uses (``inputs``: :class:`ReportInputs` or a results directory).
     Raises FileNotFoundError naming the required files that are missing; optional files (speed,
-    sweeps, arrays, figures) may be absent."""
+    sweeps, arrays, figures) may be absent.
+
+    Parameters
+    ----------
+    inputs : ReportInputs or path
+        The files, or a results directory.
+
+    Returns
+    -------
+    dict
+        ``cases``, ``figure_cases``, ``speed``, ``km_var``, ``literature_km_var`` (DataFrames or
+        None), ``claims`` (list), ``literature`` ({stem: DataFrame}), ``provenance``, ``config``,
+        ``sanity`` (dicts), ``orbits``, ``lit_orbits`` (:func:`load_orbits`), ``atlas``,
+        ``lit_basins``, ``envelope`` (:func:`load_envelope`), ``sweeps`` ({name: DataFrame}, in
+        SWEEP_ORDER), ``arrays`` ({slug: {kind: DataFrame or None}}) and ``figures``
+        ({name: {ext: path}}).
+
+    Raises
+    ------
+    FileNotFoundError
+        A required file is missing.
+    ValueError
+        A table without its columns (CASE_COLUMNS, FIGURE_CASE_COLUMNS, SWEEP_COLUMNS,
+        ARRAY_COLUMNS), claims that are not a list, or only one of the two continuation tables.
+    """
     if not isinstance(inputs, ReportInputs):
         inputs = ReportInputs.from_results_dir(inputs)
     inputs.check()
@@ -164,7 +289,18 @@ def load_results(inputs) -> dict:
 
 
 def load_envelope(paths) -> dict | None:
-    """The envelope study's files by stem (tables read, figures as paths), or None."""
+    """The envelope study's files by stem (tables read, figures as paths), or None.
+
+    Parameters
+    ----------
+    paths : iterable of path
+        The envelope study's files (``.parquet`` tables, figure files).
+
+    Returns
+    -------
+    dict or None
+        ``{"tables": {stem: DataFrame}, "figures": {stem: {ext: path}}}``; None for no files.
+    """
     if not paths:
         return None
     out = {"tables": {}, "figures": {}}
@@ -177,7 +313,23 @@ def load_envelope(paths) -> dict | None:
 
 
 def load_orbits(branches, bifurcations) -> dict | None:
-    """{"branches": DataFrame, "bifurcations": DataFrame} from the two continuation tables, or None."""
+    """{"branches": DataFrame, "bifurcations": DataFrame} from the two continuation tables, or None.
+
+    Parameters
+    ----------
+    branches, bifurcations : path or None
+        The two parquet tables.
+
+    Returns
+    -------
+    dict or None
+        None when neither is given.
+
+    Raises
+    ------
+    ValueError
+        Only one of the two is given.
+    """
     if branches is None and bifurcations is None:
         return None
     if branches is None or bifurcations is None:
@@ -186,13 +338,37 @@ def load_orbits(branches, bifurcations) -> dict | None:
 
 
 def figure_number(label) -> int:
+    """The first number in a figure label ("Fig. 3" → 3), 10⁶ if it has none (sorts last).
+
+    Parameters
+    ----------
+    label : str
+        A figure label.
+
+    Returns
+    -------
+    int
+        The number.
+    """
     digits = re.findall(r"\d+", str(label))
     return int(digits[0]) if digits else 10**6
 
 
 def case_slug(row) -> str:
     """File stem and section id of a figure case: its case_id (= the config figure name, e.g.
-    "fig2", which names results/figure_cases/fig2_*.parquet and figures/fig2.svg)."""
+    "fig2", which names results/figure_cases/fig2_*.parquet and figures/fig2.svg).
+
+    Parameters
+    ----------
+    row : namedtuple
+        A figure-case row (``case_id``, ``figure``).
+
+    Returns
+    -------
+    str
+        The case_id if it is a valid slug, else one made from the figure label ("fig" + its
+        number).
+    """
     cid = str(getattr(row, "case_id", "") or "")
     return cid if re.fullmatch(r"[A-Za-z][\w-]*", cid) else _slug(row.figure)
 
@@ -213,7 +389,23 @@ def _data_uri(figures: dict, name: str, ext: str) -> str | None:
 def embed_figure(figures: dict, name: str, alt: str) -> dict:
     """Embed figure NAME (SVG preferred, PNG fallback) as a data: URI; a note if neither exists.
     ``print_src``: the PNG (the same figure file the pipeline wrote), which the PDF uses: WeasyPrint
-    spends most of the report's time drawing dense SVG scatter plots path by path."""
+    spends most of the report's time drawing dense SVG scatter plots path by path.
+
+    Parameters
+    ----------
+    figures : dict
+        ``{name: {ext: path}}`` (:func:`load_results`'s ``figures``).
+    name : str
+        The figure's name.
+    alt : str
+        Its alternative text.
+
+    Returns
+    -------
+    dict
+        ``name``, ``src`` (data: URI or None), ``print_src``, ``format`` (svg, png or None),
+        ``alt``, ``missing`` and, when missing, ``note``.
+    """
     for ext in ("svg", "png"):
         src = _data_uri(figures, name, ext)
         if src is not None:

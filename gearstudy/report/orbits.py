@@ -185,6 +185,21 @@ def _literature(data, config) -> dict | None:
 
 
 def orbits_context(data, config) -> dict | None:
-    """The section "Periodic orbits and bifurcations", or None when no part of it ran."""
+    """The section "Periodic orbits and bifurcations", or None when no part of it ran.
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`gearstudy.report.load.load_results` (``orbits``, ``atlas``, ``lit_orbits``,
+        ``lit_basins``, ``figures``).
+    config : dict
+        The resolved config.
+
+    Returns
+    -------
+    dict or None
+        ``paper`` (the continuation of the study's pair), ``atlas`` and ``literature`` (the
+        softening jump and its basins), each None if it did not run.
+    """
     ctx = {"paper": _paper_orbits(data, config), "atlas": _atlas(data, config), "literature": _literature(data, config)}
     return ctx if any(ctx.values()) else None

@@ -42,7 +42,25 @@ def _environment(template_dir: Path) -> jinja2.Environment:
 def render_html(context: dict, template=None, style=None, for_print: bool = False) -> str:
     """The report HTML from ``context`` (:func:`build_context`); ``template`` and ``style`` are
     file paths, by default the package's own. ``for_print``: the HTML the PDF is made from (the
-    figures' PNG files instead of their SVG: WeasyPrint draws a dense SVG path by path)."""
+    figures' PNG files instead of their SVG: WeasyPrint draws a dense SVG path by path).
+
+    Parameters
+    ----------
+    context : dict
+        Every string the template shows (:func:`build_context`, or
+        :func:`gearstudy.report.train.build_train_context` with the train template).
+    template : path, optional
+        Jinja2 template (default TEMPLATE); its directory is the loader's (includes).
+    style : path, optional
+        Stylesheet inlined into the HTML (default STYLESHEET).
+    for_print : bool
+        The HTML the PDF is made from.
+
+    Returns
+    -------
+    str
+        The HTML, self-contained (figures as ``data:`` URIs, the stylesheet inline).
+    """
     template = Path(template) if template else TEMPLATE
     css = Path(style or STYLESHEET).read_text(encoding="utf-8")
     env = _environment(template.parent)
@@ -67,7 +85,20 @@ def _data_only_fetcher():
 
 
 def render_pdf(html: str) -> bytes:
-    """The PDF of the report HTML (WeasyPrint, print media)."""
+    """The PDF of the report HTML (WeasyPrint, print media).
+
+    Only ``data:`` URIs are fetched (the report is self-contained).
+
+    Parameters
+    ----------
+    html : str
+        The report HTML (:func:`render_html` with ``for_print=True``).
+
+    Returns
+    -------
+    bytes
+        The PDF (A4, page numbers, table of contents).
+    """
     import weasyprint
 
     log = logging.getLogger("weasyprint")
@@ -83,7 +114,38 @@ def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None) -
     """Render the report of ``inputs`` (:class:`~gearstudy.report.load.ReportInputs` or a results
     directory) to ``out_html`` (self-contained HTML) and ``out_pdf`` (A4 PDF; skipped if None).
     Returns the two paths. The PDF is rendered before either file is replaced, so a failure
-    leaves the old files."""
+    leaves the old files.
+
+    A gear-train study (config key ``train``) gets the train context and template
+    (:mod:`gearstudy.report.train`); both files are written atomically.
+
+    Parameters
+    ----------
+    inputs : ReportInputs or path
+        The files the report reads (:class:`~gearstudy.report.load.ReportInputs`), or a results
+        directory of the pipeline's layout (:meth:`ReportInputs.from_results_dir`).
+    out_html : path
+        The self-contained HTML file.
+    out_pdf : path, optional
+        The A4 PDF; None: no PDF.
+    template : path, optional
+        Jinja2 template (default TEMPLATE, or TRAIN_TEMPLATE for a train study).
+    style : path, optional
+        Stylesheet (default STYLESHEET).
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        (html, pdf); pdf None when ``out_pdf`` is None.
+
+    Raises
+    ------
+    FileNotFoundError
+        A required input (figure cases, provenance, config; a pair study also sanity.json) is
+        missing.
+    ValueError
+        A table without the columns the report reads, or malformed claims.
+    """
     if not isinstance(inputs, ReportInputs):
         inputs = ReportInputs.from_results_dir(inputs)
     inputs.check()

@@ -20,7 +20,24 @@ def _ratios(values) -> str:
 
 def sanity_context(sanity: dict | None) -> dict:
     """Rows (label, value) of the panel, its warnings and notes, for the study's base pair
-    (``sanity``: the content of results/sanity.json)."""
+    (``sanity``: the content of results/sanity.json).
+
+    Parameters
+    ----------
+    sanity : dict or None
+        The content of results/sanity.json (:func:`gearstudy.stages.pair.sanity_document`).
+
+    Returns
+    -------
+    dict
+        ``rows`` ((label, text) pairs), ``warnings``, ``notes``, ``geometry_ok``,
+        ``mesh_damping_always``, ``source``.
+
+    Raises
+    ------
+    FileNotFoundError
+        ``sanity`` is missing (stage `sanity` did not run).
+    """
     if not sanity:
         raise FileNotFoundError("report input 'sanity' (results/sanity.json, stage `sanity`) is missing")
     panel = sanity["panel"]

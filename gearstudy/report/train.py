@@ -56,7 +56,29 @@ WIDE = 6   # meshes beyond which tables and figures show groups, not one column 
 
 
 def load_train_results(inputs, config: dict) -> dict:
-    """The tables of a train study (``inputs``: :class:`~gearstudy.report.load.ReportInputs`)."""
+    """The tables of a train study (``inputs``: :class:`~gearstudy.report.load.ReportInputs`).
+
+    Parameters
+    ----------
+    inputs : ReportInputs
+        The files the report reads.
+    config : dict
+        The resolved config.
+
+    Returns
+    -------
+    dict
+        ``config``, ``cases``, ``speed``, ``figure_cases``, ``atlas`` (DataFrames or None),
+        ``sweeps`` ({stem: DataFrame}), ``orbits``, ``spectra`` ({slug: DataFrame}),
+        ``provenance``, ``envelope`` and ``figures`` ({name: {ext: path}}).
+
+    Raises
+    ------
+    FileNotFoundError
+        A required input is missing.
+    ValueError
+        A table without the columns read (TRAIN_COLUMNS, TRAIN_FIGURE_COLUMNS, ...).
+    """
     inputs.check()
 
     def table(path, columns, what):
@@ -450,6 +472,20 @@ def _summary(ctx, data, train) -> list[str]:
 
 
 def build_train_context(data: dict) -> dict:
+    """Everything ``templates/train.html.j2`` shows, as formatted strings (module docstring).
+
+    Parameters
+    ----------
+    data : dict
+        From :func:`load_train_results`.
+
+    Returns
+    -------
+    dict
+        The template's context: ``title``, ``train``, ``sanity``, ``meshes``, ``fig_items``,
+        ``grid``, ``speed``, ``sweeps``, ``atlas``, ``orbits``, ``verification``, ``envelope``,
+        ``provenance``, ``run`` and more.
+    """
     cfg = data["config"]
     train = study_train(cfg)
     meshes = list(train.mesh_names)
