@@ -484,6 +484,27 @@ def _parameter_help() -> str:
 
 
 def main(argv=None) -> int:
+    """Run the ``gearstudy`` command line: parse the arguments and run the subcommand.
+
+    Subcommands: ``case``, ``sweep``, ``continue``, ``nondim``, ``dictionary``, ``warm`` and
+    ``stage`` (``gearstudy COMMAND --help``). Option values may be negative numbers
+    (``--backlash -1e-5``), and ``--x0`` and ``--dimensionless`` take several numbers;
+    ``--param backlash`` means ``backlash_m``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 ok (or the subcommand's own status), 2 bad input (an
+        :class:`~gearstudy.core.errors.InputError` or a file that cannot be read or written: one
+        line ``gearstudy: error: …`` on stderr), 3 numerical failure (LinAlgError,
+        FloatingPointError, OverflowError, ZeroDivisionError). A usage error exits with status 2
+        (SystemExit); anything else is a bug and raises, with its traceback.
+    """
     parser = _Parser(prog="gearstudy", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     epilog = _parameter_help()

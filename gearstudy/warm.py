@@ -20,6 +20,27 @@ LOOP_HELPERS_DONE = "loop helpers compiled"
 
 
 def main(argv=None) -> int:
+    """Compile (or load) every numba kernel into numba's on-disk cache (``gearstudy warm``).
+
+    A helper process compiles the loop's helpers and the tables' builders while this one compiles
+    the Newton step and the propagation loop, then runs one default case (and, unless
+    ``--no-ramp``, the torque-ramp driver of the turbulent runs) so that every kernel is typed.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        ``["--no-ramp"]`` or ``[]`` (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0; the time taken is printed on stderr.
+
+    Raises
+    ------
+    RuntimeError
+        The helper process failed (its traceback is printed above).
+    """
     ap = argparse.ArgumentParser(prog="gearstudy warm", description=__doc__.splitlines()[0])
     ap.add_argument("--no-ramp", action="store_true",
                     help="leave out the torque-ramp driver of the turbulent runs (a study without them)")

@@ -143,6 +143,18 @@ def simulate_bin(config, row: dict) -> list[dict]:
 
 
 def stage_envelope_bins(config, out, chunk):
+    """Bins [chunk·chunk_bins, (chunk+1)·chunk_bins) of the wind bins: the steady state in each
+    (module docstring), one row per bin and mesh.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's rows.
+    chunk : int
+        The job's chunk index.
+    """
     import pandas as pd
 
     env = ec.envelope_section(config)
@@ -179,6 +191,17 @@ def hours_summary(config, bins_df) -> "pd.DataFrame":
 
 
 def stage_envelope_table(config, out, inputs):
+    """The bins' chunks as one table and the hours summary per mesh (:func:`hours_summary`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        bins.parquet/.csv, then hours.parquet/.csv.
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``chunks``.
+    """
     import pandas as pd
 
     from gearstudy.stages.common import files
@@ -297,6 +320,17 @@ def turbulent_bin(config, row: dict, *, series: bool = False):
 
 
 def stage_turbulence(config, out, chunk):
+    """The turbulent 10-minute runs of one chunk of the chosen bins (:func:`turbulent_bin`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: one row per bin and mesh; ``out[1]`` (optional): the per-knot series.
+    chunk : int
+        The job's chunk index.
+    """
     import pandas as pd
 
     tur = ec.turbulence_section(config)
@@ -321,7 +355,19 @@ SERIES_COLUMNS = ["bin", "wind_bin_m_s", "mesh", "t_s", "wind_m_s", "T1", "back_
 
 def stage_concat(config, out, inputs, keys=("bin",)):
     """The chunks as one table (``out``: its parquet/csv); with ``--input series``, also the per-knot
-    series as turbulence_series.parquet (the out path ending so)."""
+    series as turbulence_series.parquet (the out path ending so).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The table's files, and those whose stem ends in ``_series``.
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``chunks``; ``series`` for the series.
+    keys : sequence of str
+        Sort keys (those present).
+    """
     import pandas as pd
 
     from gearstudy.stages.common import files
@@ -393,6 +439,24 @@ def design_rows(config, kind: str, chunk: int):
 
 
 def stage_tolerances(config, out, name, chunk):
+    """One chunk of rows of a tolerance design, one steady state each (:func:`tolerance_model`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the rows (``row``, the sampled parameters, the outputs).
+    name : str
+        The design: ``mc`` (Monte Carlo, scrambled Sobol' points) or ``sobol`` (Saltelli).
+    chunk : int
+        The job's chunk index.
+
+    Raises
+    ------
+    InputError
+        An unknown design.
+    """
     import pandas as pd
 
     from gearstudy.loads import tolerances as T
@@ -452,6 +516,17 @@ def backlash_column(columns, mesh: str) -> str | None:
 
 
 def stage_tolerances_summary(config, out, inputs):
+    """The tolerance samples and their summary (:func:`tolerance_summary`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        Files with the stems ``samples``, ``probabilities``, ``threshold`` and ``sobol``.
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``mc`` chunks; ``sobol`` chunks if that design ran.
+    """
     import pandas as pd
 
     mc = pd.concat([pd.read_parquet(p) for p in inputs.get("mc", ())], ignore_index=True).sort_values("row")
@@ -470,6 +545,22 @@ def stage_tolerances_summary(config, out, inputs):
 # ---------------------------------------------------------------- figures
 
 def stage_envelope_figures(config, out, inputs):
+    """The envelope study's figures (:mod:`gearstudy.plots.envelope`), one per output stem.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        Figure files; the stem names the figure, the suffix the format.
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``bins``, ``hours``, ``turbulence``, ``sobol``, ``series`` (those present).
+
+    Raises
+    ------
+    InputError
+        An unknown figure.
+    """
     import pandas as pd
 
     from gearstudy import plots

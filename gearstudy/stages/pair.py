@@ -65,7 +65,17 @@ from gearstudy.stages.common import (
 # ---------------------------------------------------------------- simulation stages
 
 def stage_grid(config, out, chunk):
-    """Backlash × damping cases for damping rows [chunk·rows, (chunk+1)·rows)."""
+    """Backlash × damping cases for damping rows [chunk·rows, (chunk+1)·rows).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's table (:func:`gearstudy.analysis.rows.pair_row` rows).
+    chunk : int
+        The job's chunk index.
+    """
     g = config["grid"]
     pair0 = base_pair(config)
     damping = chunk_of(axis(g["damping"]), chunk, g["chunk_rows"])
@@ -79,7 +89,17 @@ def stage_grid(config, out, chunk):
 
 
 def stage_speed(config, out, chunk):
-    """Independent cases (each from static equilibrium) over the speed grid, per figure backlash."""
+    """Independent cases (each from static equilibrium) over the speed grid, per figure backlash.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's table.
+    chunk : int
+        The job's chunk index.
+    """
     s = config["speed"]
     speeds = chunk_of(speed_axis(config, s), chunk, s["chunk"])
     pair0 = base_pair(config)
@@ -91,6 +111,22 @@ def stage_speed(config, out, chunk):
 
 
 def stage_bifurcation(config, out, name):
+    """One bifurcation sweep of the config, up and down (:func:`gearstudy.analysis.bifurcation.sweep`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the sweep's table (with ``case_id``).
+    name : str
+        The swept parameter, a key of the config's sweeps.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a sweep of the config.
+    """
     if name not in sweeps(config):
         raise InputError(f"unknown bifurcation sweep {name!r}: allowed {', '.join(sweeps(config))}")
     spec = sweeps(config)[name]
@@ -106,7 +142,24 @@ def stage_bifurcation(config, out, name):
 
 def stage_figure_case(config, out, name, outputs=None):
     """One figure case: time series, spectrum, Poincaré points, convergence, verification row
-    (outputs named as gearstudy.config.layout.FIGURE_CASE_FILES)."""
+    (outputs named as gearstudy.config.layout.FIGURE_CASE_FILES).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The five tables, in the order of FIGURE_CASE_FILES (without ``outputs``).
+    name : str
+        The figure case (``figures[].name``).
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (timeseries, spectrum, poincare, convergence, row); else ``out`` in that order.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a figure case of the config.
+    """
     from gearstudy.dynamics.lyapunov import floquet_exponents, nolds_lle
     from gearstudy.reference.pair import crosscheck
 
@@ -149,7 +202,17 @@ def stage_figure_case(config, out, name, outputs=None):
 # ---------------------------------------------------------------- tables, figures, claims
 
 def stage_tables(config, out, inputs):
-    """Concatenate chunk files into one sorted table (parquet + csv)."""
+    """Concatenate chunk files into one sorted table (parquet + csv).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The table's files (each written).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``chunks``.
+    """
     df = pd.concat([pd.read_parquet(p) for p in files(inputs, "chunks")], ignore_index=True)
     df = ordered(df.sort_values("case_id", kind="stable").reset_index(drop=True))
     for path in out:
@@ -164,7 +227,29 @@ def per_figure_case(config, inputs, key) -> dict[str, Path]:
 
 def stage_figures(config, out, inputs, outputs=None):
     """The figures of :func:`gearstudy.config.study.figure_registry` named by the outputs (one figures
-    job draws one group of them, gearstudy.config.layout.FIGURE_GROUPS), from their named inputs."""
+    job draws one group of them, gearstudy.config.layout.FIGURE_GROUPS), from their named inputs.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The figure files (without ``outputs``: the stem names the figure).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: the tables the figures read (``cases``, ``speed``, ``sweeps``, the figure-case arrays, ...).
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (figure name → its files); else ``out`` in that order.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+
+    Raises
+    ------
+    InputError
+        A figure not in the registry; a missing input.
+    """
     from gearstudy import plots  # matplotlib: only this stage pays for it
 
     registry = figure_registry(config)
@@ -239,7 +324,15 @@ def stage_figures(config, out, inputs, outputs=None):
 # ---------------------------------------------------------------- model extensions, literature
 
 def stage_km_var(config, out):
-    """The mesh-stiffness wave at each figure case: km_var = 0 (eq. (6)) and each configured value."""
+    """The mesh-stiffness wave at each figure case: km_var = 0 (eq. (6)) and each configured value.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the km_var cases (:func:`gearstudy.analysis.rows.km_var_rows`).
+    """
     pair0 = base_pair(config)
     values = [0.0] + [float(v) for v in config["km_var"]["values"] if float(v) != 0.0]
     cases = [(pair0.replace(backlash_m=fig["backlash_m"], km_var=kv),
@@ -254,7 +347,15 @@ def stage_literature_omega(config, out):
     """The free-shaft pair of ``literature.nondim`` over the frequency ratio Ω: continuation
     up and down (each point starts from the previous point's final state), stroboscopic δ
     (from the section states of the reduced system, :func:`gearstudy.gearbox.model.stroboscopic_dte`),
-    regime, LLE."""
+    regime, LLE.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the Ω sweep's table (``poincare_x`` = δ/b per row).
+    """
     from gearstudy.gearbox import model
 
     lit = config["literature"]
@@ -283,7 +384,17 @@ def stage_literature_omega(config, out):
 
 def stage_literature_portrait(config, out, outputs=None):
     """One long steady window of the literature pair at ``literature.portrait_Omega``: the phase
-    portrait (δ/b, δ'/(b ω_n)) and its stroboscopic (Poincaré) section."""
+    portrait (δ/b, δ'/(b ω_n)) and its stroboscopic (Poincaré) section.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The time series and the section (without ``outputs``).
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (timeseries, poincare); else ``out`` in that order.
+    """
     from gearstudy.gearbox import model
     from gearstudy.gearbox.nondim import dimensionless
 
@@ -311,7 +422,15 @@ def stage_literature_portrait(config, out, outputs=None):
 
 
 def stage_literature_km_var(config, out):
-    """The paper's pair over speed for each km_var of ``literature.km_var`` (independent cases)."""
+    """The paper's pair over speed for each km_var of ``literature.km_var`` (independent cases).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the table.
+    """
     spec = config["literature"]["km_var"]
     pair0 = base_pair(config).replace(backlash_m=float(spec["backlash_m"]))
     cases = [(pair0.replace(km_var=kv, speed_rpm=float(n)), {"case_id": f"lit-kmvar-{kv:g}-{i:04d}"})
@@ -340,7 +459,24 @@ def _ds_max(cont: dict) -> dict:
 
 def stage_continuation(config, out, name, outputs=None):
     """Continuation in speed at one backlash (run ``name``) over each resonance window
-    n_res·(1 ± band): branches (one row per point) and bifurcations."""
+    n_res·(1 ± band): branches (one row per point) and bifurcations.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The branch and bifurcation tables (without ``outputs``).
+    name : str
+        The continuation run (a backlash of :func:`gearstudy.config.study.continuation_runs`).
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (branches, bifurcations); else ``out`` in that order.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a continuation run of the config.
+    """
     from gearstudy.analysis.continuation import continue_study
 
     runs = continuation_runs(config)
@@ -370,7 +506,19 @@ def stage_continuation(config, out, name, outputs=None):
 
 
 def stage_continuation_tables(config, out, inputs, outputs=None):
-    """The runs' branch and bifurcation chunks as two tables (parquet + csv each)."""
+    """The runs' branch and bifurcation chunks as two tables (parquet + csv each).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The two tables' files (without ``outputs``: half each, branches first).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``branches`` and ``bifurcations``, the runs' chunks.
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (branches, bifurcations); else ``out`` in that order.
+    """
     out = named_outputs(out, outputs, ORBIT_TABLES)
     for key, keys in (("branches", BRANCH_KEYS), ("bifurcations", BIFURCATION_KEYS)):
         paths = out[key]
@@ -392,7 +540,17 @@ def atlas_speeds(config) -> np.ndarray:
 
 def stage_atlas(config, out, chunk):
     """Regime atlas rows for backlash rows [chunk·rows, (chunk+1)·rows): one shooting solve per
-    (speed, backlash), margins δ_min − b, δ_min + b, δ_max − b (zero: grazing)."""
+    (speed, backlash), margins δ_min − b, δ_min + b, δ_max − b (zero: grazing).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's rows (:func:`gearstudy.analysis.basins.regime_atlas`, with ``case_id``).
+    chunk : int
+        The job's chunk index.
+    """
     from gearstudy.analysis.basins import regime_atlas
 
     a = config["atlas"]
@@ -416,7 +574,17 @@ def _omega_of(pair0):
 
 def stage_literature_continuation(config, out, outputs=None):
     """The literature pair (``literature.continuation.nondim``) continued in speed over the Ω range,
-    tabulated in Ω: branches (parquet + csv) and bifurcations (parquet + csv)."""
+    tabulated in Ω: branches (parquet + csv) and bifurcations (parquet + csv).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The tables' files (without ``outputs``: half each, branches first).
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (branches, bifurcations); else ``out`` in that order.
+    """
     from gearstudy.analysis.continuation import continue_study
 
     lc = literature_continuation(config)
@@ -441,7 +609,17 @@ def stage_literature_continuation(config, out, outputs=None):
 def stage_literature_basins(config, out, inputs):
     """Basins of attraction at ``literature.continuation.basins.Omega``: the stable orbits of the
     continued branches there (each branch's stable segment spanning Ω, settled by the solver from
-    the interpolated section state) and a grid of starts on the section (δ/b, δ'/(b ω_n))."""
+    the interpolated section state) and a grid of starts on the section (δ/b, δ'/(b ω_n)).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The basins table's files (one row per start: label, attractor, periods needed).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``branches``, the literature pair's branch table.
+    """
     from gearstudy.analysis.basins import basins
     from gearstudy.gearbox import model
     from gearstudy.gearbox.nondim import dimensionless
@@ -512,10 +690,36 @@ def sanity_document(config) -> dict:
 
 
 def stage_sanity(config, out):
+    """The sanity document of the base pair as results/sanity.json (:func:`sanity_document`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the JSON file.
+    """
     write_text(json.dumps(plain(sanity_document(config)), indent=2, sort_keys=True) + "\n", out[0])
 
 
 def stage_claims(config, out, inputs):
+    """The paper's claims tested against the tables, as claims.json
+    (:func:`gearstudy.analysis.claims.evaluate`).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the JSON file.
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``cases``, ``speed``, ``figure_cases``; ``branches`` and ``bifurcations`` when continuation ran.
+
+    Raises
+    ------
+    InputError
+        A required input is missing.
+    """
     from gearstudy.analysis.claims import evaluate
 
     claims = evaluate(config, cases=file(inputs, "cases"), speed=file(inputs, "speed"),
@@ -527,7 +731,19 @@ def stage_claims(config, out, inputs):
 
 def stage_provenance(config, out, inputs, outputs=None):
     """The config this run used and its provenance (code, environment, timing from the run's
-    declared benchmark files): metadata kept out of the data files."""
+    declared benchmark files): metadata kept out of the data files.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        config.resolved.yaml and provenance.json (without ``outputs``).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: ``benchmarks``, the run's Snakemake benchmark files.
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (config, provenance); else ``out`` in that order.
+    """
     from gearstudy.stages import provenance
 
     out = named_outputs(out, outputs, ("config", "provenance"))
@@ -538,7 +754,23 @@ def stage_provenance(config, out, inputs, outputs=None):
 
 
 def stage_report(config, out, inputs, template=None, style=None, outputs=None):
-    """The report (HTML and PDF) from the rule's named inputs (gearstudy.config.layout.Layout.report_inputs)."""
+    """The report (HTML and PDF) from the rule's named inputs (gearstudy.config.layout.Layout.report_inputs).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The HTML and the PDF (without ``outputs``).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: the names of :class:`gearstudy.report.ReportInputs`.
+    template : path, optional
+        The report's template.
+    style : path, optional
+        The report's stylesheet.
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (html, pdf); else ``out`` in that order.
+    """
     from gearstudy.report import ReportInputs, build_report
 
     files = ReportInputs.from_named({k: v for k, v in inputs.items()})

@@ -43,7 +43,17 @@ def _figure(config, name):
 
 
 def stage_grid(config, out, chunk):
-    """Rows of the grid over two parameters of one mesh, for y rows [chunk·rows, (chunk+1)·rows)."""
+    """Rows of the grid over two parameters of one mesh, for y rows [chunk·rows, (chunk+1)·rows).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's rows, one per case and mesh.
+    chunk : int
+        The job's chunk index.
+    """
     g = config["grid"]
     train = study_train(config)
     mesh, xk, yk = g["mesh"], g["x"], g["y"]
@@ -57,7 +67,17 @@ def stage_grid(config, out, chunk):
 
 
 def stage_speed(config, out, chunk):
-    """Independent cases over the speed of the speed body, for each figure case."""
+    """Independent cases over the speed of the speed body, for each figure case.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's rows, one per case and mesh.
+    chunk : int
+        The job's chunk index.
+    """
     s = config["speed"]
     speeds = chunk_of(speed_axis(config, s), chunk, s["chunk"])
     cases = [(figure_train(config, name).with_value("speed_rpm", float(n)),
@@ -68,6 +88,22 @@ def stage_speed(config, out, chunk):
 
 
 def stage_bifurcation(config, out, name):
+    """One sweep of the study's train, up and down, one row per point, direction and mesh.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the sweep's table (with ``case_id``).
+    name : str
+        The swept parameter, a key of the config's sweeps.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a sweep of the config.
+    """
     from gearstudy.analysis.bifurcation import sweep
 
     if name not in sweeps(config):
@@ -87,7 +123,24 @@ def _only(df: pd.DataFrame, meshes) -> pd.DataFrame:
 def stage_figure_case(config, out, name):
     """One figure case: the steady window, spectra, stroboscopic points, convergence and the
     per-mesh rows with the verification columns (the independent reference integrator from the
-    same state, the Lyapunov sum against the trace)."""
+    same state, the Lyapunov sum against the trace).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        Time series, spectrum, Poincaré points, convergence, rows: five files in that order.
+    name : str
+        The figure case.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a figure case of the config.
+    ArithmeticError
+        The case failed.
+    """
     from gearstudy.reference import train as reference_train
 
     fig = _figure(config, name)
@@ -127,7 +180,17 @@ def stage_figure_case(config, out, name):
 
 
 def stage_continuation(config, out, name):
-    """The figure case ``name`` continued in speed over every resonance window of the train."""
+    """The figure case ``name`` continued in speed over every resonance window of the train.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The branch and the bifurcation table, in that order.
+    name : str
+        The figure case continued.
+    """
     from gearstudy.analysis.continuation import branch_rows, continue_study
     from gearstudy.stages.pair import BIFURCATION_KEYS, BRANCH_KEYS
 
@@ -157,7 +220,17 @@ def stage_continuation(config, out, name):
 
 def stage_atlas(config, out, chunk):
     """Atlas rows over speed × one mesh's backlash (backlash rows [chunk·rows, (chunk+1)·rows)),
-    one row per point and mesh with the grazing margins of every mesh."""
+    one row per point and mesh with the grazing margins of every mesh.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        ``out[0]``: the chunk's rows (:func:`gearstudy.analysis.rows.atlas_rows`).
+    chunk : int
+        The job's chunk index.
+    """
     from gearstudy.stages.pair import atlas_speeds
 
     a = config["atlas"]
@@ -174,7 +247,24 @@ def stage_atlas(config, out, chunk):
 
 
 def stage_figures(config, out, inputs, outputs=None):
-    """The figures of the train study's registry named by the outputs (one group per job)."""
+    """The figures of the train study's registry named by the outputs (one group per job).
+
+    Parameters
+    ----------
+    config : dict
+        The study's config (schema-validated, resolved).
+    out : list of pathlib.Path
+        The figure files (without ``outputs``: the stem names the figure).
+    inputs : dict
+        ``{key: [paths]}``, the rule's named inputs: the tables the figures read.
+    outputs : dict, optional
+        ``{key: [paths]}``, the rule's named outputs (figure name → its files); else ``out`` in that order.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     from gearstudy import plots
     from gearstudy.config.study import figure_registry
 
