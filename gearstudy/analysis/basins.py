@@ -139,7 +139,9 @@ def basins(pair: GearPair, attractors, delta_m, rate_m_s, reference_state, *, ma
 
 def regime_atlas(pair: GearPair, x_param: str, x_values, y_param: str, y_values, progress=None,
                  **solver_options) -> pd.DataFrame:
-    """One tidy row per grid point: both parameters, status, regime, motion, period, DTE
+    """Regime, motion and grazing margins over a grid of two parameters.
+
+    One tidy row per grid point: both parameters, status, regime, motion, period, DTE
     extremes, the three grazing margins (m) and the LLE.
 
     Each point is an independent shooting solve from the static equilibrium

@@ -23,7 +23,9 @@ def _trend(df: pd.DataFrame, by: str, x: str, y: str) -> pd.Series:
 
 
 def trend_of(rho: float) -> str:
-    """The one rule for a monotone trend: "increases" if ρ > TREND, "decreases" if ρ < −TREND,
+    """Classify a Spearman ρ as a monotone trend.
+
+    The one rule for a monotone trend: "increases" if ρ > TREND, "decreases" if ρ < −TREND,
     else "none". The claims below and the report's sentences both use it.
 
     Parameters
@@ -40,7 +42,9 @@ def trend_of(rho: float) -> str:
 
 
 def backlash_trend(cases: pd.DataFrame, by: str, y: str = "dte_amp_m") -> pd.Series:
-    """Spearman ρ of ``y`` against backlash at each level of ``by`` (ok cases only); classify each
+    """Spearman ρ of a response against backlash, per level of another column.
+
+    Spearman ρ of ``y`` against backlash at each level of ``by`` (ok cases only); classify each
     with :func:`trend_of`.
 
     Parameters
@@ -87,7 +91,9 @@ COEXIST_TOL = 1e-2  # distinct orbits: DTE extremes differ by more than this fra
 
 
 def coexistence(branches: pd.DataFrame, tol: float = COEXIST_TOL) -> pd.DataFrame:
-    """Parameter values where two or more distinct stable orbits coexist, from a branch table
+    """Parameter values where distinct stable orbits coexist.
+
+    Parameter values where two or more distinct stable orbits coexist, from a branch table
     (one row per point: run, window, branch, point, value, stable, dte_min_m, dte_max_m). At every
     stable point, the stable segments (both ends stable) of all branches of its run and window
     spanning its parameter are interpolated; an orbit counts as distinct when its DTE maximum or
@@ -142,7 +148,9 @@ def _list(values, unit="rpm") -> str:
 
 
 def continuation_claim(branches: pd.DataFrame, bifurcations: pd.DataFrame) -> dict:
-    """What continuation shows: is the steady state unique (no fold, hence no jump, and no two
+    """The claim of a unique steady state, tested on the continuation tables.
+
+    What continuation shows: is the steady state unique (no fold, hence no jump, and no two
     stable orbits at one speed) over the continued windows? Verdict from the two tables.
 
     Parameters
@@ -193,7 +201,9 @@ PAPER_STATES = frozenset({"no-impact", "single-sided", "double-sided"})  # the p
 
 
 def state_flags(regimes) -> tuple[bool, bool]:
-    """For the regimes at the figure backlash values at one speed (a case that is not ok counts
+    """Whether the regimes at the figure backlash values are distinct, and the paper's three.
+
+    For the regimes at the figure backlash values at one speed (a case that is not ok counts
     as "not ok"): whether they are all different, and whether they are the paper's three.
 
     Parameters
@@ -214,7 +224,9 @@ def state_flags(regimes) -> tuple[bool, bool]:
 
 
 def three_states(atlas: pd.DataFrame, figure_backlash: dict, rtol: float = 1e-6) -> pd.DataFrame:
-    """Per atlas speed: the regime at each figure backlash (the atlas row at that backlash, within
+    """Per atlas speed, the regimes at the figure backlash values.
+
+    Per atlas speed: the regime at each figure backlash (the atlas row at that backlash, within
     ``rtol`` of the backlash axis range) and whether they are all different (``distinct``) and the
     paper's three, no-impact, single-sided and double-sided (``as_paper``). Rows: speed_rpm, one
     column per figure label, distinct, as_paper. Figure values not on the atlas axis are left out.
@@ -254,7 +266,9 @@ def three_states(atlas: pd.DataFrame, figure_backlash: dict, rtol: float = 1e-6)
 
 def evaluate(config: dict, *, cases: Path, speed: Path, figure_cases: Path, branches: Path | None = None,
              bifurcations: Path | None = None) -> list[dict]:
-    """Each claim as {claim, paper_says, finding, holds, conditions}, from the three tables
+    """Test the paper's claims against the computed tables.
+
+    Each claim as {claim, paper_says, finding, holds, conditions}, from the three tables
     (paths) and, when continuation ran, the branch and bifurcation tables; ``config`` gives the
     damping axis and the speed.
 

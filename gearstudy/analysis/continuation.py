@@ -144,8 +144,10 @@ class Branch:
 
 @dataclasses.dataclass
 class Bifurcation:
-    """A located bifurcation (or grazing) on a branch: a sign change of a test function between
-    two consecutive points, located by bisection along the step.
+    """A located bifurcation (or grazing) on a branch.
+
+    A sign change of a test function between two consecutive points, located by bisection along
+    the step.
 
     Attributes
     ----------
@@ -719,7 +721,9 @@ def merge_branches(branches, events):
 
 
 def seeds_from_simulation(family, param: str, values, starts=None, **solver_options):
-    """Periodic steady states (x, p, period) found by simulate at the given parameter values,
+    """Continuation seeds: periodic steady states found by simulation.
+
+    Periodic steady states (x, p, period) found by simulate at the given parameter values,
     from the static equilibrium and from the final states of an up and a down sweep.
 
     At each value of an up and then a down run, :func:`gearstudy.dynamics.solver.simulate` starts
@@ -833,7 +837,9 @@ def _multipliers(mu) -> list:
 
 
 def to_json(param: str, branches, events, train: bool = False) -> dict:
-    """The `gearstudy continue --json` object; for a train each point and bifurcation carries
+    """The JSON object of a continuation study (``gearstudy continue --json``).
+
+    The `gearstudy continue --json` object; for a train each point and bifurcation carries
     `meshes` (name, regime, dte_min, dte_max) instead of the pair's scalars, and a grazing names
     its mesh.
 

@@ -33,7 +33,9 @@ PARAM_COLUMNS = {
 
 
 def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
-    """One tidy row: the original columns (CASE_COLUMNS, unchanged), then the honest
+    """One tidy row of a pair case.
+
+    One tidy row: the original columns (CASE_COLUMNS, unchanged), then the honest
     statistics (oscillating RMS, mean, dynamic peak), then the gear parameters.
 
     Parameters
@@ -73,7 +75,9 @@ def case_row(pair: GearPair, res: CaseResult, **labels) -> dict:
 
 
 def train_rows(train, res: CaseResult, **labels) -> list[dict]:
-    """Tidy rows of a train case, one per mesh: the case's columns (status, motion, period,
+    """Tidy rows of a train case, one per mesh.
+
+    Tidy rows of a train case, one per mesh: the case's columns (status, motion, period,
     exponents, the fundamental frequency, speed of the speed body) and the mesh's (name, mesh
     frequency, regime, impacts per period of that mesh, δ statistics, force).
 
@@ -111,7 +115,9 @@ def train_rows(train, res: CaseResult, **labels) -> list[dict]:
 
 
 def harmonic_ratio(res: CaseResult, pair: GearPair) -> float:
-    """The δ spectrum's distance from a sinusoid (:func:`gearstudy.analysis.spectra.harmonic_ratio`)
+    """The harmonic ratio of a case's δ over its steady window.
+
+    The δ spectrum's distance from a sinusoid (:func:`gearstudy.analysis.spectra.harmonic_ratio`)
     over a case's steady window; NaN for a case that is not ok or too short to have a spectrum.
 
     A periodic record spans whole orbit periods and gets the rectangular window, anything else
@@ -138,7 +144,9 @@ def harmonic_ratio(res: CaseResult, pair: GearPair) -> float:
 
 
 def mean_trace_per_s(pair: GearPair, contact: float) -> float:
-    """The orbit-averaged trace the Lyapunov sum must equal (:func:`gearstudy.gearbox.model.mean_trace_per_s`);
+    """The orbit-averaged trace the Lyapunov exponents must sum to (1/s).
+
+    The orbit-averaged trace the Lyapunov sum must equal (:func:`gearstudy.gearbox.model.mean_trace_per_s`);
     under eq. (6)'s mesh damping the trace is the same in every contact state and the pair's closed
     form gives it (``GearPair.trace_per_s()``, the value the default study has always reported, to
     the last bit).
@@ -205,7 +213,9 @@ def pair_rows(pair: GearPair, res: CaseResult, **labels) -> list[dict]:
 
 
 def km_var_rows(pair: GearPair, res: CaseResult, **labels) -> list[dict]:
-    """A pair case of the mesh-stiffness wave: :func:`pair_row` with the stiffness-wave columns and
+    """The row of a pair case of the mesh-stiffness wave.
+
+    A pair case of the mesh-stiffness wave: :func:`pair_row` with the stiffness-wave columns and
     the δ range.
 
     Parameters
@@ -264,7 +274,9 @@ def sweep_case_ids(name: str, df: pd.DataFrame) -> list[str]:
 
 
 def grazing_margins(dte_min_m: float, dte_max_m: float, backlash_m: float) -> dict:
-    """The distances of a mesh's δ extremes from ±b (zero: grazing): δ_min − b (< 0: it leaves the
+    """The three grazing margins of a mesh's δ extremes (m).
+
+    The distances of a mesh's δ extremes from ±b (zero: grazing): δ_min − b (< 0: it leaves the
     drive flank), δ_min + b (< 0: it reaches the back flank), δ_max − b (≤ 0: no contact).
 
     Parameters
@@ -307,7 +319,9 @@ def atlas_rows(train, res: CaseResult, **labels) -> list[dict]:
 
 
 def case_tables(system, res, phase: float = 0.0) -> dict[str, pd.DataFrame]:
-    """The arrays of a train case: the steady window (column groups per body and mesh), the δ
+    """The tables of a train case: window, spectra, section points, meshes.
+
+    The arrays of a train case: the steady window (column groups per body and mesh), the δ
     spectrum of every mesh (long: mesh, freq_hz, order of that mesh's frequency, amp_m), the
     stroboscopic points per mesh, and a table of the meshes (name, mesh_hz, backlash_m).
 

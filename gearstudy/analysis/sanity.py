@@ -201,7 +201,9 @@ def rb_share(pair: GearPair, F: float) -> float:
 
 
 def geometry(pair: GearPair) -> dict:
-    """Base radii against the standard involute r_b = z·m/2·cos α (α = 20°), and rb2/rb1 against
+    """The geometry check: base radii against the standard involute.
+
+    Base radii against the standard involute r_b = z·m/2·cos α (α = 20°), and rb2/rb1 against
     z2/z1 (module docstring).
 
     Parameters

@@ -223,7 +223,9 @@ def contact_fraction(dte_m, backlash_m: float) -> float:
 
 
 def frequency_groups(names, mesh_hz, rel_tol: float = 1e-9) -> list[tuple[float, list[str]]]:
-    """(frequency, meshes) for each distinct mesh frequency, in first-seen order (the planets of a
+    """The meshes grouped by mesh frequency.
+
+    (frequency, meshes) for each distinct mesh frequency, in first-seen order (the planets of a
     stage, its sun and ring meshes share one).
 
     Parameters
@@ -251,8 +253,7 @@ def frequency_groups(names, mesh_hz, rel_tol: float = 1e-9) -> list[tuple[float,
 
 
 def cross_excitation(spectrum: pd.DataFrame, meshes: pd.DataFrame, rel_tol: float = 1e-9) -> pd.DataFrame:
-    """How strongly the other stages excite each mesh: amplitude ratios of δ_i at the other mesh
-    frequencies.
+    """How strongly the other stages excite each mesh.
 
     For every mesh i and every other mesh frequency f: the amplitude of δ_i at f over δ_i's
     amplitude at its own mesh frequency, how strongly the other stages excite mesh i.  Meshes that

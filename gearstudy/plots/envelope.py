@@ -55,7 +55,9 @@ def regime_strip(bins: pd.DataFrame):
 
 
 def hours_bars(hours: pd.DataFrame):
-    """Hours per year in each regime: one group of bars per regime, a bar per mesh (up to
+    """Hours per year in each regime, per mesh.
+
+    Hours per year in each regime: one group of bars per regime, a bar per mesh (up to
     :data:`GROUPED` meshes); more meshes: one stacked bar per mesh.
 
     Parameters
@@ -115,7 +117,9 @@ def _hours_stacked(hours, meshes, regimes):
 
 
 def impact_rate(bins: pd.DataFrame, turbulence: pd.DataFrame | None = None):
-    """Impacts per second on each flank over wind speed: steady state per bin (steps over the bin),
+    """Impacts per second on each flank over wind speed.
+
+    Impacts per second on each flank over wind speed: steady state per bin (steps over the bin),
     turbulent runs (markers). Meshes whose steady curves are equal share a colour and one legend
     entry (identical planets; their turbulent runs, which differ, are each a marker), the flank is
     the line style and marker, and flanks without any impact are left out (the title counts them).
@@ -213,7 +217,9 @@ SOBOL_PANELS = 12   # panels of the Sobol' figure at most (the table lists every
 
 
 def sobol_bars(sobol: pd.DataFrame | None):
-    """S1 and ST with their bootstrap intervals, one panel per mesh and output (at most
+    """Sobol' indices of each mesh output, as bars.
+
+    S1 and ST with their bootstrap intervals, one panel per mesh and output (at most
     :data:`SOBOL_PANELS`, three to a row).
 
     Parameters
@@ -272,7 +278,9 @@ def sobol_bars(sobol: pd.DataFrame | None):
 
 
 def turbulence_series(series: pd.DataFrame | None, bins: pd.DataFrame | None = None, config: dict | None = None):
-    """Per turbulent run (columns): the input torque T1 (a train: its input body's) over the record
+    """The turbulent runs over time: input torque and the range of δ.
+
+    Per turbulent run (columns): the input torque T1 (a train: its input body's) over the record
     (top) and the range of the DTE δ in each piece between torque knots against ±b (bottom; the
     first mesh, named in the legend).
 

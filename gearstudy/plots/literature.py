@@ -32,7 +32,9 @@ def _regime_strip(ax, x, regimes, ok):
 
 
 def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """The dimensionless free-shaft gear pair over the frequency ratio Ω: contact regime along the
+    """The free-shaft gear pair over the frequency ratio Ω.
+
+    The dimensionless free-shaft gear pair over the frequency ratio Ω: contact regime along the
     upward sweep (band), stroboscopic x = δ/b of both sweeps (the route to chaos), and the largest
     Lyapunov exponent per unit dimensionless time, λ₁/ω_n.
 
@@ -108,7 +110,9 @@ def literature_omega(sweep: pd.DataFrame, *, title: str | None = None) -> Figure
 
 def literature_portrait(ts: pd.DataFrame, poincare: pd.DataFrame, *, Omega: float, title: str | None = None,
                         max_phase_points: int = 6000) -> Figure:
-    """Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
+    """Phase portrait and Poincaré section of the literature pair at one Ω.
+
+    Phase portrait (x = δ/b, x' = dx/dτ) of the literature pair at one Ω with its stroboscopic
     (Poincaré) section, left, and the section alone, right.
 
     Parameters
@@ -210,7 +214,9 @@ def literature_km_var(df: pd.DataFrame, *, title: str | None = None) -> Figure:
 
 def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, basins_Omega: float | None = None,
                             title: str | None = None) -> Figure:
-    """The literature pair's periodic orbits against Ω: x_max and x_min (δ/b) of every continued
+    """The literature pair's continued periodic orbits against Ω.
+
+    The literature pair's periodic orbits against Ω: x_max and x_min (δ/b) of every continued
     branch, stable solid, unstable dashed, bifurcations as symbols; the hysteresis loop between
     folds (two stable orbits) shaded, the Ω of the basin plot dotted.
 
@@ -272,7 +278,9 @@ def literature_continuation(branches: pd.DataFrame, bifurcations: pd.DataFrame, 
 
 
 def literature_basins(basins: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """Basins of attraction on the stroboscopic section (x = δ/b, x' = δ'/(b ω_n)): each start
+    """Basins of attraction of the literature pair on the stroboscopic section.
+
+    Basins of attraction on the stroboscopic section (x = δ/b, x' = δ'/(b ω_n)): each start
     coloured by the attractor it reaches (regime colours; grey: none within the time allowed),
     the fractions in the legend.
 

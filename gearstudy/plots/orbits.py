@@ -87,7 +87,9 @@ def bifurcation_handles(types, periods, validation=()):
 def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, window: int = 0,
                        speed: pd.DataFrame | None = None, sweep: pd.DataFrame | None = None,
                        title: str | None = None) -> Figure:
-    """Frequency-response diagram of continued periodic orbits: DTE maximum and minimum (µm) against
+    """Frequency-response diagram of the continued periodic orbits.
+
+    Frequency-response diagram of continued periodic orbits: DTE maximum and minimum (µm) against
     input speed, one panel per backlash value of the continuation window ``window``.
 
     Stable orbits solid, unstable dashed (coloured by period), bifurcations as symbols per type
@@ -180,7 +182,9 @@ def frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, *, wi
 
 def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, speed_rpm: float | None = None,
                  title: str | None = None) -> Figure:
-    """Regime over speed × backlash (colours of :data:`REGIME_COLORS`), the grazing boundaries as the
+    """Regime atlas over speed × backlash, with its grazing boundaries.
+
+    Regime over speed × backlash (colours of :data:`REGIME_COLORS`), the grazing boundaries as the
     zero contours of the margins δ_min − b (no-impact edge), δ_min + b (double-sided edge) and
     δ_max − b (no-contact edge), the figure backlash values as horizontal lines and, in a strip
     below, the speeds where the figure values have three different states (:func:`three_states`).

@@ -76,7 +76,9 @@ CHAOS_COLOR = "#222222"  # near black
 
 
 def style():
-    """The house style as a context: ``with style(): ...`` (``matplotlib.rc_context``; the
+    """The house style as a matplotlib rc context.
+
+    The house style as a context: ``with style(): ...`` (``matplotlib.rc_context``; the
     previous rcParams come back on exit, also after an exception).
 
     Returns

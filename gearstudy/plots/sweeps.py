@@ -341,7 +341,9 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
 
 
 def convergence(histories: dict) -> Figure:
-    """The approach from rest to the steady orbit: distance of the section points from the orbit's
+    """The approach from rest to the steady orbit, one line per case.
+
+    The approach from rest to the steady orbit: distance of the section points from the orbit's
     (m on the line of action) vs time, one line per case; the slope is the largest Floquet exponent.
 
     Built outside the house style's context (matplotlib's default fonts and sizes; the house
@@ -380,7 +382,9 @@ def convergence(histories: dict) -> Figure:
 
 
 def km_var_cases(df: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """The mesh-stiffness wave at the figure cases: DTE min…max (µm, bar) against km_var, one
+    """The DTE range against km_var at each figure case.
+
+    The mesh-stiffness wave at the figure cases: DTE min…max (µm, bar) against km_var, one
     panel per figure case, markers coloured by the contact regime; ±b dashed.
 
     Parameters

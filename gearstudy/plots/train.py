@@ -35,7 +35,9 @@ def _meshes(df: pd.DataFrame) -> list[str]:
 def train_case(ts: pd.DataFrame, spectrum: pd.DataFrame, poincare: pd.DataFrame, meshes: pd.DataFrame,
                title: str | None = None, *, n_periods: int = 6, max_order: float = 4.0,
                max_phase_points: int = 60000) -> Figure:
-    """The paper's three-panel case figure, one row per mesh: (a) δ_j (µm) over ``n_periods`` of
+    """The paper's three-panel case figure for a train, one row per mesh.
+
+    The paper's three-panel case figure, one row per mesh: (a) δ_j (µm) over ``n_periods`` of
     its own mesh period, ±b_j dashed (where within one δ span: see _near_edges); (b) the amplitude spectrum of δ_j up to ``max_order`` × the
     fastest mesh frequency, with every mesh frequency marked (an impact of one stage shows in the
     other's spectrum); (c) the phase diagram δ_j against dδ_j/dt with the points on the section
@@ -213,7 +215,9 @@ def train_regime_maps(cases: pd.DataFrame, grid: dict, *, title: str | None = No
 
 
 def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, title: str | None = None) -> Figure:
-    """Over the speed of the speed body, per figure case (a row of panels under its label) and
+    """The δ range and regime of every mesh over speed, per figure case.
+
+    Over the speed of the speed body, per figure case (a row of panels under its label) and
     mesh (columns): the DTE range [δ_min, δ_max] (µm) coloured by the mesh's regime, ±b dashed
     where near.
 
@@ -278,7 +282,9 @@ def train_speed_regimes(speed: pd.DataFrame, *, speed_body: str | None = None, t
 
 
 def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figure:
-    """A continuation sweep: the stroboscopic δ of every mesh against the swept parameter, up and
+    """Bifurcation diagram of a train sweep, one panel per mesh.
+
+    A continuation sweep: the stroboscopic δ of every mesh against the swept parameter, up and
     down (each point starts from the previous point's state), the mesh's regime as a strip.
 
     Parameters
@@ -335,7 +341,9 @@ def train_bifurcation(sweep: pd.DataFrame, *, title: str | None = None) -> Figur
 def train_frequency_response(branches: pd.DataFrame, bifurcations: pd.DataFrame, run: str, *,
                              speed_body: str | None = None, title: str | None = None,
                              backlash_m: dict | None = None) -> Figure:
-    """Continued periodic orbits of one figure case over speed: δ_max and δ_min of every mesh
+    """Continued periodic orbits of one figure case over speed, per mesh.
+
+    Continued periodic orbits of one figure case over speed: δ_max and δ_min of every mesh
     (stable solid, unstable dashed), one panel per mesh, bifurcations marked (a grazing at the
     mesh that grazes, on the extreme that touches ±b); ±b dotted where the extremes reach near it.
 

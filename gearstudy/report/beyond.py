@@ -129,9 +129,10 @@ def _omega_sweep(sw: pd.DataFrame) -> dict:
 
 
 def literature_context(data, config) -> dict | None:
-    """The literature study: the free-shaft pair over Ω (its dimensionless parameters mapped to
-    physical ones, regimes and motions along Ω, the route to chaos), its phase portrait and
-    km_var on the paper's pair.
+    """The literature study's section of the report.
+
+    The free-shaft pair over Ω (its dimensionless parameters mapped to physical ones, regimes and
+    motions along Ω, the route to chaos), its phase portrait and km_var on the paper's pair.
 
     Parameters
     ----------

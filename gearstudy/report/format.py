@@ -69,7 +69,9 @@ def finite(x) -> bool:
 
 def fmt_num(x, sig: int = 3, unit: str | None = None, scale: float = 1.0, sci_low: float = 1e-3,
             sci_high: float = 1e5, sign: bool = False, exact: bool = False) -> str:
-    """Format a number with ``sig`` significant digits (Unicode minus, ``× 10ⁿ`` outside
+    """A number as report text.
+
+    Format a number with ``sig`` significant digits (Unicode minus, ``× 10ⁿ`` outside
     [sci_low, sci_high)); "—" for None/NaN/inf. ``scale`` multiplies first (e.g. 1e6 for µm);
     ``exact`` strips trailing zeros (parameter values); ``sign`` forces a leading "+".
 
@@ -125,7 +127,9 @@ def fmt_num(x, sig: int = 3, unit: str | None = None, scale: float = 1.0, sci_lo
 
 
 def fmt_pm(value, error, unit: str | None = None, max_sig: int = 6) -> tuple[str, str]:
-    """(value, error) strings: the error to 2 significant digits and the value to the same decimal
+    """A value and its error as text, to the same decimal place.
+
+    (value, error) strings: the error to 2 significant digits and the value to the same decimal
     place, as long as that needs at most ``max_sig`` digits of the value; otherwise (or when the
     error is missing/zero) each is formatted on its own.
 
@@ -368,7 +372,9 @@ def ordinal(k: int) -> str:
 
 
 def intervals(df: pd.DataFrame, x: str, label_fn, unit_col: str | None = None, max_runs: int = 12) -> str:
-    """'300–750 rpm: no impact; 900 rpm: single-sided impact; …' over the sorted column x
+    """Runs of equal labels along a sorted column, as text.
+
+    '300–750 rpm: no impact; 900 rpm: single-sided impact; …' over the sorted column x
     (formatted with the units of ``unit_col``, default x).
 
     Parameters

@@ -37,7 +37,9 @@ SWEEP_ORDER = ("backlash_m", "cm", "speed_rpm")
 
 @dataclass(frozen=True)
 class ReportInputs:
-    """Every file the report reads, by name (the names of :meth:`gearstudy.config.layout.Layout.report_inputs`).
+    """The files the report reads.
+
+    Every file the report reads, by name (the names of :meth:`gearstudy.config.layout.Layout.report_inputs`).
     ``sweeps``: ``<name>.parquet`` per bifurcation sweep; ``arrays``: ``<slug>_<kind>.parquet`` per
     figure case; ``figures``: ``<name>.svg|png``.
 
@@ -112,7 +114,9 @@ class ReportInputs:
 
     @classmethod
     def from_named(cls, named: dict) -> "ReportInputs":
-        """From {name: [paths]} (the `report` rule's named inputs, or a layout's); the figure-case
+        """The inputs from named lists of paths.
+
+        From {name: [paths]} (the `report` rule's named inputs, or a layout's); the figure-case
         arrays come as one list per kind (timeseries, spectrum, ...) or as ``arrays``.
 
         Parameters
@@ -147,7 +151,9 @@ class ReportInputs:
 
     @classmethod
     def from_results_dir(cls, results_dir) -> "ReportInputs":
-        """The files of a results directory in the pipeline's layout (:mod:`gearstudy.config.layout`, for
+        """The inputs found in a results directory.
+
+        The files of a results directory in the pipeline's layout (:mod:`gearstudy.config.layout`, for
         the study of its config.resolved.yaml; optional files only if present).
 
         Parameters
@@ -220,7 +226,9 @@ def read_table(path: Path, columns, what: str) -> pd.DataFrame:
 
 
 def load_results(inputs) -> dict:
-    """Read every file the report uses (``inputs``: :class:`ReportInputs` or a results directory).
+    """Read every file the report uses.
+
+    Read every file the report uses (``inputs``: :class:`ReportInputs` or a results directory).
     Raises FileNotFoundError naming the required files that are missing; optional files (speed,
     sweeps, arrays, figures) may be absent.
 
@@ -355,7 +363,9 @@ def figure_number(label) -> int:
 
 
 def case_slug(row) -> str:
-    """File stem and section id of a figure case: its case_id (= the config figure name, e.g.
+    """File stem and section id of a figure case.
+
+    File stem and section id of a figure case: its case_id (= the config figure name, e.g.
     "fig2", which names results/figure_cases/fig2_*.parquet and figures/fig2.svg).
 
     Parameters
@@ -387,7 +397,9 @@ def _data_uri(figures: dict, name: str, ext: str) -> str | None:
 
 
 def embed_figure(figures: dict, name: str, alt: str) -> dict:
-    """Embed figure NAME (SVG preferred, PNG fallback) as a data: URI; a note if neither exists.
+    """A figure as a data: URI for the report.
+
+    Embed figure NAME (SVG preferred, PNG fallback) as a data: URI; a note if neither exists.
     ``print_src``: the PNG (the same figure file the pipeline wrote), which the PDF uses: WeasyPrint
     spends most of the report's time drawing dense SVG scatter plots path by path.
 

@@ -40,7 +40,9 @@ def _environment(template_dir: Path) -> jinja2.Environment:
 
 
 def render_html(context: dict, template=None, style=None, for_print: bool = False) -> str:
-    """The report HTML from ``context`` (:func:`build_context`); ``template`` and ``style`` are
+    """The report's HTML from its context.
+
+    The report HTML from ``context`` (:func:`build_context`); ``template`` and ``style`` are
     file paths, by default the package's own. ``for_print``: the HTML the PDF is made from (the
     figures' PNG files instead of their SVG: WeasyPrint draws a dense SVG path by path).
 
@@ -111,7 +113,9 @@ def render_pdf(html: str) -> bytes:
 
 
 def build_report(inputs, out_html, out_pdf=None, *, template=None, style=None) -> tuple[Path, Path | None]:
-    """Render the report of ``inputs`` (:class:`~gearstudy.report.load.ReportInputs` or a results
+    """Render the report to a self-contained HTML file and an A4 PDF.
+
+    Render the report of ``inputs`` (:class:`~gearstudy.report.load.ReportInputs` or a results
     directory) to ``out_html`` (self-contained HTML) and ``out_pdf`` (A4 PDF; skipped if None).
     Returns the two paths. The PDF is rendered before either file is replaced, so a failure
     leaves the old files.

@@ -19,7 +19,9 @@ def _ratios(values) -> str:
 
 
 def sanity_context(sanity: dict | None) -> dict:
-    """Rows (label, value) of the panel, its warnings and notes, for the study's base pair
+    """The report's sanity panel of the study's pair.
+
+    Rows (label, value) of the panel, its warnings and notes, for the study's base pair
     (``sanity``: the content of results/sanity.json).
 
     Parameters

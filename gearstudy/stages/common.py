@@ -19,7 +19,9 @@ from gearstudy.core.errors import InputError
 
 
 def progress(label: str, every: int = 20):
-    """``report(done, total)``: a line ``label: done/total done, rate /s, ETA`` on stderr, about
+    """A progress printer for a run of cases.
+
+    ``report(done, total)``: a line ``label: done/total done, rate /s, ETA`` on stderr, about
     ``every`` times over a run (the one progress printer of the stages).
 
     Parameters
@@ -99,7 +101,9 @@ def file(inputs: dict, key: str) -> Path:
 
 
 def named_outputs(out, job_outputs: dict | None, names) -> dict[str, list[Path]]:
-    """The outputs of a stage that writes several products, by name: the rule's ``--output KEY
+    """The outputs of a stage, by product name.
+
+    The outputs of a stage that writes several products, by name: the rule's ``--output KEY
     PATH…`` (``job_outputs``), or (a call from Python) a list with one path per name in order.
 
     Parameters
@@ -136,7 +140,9 @@ def named_outputs(out, job_outputs: dict | None, names) -> dict[str, list[Path]]
 
 
 def frame(rows: list[dict], keys, columns) -> pd.DataFrame:
-    """Rows as a table sorted by ``keys`` (stable), with every column of ``columns`` present
+    """Rows as a sorted table with given columns.
+
+    Rows as a table sorted by ``keys`` (stable), with every column of ``columns`` present
     (an empty run still writes a table with its columns).
 
     Parameters
@@ -181,7 +187,9 @@ def chunk_of(values, chunk: int, size: int):
 
 
 def simulate_cases(cases, options, rows_of, label: str) -> list[dict]:
-    """The one path of a family of independent cases: each ``(system, labels)`` of ``cases`` is
+    """Simulate a family of independent cases and tabulate them.
+
+    The one path of a family of independent cases: each ``(system, labels)`` of ``cases`` is
     simulated with ``options`` (a dict of :class:`~gearstudy.dynamics.solver.SolverOptions` fields)
     and turned into rows by ``rows_of(system, result, **labels)`` (one row for a pair, one per mesh
     for a train), with a progress line about 20 times.
@@ -215,7 +223,9 @@ def simulate_cases(cases, options, rows_of, label: str) -> list[dict]:
 
 
 def figure_targets(config, out, outputs, registry) -> tuple[dict, dict]:
-    """({name: base path}, {name: [formats]}) of the figures one figures job draws: the named
+    """The files and formats of the figures one figures job draws.
+
+    ({name: base path}, {name: [formats]}) of the figures one figures job draws: the named
     outputs ``--output NAME PATH.svg PATH.png`` (a group of gearstudy.config.layout.FIGURE_GROUPS),
     or a list of paths from Python. Every name must be in ``registry``.
 

@@ -143,8 +143,9 @@ def simulate_bin(config, row: dict) -> list[dict]:
 
 
 def stage_envelope_bins(config, out, chunk):
-    """Bins [chunk·chunk_bins, (chunk+1)·chunk_bins) of the wind bins: the steady state in each
-    (module docstring), one row per bin and mesh.
+    """The steady state in one chunk of the wind bins, one row per bin and mesh.
+
+    Bins [chunk·chunk_bins, (chunk+1)·chunk_bins) of the wind bins (module docstring).
 
     Parameters
     ----------
@@ -354,7 +355,9 @@ SERIES_COLUMNS = ["bin", "wind_bin_m_s", "mesh", "t_s", "wind_m_s", "T1", "back_
 
 
 def stage_concat(config, out, inputs, keys=("bin",)):
-    """The chunks as one table (``out``: its parquet/csv); with ``--input series``, also the per-knot
+    """Concatenate the chunks into one table (and the series).
+
+    The chunks as one table (``out``: its parquet/csv); with ``--input series``, also the per-knot
     series as turbulence_series.parquet (the out path ending so).
 
     Parameters

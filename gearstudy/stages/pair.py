@@ -141,7 +141,9 @@ def stage_bifurcation(config, out, name):
 
 
 def stage_figure_case(config, out, name, outputs=None):
-    """One figure case: time series, spectrum, Poincaré points, convergence, verification row
+    """One figure case: its arrays and its verification row.
+
+    One figure case: time series, spectrum, Poincaré points, convergence, verification row
     (outputs named as gearstudy.config.layout.FIGURE_CASE_FILES).
 
     Parameters
@@ -226,7 +228,9 @@ def per_figure_case(config, inputs, key) -> dict[str, Path]:
 
 
 def stage_figures(config, out, inputs, outputs=None):
-    """The figures of :func:`gearstudy.config.study.figure_registry` named by the outputs (one figures
+    """Draw one group of the study's figures.
+
+    The figures of :func:`gearstudy.config.study.figure_registry` named by the outputs (one figures
     job draws one group of them, gearstudy.config.layout.FIGURE_GROUPS), from their named inputs.
 
     Parameters
@@ -344,7 +348,9 @@ def stage_km_var(config, out):
 
 
 def stage_literature_omega(config, out):
-    """The free-shaft pair of ``literature.nondim`` over the frequency ratio Ω: continuation
+    """The free-shaft literature pair over the frequency ratio Ω, up and down.
+
+    The free-shaft pair of ``literature.nondim`` over the frequency ratio Ω: continuation
     up and down (each point starts from the previous point's final state), stroboscopic δ
     (from the section states of the reduced system, :func:`gearstudy.gearbox.model.stroboscopic_dte`),
     regime, LLE.
@@ -383,7 +389,9 @@ def stage_literature_omega(config, out):
 
 
 def stage_literature_portrait(config, out, outputs=None):
-    """One long steady window of the literature pair at ``literature.portrait_Omega``: the phase
+    """Phase portrait and section of the literature pair at one Ω.
+
+    One long steady window of the literature pair at ``literature.portrait_Omega``: the phase
     portrait (δ/b, δ'/(b ω_n)) and its stroboscopic (Poincaré) section.
 
     Parameters
@@ -458,7 +466,9 @@ def _ds_max(cont: dict) -> dict:
 
 
 def stage_continuation(config, out, name, outputs=None):
-    """Continuation in speed at one backlash (run ``name``) over each resonance window
+    """Periodic-orbit continuation in speed for one continuation run.
+
+    Continuation in speed at one backlash (run ``name``) over each resonance window
     n_res·(1 ± band): branches (one row per point) and bifurcations.
 
     Parameters
@@ -539,7 +549,9 @@ def atlas_speeds(config) -> np.ndarray:
 
 
 def stage_atlas(config, out, chunk):
-    """Regime atlas rows for backlash rows [chunk·rows, (chunk+1)·rows): one shooting solve per
+    """One chunk of the regime atlas over speed × backlash.
+
+    Regime atlas rows for backlash rows [chunk·rows, (chunk+1)·rows): one shooting solve per
     (speed, backlash), margins δ_min − b, δ_min + b, δ_max − b (zero: grazing).
 
     Parameters
@@ -573,7 +585,9 @@ def _omega_of(pair0):
 
 
 def stage_literature_continuation(config, out, outputs=None):
-    """The literature pair (``literature.continuation.nondim``) continued in speed over the Ω range,
+    """The literature pair's periodic orbits continued over Ω.
+
+    The literature pair (``literature.continuation.nondim``) continued in speed over the Ω range,
     tabulated in Ω: branches (parquet + csv) and bifurcations (parquet + csv).
 
     Parameters
@@ -607,7 +621,9 @@ def stage_literature_continuation(config, out, outputs=None):
 
 
 def stage_literature_basins(config, out, inputs):
-    """Basins of attraction at ``literature.continuation.basins.Omega``: the stable orbits of the
+    """Basins of attraction of the literature pair at one Ω.
+
+    Basins of attraction at ``literature.continuation.basins.Omega``: the stable orbits of the
     continued branches there (each branch's stable segment spanning Ω, settled by the solver from
     the interpolated section state) and a grid of starts on the section (δ/b, δ'/(b ω_n)).
 
@@ -703,8 +719,9 @@ def stage_sanity(config, out):
 
 
 def stage_claims(config, out, inputs):
-    """The paper's claims tested against the tables, as claims.json
-    (:func:`gearstudy.analysis.claims.evaluate`).
+    """The paper's claims tested against the tables (claims.json).
+
+    :func:`gearstudy.analysis.claims.evaluate`.
 
     Parameters
     ----------
@@ -730,7 +747,9 @@ def stage_claims(config, out, inputs):
 
 
 def stage_provenance(config, out, inputs, outputs=None):
-    """The config this run used and its provenance (code, environment, timing from the run's
+    """The resolved config and the provenance of the run.
+
+    The config this run used and its provenance (code, environment, timing from the run's
     declared benchmark files): metadata kept out of the data files.
 
     Parameters

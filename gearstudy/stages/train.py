@@ -121,7 +121,9 @@ def _only(df: pd.DataFrame, meshes) -> pd.DataFrame:
 
 
 def stage_figure_case(config, out, name):
-    """One figure case: the steady window, spectra, stroboscopic points, convergence and the
+    """One figure case of the train: its arrays and per-mesh rows.
+
+    One figure case: the steady window, spectra, stroboscopic points, convergence and the
     per-mesh rows with the verification columns (the independent reference integrator from the
     same state, the Lyapunov sum against the trace).
 
@@ -219,7 +221,9 @@ def stage_continuation(config, out, name):
 
 
 def stage_atlas(config, out, chunk):
-    """Atlas rows over speed × one mesh's backlash (backlash rows [chunk·rows, (chunk+1)·rows)),
+    """One chunk of the train's atlas over speed × one mesh's backlash.
+
+    Atlas rows over speed × one mesh's backlash (backlash rows [chunk·rows, (chunk+1)·rows)),
     one row per point and mesh with the grazing margins of every mesh.
 
     Parameters
