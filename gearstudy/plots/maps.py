@@ -120,8 +120,8 @@ def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     Parameters
     ----------
     cases : pandas.DataFrame
-        One row per grid cell: columns ``x``, ``y`` and ``regime``; ``status`` (optional: all ok without
-        it).
+        One row per grid cell: columns ``x``, ``y`` and ``regime``; optional ``status`` (without it
+        every row is ok).
     x : str
         The grid's x column (default the backlash, µm on the axis).
     y : str
@@ -139,7 +139,8 @@ def regime_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell, an ok row whose regime is not one of REGIMES.
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one
+        grid cell, an ok row whose regime is not one of REGIMES.
     """
     require_columns(cases, [x, y, "regime"], "regime_map")
     with style():
@@ -167,8 +168,8 @@ def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     Parameters
     ----------
     cases : pandas.DataFrame
-        One row per grid cell: columns ``x``, ``y`` and ``motion``; ``status`` (optional: all ok without
-        it).
+        One row per grid cell: columns ``x``, ``y`` and ``motion``; optional ``status`` (without it
+        every row is ok).
     x : str
         The grid's x column (default the backlash, µm on the axis).
     y : str
@@ -186,7 +187,8 @@ def motion_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, tit
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell, an ok row whose motion is not period-k, quasi-periodic or chaotic.
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one
+        grid cell, an ok row whose motion is not period-k, quasi-periodic or chaotic.
     """
     require_columns(cases, [x, y, "motion"], "motion_map")
     ok = ok_rows(cases)
@@ -210,8 +212,8 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     Parameters
     ----------
     cases : pandas.DataFrame
-        One row per grid cell: columns ``x``, ``y`` and ``lle_per_s`` (1/s); ``status`` (optional: all ok without
-        it).
+        One row per grid cell: columns ``x``, ``y`` and ``lle_per_s`` (1/s); optional ``status``
+        (without it every row is ok).
     x : str
         The grid's x column (default the backlash, µm on the axis).
     y : str
@@ -229,7 +231,8 @@ def lle_map(cases: pd.DataFrame, x: str = "backlash_m", y: str = "cm", *, title:
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one grid cell.
+        A required column missing, an empty table, non-finite ``x`` or ``y`` values, two rows in one
+        grid cell.
     """
     require_columns(cases, [x, y, "lle_per_s"], "lle_map")
     lle = cases["lle_per_s"].to_numpy(dtype=float)

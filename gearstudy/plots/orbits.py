@@ -212,7 +212,8 @@ def regime_atlas(atlas: pd.DataFrame, figure_backlash: dict | None = None, *, sp
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, non-finite axis values, two rows in one grid cell, an ok row whose regime is not one of REGIMES.
+        A required column missing, an empty table, non-finite axis values, two rows in one grid
+        cell, an ok row whose regime is not one of REGIMES.
     """
     require_columns(atlas, ["speed_rpm", "backlash_m", "regime", "margin_drive_m", "margin_back_m", "margin_contact_m"],
              "regime_atlas")

@@ -167,7 +167,8 @@ def bifurcation(sweep: pd.DataFrame, param_label: str | None = None, *, x_scale:
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, a direction other than up or down, several sweeps in one table.
+        A required column missing, an empty table, a direction other than up or down, several sweeps
+        in one table.
     """
     require_columns(sweep, ["value", "direction", "poincare_dte_m", "lle_per_s"], "bifurcation")
     dirs = set(sweep["direction"].astype(object))
@@ -284,7 +285,8 @@ def amplitude_vs_backlash(cases: pd.DataFrame, by: str | None = None, *, title: 
     TypeError
         A table that is not a pandas DataFrame.
     ValueError
-        A required column missing, an empty table, no ``cm`` or ``damping_scale`` column (``by`` not given), an ok row whose regime is not one of REGIMES.
+        A required column missing, an empty table, no ``cm`` or ``damping_scale`` column (``by`` not
+        given), an ok row whose regime is not one of REGIMES.
     """
     require_columns(cases, ["backlash_m", "dte_amp_m", "regime"], "amplitude_vs_backlash")
     if by is None:

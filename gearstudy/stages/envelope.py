@@ -557,7 +557,8 @@ def stage_envelope_figures(config, out, inputs):
     out : list of pathlib.Path
         Figure files; the stem names the figure, the suffix the format.
     inputs : dict
-        ``{key: [paths]}``, the rule's named inputs: ``bins``, ``hours``, ``turbulence``, ``sobol``, ``series`` (those present).
+        ``{key: [paths]}``, the rule's named inputs: ``bins``, ``hours``, ``turbulence``, ``sobol``,
+        ``series`` (those present).
 
     Raises
     ------

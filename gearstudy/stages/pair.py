@@ -155,7 +155,8 @@ def stage_figure_case(config, out, name, outputs=None):
     name : str
         The figure case (``figures[].name``).
     outputs : dict, optional
-        ``{key: [paths]}``, the rule's named outputs (timeseries, spectrum, poincare, convergence, row); else ``out`` in that order.
+        ``{key: [paths]}``, the rule's named outputs (timeseries, spectrum, poincare, convergence,
+        row); else ``out`` in that order.
 
     Raises
     ------
@@ -240,7 +241,8 @@ def stage_figures(config, out, inputs, outputs=None):
     out : list of pathlib.Path
         The figure files (without ``outputs``: the stem names the figure).
     inputs : dict
-        ``{key: [paths]}``, the rule's named inputs: the tables the figures read (``cases``, ``speed``, ``sweeps``, the figure-case arrays, ...).
+        ``{key: [paths]}``, the rule's named inputs: the tables the figures read (``cases``,
+        ``speed``, ``sweeps``, the figure-case arrays, ...).
     outputs : dict, optional
         ``{key: [paths]}``, the rule's named outputs (figure name → its files); else ``out`` in that order.
 
@@ -730,7 +732,8 @@ def stage_claims(config, out, inputs):
     out : list of pathlib.Path
         ``out[0]``: the JSON file.
     inputs : dict
-        ``{key: [paths]}``, the rule's named inputs: ``cases``, ``speed``, ``figure_cases``; ``branches`` and ``bifurcations`` when continuation ran.
+        ``{key: [paths]}``, the rule's named inputs: ``cases``, ``speed``, ``figure_cases``;
+        ``branches`` and ``bifurcations`` when continuation ran.
 
     Raises
     ------
