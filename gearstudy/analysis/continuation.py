@@ -99,8 +99,8 @@ class Point:
     stable : bool
         All Floquet multipliers inside the unit circle, max |μ| < 1.
     multipliers : numpy.ndarray
-        Floquet multipliers, complex, shape (n,): the eigenvalues of the monodromy matrix of
-        P^k (saltation included), by decreasing modulus.
+        Floquet multipliers, shape (n,) (complex dtype when a pair is complex): the eigenvalues
+        of the monodromy matrix of P^k (saltation included), by decreasing modulus.
     meshes : tuple of MeshPoint
         One per mesh (the pair: one).
     dte_min_m, dte_max_m : float
