@@ -209,3 +209,21 @@ def test_continue_study_passes_the_solver_samples_per_period_on(monkeypatch):
     monkeypatch.setattr(C, "find_branches", fake_find_branches)
     C.continue_study(BASE, "speed_rpm", LO, HI, seed_points=2, samples_per_period=64)
     assert seen["samples_per_period"] == 64
+
+
+@pytest.mark.parametrize("param", CONTINUATION_PARAMS)
+def test_every_continuation_parameter_of_the_pair_can_be_set(param):
+    """check_param admits these names; apply_param must set each (it refused all but four before)."""
+    from gearstudy.gearbox.apply import apply_param
+
+    pair = GearPair()
+    value = 1.1 * (getattr(pair, param) if param != "damping_scale" else 1.0) or 0.1
+    check_param(pair, param)
+    changed = apply_param(pair, param, value)
+    assert changed != pair
+
+
+def test_the_pair_continued_in_its_transmission_error():
+    branches, _ = continue_study(GearPair(backlash_m=2e-5), "er", 2.5e-5, 3.5e-5, seed_points=2, max_period=1)
+    values = [p.param for b in branches for p in b.points]
+    assert branches and min(values) <= 2.6e-5 and max(values) >= 3.4e-5
