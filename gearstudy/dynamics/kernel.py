@@ -22,15 +22,20 @@ Python API (everything a caller needs; the compiled loop ``_run`` stays private)
     the same with the Jacobian of the flow (saltation matrices included);
 ``benettin(tab, x, n0, code, periods, Y, log_r, qr_every) -> Flow``
     tangent dynamics with QR re-orthonormalisation (Lyapunov spectrum);
-``record_window(tab, x, n0, code, periods) -> Window``
+``record_window(tab, x, n0, code, periods[, Y, log_r, qr_every, steps]) -> Window``
     samples, exact DTE extremes, contact onsets and visited contact states per mesh;
 ``shoot(tab, x_guess, k, scale, tol_stop, tol_accept, max_iter)``
     Newton on P^k(x) = x;
-``torque_ramp(tab, G, T0)``, ``set_torque_ramp(tab, ramp, T, Tdot)``, ``ramp_run(tab, ramp, x, code, knots, kp)``
+``torque_ramp(tab, G, T0)``, ``set_torque_ramp(tab, ramp, T, Tdot)``, ``ramp_run(tab, ramp, x, code, knots, knot_steps, knot_s[, progress])``
     input torques linear in time between knots, propagated exactly (notes above ``TorqueRamp``).
 
 ``code`` is the contact code Σ_j state_j·3^j (:mod:`gearstudy.gearbox.model`; the pair: the region).
 Phases are kept as integers ((p·n) mod N over N) so long runs do not lose digits in ωt.
+
+The status of a run: ``OK`` (0), ``DIVERGED`` (1: non-finite, or |δ| > ``BLOWUP_M`` = 1 m at a
+period end), ``TOO_MANY_SWITCHES`` (2: more than ``MAX_CROSSINGS_PER_STEP`` = 16 contact
+switches per mesh within one step); ``STATUS_MESSAGES`` words them.  Numerical failures are
+returned as a status, never raised.
 """
 from __future__ import annotations
 
@@ -76,7 +81,73 @@ TABULATE_LIMIT = 1 << 22   # phases and mesh errors tabulated per sample up to N
 
 class Data(NamedTuple):
     """What the compiled loop reads.  Per mesh j (M), per harmonic h (H), per built system
-    (slot, S); k indexes the sample instant t = k·h in the fundamental period."""
+    (slot, S); k indexes the sample instant t = k·h in the fundamental period.
+
+    One array per role keeps the compiled calls cheap: every array of Data costs each compiled
+    call its arguments.  The index constants (``EM``, ``ER``, …, ``SYS_A``, ``VEC_G``, …) name the
+    rows of the grouped arrays; the source's comments give each layout in full.
+
+    Attributes
+    ----------
+    N : int
+        Samples (steps) per fundamental period T0.
+    h : float
+        Step length (s).
+    omega0 : float
+        Fundamental angular frequency 2π/T0 (rad/s).
+    contact_damping : int
+        1: c_m acts only in contact, so crossings need a saltation matrix.
+    n_angles : int
+        Leading state components that are angles (the rest: rates).
+    n_stages : int
+        3^M: system key = stage code·3^M + contact code.
+    tabulated : int
+        1: ``wave`` and ``err`` hold every sample (else computed from the integer phase).
+    any_waved : int
+        1: some mesh has a stiffness wave.
+    ramped : int
+        1: a torque ramp (:func:`set_torque_ramp`) drives the particular solution; 0: as built.
+    harm : numpy.ndarray
+        (H,) harmonic multiples p_h of the fundamental.
+    mesh : numpy.ndarray
+        (M + K, 8) per mesh: EM, ER, PHI, BACKLASH (m, m, rad, m), SWITCH (ε − 1), OMEGA (rad/s),
+        AMPLITUDE (m: e_r + Σ e_n), LAG (the stiffness wave's km_lag in 1/N of the mesh period);
+        rows M.., one per ``te_harmonics`` term.
+    mesh_i : numpy.ndarray
+        (M + K, 6) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED, OWNER, RADIX.
+    cd, cv : numpy.ndarray
+        (M, nx) δ_j = cd_j·x − e_j, δ̇_j = cv_j·x − ė_j.
+    wave : numpy.ndarray
+        (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated; else empty).
+    err : numpy.ndarray
+        (N+1, M, 2) e_j (m), ė_j (m/s) at the samples (tabulated; else empty).
+    hash : numpy.ndarray
+        (2, cap) open addressing: system key (−1: empty), its slot.
+    mat : numpy.ndarray
+        (S, 2, nx, nx) SYS_A: the system matrix, SYS_EXP: exp(A h); with a torque ramp
+        (S, 5, nx, nx), also RAMP_S, RAMP_W, RAMP_Z.
+    vec : numpy.ndarray
+        (S, 9, nx) the constant forcing g, the particular solution's constant, drift and
+        quadratic parts, the mode weights, and the ramp's parts.
+    lam : numpy.ndarray
+        (S, nx) eigenvalues of A (complex, 1/s).
+    modal : numpy.ndarray
+        (S, 2, nx, nx) eigenvectors (columns) and their inverse.
+    modes : numpy.ndarray
+        (S, nx + 2) number of representative modes, their eigenvalue indices, and a torque-ramp
+        stamp.
+    hvec : numpy.ndarray
+        (S, 2, H, nx) the harmonic forcing ĝ_h and its particular solution x̂_h (complex).
+    proj : numpy.ndarray
+        (S, 6, M) δ and δ̇ projections of the particular solution's parts.
+    hproj : numpy.ndarray
+        (S, 2, H, M) δ and δ̇ projections of x̂_h (complex), less mesh j's te_harmonics terms.
+    mproj : numpy.ndarray
+        (S, 2, M, nx) cd_j·V, cv_j·V (complex).
+    torques : numpy.ndarray
+        (3, q) a torque ramp's torques as built (N·m), at the block's τ = 0 (N·m) and its rate Ṫ
+        (N·m/s); q = 0 without.
+    """
 
     N: int                 # samples (steps) per fundamental period T0
     h: float               # step length (s)
@@ -128,7 +199,22 @@ class Data(NamedTuple):
 
 
 class Flow(NamedTuple):
-    """Result of propagate / monodromy / benettin (the state itself is advanced in place)."""
+    """Result of propagate / monodromy / benettin (the state itself is advanced in place).
+
+    Attributes
+    ----------
+    region : int
+        Contact code at the end.
+    status : int
+        ``OK``, ``DIVERGED`` or ``TOO_MANY_SWITCHES``.
+    poincare : numpy.ndarray
+        (periods, nx) state at every fundamental-period end.
+    jacobian : numpy.ndarray
+        (nx, nx) d x_end / d x_start (monodromy); Q of the QR, the tangent basis (benettin); empty
+        for propagate.
+    cum_log : numpy.ndarray
+        (periods, nx) running Σ log R_ii at every period end (benettin); empty otherwise.
+    """
 
     region: int            # contact code at the end
     status: int            # OK, DIVERGED or TOO_MANY_SWITCHES
@@ -138,7 +224,27 @@ class Flow(NamedTuple):
 
 
 class Window(NamedTuple):
-    """Result of record_window over whole fundamental periods; per-mesh arrays (M,)."""
+    """Result of record_window over whole fundamental periods; per-mesh arrays (M,).
+
+    Attributes
+    ----------
+    region : int
+        Contact code at the end.
+    status : int
+        ``OK``, ``DIVERGED`` or ``TOO_MANY_SWITCHES``.
+    samples : numpy.ndarray
+        (periods·N, nx) state at every step start t = (n0 + i)·h.
+    poincare : numpy.ndarray
+        (periods, nx) state at every period end.
+    onsets_drive : numpy.ndarray
+        Entries into drive-flank contact, per mesh.
+    onsets_back : numpy.ndarray
+        Entries into back-flank contact, per mesh.
+    dte_min_m, dte_max_m : numpy.ndarray
+        Exact extremes of δ_j over the window (m).
+    visited : numpy.ndarray
+        (M, 3) bool: BACK, FREE, DRIVE visited.
+    """
 
     region: int
     status: int
@@ -157,7 +263,22 @@ def samples_per_T0_for(system, samples_per_period: int) -> int:
     per period of a mesh with a smooth stiffness wave.
 
     The grazing screen in the loop assumes a step that is short against every natural period
-    (at most one extremum of δ per step), not only against the mesh period.
+    (at most one extremum of δ per step), not only against the mesh period.  With smooth waves
+    (Magnus' error falls as h⁴) also ≥ 64 per period of the fastest mode and ≥ 64 per period of a
+    mesh's highest ``km_harmonics`` order, and N a multiple of the gcd of the smooth meshes'
+    periods in T0.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The case.
+    samples_per_period : int
+        Samples per period of the fastest mesh (:attr:`SolverOptions.samples_per_period`).
+
+    Returns
+    -------
+    int
+        N, the steps per T0 (the step is h = T0/N).
     """
     s = model.as_system(system)
     f_fast = float(s.natural_frequencies_hz.max())
@@ -189,7 +310,48 @@ _CAPACITY = 4
 
 class Tables:
     """A system's case data and the linear systems built so far (``data`` is what the compiled
-    loop reads; it is replaced when the systems outgrow their arrays)."""
+    loop reads; it is replaced when the systems outgrow their arrays).
+
+    Use :func:`build_tables`, which also builds the all-in-contact system.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The case.
+    samples_per_T0 : int
+        N, the sample steps per fundamental period T0 (:func:`samples_per_T0_for`).
+
+    Attributes
+    ----------
+    system : System
+        The case as a ``model.System``.
+    N : int
+        Steps per T0.
+    h : float
+        Step length T0/N (s).
+    nx : int
+        Size of the integrated state.
+    M : int
+        Number of meshes.
+    data : Data
+        The arrays the compiled loop reads.
+    ramp : TorqueRamp or None
+        The torque ramp the tables carry (:func:`torque_ramp`), else None.
+
+    Raises
+    ------
+    InputError
+        A smooth stiffness wave (km_harmonics) whose step phases number more systems than a
+        64-bit key holds.
+
+    References
+    ----------
+    The step exponential exp(A h) of every system: a degree-16 Taylor series with scaling and
+    squaring (C. Moler, C. Van Loan, "Nineteen dubious ways to compute the exponential of a matrix,
+    twenty-five years later", SIAM Rev. 45, 3-49, 2003), balanced between angles and rates and
+    evaluated by M. S. Paterson, L. J. Stockmeyer, "On the number of nonscalar multiplications
+    necessary to evaluate polynomials", SIAM J. Comput. 2, 60-66 (1973).
+    """
 
     def __init__(self, system, samples_per_T0: int):
         s = model.as_system(system)
@@ -221,18 +383,34 @@ class Tables:
 
     @property
     def b(self) -> np.ndarray:
+        """(M,) backlash b_j per mesh (m)."""
         return self.data.mesh[:self.M, BACKLASH]
 
     @property
     def cd(self) -> np.ndarray:
+        """(M, nx) δ_j = cd_j·x − e_j."""
         return self.data.cd
 
     @property
     def cv(self) -> np.ndarray:
+        """(M, nx) δ̇_j = cv_j·x − ė_j."""
         return self.data.cv
 
     def mesh_errors(self, n: int):
-        """(e_j, ė_j) at step n, from the same integer phases as the loop."""
+        """(e_j, ė_j) at step n, from the same integer phases as the loop.
+
+        Parameters
+        ----------
+        n : int
+            Global step (t = n·h); only n mod N matters.
+
+        Returns
+        -------
+        e_m : numpy.ndarray
+            (M,) transmission errors e_j (m).
+        e_rate_m_s : numpy.ndarray
+            (M,) ė_j (m/s).
+        """
         k = int(n) % self.N
         d = self.data
         if d.tabulated:
@@ -246,7 +424,7 @@ class Tables:
         return err[:, 0], err[:, 1]
 
     def sample_errors(self) -> np.ndarray:
-        """(N, M, 2): e_j and ė_j at the samples k = 0..N−1 of a period."""
+        """(N, M, 2): e_j (m) and ė_j (m/s) at the samples k = 0..N−1 of a period."""
         d = self.data
         if d.tabulated:
             return d.err[:-1]
@@ -256,7 +434,20 @@ class Tables:
         return out
 
     def code_at(self, x, n: int = 0) -> int:
-        """The contact code of the state x at step n."""
+        """The contact code of the state x at step n.
+
+        Parameters
+        ----------
+        x : array_like
+            (nx,) state.
+        n : int
+            Global step (its phase n mod N).
+
+        Returns
+        -------
+        int
+            Σ_j state_j·3^j (BACK, FREE, DRIVE of :mod:`gearstudy.gearbox.model`).
+        """
         e, _ = self.mesh_errors(n)
         code, power = 0, 1
         for delta, b in zip((self.data.cd @ np.asarray(x, dtype=float) - e).tolist(), self._backlash):
@@ -269,10 +460,29 @@ class Tables:
         return np.abs(self.data.lam[:len(self._keys)].real).ravel()
 
     def key(self, code: int, stage: int = 0) -> int:
+        """The system key stage·3^M + code of a contact code and a stiffness-stage code."""
         return int(stage) * self.data.n_stages + int(code)
 
     def slot(self, code: int, stage: int = 0) -> int:
-        """The slot of a system, built if needed."""
+        """The slot of a system, built if needed.
+
+        Parameters
+        ----------
+        code : int
+            Contact code.
+        stage : int
+            Stiffness-stage code.
+
+        Returns
+        -------
+        int
+            Its index in the arrays of :attr:`data`.
+
+        Raises
+        ------
+        InputError
+            An undamped free flight (a repeated zero eigenvalue: no modal form).
+        """
         key = self.key(code, stage)
         if key not in self._keys:
             self.ensure(key)
@@ -280,14 +490,46 @@ class Tables:
 
     def particular_rest(self, code: int) -> tuple[np.ndarray, bool]:
         """(x_c, drifts): the constant particular solution of the first-stage system of a contact
-        code (its rest state, unless a free flight drifts)."""
+        code (its rest state, unless a free flight drifts).
+
+        Parameters
+        ----------
+        code : int
+            Contact code.
+
+        Returns
+        -------
+        x_c : numpy.ndarray
+            (nx,) the constant particular solution (a copy).
+        drifts : bool
+            True for a free flight whose particular solution drifts (x_c + x_v·s).
+
+        Raises
+        ------
+        InputError
+            An undamped free flight (a repeated zero eigenvalue: no modal form).
+        """
         slot = self.slot(code)
         return self.data.vec[slot, VEC_XC].copy(), self._drifts[slot]
 
     # ---- building systems
 
     def ensure(self, key: int) -> None:
-        """Build the system `key` if it is not built yet."""
+        """Build the system `key` if it is not built yet.
+
+        Parameters
+        ----------
+        key : int
+            System key stage·3^M + contact code (:meth:`key`).
+
+        Raises
+        ------
+        InputError
+            An undamped free flight (a repeated zero eigenvalue: free shafts, or planets with both
+            meshes open): not supported; the message says which damping to set.
+        ArithmeticError
+            A system matrix whose eigenvalues are not in conjugate pairs.
+        """
         if key not in self._keys:
             self._build(key)
 
@@ -320,7 +562,21 @@ class Tables:
     def magnus_system(self, code: int, stage: int):
         """(A, g, ĝ) of the system of a step whose stage code holds smooth stiffness waves: the
         constant system whose step exponential is the fourth-order Magnus propagator of that
-        step's time-varying system (:func:`magnus4`, from the systems at its two Gauss nodes)."""
+        step's time-varying system (:func:`magnus4`, from the systems at its two Gauss nodes).
+
+        Parameters
+        ----------
+        code : int
+            Contact code.
+        stage : int
+            Stage code: the rectangular waves' bits, and the step's place in the smooth waves'
+            joint period above them.
+
+        Returns
+        -------
+        tuple
+            (A, g, ĝ) as :func:`magnus4` returns them.
+        """
         d, M, s = self.data, self.M, self.system
         bits, k = stage % 2 ** M, stage >> M
         smooth = [j for j in range(M) if d.mesh_i[j, RADIX]]
@@ -353,13 +609,39 @@ MAGNUS_NODES = (0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0)  # Gauss
 
 def magnus4(systems, omega_h: np.ndarray, h: float):
     """(A, g, ĝ) of the constant system ẋ = A x + g + Re Σ_h ĝ_h e^{iω_h t} whose exponential over
-    one step h is the fourth-order Magnus propagator of the step's time-varying system, given as
-    that system at the two Gauss nodes, systems = ((A1, g1, ĝ1), (A2, g2, ĝ2)):
-    Ω = h/2 (Â1 + Â2) + √3 h²/12 [Â2, Â1] (Iserles & Nørsett 1999; Blanes, Casas, Oteo & Ros,
-    Phys. Rep. 470, 2009), Â the generator of the state augmented by 1 and by cos, sin of every
-    harmonic.  The augmented rows of Â are the same at both nodes (0, and the rotations at ω_h),
-    so the commutator has none and Ω/h is again such a system: exact propagation, particular
-    solutions and crossings carry over.  Local error O(h⁵), global O(h⁴)."""
+    one step h is the fourth-order Magnus propagator of the step's time-varying system.
+
+    The step's system is given at the two Gauss nodes, systems = ((A1, g1, ĝ1), (A2, g2, ĝ2)):
+    Ω = h/2 (Â1 + Â2) + √3 h²/12 [Â2, Â1], Â the generator of the state augmented by 1 and by cos,
+    sin of every harmonic.  The augmented rows of Â are the same at both nodes (0, and the
+    rotations at ω_h), so the commutator has none and Ω/h is again such a system: exact
+    propagation, particular solutions and crossings carry over.  Local error O(h⁵), global O(h⁴).
+
+    Parameters
+    ----------
+    systems : tuple
+        ((A1, g1, ĝ1), (A2, g2, ĝ2)): A (nx, nx) in 1/s, g (nx,), ĝ (H, nx) complex, at the
+        nodes t = (1/2 ∓ √3/6)·h of the step.
+    omega_h : numpy.ndarray
+        (H,) angular frequencies of the harmonics (rad/s).
+    h : float
+        Step length (s).
+
+    Returns
+    -------
+    A : numpy.ndarray
+        (nx, nx) the constant system matrix.
+    g : numpy.ndarray
+        (nx,) its constant forcing.
+    g_hat : numpy.ndarray
+        (H, nx) its harmonic forcing (complex).
+
+    References
+    ----------
+    A. Iserles, S. P. Nørsett, "On the solution of linear differential equations in Lie groups",
+    Phil. Trans. R. Soc. A 357 (1999); S. Blanes, F. Casas, J. A. Oteo, J. Ros, "The Magnus
+    expansion and some of its applications", Phys. Rep. 470 (2009).
+    """
     (A1, g1, gh1), (A2, g2, gh2) = systems
     n, H = A1.shape[0], len(omega_h)
 
@@ -379,7 +661,26 @@ def magnus4(systems, omega_h: np.ndarray, h: float):
 
 
 def build_tables(system, samples_per_T0: int) -> Tables:
-    """The tables of a GearPair, Train or System with the all-in-contact systems built."""
+    """The tables of a GearPair, Train or System with the all-in-contact systems built.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The case.
+    samples_per_T0 : int
+        N, the steps per fundamental period T0 (:func:`samples_per_T0_for`).
+
+    Returns
+    -------
+    Tables
+        The case's tables; other systems are built as the runs meet them.
+
+    Raises
+    ------
+    InputError
+        The all-in-contact system is an undamped free flight, or a smooth stiffness wave has more
+        step systems than a 64-bit key holds.
+    """
     tab = Tables(system, samples_per_T0)
     tab.ensure(model.all_contact(tab.system))
     return tab
@@ -497,11 +798,31 @@ def _modal_forms_cached(shape, A_bytes):
 
 
 def modal_forms(A):
-    """(lam, V, Vinv, zero, n_modes, mode, weight) of a system matrix A (zero: 1 at the zero
-    eigenvalues of free flights, 0 elsewhere; several only if semisimple, each flight damped; mode: one representative eigenvalue index per real
-    eigenvalue or conjugate pair, weight 1 or 2).  Depends on A alone (not on backlash, speed or
-    the forcing), so it is computed once per distinct A; the arrays are shared and must not be
-    modified."""
+    """Modal form of a system matrix A: (lam, V, Vinv, zero, n_modes, mode, weight).
+
+    zero: 1 at the zero eigenvalues of free flights, 0 elsewhere; several only if semisimple, each
+    flight damped.  mode: one representative eigenvalue index per real eigenvalue or conjugate
+    pair, weight 1 or 2.  Depends on A alone (not on backlash, speed or the forcing), so it is
+    computed once per distinct A; the arrays are shared and must not be modified.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        (nx, nx) real system matrix (1/s).
+
+    Returns
+    -------
+    tuple
+        ``lam`` (nx,) eigenvalues (complex; a free flight's exactly 0), ``V``, ``Vinv`` (nx, nx)
+        eigenvectors and their inverse, ``zero`` (nx,) int, ``n_modes`` int, ``mode`` (nx,) int,
+        ``weight`` (nx,) float; read-only.
+
+    Raises
+    ------
+    ArithmeticError
+        A repeated zero eigenvalue that is not semisimple (no modal form), or eigenvalues not in
+        conjugate pairs.
+    """
     return _modal_forms_cached(A.shape, np.ascontiguousarray(A, dtype=float).tobytes())
 
 
@@ -782,14 +1103,63 @@ def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record, steps=N
 
 
 def propagate(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
-    """Advance x (in place) by whole fundamental periods from global step n0 (t = n0·h)."""
+    """Advance x (in place) by whole fundamental periods from global step n0 (t = n0·h).
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables (systems met for the first time are built on the way).
+    x : numpy.ndarray
+        (nx,) float64 state at step n0, overwritten by the state at the end.
+    n0 : int
+        Global step of the start (its phase n0 mod N; a section point for whole periods).
+    region : int
+        Contact code of x at n0 (:meth:`Tables.code_at`).
+    periods : int
+        Fundamental periods T0 to advance (periods·N steps).
+
+    Returns
+    -------
+    Flow
+        ``region``, ``status`` and the ``poincare`` points at the period ends; a failure is a
+        status (``DIVERGED``, ``TOO_MANY_SWITCHES``), not an exception.
+
+    Raises
+    ------
+    InputError
+        A system met on the way is an undamped free flight.
+    """
     code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, NO_TANGENT, np.zeros(len(x)), 0, False)
     return Flow(code, status, poincare, NO_TANGENT, _NO_SAMPLES)
 
 
 def monodromy(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
     """Advance x (in place) and return the Jacobian of the flow over `periods` fundamental
-    periods (the monodromy matrix of a periodic orbit through x; saltation included)."""
+    periods (the monodromy matrix of a periodic orbit through x; saltation included).
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables.
+    x : numpy.ndarray
+        (nx,) state at step n0, overwritten by the state at the end.
+    n0 : int
+        Global step of the start.
+    region : int
+        Contact code of x at n0.
+    periods : int
+        Fundamental periods to advance.
+
+    Returns
+    -------
+    Flow
+        As :func:`propagate`, with ``jacobian`` (nx, nx) = d x_end / d x_start.
+
+    Raises
+    ------
+    InputError
+        A system met on the way is an undamped free flight.
+    """
     M = np.eye(len(x))
     code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, M, np.zeros(len(x)), 0, False)
     return Flow(code, status, poincare, M, _NO_SAMPLES)
@@ -798,7 +1168,46 @@ def monodromy(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) ->
 def benettin(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: np.ndarray,
              log_r: np.ndarray, qr_every: int) -> Flow:
     """Advance x and the tangent basis Y (both in place), re-orthonormalising Y every
-    qr_every steps and at each period end; log R_ii accumulate in log_r (in place)."""
+    qr_every steps and at each period end; log R_ii accumulate in log_r (in place).
+
+    The QR (Benettin) method: :func:`~gearstudy.dynamics.lyapunov.qr_reorthonormalize` inside the
+    compiled loop; the exponents are the slopes of ``cum_log`` in time
+    (:func:`~gearstudy.dynamics.lyapunov.fit_exponents`).
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables.
+    x : numpy.ndarray
+        (nx,) state at step n0, overwritten by the state at the end.
+    n0 : int
+        Global step of the start.
+    region : int
+        Contact code of x at n0.
+    periods : int
+        Fundamental periods to advance.
+    Y : numpy.ndarray
+        (nx, p) tangent basis, p ≤ nx, overwritten by Q.
+    log_r : numpy.ndarray
+        (nx,) running Σ log R_ii, added to in place (the first p entries).
+    qr_every : int
+        Steps between re-orthonormalisations (≥ 1; also at every period end; 0: none at all).
+
+    Returns
+    -------
+    Flow
+        As :func:`propagate`, with ``jacobian`` = Y and ``cum_log`` (periods, nx) the running sums
+        at the period ends.
+
+    Raises
+    ------
+    InputError
+        A system met on the way is an undamped free flight.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, Meccanica 15, 9-20 and 21-30 (1980).
+    """
     code, status, poincare, cum_log, _, _ = _call(tab, x, n0, region, periods, Y, log_r, qr_every, False)
     return Flow(code, status, poincare, Y, cum_log)
 
@@ -807,7 +1216,40 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
                   log_r: np.ndarray | None = None, qr_every: int = 0, steps: int | None = None) -> Window:
     """Advance x (in place) over a window, recording samples, exact extremes and contacts; with a
     tangent basis Y (nx × p) also advance it as :func:`benettin` does.  ``steps``: a window of that
-    many steps instead (periods = 0: no Poincaré points)."""
+    many steps instead (periods = 0: no Poincaré points).
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables.
+    x : numpy.ndarray
+        (nx,) state at step n0, overwritten by the state at the end.
+    n0 : int
+        Global step of the start.
+    region : int
+        Contact code of x at n0.
+    periods : int
+        Fundamental periods in the window.
+    Y : numpy.ndarray
+        (nx, p) tangent basis, advanced in place; default none (``NO_TANGENT``).
+    log_r : numpy.ndarray, optional
+        (nx,) running Σ log R_ii, added to in place.
+    qr_every : int
+        Steps between re-orthonormalisations of Y (0: none).
+    steps : int, optional
+        The window's length in steps, instead of periods·N.
+
+    Returns
+    -------
+    Window
+        Samples at every step start, the Poincaré points, contact onsets, the exact δ extremes
+        and the contact states visited per mesh.
+
+    Raises
+    ------
+    InputError
+        A system met on the way is an undamped free flight.
+    """
     log_r = np.zeros(len(x)) if log_r is None else log_r
     code, status, poincare, _, samples, stats = _call(tab, x, n0, region, periods, Y, log_r, qr_every, True, steps)
     return Window(code, status, samples, poincare, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
@@ -815,7 +1257,18 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
 
 
 def joined(windows: list) -> Window:
-    """One Window from consecutive ones (the last one's region and status)."""
+    """One Window from consecutive ones (the last one's region and status).
+
+    Parameters
+    ----------
+    windows : list of Window
+        Consecutive windows, in order.
+
+    Returns
+    -------
+    Window
+        Samples and Poincaré points stacked, onsets summed, extremes and visited states combined.
+    """
     if len(windows) == 1:
         return windows[0]
     return Window(windows[-1].region, windows[-1].status, np.vstack([w.samples for w in windows]),
@@ -830,7 +1283,32 @@ def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop:
     its eigenvalues) or None.  Stops at |P^k(x) − x|·scale ≤ tol_stop, or when rounding stalls it below tol_accept.
 
     The loop is Python around the compiled monodromy: compiled, it would embed a second copy of the
-    whole propagation loop (5 s of a cold start) to save ~10 µs a Newton step."""
+    whole propagation loop (5 s of a cold start) to save ~10 µs a Newton step.
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables.
+    x_guess : array_like
+        (nx,) start of Newton, on the section.
+    k : int
+        The period, in fundamental periods T0.
+    scale : numpy.ndarray
+        (nx,) factors that turn a state difference into metres on the lines of action.
+    tol_stop : float
+        Converged at a residual max |P^k(x) − x|·scale ≤ tol_stop (m).
+    tol_accept : float
+        Also converged when the residual is ≤ tol_accept (m) and no longer halves (rounding).
+    max_iter : int
+        Newton iterations at most.
+
+    Returns
+    -------
+    tuple or None
+        (x*, M, μ): the orbit's section point (nx,), its monodromy matrix (nx, nx) and the
+        multipliers (complex, unsorted); None if Newton does not converge, a propagation fails or
+        I − M is singular (a multiplier at +1).
+    """
     x = np.array(x_guess, dtype=float)
     dx = np.empty(len(x))
     last = np.inf
@@ -852,8 +1330,35 @@ _CONVERGED, _STEPPED, _FAILED = 0, 1, 2
 
 @njit(cache=True, error_model="numpy")
 def newton_step(x, x_end, M, scale, tol_stop, tol_accept, last, dx):
-    """Given x_end = P^k(x) and M = ∂P^k/∂x: (_CONVERGED, residual), or x ← x + (I − M)⁻¹(x_end − x)
-    and (_STEPPED, residual), or (_FAILED, residual) for a multiplier at +1 or a non-finite step."""
+    """One Newton step on P^k(x) = x (compiled).
+
+    Given x_end = P^k(x) and M = ∂P^k/∂x: (_CONVERGED, residual), or x ← x + (I − M)⁻¹(x_end − x)
+    and (_STEPPED, residual), or (_FAILED, residual) for a multiplier at +1 or a non-finite step.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        (nx,) current point, updated in place on a step.
+    x_end : numpy.ndarray
+        (nx,) P^k(x).
+    M : numpy.ndarray
+        (nx, nx) ∂P^k/∂x at x.
+    scale : numpy.ndarray
+        (nx,) factors to metres on the lines of action.
+    tol_stop, tol_accept : float
+        As :func:`shoot` (m).
+    last : float
+        The previous residual (m; inf at the first step).
+    dx : numpy.ndarray
+        (nx,) work array, the step.
+
+    Returns
+    -------
+    outcome : int
+        0 (converged), 1 (stepped) or 2 (failed).
+    residual : float
+        max |x_end − x|·scale before the step (m).
+    """
     nx = x.shape[0]
     res = 0.0
     for a in range(nx):
@@ -913,7 +1418,22 @@ def _phases(d, k, wave, err):
 
 @njit(cache=True, error_model="numpy")
 def region_code(d, x, k):
-    """Contact code of state x at sample k."""
+    """Contact code of state x at sample k (compiled; :meth:`Tables.code_at` from Python).
+
+    Parameters
+    ----------
+    d : Data
+        The tables' ``data``.
+    x : numpy.ndarray
+        (nx,) state.
+    k : int
+        Sample index in the period, 0 ≤ k ≤ N.
+
+    Returns
+    -------
+    int
+        Σ_j state_j·3^j.
+    """
     wave = np.empty((d.harm.shape[0], 2))
     err = np.empty((d.cd.shape[0], 2))
     _phases(d, k, wave, err)
@@ -1632,10 +2152,23 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
 
 def loop_helpers(data: Data) -> list:
     """(dispatcher, signature) of the propagation loop's compiled helpers, with the argument types
-    the loop calls them with.  ``gearstudy warm`` compiles them into numba's cache in a helper
+    the loop calls them with.
+
+    ``gearstudy warm`` compiles them into numba's cache in a helper
     process before this one types the loop, which then loads them (compiling a helper is ~40 % of
     compiling the loop).  A signature that drifts from the loop's costs only time: the loop compiles
-    that helper again (warm reports it)."""
+    that helper again (warm reports it).
+
+    Parameters
+    ----------
+    data : Data
+        A case's ``Tables.data`` (its numba type fixes the signatures).
+
+    Returns
+    -------
+    list
+        (dispatcher, argument types) pairs.
+    """
     from numba import typeof, types
 
     D, i, f = typeof(data), types.int64, types.float64
@@ -1670,14 +2203,34 @@ def loop_helpers(data: Data) -> list:
 # (Tables._build calls TorqueRamp.add): a train of many meshes visits a few of its 3^M regions.
 
 class TorqueRamp(NamedTuple):
-    """What a torque ramp's tables were prepared with (the per-slot tables are in Data.ramp)."""
+    """What a torque ramp's tables were prepared with (the per-slot tables are in Data.mat).
+
+    The per-slot tables S, W, Z ride in ``Data.mat`` (RAMP_S, RAMP_W, RAMP_Z) and the particular
+    solution's parts in ``Data.vec``; see the notes above this class in the source:
+    x_p(τ) = p0 + p1 τ + p2 τ², exact for torques linear in time.
+
+    Attributes
+    ----------
+    G : numpy.ndarray
+        (nx, q) ∂g/∂T of the integrated state (per N·m), one column per torque.
+    T0 : numpy.ndarray
+        (q,) the torques the tables were built with (N·m).
+    """
 
     G: np.ndarray    # (nx, q) ∂g/∂T of the integrated state
     T0: np.ndarray   # (q,) the torques the tables were built with
 
     def add(self, tab: "Tables", slot: int) -> None:
         """Tabulate S, W, Z, x_c0, x_v0 of the system just built in ``slot`` (its particular
-        solution is set when the loop meets it)."""
+        solution is set when the loop meets it).
+
+        Parameters
+        ----------
+        tab : Tables
+            The tables carrying this ramp.
+        slot : int
+            The system's slot.
+        """
         d = tab.data
         A = d.mat[slot, SYS_A]
         lam = d.lam[slot]
@@ -1700,8 +2253,31 @@ class TorqueRamp(NamedTuple):
 
 def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
     """Prepare tab for torque ramps: switch ``data.ramped`` on and tabulate S, W, Z, x_c, x_v of the
-    systems built so far and of every system built from now on.  G (nx, q): ∂g/∂T of the integrated
-    state; T0: the torques the tables were built with."""
+    systems built so far and of every system built from now on.
+
+    Parameters
+    ----------
+    tab : Tables
+        The case's tables (modified in place).
+    G : numpy.ndarray
+        (nx, q) ∂g/∂T of the integrated state, one column per torque.
+    T0 : array_like
+        (q,) the torques the tables were built with (N·m).
+
+    Returns
+    -------
+    TorqueRamp
+        The ramp, also kept as ``tab.ramp``; set the torques of a call by :func:`set_torque_ramp`
+        or run knots by :func:`ramp_run`.
+
+    Raises
+    ------
+    InputError
+        A smooth stiffness wave (km_harmonics): its step systems are Magnus exponentials, whose
+        forcing is not the torques' G; or more torques than the state's size.
+    RuntimeError
+        The tables already carry a ramp.
+    """
     if tab.data.mesh_i[:, RADIX].any():
         raise InputError("a torque ramp (turbulent wind) with a smooth stiffness wave (km_harmonics) is not "
                          "supported: its step systems are Magnus exponentials, whose forcing is not the torques' "
@@ -1726,7 +2302,19 @@ def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
 
 
 def set_torque_ramp(tab: Tables, ramp: TorqueRamp, T, Tdot) -> None:
-    """The next call's torques: T at its first step (τ = 0), rising at Tdot (per s)."""
+    """The next call's torques: T at its first step (τ = 0), rising at Tdot (per s).
+
+    Parameters
+    ----------
+    tab : Tables
+        Tables prepared by :func:`torque_ramp`.
+    ramp : TorqueRamp
+        Its ramp.
+    T : array_like
+        (q,) torques at the call's first step (N·m).
+    Tdot : array_like
+        (q,) their rates (N·m/s).
+    """
     d = tab.data
     d.torques[TQ_T], d.torques[TQ_RATE] = np.asarray(T, dtype=float), np.asarray(Tdot, dtype=float)
     d.modes[:, -1] = 0
@@ -1762,7 +2350,35 @@ def _ramp_slot(d, slot):
 
 class RampRun(NamedTuple):
     """Result of ramp_run; per mesh (M,) unless stated.  A mesh's *periods* are its own mesh periods
-    (of T0/P_j, P_j mesh periods in T0; the pair's: T0)."""
+    (of T0/P_j, P_j mesh periods in T0; the pair's: T0).
+
+    Attributes
+    ----------
+    region : int
+        Contact code at the end.
+    status : int
+        ``OK``, ``DIVERGED`` or ``TOO_MANY_SWITCHES``.
+    steps : int
+        Steps done.
+    counts : numpy.ndarray
+        (M, 3) sample instants in BACK, FREE, DRIVE.
+    onsets_drive, onsets_back : numpy.ndarray
+        Entries into drive- and back-flank contact.
+    dte_min_m, dte_max_m : numpy.ndarray
+        Exact extremes of δ_j over the run (m).
+    periods : numpy.ndarray
+        Mesh periods begun.
+    back_periods : numpy.ndarray
+        Mesh periods with a back-flank contact (a step ending in it, or an entry).
+    longest_back_run : numpy.ndarray
+        The longest run of consecutive such periods.
+    knot_periods : numpy.ndarray
+        (pieces, M) mesh periods begun in each piece between knots.
+    knot_back_periods : numpy.ndarray
+        (pieces, M) those of them with a back-flank contact.
+    knot_dte_min_m, knot_dte_max_m : numpy.ndarray
+        (pieces, M) extremes of δ_j in each piece (m).
+    """
 
     region: int
     status: int
@@ -1788,10 +2404,41 @@ def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.
              knot_s: float, progress=None) -> RampRun:
     """Advance x (in place) from t = 0 through the torques ``knots`` (K, q), given every
     ``knot_steps`` steps (``knot_s`` seconds) and linear in between (exact: module notes above);
-    statistics of the contact states per mesh.  The particular solution restarts at every piece
-    between knots and, within one, at every fundamental period when a piece is whole periods long.
-    Compiled, except that a system met for the first time is built here and the run resumes;
-    ``progress(steps done, steps planned)`` is called about every RAMP_CALL_STEPS steps."""
+    statistics of the contact states per mesh.
+
+    The particular solution restarts at every piece between knots and, within one, at every
+    fundamental period when a piece is whole periods long.  Compiled, except that a system met for
+    the first time is built here and the run resumes.
+
+    Parameters
+    ----------
+    tab : Tables
+        Tables prepared by :func:`torque_ramp`.
+    ramp : TorqueRamp
+        Its ramp.
+    x : numpy.ndarray
+        (nx,) state at t = 0, overwritten by the state at the end.
+    code : int
+        Contact code of x at t = 0.
+    knots : numpy.ndarray
+        (K, q) torques at the knots (N·m), K ≥ 2.
+    knot_steps : int
+        Steps between knots.
+    knot_s : float
+        Seconds between knots (knot_steps·h).
+    progress : callable, optional
+        ``progress(steps done, steps planned)``, called about every RAMP_CALL_STEPS steps.
+
+    Returns
+    -------
+    RampRun
+        Status and statistics; a numerical failure ends the run with its status.
+
+    Raises
+    ------
+    InputError
+        A system met on the way is an undamped free flight.
+    """
     knots = np.ascontiguousarray(knots, dtype=float)
     K, M, N = knots.shape[0], tab.M, tab.N
     knot_steps = int(knot_steps)

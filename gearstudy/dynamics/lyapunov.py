@@ -81,6 +81,21 @@ def qr_reorthonormalize(Y, log_r):
     logarithm of its (tiny or zero) residual norm is still added -- clipped at
     1e-300 to stay finite -- and the column is replaced by a unit vector
     orthogonal to the previous columns, so Q stays orthonormal.
+
+    Compiled (``@njit``); called from inside other compiled kernels (the gear propagator in
+    :mod:`gearstudy.dynamics.kernel`) and from Python.
+
+    Parameters
+    ----------
+    Y : numpy.ndarray
+        (n, p) float64 tangent basis, overwritten by Q.
+    log_r : numpy.ndarray
+        (≥ p,) float64 running sums; log R_jj is added to entry j, j < p.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, Meccanica 15, 9-20 and 21-30 (1980):
+    the QR re-orthonormalisation of the tangent basis.
     """
     n, p = Y.shape
     for j in range(p):
@@ -315,7 +330,7 @@ def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
     x0 : array_like (n,)
         Initial state.
     dt : float
-        Fixed RK4 step (> 0).
+        Fixed RK4 step (> 0), in the time unit of the ODE.
     t_transient : float
         Discarded transient (>= 0), rounded to whole steps.
     t_average : float
@@ -335,8 +350,17 @@ def lyapunov_spectrum(rhs, jac, x0, dt, t_transient, t_average, reorth_every=1):
     ------
     ValueError
         For an invalid argument (the message names it).
+    TypeError
+        ``rhs`` or ``jac`` is not a numba ``@njit`` function.
     FloatingPointError
         If the trajectory or the tangent dynamics become non-finite.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, "Lyapunov characteristic exponents for
+    smooth dynamical systems and for Hamiltonian systems; a method for computing all of them",
+    Meccanica 15, 9-20 and 21-30 (1980).  I. Shimada, T. Nagashima, "A numerical approach to
+    ergodic problem of dissipative dynamical systems", Prog. Theor. Phys. 61, 1605-1616 (1979).
     """
     x0 = np.ascontiguousarray(np.asarray(x0, dtype=np.float64).ravel())
     if x0.size < 1:
@@ -392,6 +416,26 @@ def fit_exponents(t_s: np.ndarray, cum_log: np.ndarray):
     carries the error of the plain mean over to the weighted one.  On a quasi-periodic
     orbit it is conservative: the rotation that the weighted average removes still moves
     the batch means.
+
+    Parameters
+    ----------
+    t_s : numpy.ndarray
+        (m,) increasing sample times (s, or the ODE's time unit).
+    cum_log : numpy.ndarray
+        (m, p) running Σ log R_ii at those times.
+
+    Returns
+    -------
+    exponents : numpy.ndarray
+        (p,) exponents, descending (1/s, or per the time unit of ``t_s``).
+    errors : numpy.ndarray
+        (p,) their 1σ standard errors, in the same order; inf with fewer than 8 increments.
+
+    References
+    ----------
+    S. Das, J. A. Yorke, "Super convergence of ergodic averages for quasiperiodic orbits",
+    Nonlinearity 31, 491-501 (2018).  J. M. Flegal, G. L. Jones, "Batch means and spectral
+    variance estimators in Markov chain Monte Carlo", Ann. Stat. 38, 1034-1070 (2010).
     """
     rate = np.diff(cum_log, axis=0) / np.diff(t_s)[:, None]
     n = len(rate)
@@ -410,7 +454,20 @@ def fit_exponents(t_s: np.ndarray, cum_log: np.ndarray):
 
 
 def floquet_exponents(multipliers, period_s: float) -> np.ndarray:
-    """log|μ| / (k·T) of the monodromy multipliers over one orbit period (1/s), descending."""
+    """log|μ| / (k·T) of the monodromy multipliers over one orbit period (1/s), descending.
+
+    Parameters
+    ----------
+    multipliers : array_like
+        Floquet multipliers μ (complex) of the monodromy matrix over the orbit period.
+    period_s : float
+        The orbit period k·T (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        The Lyapunov exponents of the orbit, descending (1/s); −inf for a multiplier 0.
+    """
     rates = np.log(np.abs(np.asarray(multipliers))) / period_s
     return np.sort(rates)[::-1]
 
@@ -424,6 +481,32 @@ def nolds_lle(dte_m, dt_s: float, max_samples: int = 4000, emb_dim: int = 6,
     The method resolves positive rates; for contracting (periodic) responses it
     measures little more than the divergence of near neighbours on a closed curve, so
     only its sign is compared with the variational LLE.  Returns (rate, samples used).
+
+    Parameters
+    ----------
+    dte_m : array_like
+        δ(t) (m), uniformly sampled.
+    dt_s : float
+        Sample step (s).
+    max_samples : int
+        The last this many samples are used.
+    emb_dim : int
+        Embedding dimension (delay 1 sample).
+    trajectory_len : int
+        Steps over which the divergence of neighbours is fitted.
+
+    Returns
+    -------
+    rate_per_s : float
+        The estimated largest Lyapunov exponent (1/s).
+    n : int
+        Samples used.
+
+    References
+    ----------
+    M. T. Rosenstein, J. J. Collins, C. J. De Luca, "A practical method for calculating largest
+    Lyapunov exponents from small data sets", Physica D 65, 117-134 (1993); the ``nolds`` package
+    (``nolds.lyap_r``).
     """
     import nolds  # heavy import (pkg_resources), only where used
 

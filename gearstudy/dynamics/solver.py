@@ -61,7 +61,68 @@ _TINY = np.finfo(float).tiny  # floor of |μ| before the log (an unresolved mult
 
 @dataclasses.dataclass(frozen=True)
 class SolverOptions:
-    """Options of :func:`simulate` (the config's ``solver`` section)."""
+    """Options of :func:`simulate` (the config's ``solver`` section).
+
+    Frozen and validated on construction.  The defaults below and :attr:`BOUNDS` are the one source
+    of the solver's defaults and allowed ranges (``workflow/schemas/config.schema.yaml``'s ``solver``
+    section states the same; ``tests/test_solver.py`` checks).  "Period" without more is a period of
+    the fastest mesh (the pair: its mesh period).
+
+    Attributes
+    ----------
+    samples_per_period : int
+        Sample steps per period of the fastest mesh, raised where a fast mode or harmonic needs
+        more (:func:`~gearstudy.dynamics.kernel.samples_per_T0_for`).  Default 32; a whole number,
+        8 ≤ n ≤ 4096.
+    rtol : float
+        Steady when the section points repeat to rtol·max(e_r, b) (m; e_r with the transmission-error
+        harmonics, at least 1 µm); Newton runs to 1e-6 of that.  Default 1e-8; 0 < rtol ≤ 0.01.
+    max_transient_s : float
+        Simulated time (s) after which the case gives up (``not converged``).  Default 30 s;
+        0 < t ≤ 10000 s.
+    window_periods : int
+        The recorded steady window, in periods of the fastest mesh, rounded up to whole orbit
+        periods.  Default 64; a whole number, 2 ≤ n ≤ 100000.
+    lyapunov_window_s : float
+        First Benettin averaging window (s), doubled until converged.  Default 1 s; > 0.
+    lyapunov_max_s : float
+        Longest Benettin averaging window (s): the doubling stops there.  Default 32 s; > 0.
+    lyapunov_rtol : float
+        Benettin: the window doubles until the standard error of λ1 is below this fraction of
+        |λ1|.  Default 0.005; > 0.
+    lyapunov_exponents : int or None
+        Benettin: the leading exponents it follows (None: all; periodic orbits get all of them, by
+        Floquet).  Default None; a whole number ≥ 1, or None.
+    lyapunov : bool
+        False: no exponents, no multipliers (a response that never repeats is then
+        ``not converged``).  Default True.
+    shooting : bool
+        False: brute-force integration only (validation).  Default True.
+    benettin_check : bool
+        Also run Benettin on periodic orbits (a cross-check of Floquet:
+        :attr:`CaseResult.benettin_lle_per_s`).  Default False.
+    repeat_orbit : bool
+        Periodic: record one orbit period and repeat it over the window (its statistics over whole
+        periods are exact).  Default True.
+    long_transient_s : float
+        A train whose T0 is too long for shooting (``Train.long_period``): the transient (s).
+        Default 0.5 s; > 0.
+    long_window_s : float
+        Such a train's steady window (s; at least ``window_periods`` periods of the fastest mesh).
+        Default 1 s; > 0.
+    BOUNDS : dict
+        Class constant: the allowed range of each numeric option, in JSON-schema words
+        (``minimum``, ``exclusiveMinimum``, ``maximum``).
+    NULLABLE : dict
+        Class constant: the options that may be None, with what None means.
+
+    Raises
+    ------
+    InputError
+        A numeric option that is not a finite number (a bool is not one) or is outside its
+        :attr:`BOUNDS`; ``samples_per_period``, ``window_periods`` or ``lyapunov_exponents`` not a
+        whole number; a flag that is not a bool.  The message names the option and the allowed range.
+    """
 
     samples_per_period: int = 32     # sample steps per period of the fastest mesh (raised where a fast mode needs more)
     rtol: float = 1e-8               # steady when section points repeat to rtol·max(e_r, b)
@@ -116,6 +177,25 @@ class SolverOptions:
 
     @classmethod
     def from_mapping(cls, values: dict | None) -> "SolverOptions":
+        """Options from a mapping of field names (the config's ``solver`` section), validated.
+
+        Parameters
+        ----------
+        values : dict or None
+            ``{option: value}``; missing options take their defaults (None or ``{}``: all defaults).
+
+        Returns
+        -------
+        SolverOptions
+            Cached per distinct mapping (a stage passes the same options to every case); a mapping with
+            an unhashable value is validated without the cache.
+
+        Raises
+        ------
+        InputError
+            An unknown option (the message lists the allowed ones), or a value out of range (as the
+            constructor).
+        """
         items = tuple(sorted((values or {}).items()))
         try:
             return _options_from_items(cls, items)
@@ -139,7 +219,39 @@ def _options_from_items(cls, items):
 
 @dataclasses.dataclass(frozen=True)
 class MeshResult:
-    """One mesh's steady state: the pair's definitions applied to its δ and b."""
+    """One mesh's steady state: the pair's definitions applied to its δ and b.
+
+    Statistics over the steady window (SI units).  Built by :func:`simulate`; the fields of a case
+    that failed are NaN and its regime ``unclassified``.
+
+    Attributes
+    ----------
+    name : str
+        The mesh's name (the pair's single mesh has one too).
+    mesh_hz : float
+        Mesh frequency (Hz).
+    regime : str
+        ``no-impact``, ``single-sided``, ``double-sided`` or ``no-contact`` (by the contact states
+        visited: :func:`classify_regime`); ``unclassified`` unless the case's status is ``ok``.
+    impacts_per_period : dict
+        Contact onsets per period of this mesh, ``{"drive", "back"}`` (1 per mesh period).
+    dte_min_m, dte_max_m : float
+        Exact extremes of δ over the window (m).
+    dte_rms_m : float
+        RMS of the total δ, mean included (m).
+    dte_amp_m : float
+        Half the range of δ (m).
+    force_rms_N : float
+        RMS of the total mesh force k_m(t) f(δ) + c δ̇ (N).
+    force_max_N : float
+        Peak |total mesh force| (N).
+    contact_fractions : dict or None
+        The long-window fallback: the fraction of the window's samples in each contact state,
+        ``{"drive", "none", "back"}``; None otherwise.
+    impacts_per_s : dict or None
+        The long-window fallback: contact onsets per second on each flank, ``{"drive", "back"}``
+        (1/s); None otherwise.
+    """
 
     name: str
     mesh_hz: float
@@ -157,6 +269,15 @@ class MeshResult:
     impacts_per_s: dict | None = None       # {"drive", "back"}
 
     def summary(self) -> dict:
+        """JSON-ready scalars of the mesh (a row of ``gearstudy case --train … --json``'s ``meshes``).
+
+        Returns
+        -------
+        dict
+            ``name, mesh_hz, regime, impacts_per_period, dte_min, dte_max, dte_rms, dte_amp`` (m),
+            ``force_rms, force_max`` (N); with the long-window fallback also ``contact_fractions`` and
+            ``impacts_per_s``.
+        """
         out = {"name": self.name, "mesh_hz": self.mesh_hz, "regime": self.regime,
                "impacts_per_period": dict(self.impacts_per_period), "dte_min": self.dte_min_m,
                "dte_max": self.dte_max_m, "dte_rms": self.dte_rms_m, "dte_amp": self.dte_amp_m,
@@ -168,9 +289,86 @@ class MeshResult:
 
 @dataclasses.dataclass
 class CaseResult:
-    """Steady-state response of one case (SI units). Arrays cover the steady window; per-mesh
-    arrays have one column per mesh (a pair: one).  The pair's scalars (``regime``,
-    ``dte_min_m``, …) are those of its single mesh."""
+    """Steady-state response of one case (SI units).
+
+    Arrays cover the steady window; per-mesh arrays have one column per mesh (a pair: one).  The
+    pair's scalars (``regime``, ``dte_min_m``, …) are those of its single mesh.  Returned by
+    :func:`simulate`; a numerical failure is a CaseResult with status ``failed``, its values NaN and
+    its arrays empty.
+
+    Attributes
+    ----------
+    status : str
+        ``ok``, ``not converged`` or ``failed`` (:data:`gearstudy.core.vocabulary.STATUS`).
+    motion : str
+        ``period-k``, ``chaotic``, ``quasi-periodic``, ``periodic (T0)`` (the long-window fallback,
+        λ1 < 0: the period that repeats after T0 is not resolved) or ``unclassified``.
+    period : int or None
+        The orbit's period in fundamental periods T0 (the pair: mesh periods); None if the response
+        is not periodic or not resolved.
+    fundamental_hz : float
+        1/T0 (Hz): the pair's mesh frequency, a train's greatest common divisor of its mesh
+        frequencies.
+    samples_per_section : int
+        Sample steps per stroboscopic period: T0 (the long window: its section period).
+    transient_s : float
+        Time until the response is within rtol of the steady state (s); for an orbit found by
+        shooting, the integrated time plus the approach at the slowest multiplier.
+    method : str
+        ``shooting``, ``integration``, ``long-window (…)``, or ``""`` (not converged / failed).
+    meshes : tuple of MeshResult
+        One per mesh, in the train's order.
+    lle_per_s : float
+        Largest Lyapunov exponent (1/s).
+    lle_error_per_s : float
+        Its 1σ standard error (1/s): 0 for an orbit (Floquet), batch means for Benettin
+        (:func:`~gearstudy.dynamics.lyapunov.fit_exponents`).
+    lyapunov_spectrum_per_s : numpy.ndarray
+        Lyapunov exponents, descending (1/s); of an orbit from its Floquet multipliers, else
+        Benettin's (the leading ``lyapunov_exponents`` of them).  NaN without ``lyapunov``.
+    floquet_multipliers : numpy.ndarray or None
+        Complex multipliers of the orbit's monodromy matrix by modulus, descending (a conjugate
+        pair: +imag first); None if not periodic or without ``lyapunov``.
+    benettin_lle_per_s, benettin_error_per_s : float
+        Benettin's λ1 and its error (1/s): a non-periodic response, or an orbit with
+        ``benettin_check``; NaN otherwise.
+    message : str
+        Why the case did not converge or failed; ``""`` if ok (the long window: its note).
+    t_s : numpy.ndarray
+        (samples,) times of the window's samples (s), one step (the stroboscopic period /
+        samples_per_section) apart.
+    angles_rad : numpy.ndarray
+        (samples, bodies) body angles (rad); free shafts: in the frame of the last body.
+    rates_rad_s : numpy.ndarray
+        (samples, bodies) body rates (rad/s).
+    dtes_m : numpy.ndarray
+        (samples, meshes) dynamic transmission error δ_j (m).
+    dte_rates_m_s : numpy.ndarray
+        (samples, meshes) δ̇_j (m/s).
+    poincare : numpy.ndarray
+        (points, nx) the integrated state on the stroboscopic section over the window, at every
+        period end (the long window: at every section start, the window's start first); rad and
+        rad/s, free shafts: the reduced state (``System.state_names``).
+    final_state : numpy.ndarray
+        (nx,) the integrated state on the section at the end of the recorded window: ``x0`` of a
+        continuation.
+    convergence_m : numpy.ndarray
+        The transient: max |P_j − P_{j−k}| per fundamental period, in metres on the lines of
+        action.
+    notes : tuple of str
+        What a reader must know (the long-window fallback says why it was used).  Default ().
+    mesh_periods_per_section : int
+        Periods of the fastest mesh in the stroboscopic period.  Default 1.
+
+    Notes
+    -----
+    The pair's shortcuts (mesh 0 of a train): ``dte_min_m``, ``dte_max_m``, ``dte_rms_m``,
+    ``dte_amp_m`` (m), ``force_rms_N``, ``force_max_N`` (N), ``impacts_per_period`` of
+    ``meshes[0]``; the arrays ``dte_m`` (m), ``dte_rate_m_s`` (m/s) of mesh 0 and ``theta1_rad``,
+    ``theta2_rad`` (rad), ``dtheta1_rad_s``, ``dtheta2_rad_s`` (rad/s) of bodies 0 and 1.
+    ``dte_rms_m`` and ``force_rms_N`` are RMS of the *total* signal (mean included);
+    :attr:`dte_rms_osc_m` and :meth:`force_stats` give the oscillating part.
+    """
 
     status: str
     motion: str
@@ -202,7 +400,8 @@ class CaseResult:
     def samples_per_period(self) -> int | float:
         """Sample steps per period of the fastest mesh (the option ``samples_per_period``, raised
         where a fast mode or harmonic needs more; fractional where that raise is not a whole
-        multiple of the meshes' periods in T0)."""
+        multiple of the meshes' periods in T0).
+        """
         n, p = self.samples_per_section, self.mesh_periods_per_section
         return n // p if n % p == 0 else n / p
 
@@ -215,12 +414,14 @@ class CaseResult:
 
     @property
     def regime(self) -> str:
+        """The regime of the single mesh; a train's as ``"name: regime, …"`` in mesh order."""
         if len(self.meshes) == 1:
             return self.meshes[0].regime
         return ", ".join(f"{m.name}: {m.regime}" for m in self.meshes)
 
     @property
     def mesh_hz(self) -> float:
+        """Mesh frequency of mesh 0 (Hz): the pair's mesh frequency."""
         return self.meshes[0].mesh_hz
 
     dte_min_m = property(lambda self: self.meshes[0].dte_min_m)
@@ -253,15 +454,49 @@ class CaseResult:
         return float(np.std(self.dte_m)) if len(self.dte_m) else math.nan
 
     def mesh_forces(self, system) -> np.ndarray:
-        """Total mesh forces k_m(t) f(δ) + c δ̇ over the window (N), one column per mesh."""
+        """Total mesh forces k_m(t) f(δ) + c δ̇ over the window (N), one column per mesh.
+
+        Parameters
+        ----------
+        system : GearPair, Train or System
+            The case's system (the result does not keep it).
+
+        Returns
+        -------
+        numpy.ndarray
+            (samples, meshes) forces (N).
+        """
         return model.mesh_forces_N(system, self.dtes_m, self.dte_rates_m_s, self.t_s)
 
     def mesh_force(self, pair) -> np.ndarray:
-        """Total mesh force k_m(t) f(δ) + c δ̇ of the pair over the window (N), as force_rms_N / force_max_N use it."""
+        """Total mesh force k_m(t) f(δ) + c δ̇ of the pair over the window (N), as force_rms_N / force_max_N use it.
+
+        Parameters
+        ----------
+        pair : GearPair
+            The case's pair (mesh 0 of a train).
+
+        Returns
+        -------
+        numpy.ndarray
+            (samples,) force (N).
+        """
         return self.mesh_forces(pair)[:, 0]
 
     def force_stats(self, pair) -> dict:
-        """Mean, min, RMS of the oscillating part and peak of the dynamic part of the mesh force (N)."""
+        """Mean, min, RMS of the oscillating part and peak of the dynamic part of the mesh force (N).
+
+        Parameters
+        ----------
+        pair : GearPair
+            The case's pair.
+
+        Returns
+        -------
+        dict
+            ``force_mean_N``, ``force_min_N``, ``force_rms_osc_N`` (the standard deviation over the
+            window) and ``force_dyn_peak_N`` (max |F − mean F|), all N; NaN for an empty window.
+        """
         if not len(self.dte_m):
             return {"force_mean_N": math.nan, "force_min_N": math.nan, "force_rms_osc_N": math.nan,
                     "force_dyn_peak_N": math.nan}
@@ -271,17 +506,62 @@ class CaseResult:
                 "force_rms_osc_N": float(np.std(force)), "force_dyn_peak_N": float(np.max(np.abs(force - mean)))}
 
     def contact_states(self, system) -> np.ndarray:
-        """Per sample and mesh: "drive" (δ > b), "none" (|δ| ≤ b: teeth apart) or "back" (δ < −b)."""
+        """Per sample and mesh: "drive" (δ > b), "none" (|δ| ≤ b: teeth apart) or "back" (δ < −b).
+
+        Parameters
+        ----------
+        system : GearPair, Train or System
+            The case's system (its backlash per mesh).
+
+        Returns
+        -------
+        numpy.ndarray
+            (samples, meshes) of str.
+        """
         b = model.as_system(system).mesh_arrays["b"]
         return np.where(self.dtes_m > b, "drive", np.where(self.dtes_m < -b, "back", "none"))
 
     def contact_state(self, pair) -> np.ndarray:
+        """The pair's contact state per sample, "drive", "none" or "back" (:meth:`contact_states`, mesh 0).
+
+        Parameters
+        ----------
+        pair : GearPair
+            The case's pair.
+
+        Returns
+        -------
+        numpy.ndarray
+            (samples,) of str.
+        """
         return self.contact_states(pair)[:, 0]
 
     def section_dtes(self, system, phase: float = 0.0):
-        """(δ_j, δ̇_j), arrays (points, meshes), on the Poincaré section t = t0 + (j + phase)·T0 of
-        the window (``poincare`` is the raw state).  phase 0: the stroboscopic points of the
-        solver; other phases: on the sample grid, so phase·samples_per_section must be whole."""
+        """(δ_j, δ̇_j) on the Poincaré section t = t0 + (j + phase)·T0 of the window.
+
+        ``poincare`` is the raw state.  phase 0: the stroboscopic points of the solver; other phases: on
+        the sample grid, so phase·samples_per_section must be whole.
+
+        Parameters
+        ----------
+        system : GearPair, Train or System
+            The case's system.
+        phase : float
+            Phase of the section in the stroboscopic period, 0 ≤ phase < 1, a multiple of
+            1/samples_per_section.
+
+        Returns
+        -------
+        dte_m : numpy.ndarray
+            (points, meshes) δ_j (m).
+        dte_rate_m_s : numpy.ndarray
+            (points, meshes) δ̇_j (m/s).
+
+        Raises
+        ------
+        InputError
+            A phase outside [0, 1) or off the sample grid.
+        """
         if phase == 0.0 and not self.long_window:
             return model.stroboscopic_dtes(system, self.poincare)
         N = self.samples_per_section
@@ -293,12 +573,46 @@ class CaseResult:
         return self.dtes_m[m::N].copy(), self.dte_rates_m_s[m::N].copy()
 
     def section_dte(self, pair, phase: float = 0.0):
+        """(δ, δ̇) of the pair on the Poincaré section (:meth:`section_dtes`, mesh 0).
+
+        Parameters
+        ----------
+        pair : GearPair
+            The case's pair.
+        phase : float
+            As for :meth:`section_dtes`.
+
+        Returns
+        -------
+        dte_m : numpy.ndarray
+            (points,) δ (m).
+        dte_rate_m_s : numpy.ndarray
+            (points,) δ̇ (m/s).
+
+        Raises
+        ------
+        InputError
+            A phase outside [0, 1) or off the sample grid.
+        """
         d, v = self.section_dtes(pair, phase)
         return d[:, 0].copy(), v[:, 0].copy()
 
     def timeseries(self, system):
-        """The steady window as a table, one row per sample, units in the column names: for the
-        pair its historical columns, for a train one column group per body and per mesh."""
+        """The steady window as a table, one row per sample, units in the column names.
+
+        Parameters
+        ----------
+        system : GearPair, Train or System
+            The case's system.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The pair: its historical columns ``t_s, theta1_rad, theta2_rad, dtheta1_rad_s,
+            dtheta2_rad_s, dte_m, dte_rate_m_s, mesh_force_N, contact_state``; a train: ``t_s``, then
+            ``<body>.theta_rad``, ``<body>.dtheta_rad_s`` per body and ``<mesh>.dte_m``,
+            ``<mesh>.dte_rate_m_s``, ``<mesh>.mesh_force_N``, ``<mesh>.contact_state`` per mesh.
+        """
         import pandas as pd
 
         s = model.as_system(system)
@@ -322,8 +636,22 @@ class CaseResult:
         return pd.DataFrame(cols)
 
     def summary(self, pair=None) -> dict:
-        """JSON-ready scalars (the `gearstudy case --json` object of the pair); with ``pair`` also
-        the mesh-force statistics that need it."""
+        """JSON-ready scalars (the `gearstudy case --json` object of the pair).
+
+        Parameters
+        ----------
+        pair : GearPair, optional
+            With it, also the mesh-force statistics that need it.
+
+        Returns
+        -------
+        dict
+            ``status, regime, motion, period, mesh_hz, transient_s, method``, ``dte_min, dte_max,
+            dte_rms, dte_amp, dte_mean, dte_rms_osc`` (m), ``force_rms, force_max`` (N),
+            ``impacts_per_period``, ``lle, lle_error`` (1/s), ``lyapunov_spectrum`` (1/s),
+            ``floquet_multipliers`` (``{re, im, abs}`` each, or None), ``samples_per_period``,
+            ``message``; with ``pair`` also ``force_mean, force_rms_osc`` (N).
+        """
         fm = self.floquet_multipliers
         out = {
             "status": self.status, "regime": self.regime, "motion": self.motion,
@@ -344,7 +672,16 @@ class CaseResult:
         return out
 
     def train_summary(self) -> dict:
-        """JSON-ready scalars of a train case (`gearstudy case --train … --json`)."""
+        """JSON-ready scalars of a train case (`gearstudy case --train … --json`).
+
+        Returns
+        -------
+        dict
+            ``status, motion, period, fundamental_hz, method, transient_s``, ``lle, lle_error``,
+            ``lyapunov_spectrum`` (1/s), ``floquet_multipliers``, ``final_state``,
+            ``samples_per_period, samples_per_section, message, notes`` and ``meshes``
+            (:meth:`MeshResult.summary` each).
+        """
         return {
             "status": self.status, "motion": self.motion, "period": self.period,
             "fundamental_hz": self.fundamental_hz, "method": self.method, "transient_s": self.transient_s,
@@ -368,6 +705,21 @@ def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | 
     52 Hz mode against 625/12 Hz) makes P_j − P_{j−12} small long before the orbit has
     settled.  So k is refused while a smaller k' is still closing in (residual within
     1000·tol): the true minimal period keeps every smaller residual at orbit scale.
+
+    Parameters
+    ----------
+    poincare : numpy.ndarray
+        (points, nx) section states, oldest first.
+    scale : numpy.ndarray
+        (nx,) factors that turn a state difference into metres on the lines of action
+        (``System.state_scale_m``).
+    tol : float
+        Tolerance (m).
+
+    Returns
+    -------
+    int or None
+        The period in stroboscopic periods; None if no k ≤ 16 qualifies (or too few points).
     """
     P = poincare * scale
     residual = []
@@ -383,7 +735,20 @@ def detect_period(poincare: np.ndarray, scale: np.ndarray, tol: float) -> int | 
 
 def candidate_periods(poincare: np.ndarray, scale: np.ndarray):
     """Periods to try by Newton, lazily: 1, then the k whose recent recurrence |P_j − P_{j−k}|
-    is smallest (computed only if k = 1 is refused)."""
+    is smallest (computed only if k = 1 is refused).
+
+    Parameters
+    ----------
+    poincare : numpy.ndarray
+        (points, nx) recent section states, oldest first.
+    scale : numpy.ndarray
+        (nx,) factors to metres on the lines of action (``System.state_scale_m``).
+
+    Yields
+    ------
+    int
+        1, then up to two more k ≤ 16, best recurrence first.
+    """
     yield 1
     P = poincare * scale
     scores = []
@@ -394,6 +759,19 @@ def candidate_periods(poincare: np.ndarray, scale: np.ndarray):
 
 
 def classify_regime(visited: np.ndarray) -> str:
+    """The regime of one mesh from the contact states it visited (the contract definitions).
+
+    Parameters
+    ----------
+    visited : array_like
+        (3,) booleans: BACK, FREE, DRIVE visited (a row of the kernel's ``Window.visited``).
+
+    Returns
+    -------
+    str
+        ``double-sided`` (a back-flank contact), ``single-sided`` (drive contact and gap),
+        ``no-contact`` (the gap, no drive contact) or ``no-impact`` (drive contact throughout).
+    """
     back, free, drive = (bool(v) for v in visited)
     if back:
         return "double-sided"
@@ -610,9 +988,58 @@ def _benettin(case: _Case, x, n, region):
 def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **option_values) -> CaseResult:
     """Steady-state response of one gear pair or train (see the module docstring).
 
-    system: a GearPair (the paper's eq. (6)), a Train or a model.System;
-    options: a SolverOptions, or its fields as a mapping / keyword arguments;
-    x0: start state at t = 0 (continuation), default the static equilibrium.
+    From rest at the static equilibrium of the mean load (or from ``x0``), a transient, then Newton
+    shooting on the stroboscopic map for k ≤ 16 (the orbit accepted only as this trajectory's
+    attractor), else integration until the section points repeat; a response that never repeats is
+    classified by its largest Lyapunov exponent (Benettin).  Orbits get their Lyapunov spectrum from
+    the Floquet multipliers.  A train whose T0 holds more than ``MAX_HARMONIC`` periods of its fastest
+    mesh (``Train.long_period``) is classified from a long window instead (``long_transient_s``,
+    ``long_window_s``; no shooting, no period detection; motion ``periodic (T0)`` for λ1 < 0).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        A GearPair (the paper's eq. (6)), a Train or a ``model.System``.
+    options : SolverOptions, dict or None
+        A SolverOptions, or its fields as a mapping (the config's ``solver`` section); None: the
+        defaults.
+    x0 : array_like, optional
+        Start state at t = 0 (continuation: a previous ``final_state``), nx finite numbers in the
+        order of ``System.state_names``; default the static equilibrium.
+    **option_values
+        SolverOptions fields, overriding those of ``options``.
+
+    Returns
+    -------
+    CaseResult
+        status ``ok`` (classified), ``not converged`` (no period ≤ 16 within ``max_transient_s`` and
+        λ1 neither > 0 nor ≈ 0) or ``failed``.
+
+    Raises
+    ------
+    InputError
+        An option unknown or out of range (:class:`SolverOptions`); ``x0`` not nx finite numbers; a
+        system the kernel cannot propagate (an undamped free flight, a smooth stiffness wave with
+        more systems than a 64-bit key holds).
+    TypeError
+        An unknown keyword in ``option_values`` when ``options`` is a SolverOptions
+        (``dataclasses.replace``).
+    ArithmeticError
+        A contact state's system matrix without a modal form (eigenvalues not in conjugate pairs);
+        the long-window fallback returns this as status ``failed`` instead.
+
+    Notes
+    -----
+    Numerical failures are not raised: a diverging state (|δ| > 1 m or non-finite), more than 16
+    contact switches per mesh within one sample step, a linearly unstable response (parametric
+    instability: no contact switching, λ1 > 0) or a contact state without a modal form in the
+    long-window fallback give a CaseResult with status ``failed`` and the reason in ``message``.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, "Lyapunov characteristic exponents for
+    smooth dynamical systems and for Hamiltonian systems; a method for computing all of them",
+    Meccanica 15, 9-20 and 21-30 (1980).
     """
     if isinstance(options, SolverOptions):
         opts = dataclasses.replace(options, **option_values) if option_values else options
@@ -743,9 +1170,30 @@ def _repeat(a: np.ndarray, times: int) -> np.ndarray:
 
 
 def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000):
-    """(t_s, distance_m): the trajectory from x0 (default the static equilibrium) on the section,
-    and its distance (metres on the line of action) from the steady period-k orbit of `res`
-    at the same phase, over res.transient_s: the transient that shooting did not integrate."""
+    """The transient that shooting did not integrate: the trajectory's distance from the steady orbit.
+
+    The trajectory from x0 on the section, and its distance (metres on the line of action) from the
+    steady period-k orbit of ``res`` at the same phase, over res.transient_s.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The system of ``res``.
+    res : CaseResult
+        A periodic result (status ``ok``, ``period`` not None) of :func:`simulate`.
+    x0 : array_like, optional
+        Start state at t = 0; default the static equilibrium.
+    max_periods : int
+        At most this many fundamental periods are integrated.
+
+    Returns
+    -------
+    t_s : numpy.ndarray
+        (periods,) section instants j·T0, j = 1, 2, … (s).
+    distance_m : numpy.ndarray
+        (periods,) max over the state of |x_j − x*_j| scaled to metres on the lines of action (m).
+        Both empty if ``res`` is not a periodic ``ok`` result.
+    """
     if res.period is None or res.status != "ok":
         return np.zeros(0), np.zeros(0)
     s = model.as_system(system)
