@@ -170,6 +170,28 @@ def _params(p):
 
 
 def mesh_period_s(p):
+    """Mesh period T = 60/(speed_rpm·z1) (s) of eq. (6).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    float
+        T (s).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+    """
     q = _params(p)
     return 60.0 / (q["speed_rpm"] * q["z1"])
 
@@ -179,7 +201,18 @@ def _omega(q):
 
 
 def is_free(p):
-    """True for free shafts (kt1 = kt2 = 0): the pair has a rigid-body rotation."""
+    """True for free shafts (kt1 = kt2 = 0): the pair has a rigid-body rotation.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    bool
+    """
     q = _params(p)
     return q["kt1"] == 0 and q["kt2"] == 0
 
@@ -188,6 +221,19 @@ def km_factors(p):
     """Stiffness factors (two-pair interval s in [0, eps-1), one-pair interval [eps-1, 1)).
 
     k_mesh = km * factor; the time average is km, the peak-to-peak variation km*km_var.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    two_pairs : float
+        1 + km_var (2 − eps).
+    one_pair : float
+        1 − km_var (eps − 1).
     """
     q = _params(p)
     eps, kv = float(q["contact_ratio"]), float(q["km_var"])
@@ -200,6 +246,35 @@ def region_matrices(p, region, mesh_damping="always", km_factor=1.0):
     region: +1 (delta > b), 0 (|delta| <= b), -1 (delta < -b); physical coordinates
     x = [theta1, theta2, theta1', theta2'].  km_factor scales the mesh stiffness (the
     rectangular-wave stage, see km_factors); 1.0 is the paper's constant km.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    region : {1, 0, -1}
+        Drive-side contact, dead zone, back-side contact.
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+    km_factor : float
+        Mesh-stiffness factor of the stage.
+
+    Returns
+    -------
+    A : numpy.ndarray
+        (4, 4) system matrix.
+    c0, cs, cc : numpy.ndarray
+        (4,) constant, sine and cosine forcing (rad/s²), psi = w t + phi.
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
     """
     q = _params(p)
     if mesh_damping not in ("always", "contact"):
@@ -550,6 +625,26 @@ def static_state(p):
     rotation theta1' = (rb2/rb1) v, theta2' = v, v = (rb2 T1 - rb1 T2) /
     (ct1 rb2^2/rb1 + ct2 rb1) with F_mesh = (T1 - ct1 theta1')/rb1 (= F_m when the
     torques balance): an exact steady state of the mean load.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    numpy.ndarray
+        (4,) [theta1, theta2 (rad), theta1', theta2' (rad/s)].
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
     """
     q = _params(p)
     rb1, rb2, kt1, kt2, km = q["rb1"], q["rb2"], q["kt1"], q["kt2"], q["km"]
@@ -574,10 +669,30 @@ def static_equilibrium(p):
     """Static equilibrium (zero rates) at e = em.  Returns (theta1, theta2).
 
     Both shafts grounded: eliminating the angles from the two static equations gives
-    the scalar equation delta + km*f(delta)*(rb1^2/kt1 + rb2^2/kt2) - (rb1 T1/kt1 +
-    rb2 T2/kt2 - em) = 0, monotone in delta, solved with brentq.  One free shaft
+    the scalar equation ``delta + km*f(delta)*(rb1^2/kt1 + rb2^2/kt2) - (rb1 T1/kt1 +
+    rb2 T2/kt2 - em) = 0``, monotone in delta, solved with brentq.  One free shaft
     (kt1 = 0: F = T1/rb1; kt2 = 0: F = T2/rb2): delta from km f(delta) = F.  Both free:
     see static_state (theta2 = 0).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    theta1, theta2 : float
+        The angles (rad).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
     """
     q = _params(p)
     rb1, rb2, kt1, kt2, km = q["rb1"], q["rb2"], q["kt1"], q["kt2"], q["km"]
@@ -619,6 +734,27 @@ def sdof_parameters(p):
     Omega^2 sin(Omega tau + phi), w_n = sqrt(k_m/m_e), zeta = c_m/(2 sqrt(k_m m_e)),
     F = F_m/(k_m b), Omega = w/w_n.  Returns a dict with m_e, c_m, k_m, F_m, omega,
     omega_n, zeta, F, er_over_b, Omega, b (F and er_over_b are inf when b = 0).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+
+    Returns
+    -------
+    dict
+        ``m_e`` (kg), ``c_m`` (N·s/m), ``k_m`` (N/m), ``F_m`` (N), ``omega``, ``omega_n`` (rad/s),
+        ``zeta``, ``F``, ``er_over_b``, ``Omega`` (dimensionless), ``b`` (m), ``phi`` (rad).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
     """
     q = _params(p)
     me = 1.0 / (q["rb1"] ** 2 / q["I1"] + q["rb2"] ** 2 / q["I2"])
@@ -872,7 +1008,21 @@ class _Integrator:
 
 # ----------------------------------------------------------------------- classification
 def classify_regime(dte_min, dte_max, b):
-    """Regime from the DTE extremes (contract definitions)."""
+    """Regime from the DTE extremes (contract definitions).
+
+    Parameters
+    ----------
+    dte_min, dte_max : float
+        Extremes of delta over the window (m).
+    b : float
+        Backlash (m).
+
+    Returns
+    -------
+    str
+        ``no-impact`` (dte_min > b), ``double-sided`` (dte_min < −b), ``single-sided``
+        (dte_max > b) or ``no-contact``.
+    """
     if dte_min > b:
         return "no-impact"
     if dte_min < -b:
@@ -890,6 +1040,18 @@ def dte_margin(dte_min, dte_max, b):
     These three distances decide the regime and the impact counts: dte_min vs +b
     (no-impact <-> contact loss), dte_min vs -b (back-side impacts), dte_max vs +b
     (drive-side contact at all).  (|dte_max + b| >= |dte_min + b| never matters.)
+
+    Parameters
+    ----------
+    dte_min, dte_max : float
+        Extremes of delta over the window (m).
+    b : float
+        Backlash (m).
+
+    Returns
+    -------
+    float
+        The margin (dimensionless); inf for a zero range.
     """
     rng = dte_max - dte_min
     d = min(abs(dte_min - b), abs(dte_min + b), abs(dte_max - b))
@@ -1009,27 +1171,72 @@ def reference_run(p, t_transient_s, n_window_periods, samples_per_period=32,
     equilibrium at e = em; free shafts: see static_state).
 
     The transient lasts round(t_transient_s / T) mesh periods; the window then spans
-    n_window_periods mesh periods.  Returns a SimpleNamespace with
-
-    t_s (n_window*spp,), x (n x 4), dte_m (n,) sampled at samples_per_period per mesh
-    period with t_s[0] = N_tr*T; dte_min_m / dte_max_m: exact extremes in the window
-    (from d(delta)/dt = 0 events and the window ends); regime (from the regions
-    visited in the window); impacts_per_period {"drive", "back"}: entries into
-    delta > b / delta < -b per mesh period in the window (impact_times_s: the entry
-    times); poincare ((n_window+1) x 4
-    states at t_s[0] + j*T, j = 0..n_window); poincare_t; transient_s; mesh_period_s;
-    state_scale (max |x_c| over the window, for reference_period); regions_visited;
-    margin (see dte_margin); extrema_t_s / extrema_m (every d(delta)/dt = 0 in the
-    window: times and delta values); n_segments; n_redo (grazing crossings located from an
-    extremum beyond the surface); n_spurious (event roots on the surface just crossed,
-    rejected: see _Integrator.advance); nfev; poincare_reduced / reduced_scale (the
-    reduced state: x itself for grounded shafts; free shafts [y, y', theta2'] with
-    y = rb1 theta1 - rb2 theta2, or [y, y'] if ct1 = ct2 = 0: use these with
-    reference_period).
+    n_window_periods mesh periods.  Region by region DOP853 (``solve_ivp``, rtol 1e-12), with
+    event-located switches and grazing crossings (module docstring).
 
     Free shafts (kt1 = kt2 = 0): angles are reported in the frame theta2 = 0 (the rigid
     rotation removed), rates as they are (with ct1 = ct2 = 0 and unbalanced torques
     they grow: the pair accelerates as a whole).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    t_transient_s : float
+        Transient (s), rounded to whole mesh periods.
+    n_window_periods : int
+        Mesh periods in the window (≥ 1).
+    samples_per_period : int
+        Samples per mesh period in the window (≥ 1).
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+    rtol : float
+        Relative tolerance of DOP853.  Default ``RTOL`` = 1e-12.
+    atol : array_like, optional
+        (4,) absolute tolerances of [theta1, theta2, theta1', theta2']; default RTOL·STATE_SCALE.
+    max_step : float, optional
+        Largest DOP853 step (s); default T/4.
+    x0 : array_like, optional
+        (4,) start state at t = 0 (rad, rad/s); default :func:`static_state`.
+
+    Returns
+    -------
+    SimpleNamespace
+        t_s ``(n_window*spp,)``, x (n x 4), dte_m (n,) sampled at samples_per_period per mesh
+        period with ``t_s[0] = N_tr*T``; dte_min_m / dte_max_m: exact extremes in the window
+        (from d(delta)/dt = 0 events and the window ends); regime (from the regions
+        visited in the window); impacts_per_period {"drive", "back"}: entries into
+        delta > b / delta < -b per mesh period in the window (impact_times_s: the entry
+        times); poincare ((n_window+1) x 4
+        states at ``t_s[0] + j*T``, j = 0..n_window); poincare_t; transient_s; mesh_period_s;
+        state_scale (max |x_c| over the window, for reference_period); regions_visited;
+        margin (see dte_margin); extrema_t_s / extrema_m (every d(delta)/dt = 0 in the
+        window: times and delta values); n_segments; n_redo (grazing crossings located from an
+        extremum beyond the surface); n_spurious (event roots on the surface just crossed,
+        rejected: see _Integrator.advance); nfev; poincare_reduced / reduced_scale (the
+        reduced state: x itself for grounded shafts; free shafts [y, y', theta2'] with
+        y = rb1 theta1 - rb2 theta2, or [y, y'] if ct1 = ct2 = 0: use these with
+        reference_period); x_end, t_end, region_end: the state, time and region at the end.
+        SI units: s, rad, rad/s, m.
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+        Also n_window_periods or samples_per_period < 1.
+    RuntimeError
+        The integration fails or stalls (repeated switches without progress).
+
+    References
+    ----------
+    E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, 2nd ed.,
+    Springer (1993): the DOP853 method of ``scipy.integrate.solve_ivp``.
     """
     sys = _System(p, mesh_damping)
     z0 = sys.to_internal(static_state(sys.q) if x0 is None else x0)
@@ -1071,6 +1278,42 @@ def reference_sdof(p, t_transient_s, n_window_periods, samples_per_period=32,
     Same result fields as reference_run (x = [delta, delta'], no Floquet extras).
     An independent model (its own region matrices) sharing only the event-located
     integrator with reference_run.
+
+    Parameters
+    ----------
+    p : dict or None
+        Gear-pair parameters (as :func:`reference_run`), or None with ``nondim``.
+    t_transient_s : float
+        Transient (s, or tau), rounded to whole forcing periods.
+    n_window_periods : int
+        Forcing periods in the window (≥ 1).
+    samples_per_period : int
+        Samples per forcing period (≥ 1).
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact.
+    rtol : float
+        Relative tolerance of DOP853.
+    atol : array_like, optional
+        (2,) absolute tolerances; default rtol times the state's scale.
+    x0 : array_like, optional
+        (2,) [delta, delta'] at t = 0.
+    nondim : dict, optional
+        The dimensionless parameters (exactly one of ``p`` and ``nondim``).
+
+    Returns
+    -------
+    SimpleNamespace
+        The fields of :func:`reference_run`.
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter in ``p`` or ``nondim``.
+    ValueError
+        Both or neither of ``p`` and ``nondim``; m, k, w ≤ 0 or c, b < 0; a bad contact_ratio,
+        km_var or mesh_damping.
+    RuntimeError
+        The integration fails or stalls.
     """
     sys = _sdof_system(p, nondim, mesh_damping)
     if x0 is None:
@@ -1131,14 +1374,44 @@ def reference_floquet(p, x0_on_orbit, t0, k, mesh_damping="always"):
     needed with mesh damping always on since the vector field is continuous at
     delta = +-b, nor at the stiffness-stage switches, which are fixed in time; with
     mesh_damping="contact" the saltation matrix is applied at each contact switch).
-    Returns SimpleNamespace(multipliers (sorted by |mu| descending), lle_per_s =
-    log|mu_max| / (k T), monodromy, closure = |x(t0+kT) - x0| scaled by STATE_SCALE,
-    reduced (indices of the state components used)).
 
     Free shafts: the multipliers and the monodromy are those of the reduced system
     (z = [y, y', theta2'], or [y, y'] if ct1 = ct2 = 0, y = rb1 theta1 - rb2 theta2):
     the rigid angle (and with ct1 = ct2 = 0 the rigid rate) never feeds back, and would
     only add multipliers exactly 1.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    x0_on_orbit : array_like
+        (4,) physical state on the orbit at t0 (rad, rad/s).
+    t0 : float
+        Its time (s).
+    k : int
+        The period in mesh periods.
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+
+    Returns
+    -------
+    SimpleNamespace
+        multipliers (sorted by |mu| descending), lle_per_s =
+        log|mu_max| / (k T) (1/s), monodromy, closure = |x(t0+kT) - x0| scaled by STATE_SCALE,
+        reduced (indices of the state components used).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+    RuntimeError
+        The integration fails or stalls.
     """
     sys = _System(p, mesh_damping)
     k = int(k)
@@ -1161,10 +1434,45 @@ def reference_lle(p, x0, t0, n_periods, mesh_damping="always"):
     the scaled coordinates z = D^-1 x, D = diag(1, 1, w0, w0) with w0 the lowest
     in-contact natural frequency (rad/s), so that the Euclidean norm is energy-like
     and finite-time estimates converge fast (exponents are invariant under this
-    constant change of coordinates).  Returns SimpleNamespace(spectrum_per_s (4,
-    descending), lle_per_s, lle_half_per_s (second half only: a convergence check)).
+    constant change of coordinates).
     Free shafts: the spectrum of the reduced system (3 exponents, or 2 if ct1 = ct2 = 0;
     see reference_floquet).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    x0 : array_like
+        (4,) physical start state at t0 (rad, rad/s).
+    t0 : float
+        Start time (s).
+    n_periods : int
+        Mesh periods averaged over.
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+
+    Returns
+    -------
+    SimpleNamespace
+        spectrum_per_s (4, descending; 1/s), lle_per_s, lle_half_per_s (second half only: a
+        convergence check), x_end, t_end; grounded shafts also log_r_per_period (n_periods, 4).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+    RuntimeError
+        The integration fails or stalls.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, Meccanica 15, 9-20 and 21-30 (1980).
     """
     sys = _System(p, mesh_damping)
     if sys.free:
@@ -1215,7 +1523,33 @@ def _lle_qr(sys, z, t, n):
 
 def reference_sdof_lle(p, x0, t0, n_periods, mesh_damping="always", nondim=None):
     """Lyapunov spectrum (2 exponents, QR/Benettin every forcing period) of the SDOF
-    gear pair (see reference_sdof; with nondim the exponents are per unit tau)."""
+    gear pair (see reference_sdof; with nondim the exponents are per unit tau).
+
+    Parameters
+    ----------
+    p : dict or None
+        Gear-pair parameters, or None with ``nondim``.
+    x0 : array_like
+        (2,) [delta, delta'] at t0.
+    t0 : float
+        Start time (s, or tau).
+    n_periods : int
+        Forcing periods averaged over.
+    mesh_damping : {"always", "contact"}
+
+    nondim : dict, optional
+        The dimensionless parameters (:func:`reference_sdof`).
+
+    Returns
+    -------
+    SimpleNamespace
+        spectrum_per_s (2, descending), lle_per_s, lle_half_per_s, x_end, t_end.
+
+    Raises
+    ------
+    KeyError, ValueError
+        As :func:`reference_sdof`.
+    """
     sys = _sdof_system(p, nondim, mesh_damping)
     return _lle_qr(sys, sys.to_internal(x0), float(t0), int(n_periods))
 
@@ -1234,8 +1568,48 @@ def reference_lle_two_trajectories(p, x0, t0, n_periods, d0=1e-8, renorm_periods
 
     System: nondim given -> dimensionless SDOF (exponent per unit tau); sdof=True ->
     physical SDOF of p; else eq. (6) with p (the reduced state for free shafts).
-    Returns SimpleNamespace(lle (per s or per tau), lle_half (second half only),
-    logs (per renormalisation), x_end, t_end).
+
+    Parameters
+    ----------
+    p : dict or None
+        Gear-pair parameters (None with ``nondim``).
+    x0 : array_like
+        Start state (physical; the SDOF: [delta, delta']).
+    t0 : float
+        Start time (s, or tau).
+    n_periods : int
+        Forcing periods in all; at least 2 renormalisations.
+    d0 : float
+        Relative initial separation in the scaled norm.
+    renorm_periods : int
+        Forcing periods between renormalisations.
+    mesh_damping : {"always", "contact"}
+
+    nondim : dict, optional
+        The dimensionless SDOF parameters.
+    sdof : bool, optional
+        True: the physical SDOF of ``p``.
+    rtol : float
+        Relative tolerance of DOP853.
+
+    Returns
+    -------
+    SimpleNamespace
+        lle (per s or per tau), lle_half (second half only), logs (per renormalisation), x_end,
+        t_end.
+
+    Raises
+    ------
+    ValueError
+        Fewer than 2 renormalisations, or bad parameters.
+    RuntimeError
+        A separation that is zero or non-finite, or a failed integration.
+
+    References
+    ----------
+    G. Benettin, L. Galgani, J.-M. Strelcyn, "Kolmogorov entropy and numerical experiments",
+    Phys. Rev. A 14, 2338-2345 (1976); A. Wolf, J. B. Swift, H. L. Swinney, J. A. Vastano,
+    "Determining Lyapunov exponents from a time series", Physica D 16, 285-317 (1985).
     """
     if nondim is not None or sdof:
         sys = _sdof_system(p, nondim, mesh_damping)
@@ -1290,14 +1664,67 @@ def _lowest_natural_rad_s(q):
 
 def natural_frequencies_hz(p, region=1):
     """Undamped natural frequencies (Hz) of the linear system of `region` (free shafts:
-    one of them is the rigid-body mode, 0)."""
+    one of them is the rigid-body mode, 0).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    region : {1, 0, -1}
+        Contact state: 1 (drive-side contact, the default), 0 (teeth apart), -1 (back side).
+
+    Returns
+    -------
+    numpy.ndarray
+        (2,) frequencies, ascending (Hz).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+    """
     A = region_matrices(p, region)[0]
     lam = np.sort(np.abs(np.linalg.eigvals(-A[2:, :2])))
     return np.sqrt(lam) / (2 * math.pi)
 
 
 def reference_flow(p, x0, t0, t1, mesh_damping="always"):
-    """State at t1 of the trajectory through x0 at t0 (region-by-region DOP853)."""
+    """State at t1 of the trajectory through x0 at t0 (region-by-region DOP853).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    x0 : array_like
+        (4,) physical state at t0 (rad, rad/s).
+    t0, t1 : float
+        Start and end time (s).
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+
+    Returns
+    -------
+    numpy.ndarray
+        (4,) physical state at t1 (free shafts: in the frame theta2 = 0).
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+    RuntimeError
+        The integration fails or stalls.
+    """
     sys = _System(p, mesh_damping)
     x = sys.to_internal(x0)
     region = sys.region_of(float(t0), x)
@@ -1308,16 +1735,49 @@ def reference_flow(p, x0, t0, t1, mesh_damping="always"):
 
 def reference_torque_run(p, x0, knot_t_s, T1_knots, T2_knots, samples_per_period=32,
                          mesh_damping="always"):
-    """Eq. (6) from x0 at t = knot_t_s[0] with input torques linear in time between knots:
+    """Eq. (6) from x0 at t = knot_t_s[0] with input torques linear in time between knots.
+
     T1(t), T2(t) interpolate (knot_t_s, T1_knots), (knot_t_s, T2_knots); p's own T1, T2 are
     replaced by them.  The ramp enters the right-hand side as
     [0, 0, (T1(t) - T1)/I1, -(T2(t) - T2)/I2]; each knot interval is one DOP853 run (the
     right-hand side is smooth inside it).  Samples every mesh period / samples_per_period
     from the first knot (the sample at each interval's end belongs to the next).
 
-    Returns a SimpleNamespace: t_s, x (physical), dte_m at the samples; dte_min_m, dte_max_m
-    (exact extremes: d(delta)/dt = 0 events and the ends); impacts {"drive", "back"}: entries
-    into delta > b / delta < -b; x_end.
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    x0 : array_like
+        (4,) physical state at knot_t_s[0] (rad, rad/s).
+    knot_t_s : array_like
+        (K,) increasing knot times (s), K ≥ 2.
+    T1_knots, T2_knots : array_like
+        (K,) input and output torques at the knots (N·m).
+    samples_per_period : int
+        Samples per mesh period.
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+
+    Returns
+    -------
+    SimpleNamespace
+        t_s, x (physical), dte_m at the samples; dte_min_m, dte_max_m
+        (exact extremes: d(delta)/dt = 0 events and the ends); impacts {"drive", "back"}: entries
+        into delta > b / delta < -b; x_end.
+
+    Raises
+    ------
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
+        Also knots not increasing or of different lengths.
+    RuntimeError
+        The integration fails or stalls.
     """
     sys = _System(p, mesh_damping)
     q = sys.q
@@ -1385,6 +1845,29 @@ def linear_orbit_state(p, region=1, t=0.0, mesh_damping="always"):
 
     x(t) = x_c + Im(X exp(i psi)), psi = w t + phi, x_c = -A^-1 c0,
     X = (i w I - A)^-1 (cs + i cc).  Also returns the DTE mean and amplitude.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    region : {1, 0, -1}
+        Contact state.
+    t : float
+        Time (s).
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+
+    Returns
+    -------
+    SimpleNamespace
+        x (4,) state at t (rad, rad/s), dte_mean_m, dte_amplitude_m (m).
+
+    Raises
+    ------
+    ValueError
+        km_var ≠ 0 or a free shaft (kt1 = 0 or kt2 = 0); or bad parameters.
     """
     q = _params(p)
     if q["km_var"] != 0:
@@ -1409,8 +1892,44 @@ def reference_orbit(p, k=1, x_guess=None, t0=0.0, mesh_damping="always", tol=1e-
     Solves P^k(x) = x on the reduced state with the monodromy matrix from the
     variational equations (saltation for mesh_damping="contact").  Converged when the
     scaled step |dx_c| / scale_c <= tol.  x_guess: default the harmonic region-1
-    orbit (grounded, km_var = 0) else static_state.  Returns SimpleNamespace(x (on
-    the orbit at t0, physical), multipliers, iterations, residual).
+    orbit (grounded, km_var = 0) else static_state.  Steps larger than 1e3 scale units are
+    damped.
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    k : int
+        The period in mesh periods.
+    x_guess : array_like, optional
+        (4,) physical start of Newton at t0.
+    t0 : float
+        Section time (s).
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+    tol : float
+        Convergence on the scaled step.
+    max_iter : int
+        Newton iterations at most.
+
+    Returns
+    -------
+    SimpleNamespace
+        x (on the orbit at t0, physical), multipliers (by |mu|, descending), iterations,
+        residual (the last scaled step).
+
+    Raises
+    ------
+    RuntimeError
+        Newton did not converge within max_iter, or the integration failed.
+    KeyError
+        An unknown parameter.
+    ValueError
+        contact_ratio not in (1, 2), km_var not in [0, 1/(contact_ratio − 1)), a negative kt1, kt2,
+        ct1, ct2 or cm (and, where the system is built, a negative backlash_m or a bad
+        ``mesh_damping``).
     """
     sys = _System(p, mesh_damping)
     if x_guess is None:
@@ -1453,8 +1972,38 @@ def grazing_backlash(p, flank="drive", k=1, b_bracket=None, mesh_damping="always
     flank="back": delta_min of the (single-sided impacting) orbit = -b, found by brentq
     on b within b_bracket = (b_lo, b_hi) (required) with the orbit from
     reference_orbit at each b and its exact extreme from a one-window reference_run.
-    Returns SimpleNamespace(b, dte_range_m (of the grazing orbit), x (orbit state at
-    t = 0), slope (d(delta_min -+ b)/db at the graze)).
+
+    Parameters
+    ----------
+    p : dict or None
+        Parameters by paper symbol (keys of ``PAPER`` and ``EXTENSIONS``, SI units; a
+        ``mesh_damping`` key is tolerated); missing keys take the paper's values.
+    flank : {"drive", "back"}
+        The flank grazed.
+    k : int
+        The orbit's period in mesh periods.
+    b_bracket : tuple of float, optional
+        (b_lo, b_hi) (m), bracketing the graze; required unless the closed form applies.
+    mesh_damping : {"always", "contact"}
+        ``contact``: c_m acts only in contact (the saltation matrix applies at the switches).
+
+    x_guess : array_like, optional
+        Start of the first Newton shooting.
+    xtol_rel : float
+        brentq's tolerance relative to b_hi.
+
+    Returns
+    -------
+    SimpleNamespace
+        b (m), dte_range_m (of the grazing orbit), x (orbit state at
+        t = 0), slope (d(delta_min -+ b)/db at the graze).
+
+    Raises
+    ------
+    ValueError
+        A bad flank, a missing b_bracket, or a b_bracket that does not bracket the graze.
+    RuntimeError
+        Newton shooting or the integration fails.
     """
     q = _params(p)
     if flank not in ("drive", "back"):
@@ -1509,6 +2058,24 @@ def reference_period(poincare, tol=1e-7, scale=None):
     the natural orbit scale: the Poincare value of a rate can be far smaller than its
     amplitude).  Period k if max_j |P_{j+k} - P_j| / scale <= tol for all available j
     (needs at least 2k+1 points).
+
+    Parameters
+    ----------
+    poincare : array_like
+        (n, m) section states, n ≥ 3.
+    tol : float
+        Tolerance in the scaled norm.
+    scale : array_like, optional
+        (m,) per-component scale.
+
+    Returns
+    -------
+    int or None
+
+    Raises
+    ------
+    ValueError
+        poincare not an (n ≥ 3) × m array.
     """
     P = np.asarray(poincare, dtype=float)
     if P.ndim != 2 or P.shape[0] < 3:
@@ -1523,7 +2090,21 @@ def reference_period(poincare, tol=1e-7, scale=None):
 
 
 def poincare_drift(poincare, k, scale=None):
-    """max_j |P_{j+k} - P_j| / scale in the scaled norm of reference_period."""
+    """max_j |P_{j+k} - P_j| / scale in the scaled norm of reference_period.
+
+    Parameters
+    ----------
+    poincare : array_like
+        (n, m) section states.
+    k : int
+        The lag in section points.
+    scale : array_like, optional
+        (m,) per-component scale (default as :func:`reference_period`).
+
+    Returns
+    -------
+    float
+    """
     P = np.asarray(poincare, dtype=float)
     Z = P / _poincare_scale(P, scale)
     return float(np.max(np.abs(Z[k:] - Z[:-k])))
@@ -1537,6 +2118,20 @@ def crosscheck(pair, res, periods=20):
     the propagator, the crossing location and the sampling against an integrator that
     shares no code with it.  ``pair``: a ``gearstudy.gearbox.params.GearPair``; ``res``: its
     ``CaseResult``.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The case's pair.
+    res : CaseResult
+        Its result from :func:`gearstudy.dynamics.solver.simulate`, with a non-empty window.
+    periods : int
+        Mesh periods compared (at most the window).
+
+    Returns
+    -------
+    float
+        The largest deviation over the DTE range (dimensionless).
     """
     p = {k: v for k, v in pair.as_dict().items() if k != "mesh_damping"}
     sys = _System(p, pair.mesh_damping)

@@ -63,7 +63,50 @@ def _solve_exact(rows, n):
 
 
 class TrainModel:
-    """The equations of a train mapping (keys as in a train file)."""
+    """The equations of a train mapping (keys as in a train file).
+
+    M q'' + C q' + K q + Σ_j c_j F_j = T with the dead zone of each mesh (module docstring);
+    nominal speeds from the tooth numbers, solved exactly in fractions.
+
+    Parameters
+    ----------
+    spec : dict
+        The plain mapping of a train file (``Train.as_dict(expanded=True)``: planetary stages
+        written out as their planets and meshes; SI units).
+
+    Attributes
+    ----------
+    names : list of str
+        Body names, in the file's order (the order of q).
+    n : int
+        Number of bodies.
+    m : int
+        Number of meshes.
+    mesh_names : list of str
+        Mesh names.
+    c : numpy.ndarray
+        (m, n) line-of-action coefficients: δ_j = c_j·q − e_j (m/rad).
+    km, cm, b : numpy.ndarray
+        (m,) mesh stiffness (N/m), mesh damping (N·s/m), backlash (m).
+    em, er, phi : numpy.ndarray
+        (m,) mean and amplitude of the transmission error (m), its phase (rad).
+    mesh_hz : numpy.ndarray
+        (m,) mesh frequencies (Hz).
+    periods : numpy.ndarray
+        (m,) mesh periods in T0.
+    T0 : float
+        The fundamental period 1/gcd(f_j) (s).
+    T : numpy.ndarray
+        (n,) applied torques (N·m).
+    ramp : tuple or None
+        (knot times (s), knot torques (K, n) in N·m): torques linear between knots
+        (:func:`torque_run`), else None.
+
+    Raises
+    ------
+    ValueError
+        The nominal speeds are not fixed by the train, or its tooth numbers disagree.
+    """
 
     def __init__(self, spec: dict):
         bodies = spec["bodies"]
@@ -161,7 +204,20 @@ class TrainModel:
     # ---- mesh kinematics
 
     def e_dynamic(self, t):
-        """(e_j − e_m, ė_j) at t (scalar, or a column of times)."""
+        """(e_j − e_m, ė_j) at t (scalar, or a column of times).
+
+        Parameters
+        ----------
+        t : float or numpy.ndarray
+            Time (s); a column (k, 1) gives rows (k, m).
+
+        Returns
+        -------
+        e_m : numpy.ndarray
+            The dynamic part of e_j (m).
+        e_rate_m_s : numpy.ndarray
+            ė_j (m/s).
+        """
         ph = self.w * t + self.phi
         e, ed = self.er * np.sin(ph), self.er * self.w * np.cos(ph)
         if len(self.h_amp):
@@ -171,15 +227,28 @@ class TrainModel:
         return e, ed
 
     def e(self, t):
+        """(e_j, ė_j) at t (m, m/s): :meth:`e_dynamic` plus the mean e_m."""
         e, ed = self.e_dynamic(t)
         return self.em + e, ed
 
     def delta(self, t, y):
+        """(δ_j, δ̇_j) of the state y = [q, q̇] at t (m, m/s)."""
         e, ed = self.e(t)
         return self.c @ y[:self.n] - e, self.c @ y[self.n:] - ed
 
     def stiffness(self, t):
-        """k_j(t): piecewise constant (the stage from the mesh-phase fraction of f_j t − lag_j), or smooth."""
+        """k_j(t): piecewise constant (the stage from the mesh-phase fraction of f_j t − lag_j), or smooth.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+
+        Returns
+        -------
+        numpy.ndarray
+            (m,) mesh stiffnesses (N/m).
+        """
         s = np.mod(self.mesh_hz * t - self.lag, 1.0)
         two = s < self.eps - 1.0
         k = self.km * np.where(self.kv > 0, np.where(two, 1 + self.kv * (2 - self.eps), 1 - self.kv * (self.eps - 1)),
@@ -190,14 +259,36 @@ class TrainModel:
         return k
 
     def torque(self, t):
-        """The applied torques at t: constant, or linear between the knots of a ramp."""
+        """The applied torques at t: constant, or linear between the knots of a ramp.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n,) torques (N·m).
+        """
         if self.ramp is None:
             return self.T
         tk, Tk = self.ramp
         return np.array([np.interp(t, tk, Tk[:, i]) for i in range(self.n)])
 
     def switch_times(self, t0, t1):
-        """Stiffness-stage changes in (t0, t1), and a ramp's knots (the right-hand side's kinks)."""
+        """Stiffness-stage changes in (t0, t1), and a ramp's knots (the right-hand side's kinks).
+
+        Parameters
+        ----------
+        t0, t1 : float
+            The open interval (s).
+
+        Returns
+        -------
+        list of float
+            Sorted times (s).
+        """
         out = [float(t) for t in self.ramp[0] if t0 < t < t1] if self.ramp is not None else []
         for j in np.flatnonzero(self.kv > 0):
             f = self.mesh_hz[j]
@@ -210,7 +301,21 @@ class TrainModel:
         return sorted(set(out))
 
     def rhs(self, states, t_mid):
-        """f(t, y) for fixed contact states; the stiffness of the stage holding at t_mid."""
+        """f(t, y) for fixed contact states; the stiffness of the stage holding at t_mid.
+
+        Parameters
+        ----------
+        states : numpy.ndarray
+            (m,) contact state per mesh: −1 back flank, 0 gap, +1 drive flank.
+        t_mid : float
+            A time inside the piece (s): its rectangular-wave stage (a smooth wave is evaluated at
+            every t instead).
+
+        Returns
+        -------
+        callable
+            ``f(t, y)`` for ``solve_ivp``.
+        """
         k = self.stiffness(t_mid) * (states != GAP)
         d = np.where(states != GAP, self.cm, self.cm if self.always else 0.0)
         K = self.K0 + (self.c.T * k) @ self.c
@@ -285,8 +390,44 @@ def _skipped(model: TrainModel, states, meta, sol, t_stop) -> bool:
 
 def advance(model: TrainModel, y, t, t_end, states=None, t_eval=(), rtol=RTOL, max_step=None, record=None):
     """Integrate from (t, y) to t_end.  Returns (y_end, states_end, samples at t_eval).
-    record: a dict accumulating per mesh 'min', 'max' (δ), 'drive', 'back' (contact onsets) and
-    'visited' (states)."""
+
+    Region-wise DOP853 with a terminal event on every surface δ_j = ±b_j that bounds the current
+    states; a piece in which an extremum lies beyond a surface is redone with an eighth of the step.
+
+    Parameters
+    ----------
+    model : TrainModel
+        The train's equations.
+    y : array_like
+        (2n,) state [q (rad), q̇ (rad/s)] at t.
+    t, t_end : float
+        Start and end time (s).
+    states : array_like, optional
+        (m,) contact states at t; default those of y.
+    t_eval : array_like
+        Sample times in (t, t_end] (s).
+    rtol : float
+        Relative tolerance of DOP853.  Default ``RTOL`` = 1e-12.
+    max_step : float, optional
+        Largest step (s); default 1/40 of the period of the fastest mode, mesh or harmonic.
+    record : dict, optional
+        A dict accumulating per mesh 'min', 'max' (δ), 'drive', 'back' (contact onsets) and
+        'visited' (states).
+
+    Returns
+    -------
+    y_end : numpy.ndarray
+        (2n,) state at t_end.
+    states_end : numpy.ndarray
+        (m,) contact states at t_end.
+    samples : numpy.ndarray
+        (len(t_eval), 2n) states at t_eval.
+
+    Raises
+    ------
+    RuntimeError
+        The integration fails, or a crossing cannot be resolved.
+    """
     y = np.array(y, dtype=float)
     states = _states_of(model, t, y) if states is None else np.array(states)
     base_step = max_step or 1.0 / (40.0 * _fastest_hz(model))
@@ -356,7 +497,23 @@ def _fastest_hz(model: TrainModel) -> float:
 
 def static_state(model: TrainModel) -> np.ndarray:
     """Rest under the mean load (e = e_m), with each mesh in the state its δ is in (grounded
-    trains: K_states q = T + Σ c_j k_j (e_m + σ_j b_j))."""
+    trains: K_states q = T + Σ c_j k_j (e_m + σ_j b_j)).
+
+    Parameters
+    ----------
+    model : TrainModel
+        The train's equations.
+
+    Returns
+    -------
+    numpy.ndarray
+        (2n,) [q (rad), 0].
+
+    Raises
+    ------
+    RuntimeError
+        No consistent set of contact states.
+    """
     states = np.full(model.m, DRIVE)
     for _ in range(3**model.m + 1):
         k = model.km * (states != GAP)
@@ -372,10 +529,48 @@ def static_state(model: TrainModel) -> np.ndarray:
 
 def run(spec: dict, *, y0=None, t0: float = 0.0, transient_periods: int, window_periods: int,
         samples_per_period: int = 0, rtol: float = RTOL, max_step=None) -> SimpleNamespace:
-    """From y0 (default the static state) at t0 (a multiple of T0), a transient of
+    """Transient and window of a train: per mesh its regime, contact onsets and exact δ extremes.
+
+    From y0 (default the static state) at t0 (a multiple of T0), a transient of
     ``transient_periods`` fundamental periods, then a window of ``window_periods``: per mesh its
     regime, contact onsets per mesh period on each flank, exact δ extremes; Poincaré points at
-    the period ends; δ at ``samples_per_period`` samples per T0 of the window (if > 0)."""
+    the period ends; δ at ``samples_per_period`` samples per T0 of the window (if > 0).
+
+    Parameters
+    ----------
+    spec : dict
+        The plain mapping of a train file (``Train.as_dict(expanded=True)``: planetary stages
+        written out as their planets and meshes; SI units).
+    y0 : array_like, optional
+        (2n,) start state [q (rad), q̇ (rad/s)]; default :func:`static_state`.
+    t0 : float
+        Start time (s), a multiple of T0.
+    transient_periods : int
+        Fundamental periods of transient.
+    window_periods : int
+        Fundamental periods in the window.
+    samples_per_period : int
+        Samples of δ per T0 in the window (0: none).
+    rtol : float
+        Relative tolerance of DOP853.
+    max_step : float, optional
+        Largest step (s).
+
+    Returns
+    -------
+    SimpleNamespace
+        ``model``, ``t_end``, ``y_end``, ``poincare`` (window_periods, 2n), ``regimes`` (per
+        mesh), ``impacts_drive``, ``impacts_back`` (onsets per mesh period), ``dte_min``,
+        ``dte_max`` (m), ``T0`` (s), ``mesh_hz`` (Hz); with samples also ``t`` (s) and ``dte``
+        (samples, meshes) in m.
+
+    Raises
+    ------
+    ValueError
+        Speeds not fixed by the train, or tooth numbers that disagree.
+    RuntimeError
+        The integration fails.
+    """
     model = TrainModel(spec)
     y = static_state(model) if y0 is None else np.array(y0, dtype=float)
     t = float(t0)
@@ -420,7 +615,30 @@ def torque_run(spec: dict, y0, knot_t_s, knots: dict, t_eval, rtol: float = RTOL
     """From y0 at knot_t_s[0] to knot_t_s[-1] with the torques of the bodies in ``knots``
     ({body: values at knot_t_s}) linear in time between the knots (the other bodies keep the
     file's torques).  Returns t_s (= t_eval), dte_m (samples × meshes) at t_eval, the exact δ
-    extremes dte_min_m, dte_max_m and contact onsets drive, back per mesh, y_end."""
+    extremes dte_min_m, dte_max_m and contact onsets drive, back per mesh, y_end.
+
+    Parameters
+    ----------
+    spec : dict
+        The plain mapping of a train file (``Train.as_dict(expanded=True)``: planetary stages
+        written out as their planets and meshes; SI units).
+    y0 : array_like
+        (2n,) state at knot_t_s[0].
+    knot_t_s : array_like
+        (K,) increasing knot times (s).
+    knots : dict
+        ``{body: (K,) torques (N·m)}``.
+    t_eval : array_like
+        Sample times (s).
+    rtol : float
+        Relative tolerance of DOP853.
+
+    Returns
+    -------
+    SimpleNamespace
+        ``t_s`` (s), ``dte_m`` (samples, meshes) in m, ``dte_min_m``, ``dte_max_m`` (m), ``drive``,
+        ``back`` (onsets per mesh), ``y_end``.
+    """
     model = TrainModel(spec)
     tk = np.asarray(knot_t_s, dtype=float)
     Tk = np.tile(model.T, (len(tk), 1))
@@ -442,7 +660,23 @@ def torque_run(spec: dict, y0, knot_t_s, knots: dict, t_eval, rtol: float = RTOL
 def crosscheck(spec: dict, res, periods: int = 1) -> np.ndarray:
     """Per mesh: max |δ_package − δ_reference| over the DTE range, over ``periods`` fundamental
     periods of the steady window of ``res`` (a gearstudy CaseResult of the train ``spec``), the
-    reference started from the window's first state (``res.angles_rad``, ``res.rates_rad_s``)."""
+    reference started from the window's first state (``res.angles_rad``, ``res.rates_rad_s``).
+
+    Parameters
+    ----------
+    spec : dict
+        The plain mapping of a train file (``Train.as_dict(expanded=True)``: planetary stages
+        written out as their planets and meshes; SI units).
+    res : CaseResult
+        The package's result for that train.
+    periods : int
+        Fundamental periods compared (at most the window).
+
+    Returns
+    -------
+    numpy.ndarray
+        (m,) deviations over each mesh's DTE range (dimensionless).
+    """
     model = TrainModel(spec)
     N = res.samples_per_section
     n = min(len(res.t_s), periods * N + 1)
