@@ -86,6 +86,19 @@ class Tolerance:
     ``bounds`` is the physical range (low, high) the caller told :func:`parse_spec` about;
     :meth:`ppf` never returns a value outside it (a normal may leak at most :data:`MAX_OUTSIDE`
     of its mass past a bound; those values are set onto the bound).
+
+    ``tol["std"]`` gives a field's value.  Build one with :func:`parse_spec`, which validates.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name (``backlash_m``, ``stage2.backlash_m``).
+    dist : str
+        ``normal``, ``truncnormal`` or ``uniform`` (:data:`DISTRIBUTIONS`).
+    fields : tuple
+        ((field, value), ...) in :data:`DISTRIBUTIONS` order, in the parameter's units.
+    bounds : tuple
+        (low, high) physical range; ±inf for none.  Default (−inf, inf).
     """
 
     name: str
@@ -109,14 +122,27 @@ class Tolerance:
 
     @property
     def mean(self) -> float:
+        """Mean of the distribution as sampled (of the truncated one for ``truncnormal``)."""
         return float(self.frozen.mean())
 
     @property
     def std(self) -> float:
+        """Standard deviation of the distribution as sampled (of the truncated one for ``truncnormal``)."""
         return float(self.frozen.std())
 
     def ppf(self, u) -> np.ndarray:
-        """Values at probabilities u ∈ (0, 1) (inverse CDF), within the physical bounds."""
+        """Values at probabilities u ∈ (0, 1) (inverse CDF), within the physical bounds.
+
+        Parameters
+        ----------
+        u : float or array_like
+            Probabilities; clipped to [2⁻³¹, 1 − 2⁻³¹] (a Sobol' point 0 would give −inf).
+
+        Returns
+        -------
+        numpy.ndarray
+            Parameter values, clipped to :attr:`bounds`.
+        """
         x = np.asarray(self.frozen.ppf(np.clip(np.asarray(u, dtype=float), _U_EDGE, 1.0 - _U_EDGE)), dtype=float)
         return np.clip(x, self.bounds[0], self.bounds[1])
 
@@ -125,6 +151,7 @@ class Tolerance:
         return {"dist": self.dist, **dict(self.fields)}
 
     def describe(self) -> str:
+        """One line, e.g. ``normal(mean=2e-05, std=1e-06)``."""
         return f"{self.dist}(" + ", ".join(f"{k}={_num(v)}" for k, v in self.fields) + ")"
 
 
@@ -217,8 +244,30 @@ def parse_spec(config: Mapping, bounds: Mapping | None = None, *, prefix: str = 
     may put at most ``max_outside`` (default 1e-6) of its mass beyond it; ``samples`` never
     returns a value outside it.
 
-    Raises ValueError, one line naming the key and the allowed values, e.g.
-    ``tolerances.backlash_m.std = -1 is out of range: allowed > 0``.
+    Parameters
+    ----------
+    config : Mapping
+        ``{name: {"dist": ..., field: value, ...}}``, non-empty; names non-empty strings.
+    bounds : Mapping, optional
+        ``{name: (low, high)}`` physical ranges, None for no bound; low < high.
+    prefix : str
+        The config key the messages name.
+    max_outside : float
+        The mass a normal may put beyond a physical bound.  Default ``MAX_OUTSIDE`` = 1e-6.
+
+    Returns
+    -------
+    dict
+        ``{name: Tolerance}``, sorted by name.
+
+    Raises
+    ------
+    InputError
+        A ``ValueError`` with one line naming the key and the allowed values, e.g.
+        ``tolerances.backlash_m.std = -1 is out of range: allowed > 0``: an unknown distribution, a
+        missing or unknown field, a value not finite, std ≤ 0, low ≥ high, a uniform or truncnormal
+        outside the physical bounds, a truncnormal whose [low, high] holds ≤ 1e-12 of the parent's
+        mass, a normal beyond a bound by more than ``max_outside``, or a malformed ``bounds``.
     """
     if not isinstance(config, Mapping) or not config:
         raise InputError(f"{prefix} = {config!r}: allowed a non-empty mapping of parameter name to "
@@ -236,7 +285,18 @@ def _as_spec(spec) -> dict[str, Tolerance]:
 
 
 def spec_config(spec) -> dict:
-    """The canonical config mapping of a parsed spec (round-trips through :func:`parse_spec`)."""
+    """The canonical config mapping of a parsed spec (round-trips through :func:`parse_spec`).
+
+    Parameters
+    ----------
+    spec : dict
+        ``{name: Tolerance}`` or a config mapping.
+
+    Returns
+    -------
+    dict
+        ``{name: {"dist": ..., field: value, ...}}``, sorted by name.
+    """
     return {k: t.to_config() for k, t in _as_spec(spec).items()}
 
 
@@ -246,7 +306,22 @@ def spec_config(spec) -> dict:
 
 def sobol_size(n: int) -> int:
     """The number of points actually used for a request of n: the next power of two ≥ n (Sobol'
-    points are balanced, and their error bounds hold, only for powers of two)."""
+    points are balanced, and their error bounds hold, only for powers of two).
+
+    Parameters
+    ----------
+    n : int
+        Requested points (≥ 1).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        n not an integer ≥ 1.
+    """
     if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
         raise InputError(f"n = {n!r} is out of range: allowed an integer >= 1 (a power of two)")
     return 1 << (int(n) - 1).bit_length()
@@ -270,8 +345,7 @@ def _rows(rows, total: int) -> tuple[int, int]:
 
 
 def samples(spec, n: int, seed: int, *, rows: tuple[int, int] | None = None) -> dict[str, np.ndarray]:
-    """Samples of every toleranced parameter: ``{name: array}``, names sorted. ``spec``: what
-    :func:`parse_spec` returned, or a config mapping (then parsed without physical bounds).
+    """Samples of every toleranced parameter: ``{name: array}``, names sorted.
 
     Scrambled Sobol' points in [0, 1)^d (``scipy.stats.qmc.Sobol(d, scramble=True,
     rng=numpy.random.default_rng(seed))``), one dimension per parameter in name order, mapped through
@@ -281,6 +355,39 @@ def samples(spec, n: int, seed: int, *, rows: tuple[int, int] | None = None) -> 
     ``rows=(i0, i1)`` returns rows [i0, i1) of the n-point design only, bit-identical to the same rows
     of the whole design (the sequence is fast-forwarded), so jobs can share one design. The same seed
     gives the same samples.
+
+    Parameters
+    ----------
+    spec : dict
+        What :func:`parse_spec` returned (``{name: Tolerance}``), or a config mapping (then parsed
+        without physical bounds).
+    n : int
+        Points of the whole design (a power of two).
+    seed : int
+        Seed of the scrambling.
+    rows : tuple of int, optional
+        (i0, i1), 0 ≤ i0 ≤ i1 ≤ the design's size.
+
+    Returns
+    -------
+    dict
+        ``{name: (i1 − i0,) array}`` in the parameters' units.
+
+    Raises
+    ------
+    InputError
+        n not an integer ≥ 1, rows out of range, or a config mapping that does not parse.
+
+    Warns
+    -----
+    UserWarning
+        n is not a power of two (rounded up).
+
+    References
+    ----------
+    I. M. Sobol', "On the distribution of points in a cube and the approximate evaluation of
+    integrals", USSR Comput. Math. Math. Phys. 7(4), 86-112 (1967); the scrambled sequence of
+    ``scipy.stats.qmc.Sobol``.
     """
     tol = _as_spec(spec)
     size = _rounded(n, "n")
@@ -295,7 +402,22 @@ def samples(spec, n: int, seed: int, *, rows: tuple[int, int] | None = None) -> 
 
 
 def as_rows(values: Mapping[str, np.ndarray]) -> list[dict]:
-    """``{name: array}`` → one ``{name: float}`` per sample (what :func:`evaluate` passes the model)."""
+    """``{name: array}`` → one ``{name: float}`` per sample (what :func:`evaluate` passes the model).
+
+    Parameters
+    ----------
+    values : Mapping
+        ``{name: array}``, all of one length.
+
+    Returns
+    -------
+    list of dict
+
+    Raises
+    ------
+    InputError
+        Columns of different lengths.
+    """
     names = list(values)
     columns = [np.asarray(values[k]) for k in names]
     lengths = {len(c) for c in columns}
@@ -317,6 +439,28 @@ def evaluate(model: Callable[[dict], Mapping], values: Mapping[str, np.ndarray],
     is called after every ``every`` samples (default: about 20 times in all) and after the last.
     An exception from the model propagates with a note naming the sample index and its values.
     For a chunk of a design, pass that chunk's samples and concatenate the outputs in row order.
+
+    Parameters
+    ----------
+    model : callable
+        ``model({name: float}) -> {output: value}``.
+    values : Mapping
+        ``{name: array}`` samples (:func:`samples`, :func:`sobol_design`).
+    progress : callable, optional
+        ``progress(done, total)``.
+    every : int, optional
+        Samples between progress calls.
+
+    Returns
+    -------
+    dict
+        ``{output: numpy.ndarray}``, one entry per sample.
+
+    Raises
+    ------
+    InputError
+        A sample's outputs differ in name from sample 0's, or the columns of ``values`` differ in
+        length.
     """
     rows = as_rows(values)
     total = len(rows)
@@ -342,7 +486,20 @@ def evaluate(model: Callable[[dict], Mapping], values: Mapping[str, np.ndarray],
 
 
 def progress_printer(write: Callable[[str], None] = print, label: str = "samples") -> Callable[[int, int], None]:
-    """A ``progress(done, total)`` that writes ``"samples 128 / 1024, 41.2 /s"`` via ``write``."""
+    """A ``progress(done, total)`` that writes ``"samples 128 / 1024, 41.2 /s"`` via ``write``.
+
+    Parameters
+    ----------
+    write : callable
+        Takes one line.
+    label : str
+        The first word.
+
+    Returns
+    -------
+    callable
+        ``progress(done, total)``; the rate is samples per second of wall time since creation.
+    """
     start = time.perf_counter()
 
     def report(done: int, total: int) -> None:
@@ -357,7 +514,33 @@ def progress_printer(write: Callable[[str], None] = print, label: str = "samples
 # --------------------------------------------------------------------------------------------------
 
 def wilson_interval(k: int, n: int, conf: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion k/n at confidence ``conf``."""
+    """Wilson score interval of a binomial proportion k/n at confidence ``conf``.
+
+    The lower end is 0 at k = 0 and the upper 1 at k = n, never outside [0, 1].
+
+    Parameters
+    ----------
+    k : int
+        Successes, 0 ≤ k ≤ n.
+    n : int
+        Trials, n ≥ 1.
+    conf : float
+        Confidence level, in (0, 1).
+
+    Returns
+    -------
+    low, high : float
+
+    Raises
+    ------
+    InputError
+        n < 1 or k outside [0, n].
+
+    References
+    ----------
+    E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+    J. Am. Stat. Assoc. 22, 209-212 (1927).
+    """
     if n <= 0 or not 0 <= k <= n:
         raise InputError(f"k = {k}, n = {n}: allowed 0 <= k <= n, n >= 1")
     z = float(stats.norm.isf((1.0 - conf) / 2.0))
@@ -368,7 +551,33 @@ def wilson_interval(k: int, n: int, conf: float = 0.95) -> tuple[float, float]:
 
 
 def clopper_pearson_interval(k: int, n: int, conf: float = 0.95) -> tuple[float, float]:
-    """Clopper–Pearson ("exact") interval of a binomial proportion k/n at confidence ``conf``."""
+    """Clopper–Pearson ("exact") interval of a binomial proportion k/n at confidence ``conf``.
+
+    From beta quantiles: at least the nominal coverage for every p.
+
+    Parameters
+    ----------
+    k : int
+        Successes, 0 ≤ k ≤ n.
+    n : int
+        Trials, n ≥ 1.
+    conf : float
+        Confidence level, in (0, 1).
+
+    Returns
+    -------
+    low, high : float
+
+    Raises
+    ------
+    InputError
+        n < 1 or k outside [0, n].
+
+    References
+    ----------
+    C. J. Clopper, E. S. Pearson, "The use of confidence or fiducial limits illustrated in the case
+    of the binomial", Biometrika 26, 404-413 (1934).
+    """
     if n <= 0 or not 0 <= k <= n:
         raise InputError(f"k = {k}, n = {n}: allowed 0 <= k <= n, n >= 1")
     alpha = 1.0 - conf
@@ -382,8 +591,9 @@ def regime_probabilities(labels, categories=None, *, conf: float = 0.95, method:
     label and its ``conf`` interval.
 
     ``categories`` fixes the regimes listed (and their order), with a zero count for one that no sample
-    has; a label not among them raises ValueError (e.g. a failed case: filter those out first and say
-    so). Without it, the labels seen, sorted. A gear train: one call per mesh, with that mesh's labels.
+    has; a label not among them raises InputError (a ValueError; e.g. a failed case: filter those out
+    first and say so). Without it, the labels seen, sorted. A gear train: one call per mesh, with that
+    mesh's labels.
 
     Interval: ``wilson`` (default) — the Wilson score interval keeps close to its nominal coverage even
     for p near 0 or 1 (where regimes of a tolerance study often are: a regime seen in 0 or 3 of 1024
@@ -394,6 +604,34 @@ def regime_probabilities(labels, categories=None, *, conf: float = 0.95, method:
     error of QMC on an indicator whose boundary is a smooth surface decays faster than n^-1/2); the
     interval is therefore conservative-ish, not exact. An independent error estimate needs
     replicates with different seeds.
+
+    Parameters
+    ----------
+    labels : array_like
+        One regime label per sample (at least one).
+    categories : iterable of str, optional
+        The regimes to list, in order (e.g. :data:`gearstudy.core.vocabulary.REGIMES`).
+    conf : float
+        Confidence level, 0 < conf < 1.
+    method : {"wilson", "clopper-pearson"}
+        The interval.
+
+    Returns
+    -------
+    list of dict
+        ``{regime, count, n, p, low, high, method}`` per regime.
+
+    Raises
+    ------
+    InputError
+        An unknown method, conf outside (0, 1), no labels, or a label not among ``categories``.
+
+    References
+    ----------
+    E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+    J. Am. Stat. Assoc. 22, 209-212 (1927).
+    C. J. Clopper, E. S. Pearson, "The use of confidence or fiducial limits illustrated in the case
+    of the binomial", Biometrika 26, 404-413 (1934).
     """
     if method not in INTERVALS:
         raise InputError(f"method = {method!r} is not supported: allowed {', '.join(INTERVALS)}")
@@ -515,18 +753,50 @@ def backlash_threshold(backlash, double_sided, *, level: float = 0.95, conf: flo
     (``n_boot`` resamples of the (b, double-sided) pairs, seeded) at ``conf``. It treats the samples as
     independent and does not cover a wrong link; ``fraction_below`` (the observed fraction of
     double-sided among the samples with b ≤ b*, ≥ level if the fit is right) is a check that does.
-
-    ``double_sided``: booleans, or regime labels compared with ``event``. Returns a dict:
-    ``b_star, low, high`` (m), ``b_median`` (P = 1/2), ``spread`` (s; the logistic scale for logit),
-    ``level, conf, link, n, n_event, fraction_below, n_boot, n_boot_undefined`` and ``status``:
-    ``ok``; ``extrapolated`` (b* outside the sampled backlash range: widen it); ``separated`` (no
-    sample overlap: a sharp threshold b_c, b* = the middle of the gap between the largest
-    double-sided and the smallest other backlash, the interval that gap); ``all-event`` (b* = +inf:
-    every sample double-sided; interval [max b, inf]) or ``no-event`` (b* = −inf; [−inf, min b]);
-    ``increasing`` (P grows with b: b* is undefined, nan); ``not-converged`` (the fit did not
-    converge: nan). Bootstrap resamples with an undefined b* are counted in ``n_boot_undefined``.
     With Sobol' samples (not independent) the bootstrap interval is conservative-ish, as in
     :func:`regime_probabilities`.
+
+    Parameters
+    ----------
+    backlash : array_like
+        Backlash of each sample (m), finite.
+    double_sided : array_like
+        Booleans, or regime labels compared with ``event``; as many as ``backlash`` (≥ 2).
+    level : float
+        The probability b* guarantees, 0 < level < 1.
+    conf : float
+        Confidence of the bootstrap interval, 0 < conf < 1.
+    link : {"probit", "logit"}
+        The fitted link.
+    n_boot : int
+        Bootstrap resamples.
+    seed : int
+        Seed of the resampling.
+    event : str
+        The label that counts as an event.
+
+    Returns
+    -------
+    dict
+        ``b_star, low, high`` (m), ``b_median`` (P = 1/2), ``spread`` (s; the logistic scale for logit),
+        ``level, conf, link, n, n_event, fraction_below, n_boot, n_boot_undefined`` and ``status``:
+        ``ok``; ``extrapolated`` (b* outside the sampled backlash range: widen it); ``separated`` (no
+        sample overlap: a sharp threshold b_c, b* = the middle of the gap between the largest
+        double-sided and the smallest other backlash, the interval that gap); ``all-event`` (b* = +inf:
+        every sample double-sided; interval [max b, inf]) or ``no-event`` (b* = −inf; [−inf, min b]);
+        ``increasing`` (P grows with b: b* is undefined, nan); ``not-converged`` (the fit did not
+        converge: nan). Bootstrap resamples with an undefined b* are counted in ``n_boot_undefined``.
+
+    Raises
+    ------
+    InputError
+        An unknown link, level or conf outside (0, 1), arrays of different lengths or fewer than 2,
+        or a non-finite backlash.
+
+    References
+    ----------
+    B. Efron, R. J. Tibshirani, An Introduction to the Bootstrap, Chapman & Hall (1993): the
+    percentile interval.
     """
     if link not in LINKS:
         raise InputError(f"link = {link!r} is not supported: allowed {', '.join(LINKS)}")
@@ -587,7 +857,21 @@ def _salib():
 class SobolDesign:
     """What :func:`sobol_indices` needs to know about a design: JSON-able (:meth:`to_dict`), so the
     job that gathers the outputs can rebuild it (:meth:`from_dict`) and the samples (``sobol_design``
-    of :meth:`spec`)."""
+    of :meth:`spec`).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The parameters, sorted.
+    n_base : int
+        N, the base sample size (a power of two).
+    seed : int
+        The design's seed.
+    config : dict
+        Canonical tolerance config (:func:`spec_config`).
+    bounds : dict
+        The physical bounds the spec was parsed with, ``{name: (low, high)}``.
+    """
 
     names: tuple
     n_base: int
@@ -602,18 +886,32 @@ class SobolDesign:
 
     @property
     def problem(self) -> dict:
+        """SALib's problem dict: the unit hypercube, one dimension per parameter."""
         d = len(self.names)
         return {"num_vars": d, "names": list(self.names), "bounds": [[0.0, 1.0]] * d}
 
     def spec(self) -> dict[str, Tolerance]:
+        """The tolerances, parsed again from :attr:`config` and :attr:`bounds` (``{name: Tolerance}``)."""
         return parse_spec(self.config, {k: tuple(v) for k, v in self.bounds.items()})
 
     def to_dict(self) -> dict:
+        """JSON-ready form (infinite bounds as None), for :meth:`from_dict`."""
         return {"names": list(self.names), "n_base": self.n_base, "seed": self.seed, "config": self.config,
                 "bounds": {k: [None if math.isinf(v) else v for v in b] for k, b in self.bounds.items()}}
 
     @classmethod
     def from_dict(cls, data: Mapping) -> "SobolDesign":
+        """The design from :meth:`to_dict`'s mapping.
+
+        Parameters
+        ----------
+        data : Mapping
+            ``names, n_base, seed, config, bounds`` (None for no bound).
+
+        Returns
+        -------
+        SobolDesign
+        """
         bounds = {k: (-math.inf if low is None else float(low), math.inf if high is None else float(high))
                   for k, (low, high) in data["bounds"].items()}
         return cls(tuple(data["names"]), int(data["n_base"]), int(data["seed"]), dict(data["config"]), bounds)
@@ -634,6 +932,44 @@ def sobol_design(spec, n_base: int, seed: int, *, rows: tuple[int, int] | None =
 
     ``rows=(i0, i1)``: only those rows of the whole design (the design is deterministic for a seed);
     concatenate the outputs of all rows, in order, for :func:`sobol_indices`.
+
+    Parameters
+    ----------
+    spec : dict
+        What :func:`parse_spec` returned (``{name: Tolerance}``), or a config mapping (then parsed
+        without physical bounds).
+    n_base : int
+        N, the base sample size (a power of two).
+    seed : int
+        Seed of the scrambling.
+    rows : tuple of int, optional
+        (i0, i1), 0 ≤ i0 ≤ i1 ≤ N·(d + 2).
+
+    Returns
+    -------
+    samples : dict
+        ``{name: array}`` of the rows, in the parameters' units.
+    design : SobolDesign
+
+    Raises
+    ------
+    InputError
+        n_base not an integer ≥ 1, rows out of range, or a config that does not parse.
+    ImportError
+        SALib is not installed.
+
+    Warns
+    -----
+    UserWarning
+        n_base is not a power of two (rounded up).
+
+    References
+    ----------
+    A. Saltelli, P. Annoni, I. Azzini, F. Campolongo, M. Ratto, S. Tarantola, "Variance based
+    sensitivity analysis of model output. Design and estimator for the total sensitivity index",
+    Comput. Phys. Commun. 181, 259-270 (2010); M. J. W. Jansen, "Analysis of variance designs for
+    model output", Comput. Phys. Commun. 117, 35-43 (1999); J. Herman, W. Usher, "SALib: An
+    open-source Python library for sensitivity analysis", J. Open Source Softw. 2(9), 97 (2017).
     """
     tol = _as_spec(spec)
     sample, _ = _salib()
@@ -658,6 +994,44 @@ def sobol_indices(design: SobolDesign, outputs, *, conf: float = 0.95, n_resampl
     resamples of the N base rows (seeded: ``seed``, default the design's), at ``conf``; it treats the
     Sobol' rows as independent, so it is conservative-ish. A constant output has no variance to share:
     the indices are nan (with a warning).
+
+    Parameters
+    ----------
+    design : SobolDesign
+        The design the outputs belong to.
+    outputs : array_like
+        (N·(d + 2),) finite model outputs, in design order.
+    conf : float
+        Confidence level of the intervals.
+    n_resamples : int
+        Bootstrap resamples.
+    seed : int, optional
+        Seed of the resampling; default the design's.
+
+    Returns
+    -------
+    list of dict
+        ``{parameter, S1, S1_conf, ST, ST_conf}`` per parameter, in name order.
+
+    Raises
+    ------
+    InputError
+        Not N·(d + 2) outputs, or a non-finite one.
+    ImportError
+        SALib is not installed.
+
+    Warns
+    -----
+    UserWarning
+        A constant output (the indices are nan).
+
+    References
+    ----------
+    A. Saltelli, P. Annoni, I. Azzini, F. Campolongo, M. Ratto, S. Tarantola, "Variance based
+    sensitivity analysis of model output. Design and estimator for the total sensitivity index",
+    Comput. Phys. Commun. 181, 259-270 (2010); M. J. W. Jansen, "Analysis of variance designs for
+    model output", Comput. Phys. Commun. 117, 35-43 (1999); J. Herman, W. Usher, "SALib: An
+    open-source Python library for sensitivity analysis", J. Open Source Softw. 2(9), 97 (2017).
     """
     _, analyze = _salib()
     y = np.asarray(outputs, dtype=float).ravel()

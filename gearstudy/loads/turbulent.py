@@ -47,14 +47,38 @@ from gearstudy.gearbox.params import GearPair
 
 def applied_torques(system) -> tuple[tuple[str, float], ...]:
     """The torques a ramp varies, as (name, N·m now): the pair's (T1, T2) (T2 against the gear's
-    rotation), a train's ``<body>.torque`` in the order of its file. Knots give one column each."""
+    rotation), a train's ``<body>.torque`` in the order of its file. Knots give one column each.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+
+    Returns
+    -------
+    tuple
+        ((name, torque N·m), ...).
+    """
     if isinstance(system, GearPair):
         return (("T1", system.T1), ("T2", system.T2))
     return tuple((f"{body}.torque", float(value)) for body, value in model.as_system(system).train.torques)
 
 
 def with_torques(system, values):
-    """The system with its :func:`applied_torques` set to ``values`` (same order)."""
+    """The system with its :func:`applied_torques` set to ``values`` (same order).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+    values : iterable of float
+        Torques (N·m), in the order of :func:`applied_torques`.
+
+    Returns
+    -------
+    GearPair or Train
+        A copy with those torques (a System gives its Train).
+    """
     values = [float(v) for v in values]
     if isinstance(system, GearPair):
         return system.replace(T1=values[0], T2=values[1])
@@ -66,7 +90,18 @@ def with_torques(system, values):
 
 def torque_inputs(system) -> np.ndarray:
     """G (nx, q): ∂g/∂T of the integrated state for each of :func:`applied_torques` (a torque on a
-    body accelerates it by T/I; the pair's T2 acts against the gear's rotation)."""
+    body accelerates it by T/I; the pair's T2 acts against the gear's rotation).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx, q) per N·m.
+    """
     s = model.as_system(system)
     t = s.train
     n = len(t.bodies)
@@ -109,7 +144,23 @@ def _steps(tab, knot_periods, knot_steps) -> tuple[int, float]:
 def knot_spacing(system, dt_s: float, samples_per_period: int = SolverOptions.samples_per_period) -> dict:
     """The knot spacing for a requested ``dt_s``: {"knot_periods": k} (a whole number of fundamental
     periods, at least one) when T0 ≤ dt_s, else {"knot_steps": k} (a whole number of steps, T0 too
-    long: the 5-MW's); and "dt_s", the spacing it gives.  Pass the first key on to :func:`run`."""
+    long: the 5-MW's); and "dt_s", the spacing it gives.  Pass the first key on to :func:`run`.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+    dt_s : float
+        The requested knot spacing (s): the wind series' sample step.
+    samples_per_period : int
+        Samples per period of the fastest mesh, as the solver option (raised where a fast mode
+        needs more: :func:`~gearstudy.dynamics.kernel.samples_per_T0_for`).
+
+    Returns
+    -------
+    dict
+        ``{"knot_periods": k, "dt_s": k·T0}`` or ``{"knot_steps": k, "dt_s": k·h}`` (s).
+    """
     s = model.as_system(system)
     T0 = s.train.fundamental_period_s
     if T0 <= dt_s:
@@ -134,7 +185,47 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
     state ``x0`` at t = 0, over len(knots) − 1 pieces. ``knots`` (K, q): one column per
     :func:`applied_torques`. ``samples_per_period``: samples per period of the fastest mesh, as the
     solver option (the contact-state fractions are over these instants). ``progress(seconds done,
-    seconds planned)``: called every few seconds of a long run."""
+    seconds planned)``: called every few seconds of a long run.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+    knots : array_like
+        (K, q) torques at the knots (N·m), K ≥ 2, one column per :func:`applied_torques`, finite.
+    knot_periods : int or None
+        Fundamental periods T0 between knots (a whole number ≥ 1), or None with ``knot_steps``.
+    x0 : array_like
+        (nx,) integrated state at t = 0 (``System.state_names``).
+    samples_per_period : int
+        Samples per period of the fastest mesh, as the solver option (raised where a fast mode
+        needs more: :func:`~gearstudy.dynamics.kernel.samples_per_T0_for`).
+    knot_steps : int, optional
+        Steps between knots (a whole number ≥ 1), instead of ``knot_periods`` (exactly one of
+        the two).
+    progress : callable, optional
+        ``progress(seconds done, seconds planned)`` (simulated seconds).
+
+    Returns
+    -------
+    dict
+        ``status`` (``ok``, or the kernel's message of a numerical failure, or the undamped free
+        flight met mid-run: then every statistic is NaN), ``meshes`` (per mesh: ``name``,
+        ``fraction`` of the sample instants in back, free, drive contact, ``impacts_drive``,
+        ``impacts_back`` (contact onsets), ``dte_min_m``, ``dte_max_m`` (m),
+        ``longest_double_sided_s`` (s: the longest run of consecutive mesh periods with a
+        back-flank contact), ``double_sided_fraction`` (of the mesh periods)), ``duration_s`` (s),
+        ``periods``, ``planned_periods`` (in T0), ``final_state``, per piece between knots
+        ``knot_back_fraction``, ``knot_dte_min_m``, ``knot_dte_max_m`` ((pieces, meshes), m),
+        ``samples_per_T0`` and ``wall_s`` (s).
+
+    Raises
+    ------
+    InputError
+        Knots not a finite (K ≥ 2, q) array; not exactly one of knot_periods and knot_steps, or
+        not a whole number ≥ 1; a smooth stiffness wave (km_harmonics): not supported with torque
+        ramps.
+    """
     knots = _check(system, knots)
     start = time.perf_counter()
     s = model.as_system(system)
@@ -183,7 +274,41 @@ def window(system, knots, knot_periods: int | None, x0, *,
            knot_steps: int | None = None) -> dict:
     """The same input through the kernel's generic window (one record_window call per piece between
     knots, the ramp set per piece): {"t_s", "x", "dte_m", "dte_min_m", "dte_max_m", "onsets_drive",
-    "onsets_back"} per mesh. For checks (it keeps every sample)."""
+    "onsets_back"} per mesh. For checks (it keeps every sample).
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The pair or train.
+    knots : array_like
+        (K, q) torques at the knots (N·m), K ≥ 2, one column per :func:`applied_torques`, finite.
+    knot_periods : int or None
+        Fundamental periods T0 between knots (a whole number ≥ 1), or None with ``knot_steps``.
+    x0 : array_like
+        (nx,) integrated state at t = 0 (``System.state_names``).
+    samples_per_period : int
+        Samples per period of the fastest mesh, as the solver option (raised where a fast mode
+        needs more: :func:`~gearstudy.dynamics.kernel.samples_per_T0_for`).
+    knot_steps : int, optional
+        Steps between knots (a whole number ≥ 1), instead of ``knot_periods`` (exactly one of
+        the two).
+
+    Returns
+    -------
+    dict
+        ``t_s`` (steps,) (s), ``x`` (steps, nx), ``dte_m`` (steps, meshes) (m), ``dte_min_m``,
+        ``dte_max_m`` (meshes,) (m), ``onsets_drive``, ``onsets_back`` (meshes,), ``final_state``.
+
+    Raises
+    ------
+    InputError
+        Knots not a finite (K ≥ 2, q) array; not exactly one of knot_periods and knot_steps, or
+        not a whole number ≥ 1; a smooth stiffness wave (km_harmonics): not supported with torque
+        ramps.
+        Also an undamped free flight met on the way.
+    RuntimeError
+        A numerical failure of the kernel (the status message).
+    """
     knots = _check(system, knots)
     tab, ramp = _ramp_tables(system, samples_per_period)
     ks, knot_s = _steps(tab, knot_periods, knot_steps)

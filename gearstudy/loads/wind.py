@@ -153,10 +153,34 @@ _RPM = math.pi / 30.0
 
 
 def rpm_to_rad_s(rpm):
+    """Rotational speed in rpm as rad/s (× π/30).
+
+    Parameters
+    ----------
+    rpm : float or array_like
+        Speed (rpm).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed (rad/s).
+    """
     return np.asarray(rpm, dtype=float) * _RPM
 
 
 def rad_s_to_rpm(omega_rad_s):
+    """Rotational speed in rad/s as rpm (× 30/π).
+
+    Parameters
+    ----------
+    omega_rad_s : float or array_like
+        Speed (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed (rpm).
+    """
     return np.asarray(omega_rad_s, dtype=float) / _RPM
 
 
@@ -171,7 +195,22 @@ def _positive(name: str, value) -> float:
 
 @dataclasses.dataclass(frozen=True)
 class Weibull:
-    """Weibull distribution of the 10-minute mean wind speed: shape k, scale A (m/s)."""
+    """Weibull distribution of the 10-minute mean wind speed: shape k, scale A (m/s).
+
+    F(v) = 1 − exp(−(v/A)^k).
+
+    Attributes
+    ----------
+    shape : float
+        k (> 0, finite).
+    scale_m_s : float
+        A (m/s; > 0, finite).
+
+    Raises
+    ------
+    InputError
+        A shape or scale that is not a finite number > 0.
+    """
     shape: float
     scale_m_s: float
 
@@ -180,27 +219,88 @@ class Weibull:
         _positive("Weibull scale_m_s", self.scale_m_s)
 
     def cdf(self, wind_m_s):
-        """P(V < v) = 1 - exp(-(v/A)^k); 0 for v <= 0."""
+        """P(V < v) = 1 - exp(-(v/A)^k); 0 for v <= 0.
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speed v (m/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            F(v).
+        """
         v = np.maximum(np.asarray(wind_m_s, dtype=float), 0.0)
         return -np.expm1(-((v / self.scale_m_s) ** self.shape))
 
     def pdf(self, wind_m_s):
+        """Probability density k/A (v/A)^(k−1) exp(−(v/A)^k) (per m/s); v clipped at 0.
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speed v (m/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            f(v) (s/m).
+        """
         v = np.maximum(np.asarray(wind_m_s, dtype=float), 0.0)
         x = v / self.scale_m_s
         return self.shape / self.scale_m_s * x ** (self.shape - 1.0) * np.exp(-(x ** self.shape))
 
     @property
     def mean_m_s(self) -> float:
+        """Mean wind speed A Γ(1 + 1/k) (m/s)."""
         return self.scale_m_s * math.gamma(1.0 + 1.0 / self.shape)
 
 
 def rayleigh(mean_m_s: float) -> Weibull:
-    """Rayleigh distribution (Weibull k = 2) with the given mean: A = 2 V_ave / sqrt(pi)."""
+    """Rayleigh distribution (Weibull k = 2) with the given mean: A = 2 V_ave / sqrt(pi).
+
+    Parameters
+    ----------
+    mean_m_s : float
+        Mean wind speed V_ave (m/s; > 0).
+
+    Returns
+    -------
+    Weibull
+
+    Raises
+    ------
+    InputError
+        A mean that is not a finite number > 0.
+    """
     return Weibull(2.0, 2.0 * _positive("mean_m_s", mean_m_s) / math.sqrt(math.pi))
 
 
 def iec_wind_class(wind_class: str) -> Weibull:
-    """IEC 61400-1 wind class "I", "II" or "III": Rayleigh with V_ave = 10, 8.5, 7.5 m/s."""
+    """IEC 61400-1 wind class "I", "II" or "III": Rayleigh with V_ave = 10, 8.5, 7.5 m/s.
+
+    V_ave = 0.2 V_ref at hub height (V_ref = 50, 42.5, 37.5 m/s).
+
+    Parameters
+    ----------
+    wind_class : str
+        "I", "II" or "III" (case and surrounding blanks ignored).
+
+    Returns
+    -------
+    Weibull
+
+    Raises
+    ------
+    InputError
+        Another class.
+
+    References
+    ----------
+    International Electrotechnical Commission, IEC 61400-1 ed. 3 (2005), Wind turbines - Part 1:
+    Design requirements (values checked against secondary sources: module docstring).
+    """
     key = str(wind_class).strip().upper()
     if key not in IEC_V_AVE_M_S:
         raise InputError(f"IEC wind class {wind_class!r}: allowed {', '.join(IEC_V_AVE_M_S)}")
@@ -209,7 +309,28 @@ def iec_wind_class(wind_class: str) -> Weibull:
 
 @dataclasses.dataclass(frozen=True)
 class WindBins:
-    """Operating wind bins and the two outside states, with probabilities and hours per year."""
+    """Operating wind bins and the two outside states, with probabilities and hours per year.
+
+    The operating bins and the two outside states (below cut-in: idling; at or above cut-out:
+    parked) partition the wind axis: their probabilities sum to 1.
+
+    Attributes
+    ----------
+    centre_m_s : numpy.ndarray
+        (n,) representative speed of each bin, a multiple of the bin width (m/s).
+    lower_m_s, upper_m_s : numpy.ndarray
+        (n,) bin edges: the bin is [lower, upper) (m/s).
+    probability : numpy.ndarray
+        (n,) F(upper) − F(lower).
+    probability_below_cut_in : float
+        F(cut_in): idling.
+    probability_above_cut_out : float
+        1 − F(cut_out): parked.
+    availability : float
+        Fraction of the year the turbine is available, in [0, 1].
+    hours_per_year_total : float
+        Calendar hours (h; 8766 by default).
+    """
     centre_m_s: np.ndarray        # (n,) representative speed (multiple of the bin width)
     lower_m_s: np.ndarray         # (n,) bin [lower, upper)
     upper_m_s: np.ndarray
@@ -226,15 +347,17 @@ class WindBins:
 
     @property
     def hours_per_year(self) -> np.ndarray:
-        """(n,) hours per year in each operating bin: total x availability x probability."""
+        """(n,) hours per year in each operating bin: total x availability x probability (h)."""
         return self.hours_per_year_total * self.availability * self.probability
 
     @property
     def hours_per_year_outside(self) -> float:
+        """Available hours per year outside [cut_in, cut_out): total x availability x probability_outside (h)."""
         return self.hours_per_year_total * self.availability * self.probability_outside
 
     @property
     def hours_per_year_unavailable(self) -> float:
+        """Hours per year the turbine is unavailable: total x (1 − availability) (h)."""
         return self.hours_per_year_total * (1.0 - self.availability)
 
 
@@ -243,7 +366,34 @@ def wind_bins(climate: Weibull, cut_in_m_s: float = 3.0, cut_out_m_s: float = 25
               hours_per_year: float = HOURS_PER_YEAR) -> WindBins:
     """Bins over [cut_in, cut_out), centred on multiples of ``width_m_s``, edges clipped to
     the operating range (so the end bins may be narrower; see the module docstring).
-    Probabilities are exact CDF differences of ``climate`` (anything with ``cdf``)."""
+    Probabilities are exact CDF differences of ``climate`` (anything with ``cdf``).
+
+    With cut-in 3 m/s, cut-out 25 m/s and 1 m/s bins: [3, 3.5), [3.5, 4.5), ..., [24.5, 25), 23
+    bins.  The hours of all states sum to hours_per_year.
+
+    Parameters
+    ----------
+    climate : Weibull
+        The wind climate, or anything with ``cdf(wind_m_s)``.
+    cut_in_m_s, cut_out_m_s : float
+        The operating range (m/s), 0 ≤ cut_in < cut_out.  Defaults 3 and 25 m/s.
+    width_m_s : float
+        Bin width (m/s; > 0).
+    availability : float
+        Fraction of the time available, 0 ≤ availability ≤ 1.
+    hours_per_year : float
+        Calendar hours per year (h; > 0).  Default 8766 (365.25 d).
+
+    Returns
+    -------
+    WindBins
+
+    Raises
+    ------
+    InputError
+        A width or hours_per_year not > 0, cut-in and cut-out not 0 ≤ cut_in < cut_out, or an
+        availability outside [0, 1].
+    """
     w = _positive("width_m_s", width_m_s)
     lo = float(cut_in_m_s)
     hi = float(cut_out_m_s)
@@ -273,7 +423,28 @@ HEIER_C = (0.5176, 116.0, 0.4, 5.0, 21.0, 0.0068)
 
 
 def heier_cp(tsr, pitch_deg=0.0):
-    """Heier's analytic C_p(lambda, beta) (unscaled; maximum 0.48 near lambda = 8.1)."""
+    """Heier's analytic C_p(lambda, beta) (unscaled; maximum 0.48 near lambda = 8.1).
+
+    C_p = c1 (c2/lambda_i − c3 beta − c4) exp(−c5/lambda_i) + c6 lambda,
+    1/lambda_i = 1/(lambda + 0.08 beta) − 0.035/(beta³ + 1), c1..c6 = ``HEIER_C``.
+
+    Parameters
+    ----------
+    tsr : float or array_like
+        Tip-speed ratio lambda.
+    pitch_deg : float or array_like
+        Pitch angle beta (deg).
+
+    Returns
+    -------
+    numpy.ndarray
+        C_p (not clipped: negative at high lambda).
+
+    References
+    ----------
+    S. Heier, Grid Integration of Wind Energy Conversion Systems, Wiley (1998), as given in the
+    MathWorks Simscape "Wind Turbine" block documentation.
+    """
     c1, c2, c3, c4, c5, c6 = HEIER_C
     lam = np.asarray(tsr, dtype=float)
     beta = np.asarray(pitch_deg, dtype=float)
@@ -284,7 +455,10 @@ def heier_cp(tsr, pitch_deg=0.0):
 @functools.cache
 def heier_optimum() -> tuple[float, float, float]:
     """(lambda*, Cp*, lambda_zero) of the unscaled curve at beta = 0: the maximiser, the
-    maximum, and the zero crossing above lambda* (where the curve turns negative)."""
+    maximum, and the zero crossing above lambda* (where the curve turns negative).
+
+    Found numerically once and cached: 8.1001, 0.48001, 13.40.
+    """
     from scipy import optimize  # imported here: scipy.optimize is slow to import
 
     res = optimize.minimize_scalar(lambda x: -float(heier_cp(x)), bounds=(4.0, 12.0),
@@ -298,7 +472,22 @@ def heier_optimum() -> tuple[float, float, float]:
 
 @dataclasses.dataclass(frozen=True)
 class Operating:
-    """Steady operating point(s) for given wind speed(s)."""
+    """Steady operating point(s) for given wind speed(s).
+
+    Attributes
+    ----------
+    wind_m_s : numpy.ndarray
+        Wind speeds (m/s).
+    rotor_rpm : numpy.ndarray
+        Rotor speeds (rpm); 0 parked.
+    torque_N_m : numpy.ndarray
+        Rotor (low-speed shaft) torques (N·m); 0 parked.
+    pitch_deg : numpy.ndarray
+        Pitch angles (deg); NaN for a :class:`TableEnvelope`.
+    region : numpy.ndarray
+        "parked", "1.5" (min speed), "2" (lambda_opt), "2.5" (rated speed), "3" (pitch), or
+        "table".
+    """
     wind_m_s: np.ndarray
     rotor_rpm: np.ndarray
     torque_N_m: np.ndarray
@@ -312,7 +501,45 @@ class Turbine:
     docstring, item 2).  ``rated_power_W`` is electrical; the rotor's rated (mechanical)
     power is ``rated_power_W / drivetrain_efficiency``.  ``cp_model(tsr, pitch_deg)``
     replaces the rescaled Heier curve if given; it should peak at (tsr_opt, 0) with cp_max.
-    Inertias are only used by ``rotor_response(..., dynamics="inertia")``."""
+    Inertias are only used by ``rotor_response(..., dynamics="inertia")``.
+
+    Attributes
+    ----------
+    rotor_radius_m : float
+        R (m; > 0).
+    rated_power_W : float
+        Electrical rated power (W; > 0).
+    cut_in_m_s, rated_wind_m_s, cut_out_m_s : float
+        Cut-in, rated and cut-out wind (m/s), 0 ≤ cut_in < rated < cut_out.
+    min_rotor_rpm, rated_rotor_rpm : float
+        Omega_min < Omega_rated (rpm; > 0).
+    cp_max : float
+        Peak power coefficient, 0 < cp_max < 16/27 (Betz).
+    tsr_opt : float
+        Tip-speed ratio lambda_opt of the peak (> 0).
+    drivetrain_efficiency : float
+        Electrical over mechanical power, 0 < efficiency ≤ 1.  Default 1.
+    air_density_kg_m3 : float
+        rho (kg/m³; > 0).  Default 1.225 (IEC standard air).
+    gear_ratio : float
+        Generator over rotor speed N (> 0).  Default 1.
+    rotor_inertia_kg_m2 : float
+        Rotor and hub about the shaft axis (kg·m²).  Default 0.
+    generator_inertia_kg_m2 : float
+        Generator about the high-speed shaft (kg·m²).  Default 0.
+    cp_model : callable or None
+        ``cp_model(tsr, pitch_deg) -> C_p``; None: the rescaled Heier curve.
+
+    Raises
+    ------
+    InputError
+        A value out of the ranges above.
+
+    References
+    ----------
+    J. Jonkman, S. Butterfield, W. Musial, G. Scott, "Definition of a 5-MW Reference Wind Turbine
+    for Offshore System Development", NREL/TP-500-38060 (2009).
+    """
     rotor_radius_m: float
     rated_power_W: float
     cut_in_m_s: float
@@ -346,40 +573,57 @@ class Turbine:
     # -- derived constants
     @property
     def area_m2(self) -> float:
+        """Rotor swept area pi R² (m²)."""
         return math.pi * self.rotor_radius_m ** 2
 
     @property
     def rated_mech_power_W(self) -> float:
+        """Rotor (mechanical) rated power rated_power_W / drivetrain_efficiency (W)."""
         return self.rated_power_W / self.drivetrain_efficiency
 
     @property
     def min_omega_rad_s(self) -> float:
+        """Omega_min (rad/s)."""
         return self.min_rotor_rpm * _RPM
 
     @property
     def rated_omega_rad_s(self) -> float:
+        """Omega_rated (rad/s)."""
         return self.rated_rotor_rpm * _RPM
 
     @property
     def rated_torque_N_m(self) -> float:
-        """Rotor torque in region 3: P_rated,mech / Omega_rated."""
+        """Rotor torque in region 3: P_rated,mech / Omega_rated (N·m)."""
         return self.rated_mech_power_W / self.rated_omega_rad_s
 
     @property
     def torque_gain_N_m_s2(self) -> float:
-        """k of the region-2 law T = k Omega^2 (rotor side): 1/2 rho pi R^5 C_p,max / lambda_opt^3."""
+        """k of the region-2 law T = k Omega^2 (rotor side): 1/2 rho pi R^5 C_p,max / lambda_opt^3 (N·m·s²)."""
         return (0.5 * self.air_density_kg_m3 * math.pi * self.rotor_radius_m ** 5 * self.cp_max
                 / self.tsr_opt ** 3)
 
     @property
     def drivetrain_inertia_kg_m2(self) -> float:
-        """Rotor plus generator inertia cast to the low-speed shaft: J_r + N^2 J_g."""
+        """Rotor plus generator inertia cast to the low-speed shaft: J_r + N^2 J_g (kg·m²)."""
         return self.rotor_inertia_kg_m2 + self.gear_ratio ** 2 * self.generator_inertia_kg_m2
 
     # -- aerodynamics
     def cp(self, tsr, pitch_deg=0.0):
         """C_p(lambda, pitch): ``cp_model`` or Heier rescaled to (tsr_opt, cp_max); the
-        rescaled Heier curve is 0 beyond its upper zero crossing (module docstring, item 4)."""
+        rescaled Heier curve is 0 beyond its upper zero crossing (module docstring, item 4).
+
+        Parameters
+        ----------
+        tsr : float or array_like
+            Tip-speed ratio lambda = Omega R / v.
+        pitch_deg : float or array_like
+            Pitch angle (deg).
+
+        Returns
+        -------
+        numpy.ndarray
+            C_p.
+        """
         if self.cp_model is not None:
             return np.asarray(self.cp_model(tsr, pitch_deg), dtype=float)
         lam_star, cp_star, lam_zero = heier_optimum()
@@ -388,7 +632,22 @@ class Turbine:
         return np.where(x > lam_zero, np.minimum(val, 0.0), val)
 
     def aero_torque_N_m(self, wind_m_s, omega_rad_s, pitch_deg=0.0):
-        """1/2 rho pi R^2 C_p(Omega R / v, pitch) v^3 / Omega (0 where v <= 0)."""
+        """1/2 rho pi R^2 C_p(Omega R / v, pitch) v^3 / Omega (0 where v <= 0).
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speed v (m/s).
+        omega_rad_s : float or array_like
+            Rotor speed Omega (rad/s; > 0).
+        pitch_deg : float or array_like
+            Pitch angle (deg).
+
+        Returns
+        -------
+        numpy.ndarray
+            Aerodynamic rotor torque (N·m).
+        """
         v = np.asarray(wind_m_s, dtype=float)
         om = np.asarray(omega_rad_s, dtype=float)
         vpos = np.maximum(v, 1e-9)
@@ -397,14 +656,31 @@ class Turbine:
         return np.where(v > 0.0, t, 0.0)
 
     def steady_omega_rad_s(self, wind_m_s):
-        """Controller speed: lambda_opt v / R clipped to [Omega_min, Omega_rated]."""
+        """Controller speed: lambda_opt v / R clipped to [Omega_min, Omega_rated].
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speed (m/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Rotor speed (rad/s).
+        """
         v = np.asarray(wind_m_s, dtype=float)
         return np.clip(self.tsr_opt * v / self.rotor_radius_m, self.min_omega_rad_s,
                        self.rated_omega_rad_s)
 
     def aero_rated_wind_m_s(self) -> float:
         """Wind at which the aerodynamic torque at rated speed and zero pitch reaches the
-        rated torque (where pitching starts); inf if not below cut-out."""
+        rated torque (where pitching starts); inf if not below cut-out.
+
+        Returns
+        -------
+        float
+            Wind speed (m/s); 11.35 m/s for the NREL 5-MW turbine.
+        """
         v0 = self.rated_omega_rad_s * self.rotor_radius_m / self.tsr_opt
         f = lambda v: float(self.aero_torque_N_m(v, self.rated_omega_rad_s)) - self.rated_torque_N_m
         if f(v0) >= 0.0:
@@ -416,7 +692,13 @@ class Turbine:
         return optimize.brentq(f, v0, self.cut_out_m_s, xtol=1e-12)
 
     def rated_torque_jump_N_m(self) -> float:
-        """T_rated minus the envelope torque just below ``rated_wind_m_s`` (0: continuous)."""
+        """T_rated minus the envelope torque just below ``rated_wind_m_s`` (0: continuous).
+
+        Returns
+        -------
+        float
+            The jump (N·m).
+        """
         v = self.rated_wind_m_s
         below = min(float(self.aero_torque_N_m(v, self.steady_omega_rad_s(v))), self.rated_torque_N_m)
         return self.rated_torque_N_m - max(below, 0.0)
@@ -424,7 +706,24 @@ class Turbine:
     def pitch_for_torque_deg(self, wind_m_s, omega_rad_s, torque_N_m, max_pitch_deg=90.0):
         """Smallest pitch >= 0 at which the aerodynamic torque equals ``torque_N_m``: a scan in
         0.5 deg steps for the first sign change, then bisection to 1e-10 deg.  0 where the
-        zero-pitch torque is already at or below the target (no pitching needed/possible)."""
+        zero-pitch torque is already at or below the target (no pitching needed/possible).
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speed (m/s).
+        omega_rad_s : float or array_like
+            Rotor speed (rad/s), broadcast to the winds.
+        torque_N_m : float or array_like
+            Target aerodynamic torque (N·m), broadcast to the winds.
+        max_pitch_deg : float
+            End of the scan (deg); returned where no pitch up to it reaches the target.
+
+        Returns
+        -------
+        numpy.ndarray
+            Pitch angles (deg).
+        """
         v = np.atleast_1d(np.asarray(wind_m_s, dtype=float))
         om = np.broadcast_to(np.asarray(omega_rad_s, dtype=float), v.shape)
         tq = np.broadcast_to(np.asarray(torque_N_m, dtype=float), v.shape)
@@ -464,7 +763,20 @@ class Turbine:
         return om, torque, pitch, region
 
     def operating(self, wind_m_s) -> Operating:
-        """Steady operating envelope at the given (10-minute mean) wind speeds."""
+        """Steady operating envelope at the given (10-minute mean) wind speeds.
+
+        Regions 1.5, 2, 2.5 and 3 of the module docstring (item 2); outside [cut-in, cut-out) parked
+        (0 rpm, 0 N·m).
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speeds (m/s).
+
+        Returns
+        -------
+        Operating
+        """
         v = np.atleast_1d(np.asarray(wind_m_s, dtype=float))
         om, torque, pitch, region = self._steady(v)
         on = (v >= self.cut_in_m_s) & (v < self.cut_out_m_s)
@@ -476,7 +788,22 @@ class Turbine:
 @dataclasses.dataclass(frozen=True)
 class TableEnvelope:
     """Operating envelope from a table (wind m/s -> rotor rpm, rotor torque N m), linearly
-    interpolated; 0 rpm and 0 N m outside [first, last] table wind (parked)."""
+    interpolated; 0 rpm and 0 N m outside [first, last] table wind (parked).
+
+    Attributes
+    ----------
+    wind_m_s : numpy.ndarray
+        (n,) strictly increasing wind speeds (m/s), n ≥ 2.
+    rotor_rpm : numpy.ndarray
+        (n,) rotor speeds (rpm).
+    torque_N_m : numpy.ndarray
+        (n,) rotor torques (N·m).
+
+    Raises
+    ------
+    InputError
+        Arrays not 1-D of one length ≥ 2, or wind speeds not strictly increasing.
+    """
     wind_m_s: np.ndarray
     rotor_rpm: np.ndarray
     torque_N_m: np.ndarray
@@ -494,6 +821,18 @@ class TableEnvelope:
         object.__setattr__(self, "torque_N_m", t)
 
     def operating(self, wind_m_s) -> Operating:
+        """The table's operating points at the given wind speeds (linear interpolation; parked outside).
+
+        Parameters
+        ----------
+        wind_m_s : float or array_like
+            Wind speeds (m/s).
+
+        Returns
+        -------
+        Operating
+            Region ``table`` inside, ``parked`` outside; pitch NaN.
+        """
         v = np.atleast_1d(np.asarray(wind_m_s, dtype=float))
         on = (v >= self.wind_m_s[0]) & (v <= self.wind_m_s[-1])
         rpm = np.where(on, np.interp(v, self.wind_m_s, self.rotor_rpm), 0.0)
@@ -514,7 +853,21 @@ NREL_5MW = Turbine(
 @dataclasses.dataclass(frozen=True)
 class LoadSpectrum:
     """Per operating bin: wind, rotor speed, rotor torque, hours per year (a duration table
-    for gear fatigue), plus the hours outside the operating range."""
+    for gear fatigue), plus the hours outside the operating range.
+
+    Attributes
+    ----------
+    wind_m_s : numpy.ndarray
+        (n,) bin centres (m/s).
+    rotor_rpm : numpy.ndarray
+        (n,) rotor speed (rpm).
+    torque_N_m : numpy.ndarray
+        (n,) rotor torque (N·m).
+    hours_per_year : numpy.ndarray
+        (n,) hours per year in each bin (h).
+    hours_per_year_outside : float
+        Available hours per year outside the operating range (h).
+    """
     wind_m_s: np.ndarray
     rotor_rpm: np.ndarray
     torque_N_m: np.ndarray
@@ -523,11 +876,24 @@ class LoadSpectrum:
 
     @property
     def rotor_revolutions_per_year(self) -> np.ndarray:
+        """(n,) rotor revolutions per year in each bin: rpm × 60 × hours."""
         return self.rotor_rpm * 60.0 * self.hours_per_year
 
 
 def load_spectrum(bins: WindBins, envelope) -> LoadSpectrum:
-    """Evaluate ``envelope.operating`` at the bin centres and attach the bin hours."""
+    """Evaluate ``envelope.operating`` at the bin centres and attach the bin hours.
+
+    Parameters
+    ----------
+    bins : WindBins
+        The wind bins (:func:`wind_bins`).
+    envelope : Turbine or TableEnvelope
+        Anything with ``operating(wind_m_s) -> Operating``.
+
+    Returns
+    -------
+    LoadSpectrum
+    """
     op = envelope.operating(bins.centre_m_s)
     return LoadSpectrum(wind_m_s=bins.centre_m_s, rotor_rpm=op.rotor_rpm, torque_N_m=op.torque_N_m,
                         hours_per_year=bins.hours_per_year,
@@ -537,7 +903,30 @@ def load_spectrum(bins: WindBins, envelope) -> LoadSpectrum:
 # --------------------------------------------------------------------------- turbulence
 
 def ntm_sigma_m_s(v_hub_m_s, turbulence_class: str = "A"):
-    """IEC 61400-1 normal turbulence model: sigma_1 = I_ref (0.75 V_hub + 5.6 m/s)."""
+    """IEC 61400-1 normal turbulence model: sigma_1 = I_ref (0.75 V_hub + 5.6 m/s).
+
+    Parameters
+    ----------
+    v_hub_m_s : float or array_like
+        Hub-height wind speed (m/s).
+    turbulence_class : str
+        "A", "B" or "C": I_ref = 0.16, 0.14, 0.12.
+
+    Returns
+    -------
+    numpy.ndarray
+        sigma_1, the standard deviation of the longitudinal wind over 10 minutes (m/s).
+
+    Raises
+    ------
+    InputError
+        Another turbulence class.
+
+    References
+    ----------
+    International Electrotechnical Commission, IEC 61400-1 ed. 3 (2005), Wind turbines - Part 1:
+    Design requirements (values checked against secondary sources: module docstring).
+    """
     key = str(turbulence_class).strip().upper()
     if key not in IEC_I_REF:
         raise InputError(f"turbulence class {turbulence_class!r}: allowed {', '.join(IEC_I_REF)}")
@@ -545,13 +934,58 @@ def ntm_sigma_m_s(v_hub_m_s, turbulence_class: str = "A"):
 
 
 def kaimal_length_scale_m(hub_height_m: float) -> float:
-    """Longitudinal Kaimal integral scale L = 8.1 Lambda_1, Lambda_1 = 0.7 z (z < 60 m) else 42 m."""
+    """Longitudinal Kaimal integral scale L = 8.1 Lambda_1, Lambda_1 = 0.7 z (z < 60 m) else 42 m.
+
+    Parameters
+    ----------
+    hub_height_m : float
+        Hub height z (m; > 0).
+
+    Returns
+    -------
+    float
+        L (m): 340.2 m for z ≥ 60 m.
+
+    Raises
+    ------
+    InputError
+        A hub height that is not a finite number > 0.
+
+    References
+    ----------
+    International Electrotechnical Commission, IEC 61400-1 ed. 3 (2005), Wind turbines - Part 1:
+    Design requirements (values checked against secondary sources: module docstring).
+    """
     z = _positive("hub_height_m", hub_height_m)
     return 8.1 * (0.7 * z if z < 60.0 else 42.0)
 
 
 def kaimal_spectrum(f_hz, v_hub_m_s: float, sigma_m_s: float, length_scale_m: float):
-    """One-sided longitudinal Kaimal PSD (m^2/s^2 per Hz); integrates to sigma^2 over (0, inf)."""
+    """One-sided longitudinal Kaimal PSD (m^2/s^2 per Hz); integrates to sigma^2 over (0, inf).
+
+    S(f) = 4 sigma² (L/V) / (1 + 6 f L/V)^(5/3).
+
+    Parameters
+    ----------
+    f_hz : float or array_like
+        Frequency (Hz).
+    v_hub_m_s : float
+        Hub-height mean wind V (m/s).
+    sigma_m_s : float
+        Standard deviation sigma (m/s).
+    length_scale_m : float
+        Integral scale L (m; :func:`kaimal_length_scale_m`).
+
+    Returns
+    -------
+    numpy.ndarray
+        S(f) (m²/s² per Hz).
+
+    References
+    ----------
+    International Electrotechnical Commission, IEC 61400-1 ed. 3 (2005), Wind turbines - Part 1:
+    Design requirements (values checked against secondary sources: module docstring).
+    """
     f = np.asarray(f_hz, dtype=float)
     tl = length_scale_m / v_hub_m_s
     return 4.0 * sigma_m_s ** 2 * tl / (1.0 + 6.0 * f * tl) ** (5.0 / 3.0)
@@ -569,7 +1003,29 @@ def _synthesis_grid(dt_s: float, duration_s: float) -> tuple[int, np.ndarray]:
 def kaimal_band_fraction(v_hub_m_s: float, hub_height_m: float = 90.0, dt_s: float = 0.1,
                          duration_s: float = 600.0) -> float:
     """sum_k S(f_k) df / sigma^2 over the synthesis frequencies f_k = k/T, 0 < k < N/2:
-    the share of the IEC variance the unscaled series carries (0.89 at 10 m/s, 600 s, 0.1 s)."""
+    the share of the IEC variance the unscaled series carries (0.89 at 10 m/s, 600 s, 0.1 s).
+
+    Parameters
+    ----------
+    v_hub_m_s : float
+        Hub-height mean wind (m/s; > 0).
+    hub_height_m : float
+        Hub height (m).
+    dt_s : float
+        Sample step (s; > 0).
+    duration_s : float
+        Record length (s; > 0, at least 4 samples).
+
+    Returns
+    -------
+    float
+        The fraction, in (0, 1).
+
+    Raises
+    ------
+    InputError
+        A value that is not a finite number > 0, or fewer than 4 samples.
+    """
     n, f = _synthesis_grid(dt_s, duration_s)
     s = kaimal_spectrum(f, _positive("v_hub_m_s", v_hub_m_s), 1.0, kaimal_length_scale_m(hub_height_m))
     return float(np.sum(s) / (n * dt_s))
@@ -616,6 +1072,47 @@ def kaimal_wind_series(v_hub_m_s: float, *, sigma_m_s: float | None = None,
     ``sigma_m_s`` defaults to the normal turbulence model of ``turbulence_class``, and L to
     :func:`kaimal_length_scale_m` of ``hub_height_m``.  ``seed`` is anything ``default_rng``
     accepts.
+
+    Parameters
+    ----------
+    v_hub_m_s : float
+        Hub-height mean wind V (m/s; > 0).
+    sigma_m_s : float, optional
+        Target standard deviation (m/s; ≥ 0); default :func:`ntm_sigma_m_s`.
+    turbulence_class : str
+        IEC turbulence class "A", "B" or "C" for the default sigma.
+    hub_height_m : float
+        Hub height (m; > 0), for L.
+    dt_s : float
+        Sample step (s; > 0).
+    duration_s : float
+        Record length T (s; > 0, at least 4 samples).
+    seed : int or numpy.random.Generator or None
+        Seed of ``numpy.random.default_rng``.
+    scale_to_sigma : bool
+        Scale the band's power to sigma² (see above).
+    random_amplitudes : bool
+        Complex Gaussian coefficients instead of fixed amplitudes.
+
+    Returns
+    -------
+    t_s : numpy.ndarray
+        (N,) times 0, dt, … (s).
+    wind_m_s : numpy.ndarray
+        (N,) longitudinal wind (m/s).
+
+    Raises
+    ------
+    InputError
+        v_hub_m_s, hub_height_m, dt_s or duration_s not a finite number > 0, fewer than 4
+        samples, a sigma that is negative or not finite, or an unknown turbulence class.
+
+    References
+    ----------
+    International Electrotechnical Commission, IEC 61400-1 ed. 3 (2005), Wind turbines - Part 1:
+    Design requirements (values checked against secondary sources: module docstring).
+    P. S. Veers, "Three-dimensional wind simulation", Sandia report SAND88-0152 (1988): the
+    random-phase synthesis.
     """
     v = _positive("v_hub_m_s", v_hub_m_s)
     sigma = float(ntm_sigma_m_s(v, turbulence_class)) if sigma_m_s is None else float(sigma_m_s)
@@ -645,7 +1142,25 @@ def kaimal_wind_series(v_hub_m_s: float, *, sigma_m_s: float | None = None,
 class RotorSeries:
     """Rotor response to a wind series.  ``torque_N_m`` is the aerodynamic rotor torque
     (after pitch).  ``shaft_torque_N_m`` is the torque a rigid low-speed shaft passes to the
-    gearbox, T_aero - J_rotor dOmega/dt; it equals ``torque_N_m`` in the quasi-static case."""
+    gearbox, T_aero - J_rotor dOmega/dt; it equals ``torque_N_m`` in the quasi-static case.
+
+    Attributes
+    ----------
+    t_s : numpy.ndarray
+        (n,) times (s).
+    wind_m_s : numpy.ndarray
+        (n,) hub wind (m/s).
+    rotor_rpm : numpy.ndarray
+        (n,) rotor speed (rpm).
+    torque_N_m : numpy.ndarray
+        (n,) aerodynamic rotor torque (N·m).
+    shaft_torque_N_m : numpy.ndarray
+        (n,) low-speed shaft torque to the gearbox (N·m).
+    pitch_deg : numpy.ndarray
+        (n,) pitch angle (deg).
+    dynamics : str
+        ``quasi-static`` or ``inertia``.
+    """
     t_s: np.ndarray
     wind_m_s: np.ndarray
     rotor_rpm: np.ndarray
@@ -667,7 +1182,7 @@ def rotor_response(turbine: Turbine, t_s, wind_m_s, *, dynamics: str = "quasi-st
     ``"quasi-static"`` (default).  The assumption: the rotor is at the controller's steady
     state for the instantaneous wind, so speed and torque follow the envelope of
     :meth:`Turbine.operating` sample by sample, and above rated the torque is
-    P_rated / Omega_rated (ideal pitch).  This ignores the rotor inertia.  Linearised about
+    P_rated,mech / Omega_rated (ideal pitch; ``Turbine.rated_torque_N_m``).  This ignores the rotor inertia.  Linearised about
     region 2, the speed lags the wind with tau = J / (3 k Omega), where J is the drivetrain
     inertia on the low-speed shaft.  That is 7.1 s at 8 m/s for the NREL 5-MW turbine
     (J = 43.7e6 kg m^2), so the quasi-static torque overstates the fluctuations of the torque
@@ -682,6 +1197,31 @@ def rotor_response(turbine: Turbine, t_s, wind_m_s, *, dynamics: str = "quasi-st
     torque.  At Omega_rated, ideal pitch keeps the aerodynamic torque <= T_rated.  The steady
     states are those of the envelope.  Starts at ``omega0_rad_s``, by default the steady speed
     for the first sample.  ``shaft_torque_N_m`` subtracts J_rotor dOmega/dt.
+
+    Parameters
+    ----------
+    turbine : Turbine
+        The turbine and its controller.
+    t_s : array_like
+        (n,) increasing sample times (s), n ≥ 2.
+    wind_m_s : array_like
+        (n,) hub wind (m/s), finite.
+    dynamics : {"quasi-static", "inertia"}
+        The rotor model.
+    omega0_rad_s : float, optional
+        ``inertia``: the start speed (rad/s), clipped to [Omega_min, Omega_rated].
+    max_step_s : float
+        ``inertia``: the largest RK4 step (s).
+
+    Returns
+    -------
+    RotorSeries
+
+    Raises
+    ------
+    InputError
+        t_s and wind_m_s not 1-D of one length ≥ 2 with t_s increasing, a non-finite wind, an
+        unknown ``dynamics``, or ``inertia`` without a drivetrain inertia > 0.
     """
     t = np.asarray(t_s, dtype=float)
     v = np.asarray(wind_m_s, dtype=float)
