@@ -13,6 +13,8 @@ import pytest
 from scipy.optimize import brentq
 
 from gearstudy.analysis import continuation as C
+from gearstudy.analysis.continuation import CONTINUATION_PARAMS, check_param, continue_study
+from gearstudy.gearbox.params import GearPair
 from gearstudy.analysis.bifurcation import sweep
 from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate

@@ -1021,9 +1021,6 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
         An option unknown or out of range (:class:`SolverOptions`); ``x0`` not nx finite numbers; a
         system the kernel cannot propagate (an undamped free flight, a smooth stiffness wave with
         more systems than a 64-bit key holds).
-    TypeError
-        An unknown keyword in ``option_values`` when ``options`` is a SolverOptions
-        (``dataclasses.replace``).
     ArithmeticError
         A contact state's system matrix without a modal form (eigenvalues not in conjugate pairs);
         the long-window fallback returns this as status ``failed`` instead.
@@ -1042,7 +1039,8 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
     Meccanica 15, 9-20 and 21-30 (1980).
     """
     if isinstance(options, SolverOptions):
-        opts = dataclasses.replace(options, **option_values) if option_values else options
+        opts = options if not option_values else SolverOptions.from_mapping(
+            {**{f.name: getattr(options, f.name) for f in dataclasses.fields(options)}, **option_values})
     else:
         opts = SolverOptions.from_mapping({**dict(options or {}), **option_values})
     if model.as_system(system).train.long_period:

@@ -528,13 +528,13 @@ def static_state(model: TrainModel) -> np.ndarray:
 
 
 def run(spec: dict, *, y0=None, t0: float = 0.0, transient_periods: int, window_periods: int,
-        samples_per_period: int = 0, rtol: float = RTOL, max_step=None) -> SimpleNamespace:
+        samples_per_T0: int = 0, rtol: float = RTOL, max_step=None) -> SimpleNamespace:
     """Transient and window of a train: per mesh its regime, contact onsets and exact δ extremes.
 
     From y0 (default the static state) at t0 (a multiple of T0), a transient of
     ``transient_periods`` fundamental periods, then a window of ``window_periods``: per mesh its
     regime, contact onsets per mesh period on each flank, exact δ extremes; Poincaré points at
-    the period ends; δ at ``samples_per_period`` samples per T0 of the window (if > 0).
+    the period ends; δ at ``samples_per_T0`` samples per T0 of the window (if > 0).
 
     Parameters
     ----------
@@ -549,7 +549,7 @@ def run(spec: dict, *, y0=None, t0: float = 0.0, transient_periods: int, window_
         Fundamental periods of transient.
     window_periods : int
         Fundamental periods in the window.
-    samples_per_period : int
+    samples_per_T0 : int
         Samples of δ per T0 in the window (0: none).
     rtol : float
         Relative tolerance of DOP853.
@@ -585,7 +585,7 @@ def run(spec: dict, *, y0=None, t0: float = 0.0, transient_periods: int, window_
         rec["visited"][j].add(int(states[j]))
         _extreme(rec, j, model.delta(t, y)[0][j])
     poincare, samples, times = [], [], []
-    N = samples_per_period
+    N = samples_per_T0
     for p in range(window_periods):
         t_end = t + model.T0
         t_eval = t + model.T0 * np.arange(1, N + 1) / N if N else ()
