@@ -18,7 +18,8 @@ solver:
   max_transient_s: 30.0       # give up ("not converged") after this much simulated time
   window_periods: 64          # recorded steady-state window (mesh periods)
   lyapunov_window_s: 1.0      # first Lyapunov averaging window (doubled until converged)
-  lyapunov_max_s: 32.0
+  lyapunov_max_s: 256.0       # time cap of the Lyapunov averaging (s)
+  lyapunov_rel_error: 0.02    # ... which stops earlier once the error of λ1 is below 2 % of λ1
   lyapunov_exponents: null    # Benettin follows all exponents (periodic orbits: all, by Floquet)
 
 figures:                      # the paper's figure cases

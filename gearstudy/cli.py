@@ -1,15 +1,18 @@
 """`gearstudy …` command line: thin wrappers over the package (one line of error on bad input).
 
 Exit status: 0 ok, 2 bad input (an :class:`~gearstudy.core.errors.InputError`: one line
-``gearstudy: error: …`` on stderr naming the key and its allowed range), 3 numerical failure;
-anything else is a bug and shows its traceback (exit 1).
+``gearstudy: error: …`` on stderr naming the key and its allowed range), 3 numerical failure,
+4 a case that did not converge (the JSON and the text are printed as for any case), 130
+interrupted (Ctrl-C: nothing half-written); anything else is a bug and shows its traceback (exit 1).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import math
+import os
 import re
 import sys
 from pathlib import Path
@@ -18,6 +21,7 @@ import numpy as np
 
 from gearstudy.core.errors import InputError
 
+OK, BAD_INPUT, NUMERICAL_FAILURE, NOT_CONVERGED, INTERRUPTED = 0, 2, 3, 4, 130  # exit statuses (docs/cli.md)
 TABLE_SUFFIXES = (".parquet", ".csv")
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 # options that take a list of numbers (space- or comma-separated, negatives allowed)
@@ -32,8 +36,9 @@ SOLVER_HELP = {
     "window_periods": "recorded steady window in mesh periods (rounded up to whole orbit periods; "
                       "default 64, 256 with --plot)",
     "lyapunov_window_s": "first Benettin averaging window (s), doubled until converged",
-    "lyapunov_max_s": "longest Benettin averaging (s)",
-    "lyapunov_rtol": "Benettin: the window doubles until the standard error is below this fraction of |LLE|",
+    "lyapunov_max_s": "Benettin's time cap (s): the averaging stops there if the precision target is not met",
+    "lyapunov_rel_error": "Benettin's precision target: the window doubles until λ1's batch-means error is below "
+                          "this fraction of |λ1| (or the time cap --lyapunov-max-s)",
     "lyapunov_exponents": "Benettin (non-periodic responses, the long-window fallback): how many leading "
                           "exponents it follows; periodic orbits get all of them from Floquet",
     "lyapunov": "Lyapunov exponents and Floquet multipliers (--no-lyapunov: skip them)",
@@ -47,6 +52,25 @@ SOLVER_HELP = {
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:inf|infinity|nan)"
 _NEGATIVE = re.compile(rf"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-(?:inf|infinity|nan)$", re.IGNORECASE)
 _NUMBER_LIST = re.compile(rf"^(?:{_NUM})(?:,(?:{_NUM}))*,?$", re.IGNORECASE)
+
+
+def plain_text(doc: str) -> str:
+    """A docstring as terminal text: Sphinx roles and reST literals without their markup
+    (``:class:`~gearstudy.core.errors.InputError``` → InputError, ````x```` → x)."""
+    doc = re.sub(r":[a-z]+:`~?([\w.]+)`", lambda m: m.group(1).rsplit(".", 1)[-1] if "~" in m.group(0)
+                 else m.group(1), doc)
+    return doc.replace("``", "")
+
+
+def count(text: str) -> int:
+    """A whole number of things, written as a whole number or in exponent form (``1e6``)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value.is_integer()):
+        raise argparse.ArgumentTypeError(f"{text} is not a whole number")
+    return int(value)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -114,9 +138,10 @@ def _overrides(args) -> dict:
 
 
 def _pair(args):
-    from gearstudy.gearbox.params import GearPair
+    from gearstudy.gearbox.params import GearPair, load_pair
 
-    return GearPair().replace(**_overrides(args))
+    base = load_pair(args.config) if getattr(args, "config", None) else GearPair()
+    return base.replace(**_overrides(args))
 
 
 def _train(args):
@@ -125,11 +150,17 @@ def _train(args):
 
     if args.backlash is not None:
         raise InputError("--backlash is the pair's: for a train give --set <mesh>.backlash_m=VALUE")
+    if getattr(args, "config", None):
+        raise InputError("--config is a pair file: a train is given by --train FILE alone")
     if getattr(args, "dimensionless", None) is not None:
         raise InputError("--dimensionless sets up the pair: it does not apply to --train")
     train = load_train(args.train)
     for text in args.set:
-        train = train.with_value(*parse_override(text))
+        try:
+            train = train.with_value(*parse_override(text))
+        except InputError as exc:  # the override is the culprit, not the file: name it
+            message = str(exc).removeprefix(f"{train.source}: ")
+            raise InputError(f"--set {text}: {message}") from None
     if args.speed_rpm is not None:
         train = train.with_value("speed_rpm", args.speed_rpm)
     if getattr(args, "mesh_damping", None):
@@ -140,7 +171,7 @@ def _train(args):
 def _dimensionless_pair(args):
     """(pair, the given (ζ, F, ε, Ω)) for --dimensionless, or (None, None)."""
     from gearstudy.gearbox.nondim import from_dimensionless
-    from gearstudy.gearbox.params import GearPair
+    from gearstudy.gearbox.params import GearPair, load_pair
 
     if getattr(args, "dimensionless", None) is None:
         return None, None
@@ -154,7 +185,8 @@ def _dimensionless_pair(args):
         raise InputError(f"--dimensionless sets {', '.join(DIMENSIONLESS_SETS)} itself: do not also give "
                          f"{', '.join(clash)}")
     given = dict(zip(DIMENSIONLESS_KEYS, values))
-    return from_dimensionless(*values, base=GearPair().replace(**overrides)), given
+    base = load_pair(args.config) if getattr(args, "config", None) else GearPair()
+    return from_dimensionless(*values, base=base.replace(**overrides)), given
 
 
 def _solver_options(args):
@@ -266,11 +298,11 @@ def cmd_case(args) -> int:
 
     if _case_outputs(args, out, res, timeseries, lambda: res.timeseries(pair), plot,
                      lambda: _case_figure(pair, res, phase, plot)):
-        return 3
+        return NUMERICAL_FAILURE
     if not args.json:
         print(f"{res.status}: {res.regime}, {res.motion}, DTE {res.dte_min_m:.4g} … {res.dte_max_m:.4g} m, "
               f"impacts/period drive {out['impacts_per_period']['drive']:g} back "
-              f"{out['impacts_per_period']['back']:g}, LLE {res.lle_per_s:.4g} ± {res.lle_error_per_s:.2g} 1/s, "
+              f"{out['impacts_per_period']['back']:g}, {_lle_text(res, opts)}, "
               f"transient {res.transient_s:.3g} s, mesh {res.mesh_hz:g} Hz")
         print(f"DTE mean {res.dte_mean_m:.4g} m, RMS {res.dte_rms_m:.4g} m (total), {res.dte_rms_osc_m:.4g} m "
               f"(oscillation); mesh force mean {out['force_mean_N']:.4g} N, RMS of the oscillation "
@@ -279,7 +311,49 @@ def cmd_case(args) -> int:
         for label, path in (("timeseries", timeseries), ("plot", plot)):
             if path is not None:
                 print(f"{label}: {path}")
-    return 0
+    if res.status != "ok":
+        print(f"gearstudy: not converged: {res.message}", file=sys.stderr)
+    return _exit_status(res)
+
+
+def _lle_text(res, opts) -> str:
+    """'LLE −8.418 ± 0 1/s' (with the Benettin cross-check where asked), or 'LLE not computed'."""
+    if not opts.lyapunov:
+        return "LLE not computed (--no-lyapunov)"
+    text = f"LLE {res.lle_per_s:.4g} ± {res.lle_error_per_s:.2g} 1/s"
+    if res.lyapunov_stop == "time cap" and not res.period:
+        text += (f" (the {opts.lyapunov_max_s:g} s time cap stopped it, the error above the "
+                 f"{100 * opts.lyapunov_rel_error:g} % target)")
+    elif res.lyapunov_stop == "error target" and not res.period:
+        text += f" (to the {100 * opts.lyapunov_rel_error:g} % target)"
+    if opts.benettin_check and res.period and math.isfinite(res.benettin_lle_per_s):
+        text += f" (Benettin {res.benettin_lle_per_s:.4g} ± {res.benettin_error_per_s:.2g} 1/s)"
+    return text
+
+
+@contextlib.contextmanager
+def progress_bar(label: str):
+    """``progress(done, total)`` drawing one bar with rate and ETA on stderr (tqdm), closed on exit."""
+    from tqdm import tqdm
+
+    bar = None
+
+    def progress(done: int, total: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = tqdm(total=total, desc=label, unit="case", file=sys.stderr, dynamic_ncols=True, leave=True)
+        bar.update(done - bar.n)
+
+    try:
+        yield progress
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _exit_status(res) -> int:
+    """0 ok, 4 a case that did not converge (a failed one exits 3 before)."""
+    return OK if res.status == "ok" else NOT_CONVERGED
 
 
 def _case_outputs(args, out, res, timeseries, table, plot, draw) -> bool:
@@ -332,14 +406,14 @@ def _train_case(args) -> int:
         for j, mesh in enumerate(out["meshes"]):
             mesh.update(poincare_dte_m=delta[:k, j], poincare_dte_rate_m_s=rate[:k, j])
     out["options"] = dataclasses.asdict(opts)
-    panel = train_panel(train)
+    panel = train_panel(train, res)
     out["sanity"] = panel
     if _case_outputs(args, out, res, timeseries, lambda: res.timeseries(system), plot,
                      lambda: _train_case_figure(system, res, phase, plot)):
-        return 3
+        return NUMERICAL_FAILURE
     if not args.json:
-        print(f"{res.status}: {res.motion}, fundamental {res.fundamental_hz:.6g} Hz, LLE {res.lle_per_s:.4g} ± "
-              f"{res.lle_error_per_s:.2g} 1/s, transient {res.transient_s:.3g} s ({res.method})")
+        print(f"{res.status}: {res.motion}, fundamental {res.fundamental_hz:.6g} Hz, {_lle_text(res, opts)}, "
+              f"transient {res.transient_s:.3g} s ({res.method})")
         for m in res.meshes:
             print(f"  {m.name}: {m.regime}, mesh {m.mesh_hz:.6g} Hz, DTE {m.dte_min_m:.4g} … {m.dte_max_m:.4g} m, "
                   f"impacts/mesh period drive {m.impacts_per_period['drive']:g} back {m.impacts_per_period['back']:g}, "
@@ -348,7 +422,9 @@ def _train_case(args) -> int:
         for label, path in (("timeseries", timeseries), ("plot", plot)):
             if path is not None:
                 print(f"{label}: {path}")
-    return 0
+    if res.status != "ok":
+        print(f"gearstudy: not converged: {res.message}", file=sys.stderr)
+    return _exit_status(res)
 
 
 def _train_case_figure(system, res, phase, path: Path) -> None:
@@ -376,9 +452,9 @@ def cmd_sweep(args) -> int:
     if not args.start < args.stop:
         raise InputError(f"--from {args.start:g} must be smaller than --to {args.stop:g}")
     values = np.linspace(args.start, args.stop, args.points)
-    progress = lambda done, total: print(f"sweep {args.param}: {done}/{total}", file=sys.stderr)
     system = _train(args) if args.train else _pair(args)
-    df = sweep(system, args.param, values, args.direction, progress=progress, **_solver_options(args))
+    with progress_bar(f"sweep {args.param}") as progress:
+        df = sweep(system, args.param, values, args.direction, progress=progress, **_solver_options(args))
     write_table(df, out)
     print(args.out)
     return 0
@@ -505,7 +581,11 @@ def main(argv=None) -> int:
         FloatingPointError, OverflowError, ZeroDivisionError). A usage error exits with status 2
         (SystemExit); anything else is a bug and raises, with its traceback.
     """
-    parser = _Parser(prog="gearstudy", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    from gearstudy import __version__
+
+    parser = _Parser(prog="gearstudy", description=plain_text(__doc__),
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"gearstudy {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     epilog = _parameter_help()
 
@@ -516,7 +596,9 @@ def main(argv=None) -> int:
                        help="override a parameter by the paper's symbol (the keys are listed below)")
         p.add_argument("--mesh-damping", choices=("always", "contact"))
         p.add_argument("--train", metavar="FILE.yaml", help="a gear train file instead of the pair (docs/trains.md): "
-                       "--set then takes <mesh>.<key>=VALUE and <body>.inertia=VALUE")
+                       "--set then takes <mesh>.<key>=VALUE, <body>.inertia=VALUE and <body>.torque=VALUE")
+        p.add_argument("--config", metavar="PAIR.yaml", help="the pair's parameters from a file (keys as --set takes "
+                       "them: backlash_m: 3.2e-5, speed_rpm: 240, ...); --set and the options override it")
 
     def solver_options(p):
         from gearstudy.dynamics.solver import SolverOptions
@@ -528,9 +610,10 @@ def main(argv=None) -> int:
                 g.add_argument(flag, dest=f.name, action=argparse.BooleanOptionalAction, default=None,
                                help=f"{SOLVER_HELP[f.name]} (default {'on' if f.default else 'off'})")
             else:
-                kind = int if f.type in (int, "int", "int | None") else float
+                kind = count if f.type in (int, "int", "int | None") else float
                 default = "all" if f.default is None else f"{f.default:g}"
-                g.add_argument(flag, dest=f.name, type=kind, default=None, metavar=kind.__name__.upper(),
+                g.add_argument(flag, dest=f.name, type=kind, default=None,
+                               metavar="N" if kind is count else "FLOAT",
                                help=f"{SOLVER_HELP[f.name]} (default {default})")
 
     def dimensionless_option(p, what):
@@ -567,7 +650,7 @@ def main(argv=None) -> int:
                    "<mesh>.<key>, <body>.inertia")
     p.add_argument("--from", dest="start", type=float, required=True)
     p.add_argument("--to", dest="stop", type=float, required=True)
-    p.add_argument("--points", type=int, required=True)
+    p.add_argument("--points", type=count, required=True, help="points per direction (a whole number, 1e3 allowed)")
     p.add_argument("--direction", default="both", choices=("up", "down", "both"))
     p.add_argument("--out", required=True, help="output table (.parquet or .csv; lists as JSON arrays in CSV)")
     solver_options(p)
@@ -582,8 +665,9 @@ def main(argv=None) -> int:
                    "<mesh>.<key>, <body>.inertia")
     p.add_argument("--from", dest="start", type=float, required=True)
     p.add_argument("--to", dest="stop", type=float, required=True)
-    p.add_argument("--seeds", type=int, default=6, help="parameter values seeded by brute-force sweeps (default 6)")
-    p.add_argument("--max-period", type=int, default=4, help="longest orbit period followed (default 4)")
+    p.add_argument("--seeds", type=count, default=6, help="parameter values seeded by brute-force sweeps (>= 1; "
+                   "default 6)")
+    p.add_argument("--max-period", type=count, default=4, help="longest orbit period followed (1 to 16; default 4)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     solver_options(p)
     p.set_defaults(func=cmd_continue)
@@ -625,15 +709,21 @@ def main(argv=None) -> int:
         args.param = "backlash_m"
     try:
         return args.func(args)
+    except KeyboardInterrupt:  # every output is written atomically: nothing half-written is left
+        print("gearstudy: interrupted", file=sys.stderr)
+        return INTERRUPTED
+    except BrokenPipeError:  # the reader went away (`gearstudy case | head -1`): not an error of ours
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - Python flushes stdout at exit
+        return OK
     except InputError as exc:  # bad input: one line naming the key; anything else is a bug and shows its traceback
         print(f"gearstudy: error: {exc}", file=sys.stderr)
-        return 2
+        return BAD_INPUT
     except OSError as exc:  # a file that cannot be read or written
         print(f"gearstudy: error: {exc}", file=sys.stderr)
-        return 2
-    except (np.linalg.LinAlgError, FloatingPointError, OverflowError, ZeroDivisionError) as exc:
+        return BAD_INPUT
+    except (np.linalg.LinAlgError, FloatingPointError, OverflowError, ZeroDivisionError, ArithmeticError) as exc:
         print(f"gearstudy: error: numerical failure: {exc}", file=sys.stderr)
-        return 3
+        return NUMERICAL_FAILURE
 
 
 if __name__ == "__main__":

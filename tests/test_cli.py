@@ -106,7 +106,7 @@ def paper_case(tmp_path_factory):
     (["--plot", "/nonexistent/fig.png"], "directory '/nonexistent' does not exist"),
     (["--rtol", "-1e-8"], "rtol = -1e-08 is out of range: allowed > 0"),
     (["--samples-per-period", "2"], "samples_per_period = 2 is out of range"),
-    (["--window-periods", "1.5"], "argument --window-periods: invalid int value: '1.5'"),
+    (["--window-periods", "1.5"], "argument --window-periods: 1.5 is not a whole number"),
     (["--dimensionless", "0.05,0.1,0.3"], "--dimensionless needs 4 numbers ZETA,F,EPS,OMEGA"),
     (["--dimensionless", "0.05", "-0.1", "0.3", "1"], "'load_F' = -0.1 is out of range: allowed > 0"),
     (["--dimensionless", "0.05,0.1,0.3,1", "--backlash", "1e-5"], "do not also give backlash_m"),
@@ -318,13 +318,20 @@ def test_continue_json_contract():
     assert stabilities == {True, False}
     folds = [b for b in out["bifurcations"] if b["type"] == "fold"]
     assert len(folds) == 2 and all({"speed_rpm", "branch"} <= set(b) for b in folds)
-    assert all(len(m) == 2 for m in point["multipliers"])
+    # the one form of multipliers, as case --json writes them
+    assert all(set(m) == {"re", "im", "abs"} and abs(abs(complex(m["re"], m["im"])) - m["abs"]) < 1e-12
+               for m in point["multipliers"])
 
 
 @pytest.mark.parametrize("args, fragment", [
     (["--param", "speed_rpm", "--from", "600", "--to", "100"], "--from 600 must be smaller than --to 100"),
     (["--param", "speed_rpm", "--from", "100", "--to", "600", "--backlash", "-1e-5"], "'backlash_m' = -1e-05"),
     (["--param", "speed_rpm", "--from", "0", "--to", "600"], "'speed_rpm' = 0.0 is out of range"),
+    (["--param", "speed_rpm", "--from", "100", "--to", "600", "--seeds", "0"], "seed_points = 0 is out of range"),
+    (["--param", "speed_rpm", "--from", "100", "--to", "600", "--max-period", "0"],
+     "max_period = 0 is out of range: allowed >= 1 and <= 16"),
+    (["--param", "speed_rpm", "--from", "100", "--to", "600", "--max-period", "-1"], "max_period = -1 is out of range"),
+    (["--param", "speed_rpm", "--from", "100", "--to", "600", "--seeds", "2.5"], "--seeds: 2.5 is not a whole number"),
 ])
 def test_continue_bad_input_is_one_line(args, fragment):
     proc = run("continue", *args, "--json")

@@ -13,13 +13,13 @@ import pytest
 from scipy.optimize import brentq
 
 from gearstudy.analysis import continuation as C
-from gearstudy.analysis.continuation import CONTINUATION_PARAMS, check_param, continue_study
-from gearstudy.gearbox.params import GearPair
 from gearstudy.analysis.bifurcation import sweep
+from gearstudy.analysis.continuation import CONTINUATION_PARAMS, check_param, continue_study
 from gearstudy.dynamics import kernel
 from gearstudy.dynamics.solver import simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.nondim import from_dimensionless
+from gearstudy.gearbox.params import GearPair
 
 BASE = from_dimensionless(0.05, 0.1, 0.1, 1.0)
 

@@ -70,3 +70,23 @@ def test_config_reference_lists_every_key_with_its_default():
     assert "`1500`" in row and "ASSUMPTION" in row
     row = next(line for line in page.splitlines() if line.startswith("| `atlas.chunk_rows`"))
     assert "`26`" in row
+
+
+def test_the_dimensionless_examples_in_model_md_are_what_the_code_gives():
+    """docs/model.md states motions and regimes of the dimensionless pair; they are re-run here (a
+    statement about results lives where a test can catch it going stale)."""
+    import re
+
+    from gearstudy import simulate
+    from gearstudy.gearbox.nondim import from_dimensionless
+
+    text = (ROOT / "docs/model.md").read_text(encoding="utf-8")
+    head = re.search(r"<!-- dimensionless-examples: zeta=([\d.]+) F=([\d.]+) eps=([\d.]+) -->(.*?)<!-- /dimensionless",
+                     text, re.S)
+    zeta, F, eps = (float(head.group(i)) for i in (1, 2, 3))
+    rows = re.findall(r"\| ([\d.]+) \| (\S+) \| (\S+) \| (−?[\d.]+)", head.group(4))
+    assert len(rows) >= 8
+    for omega, motion, regime, lle in rows:
+        res = simulate(from_dimensionless(zeta, F, eps, float(omega)))
+        assert (res.motion, res.regime) == (motion, regime), omega
+        assert res.lle_per_s == pytest.approx(float(lle.replace("−", "-")), rel=0.25 if motion == "chaotic" else 0.01)

@@ -1,4 +1,6 @@
 """Lyapunov spectrum of the gear model against identities it did not produce."""
+import math
+
 import numpy as np
 import pytest
 
@@ -179,3 +181,19 @@ def test_contact_only_damping_multipliers_against_the_reference(kw):
     D = np.array([pair.rb1, pair.rb2, pair.rb1 / w, pair.rb2 / w])
     Ms, Rs = D[:, None] * M / D[None, :], D[:, None] * ref.monodromy / D[None, :]
     assert np.max(np.abs(Ms - Rs)) < 1e-6 * np.max(np.abs(Rs))
+
+
+@pytest.mark.parametrize("backlash_m", [2e-5, 3.2e-5, 8.8e-5])
+def test_nolds_measures_the_figure_cases_largest_exponent(backlash_m):
+    """The figure cases' nolds cross-check (issue 34: it was −inf for all three): on the approach to
+    the orbit on its section, Rosenstein's estimate from δ alone is finite and within 5 % of the
+    Floquet exponent (−8.4, −8.0, −7.1 1/s)."""
+    from gearstudy.dynamics.solver import nolds_series
+
+    pair = GearPair(backlash_m=backlash_m)
+    res = simulate(pair)
+    series, step_s, kind = nolds_series(pair, res)
+    rate, n = nolds_lle(series, step_s, max_samples=4000, trajectory_len=30)
+    floquet = floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
+    assert kind == "approach section" and n > 200 and math.isfinite(rate)
+    assert abs(rate - floquet) <= 0.05 * abs(floquet), (rate, floquet)

@@ -73,16 +73,35 @@ def test_chaotic_free_shaft_pair_lle_error_covers_a_long_run():
     from gearstudy.gearbox.nondim import from_dimensionless
 
     pair = from_dimensionless(0.05, 0.1, 0.2, 1.3)
-    long = simulate(pair, lyapunov_max_s=350.0, lyapunov_rtol=1e-9)  # ~40 000 mesh periods
+    long = simulate(pair, lyapunov_max_s=350.0, lyapunov_rel_error=1e-9)  # ~40 000 mesh periods
     assert long.motion == "chaotic"
     assert abs(long.lle_per_s - 40.1) <= 2 * math.hypot(long.lle_error_per_s, 0.5)
     rng = np.random.default_rng(2026)
     x = np.asarray(long.final_state)
     z = []
-    for _ in range(96):
-        r = simulate(pair, x0=x * (1 + 0.05 * rng.standard_normal(len(x))))
+    for _ in range(96):  # the 0.2 defaults: each run stops at its 32 s cap, 4–5 % error (the bars tested here)
+        r = simulate(pair, x0=x * (1 + 0.05 * rng.standard_normal(len(x))), lyapunov_max_s=32.0)
         assert r.motion == "chaotic" and r.lle_error_per_s > 0
         z.append((r.lle_per_s - long.lle_per_s) / math.hypot(r.lle_error_per_s, long.lle_error_per_s))
     z = np.abs(np.array(z))
     assert 0.5 <= np.mean(z <= 1) <= 0.9, z   # 96 starts: 68 % ± 4.8 % (1σ) for a normal law
     assert np.mean(z <= 2) >= 0.83, z
+
+
+def test_chaotic_lle_to_the_stated_precision_by_default():
+    """Issue 34: the window grows until λ1's error is below lyapunov_rel_error (2 %) of λ1, and the
+    result says what stopped it; from 4 seeded starts each estimate is within 2.5 of its error bars
+    (and of 5 %) of the long runs' 40.1 ± 0.5 1/s. With a 32 s cap the cap stops it instead."""
+    from gearstudy.dynamics.solver import simulate
+    from gearstudy.gearbox.nondim import from_dimensionless
+
+    pair = from_dimensionless(0.05, 0.1, 0.2, 1.3)
+    rng = np.random.default_rng(7)
+    x = np.asarray(simulate(pair, lyapunov=False, max_transient_s=5.0).final_state)
+    for _ in range(4):
+        r = simulate(pair, x0=x * (1 + 0.05 * rng.standard_normal(len(x))))
+        assert r.motion == "chaotic" and r.lyapunov_stop == "error target"
+        assert r.lle_error_per_s <= 0.02 * r.lle_per_s
+        assert abs(r.lle_per_s - 40.1) <= min(2.5 * math.hypot(r.lle_error_per_s, 0.5), 0.05 * 40.1)
+    capped = simulate(pair, lyapunov_max_s=4.0)
+    assert capped.lyapunov_stop == "time cap" and capped.lle_error_per_s > 0.02 * capped.lle_per_s

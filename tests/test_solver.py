@@ -80,9 +80,20 @@ def test_forced_divergence_is_reported_failed(monkeypatch):
 
 
 def test_too_short_a_transient_is_not_converged_not_classified():
-    res = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05, shooting=False)
+    res = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05, shooting=False, lyapunov=False)
     assert res.status == "not converged" and res.regime == "unclassified" and res.method == ""
     assert "did not repeat" in res.message
+
+
+def test_a_response_still_converging_after_the_averaging_is_settled_again():
+    """Too short a transient, but the Lyapunov averaging finds λ1 < 0: the response is converging to
+    a stable attractor, so it is settled again from the averaging's end (the time counted as transient)."""
+    short = simulate(GearPair(backlash_m=2e-5), max_transient_s=0.05, shooting=False)
+    full = simulate(GearPair(backlash_m=2e-5))
+    assert short.status == "ok" and short.motion == full.motion == "period-1"
+    span = full.dte_max_m - full.dte_min_m
+    assert abs(short.dte_max_m - full.dte_max_m) < 1e-6 * span and short.transient_s > 0.05
+    assert short.t_s[0] >= short.transient_s - 1e-9
 
 
 def test_shooting_needs_no_long_transient():

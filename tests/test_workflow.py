@@ -1,7 +1,7 @@
 """End to end: the Snakemake workflow on the small config, reruns, and bad configs."""
 import json
-import re
 import os
+import re
 import shutil
 import signal
 import stat
@@ -85,6 +85,8 @@ def test_every_declared_output_exists_and_is_sane(study):
     assert len(speed) == len(speed_axis(config, config["speed"])) * len(config["figures"])
     figs = pd.read_parquet(res / "figure_cases.parquet")
     assert list(figs["case_id"]) == ["fig2", "fig3", "fig4"]
+    # the nolds cross-check measures something (it was −inf for all three): the sign of λ1 at least
+    assert np.isfinite(figs["nolds_lle_per_s"]).all() and (np.sign(figs["nolds_lle_per_s"]) == np.sign(figs["lle_per_s"])).all()
     for name in config["bifurcation"]:
         sweep = pd.read_parquet(res / "bifurcation" / f"{name}.parquet")
         spec = config["bifurcation"][name]

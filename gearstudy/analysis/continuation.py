@@ -45,9 +45,10 @@ import math
 
 import numpy as np
 
+from gearstudy.core.checks import check_number
 from gearstudy.core.errors import InputError
 from gearstudy.dynamics import kernel
-from gearstudy.dynamics.solver import SolverOptions, classify_regime
+from gearstudy.dynamics.solver import MAX_PERIOD, SolverOptions, classify_regime, multipliers_json
 from gearstudy.gearbox import model
 from gearstudy.gearbox.apply import apply_param
 from gearstudy.gearbox.train import Train
@@ -804,9 +805,8 @@ def continue_study(family, param: str, p_from: float, p_to: float, *, seed_point
     Raises
     ------
     InputError
-        ``param`` not a continuation parameter (:func:`check_param`) or one that
-        :func:`gearstudy.gearbox.apply.apply_param` refuses (for a pair it sets only ``backlash_m``,
-        ``cm``, ``speed_rpm``, ``damping_scale``); ``p_from`` not smaller than ``p_to``; ``p_from``
+        ``param`` not a continuation parameter (:func:`check_param`); ``seed_points`` not a whole
+        number >= 1 or ``max_period`` not one in [1, 16]; ``p_from`` not smaller than ``p_to``; ``p_from``
         or ``p_to`` out of the parameter's range (checked before anything is simulated); an
         unknown solver option.
 
@@ -822,6 +822,8 @@ def continue_study(family, param: str, p_from: float, p_to: float, *, seed_point
     if param == "backlash" and not isinstance(family, Train):
         param = "backlash_m"
     check_param(family, param)
+    check_number("seed_points", seed_points, 1, True, integer=True)
+    check_number("max_period", max_period, 1, True, MAX_PERIOD, True, integer=True)
     if not p_from < p_to:
         raise InputError(f"--from {p_from:g} must be smaller than --to {p_to:g}")
     apply_param(family, param, p_from)  # validates the range early, naming the key
@@ -830,10 +832,6 @@ def continue_study(family, param: str, p_from: float, p_to: float, *, seed_point
     spp = SolverOptions.from_mapping(solver_options).samples_per_period
     return find_branches(family, param, p_from, p_to, seeds, max_period=max_period, ds_max=ds_max,
                          samples_per_period=spp)
-
-
-def _multipliers(mu) -> list:
-    return [[float(m.real), float(m.imag)] for m in mu]
 
 
 def to_json(param: str, branches, events, train: bool = False) -> dict:
@@ -873,7 +871,7 @@ def to_json(param: str, branches, events, train: bool = False) -> dict:
             out["meshes"] = meshes(pt)
         else:
             out.update(dte_min=pt.dte_min_m, dte_max=pt.dte_max_m, regime=pt.regime, impacts_per_period=pt.impacts)
-        out["multipliers"] = _multipliers(pt.multipliers)
+        out["multipliers"] = multipliers_json(pt.multipliers)
         return out
 
     def bifurcation(ev):
@@ -882,7 +880,7 @@ def to_json(param: str, branches, events, train: bool = False) -> dict:
             out.update(mesh=ev.mesh, meshes=meshes(ev.point))
         else:
             out.update(dte_min=ev.point.dte_min_m, dte_max=ev.point.dte_max_m)
-        out["multipliers"] = _multipliers(ev.multipliers)
+        out["multipliers"] = multipliers_json(ev.multipliers)
         return out
 
     return {"param": param,

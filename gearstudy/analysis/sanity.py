@@ -49,6 +49,8 @@ PRESSURE_ANGLE_DEG = 20.0
 GEOMETRY_TOLERANCE = 0.05     # relative difference beyond which the geometry check warns
 ZERO = 1e-6                   # |λ| (and ω) below this fraction of the largest: a rigid-body zero
 HEAVY_DAMPING_RATIO = 0.5     # ζ at or above which a mode shows no resonance peak worth the name
+BACKLASH_FACTOR = 10.0        # a backlash this far below or above ISO/TR 10064-2's j_bn,min is "far outside"
+MAX_PITCH_LINE_M_S = 200.0    # pitch-line velocity beyond the fastest turbo gears' (150–200 m/s)
 
 
 def _matrices(pair: GearPair, contact: bool):
@@ -232,6 +234,77 @@ def geometry(pair: GearPair) -> dict:
     return out
 
 
+def min_normal_backlash_m(z1: int, z2: int, module_m: float, internal: bool = False) -> float:
+    """The recommended minimum normal backlash of industrial gears, ISO/TR 10064-2:1996 (as AGMA 2002
+    and the DIN 3967 practice): j_bn,min = 2/3 (0.06 + 0.0005 a + 0.03 m_n) mm, a the centre distance
+    (mm, here z·m/2 summed: no profile shift), m_n the module (mm). The model's backlash b is half the
+    dead zone along the line of action: a normal backlash of 2b."""
+    a_mm = abs(z2 + (-z1 if internal else z1)) * module_m * 1e3 / 2.0
+    return 2.0 / 3.0 * (0.06 + 0.0005 * a_mm + 0.03 * module_m * 1e3) * 1e-3
+
+
+def plausibility_warnings(name: str, z1: int, z2: int, module_m: float, backlash_m: float, mesh_hz: float,
+                          internal: bool = False) -> list[str]:
+    """What an engineer would question about one mesh's numbers before its results.
+
+    The normal backlash 2b far (:data:`BACKLASH_FACTOR`) outside the usual for the module and centre
+    distance (:func:`min_normal_backlash_m`), and the pitch-line velocity (teeth per second times the
+    circular pitch, f_mesh·π·m; a planetary mesh: relative to its carrier) beyond
+    :data:`MAX_PITCH_LINE_M_S`.
+
+    Parameters
+    ----------
+    name : str
+        The mesh, as the warning names it.
+    z1, z2 : int
+        Teeth of the two gears (an internal mesh: the planet's, then the ring's).
+    module_m : float
+        Module (m); NaN: no check.
+    backlash_m : float
+        b (m), half the dead zone.
+    mesh_hz : float
+        Mesh frequency (Hz).
+    internal : bool
+        An internal (ring) mesh: centre distance (z2 − z1)·m/2.
+
+    Returns
+    -------
+    list of str
+    """
+    if not (math.isfinite(module_m) and module_m > 0):
+        return []
+    out = []
+    j_min = min_normal_backlash_m(z1, z2, module_m, internal)
+    ratio = 2.0 * backlash_m / j_min
+    if ratio < 1.0 / BACKLASH_FACTOR or ratio > BACKLASH_FACTOR:
+        out.append(f"backlash: {name}: normal backlash 2b = {2e6 * backlash_m:.3g} µm is {ratio:.2g}× the "
+                   f"{1e6 * j_min:.3g} µm ISO/TR 10064-2 recommends at least for module {1e3 * module_m:g} mm "
+                   f"and centre distance {abs(z2 + (-z1 if internal else z1)) * module_m * 500:.4g} mm: "
+                   f"far {'below' if ratio < 1 else 'above'} what gears are made with")
+    v = abs(mesh_hz) * math.pi * module_m
+    if v > MAX_PITCH_LINE_M_S:
+        out.append(f"speed: {name}: pitch-line velocity {v:.4g} m/s is beyond what gears run at (the fastest "
+                   f"turbo gears: {MAX_PITCH_LINE_M_S:g} m/s)")
+    return out
+
+
+def sampling_warnings(system, samples_per_period: float) -> list[str]:
+    """Excitation the recorded window cannot show: a transmission-error or mesh-stiffness harmonic of
+    a mesh above the Nyquist frequency of the window's samples (the dynamics are exact; its samples,
+    spectrum and figures alias that harmonic)."""
+    s = model.as_system(system)
+    f_fast = float(np.max(s.train.mesh_hz))
+    nyquist = 0.5 * samples_per_period * f_fast
+    out = []
+    for m, f in zip(s.train.meshes, s.train.mesh_hz):
+        orders = [o for o, _, _ in m.te_harmonics] + [o for o, _, _ in m.km_harmonics]
+        if orders and max(orders) * f > nyquist:
+            out.append(f"sampling: mesh {m.name!r}: its harmonic {max(orders)} at {max(orders) * f:.4g} Hz is above the "
+                       f"{nyquist:.4g} Hz Nyquist frequency of the window's {samples_per_period:g} samples per "
+                       f"fastest-mesh period: the samples and the spectrum alias it (raise --samples-per-period)")
+    return out
+
+
 def _clean(freqs) -> list:
     top = max(float(np.max(freqs)), 1e-300)
     return [float(f) if f > ZERO * top else 0.0 for f in freqs]
@@ -272,6 +345,7 @@ def sanity_panel(pair: GearPair, result=None) -> dict:
     if abs(geo["ratio_rel_diff"]) > GEOMETRY_TOLERANCE:
         warnings.append(f"geometry: rb2/rb1 = {geo['ratio_rb']:.4g} differs by {100 * geo['ratio_rel_diff']:+.0f} % "
                         f"from z2/z1 = {geo['ratio_z']:.4g}")
+    warnings += plausibility_warnings("the mesh", pair.z1, pair.z2, pair.m, pair.backlash_m, pair.mesh_hz)
     for m in contact["modes"]:
         if m["damping_ratio"] >= HEAVY_DAMPING_RATIO:
             warnings.append(
@@ -342,7 +416,7 @@ def format_panel(panel: dict) -> str:
 
 # ---------------------------------------------------------------- gear trains
 
-def train_panel(train) -> dict:
+def train_panel(train, result=None) -> dict:
     """The sanity panel of a gear train: modes, static load per mesh, geometry.
 
     Natural frequencies with every mesh in contact and which mesh's strain energy dominates each
@@ -354,6 +428,8 @@ def train_panel(train) -> dict:
     ----------
     train : Train or System
         The gear train.
+    result : CaseResult, optional
+        A case of it: the panel then also checks the excitation against the window's sampling.
 
     Returns
     -------
@@ -400,10 +476,57 @@ def train_panel(train) -> dict:
         elif flank == "none":
             warnings.append(f"static load: mesh {m.name!r} carries no mean load (δ = {delta[j]:.3g} m within "
                             f"the backlash {m.backlash_m:g} m)")
+    warnings += unbalanced_torque_warnings(s)
+    for m, f in zip(t.meshes, t.mesh_hz):
+        z1, z2 = (m.z_driven, m.z_driver) if m.internal else (m.z_driver, m.z_driven)
+        warnings += plausibility_warnings(f"mesh {m.name!r}", z1, z2, m.module_m, m.backlash_m, float(f), m.internal)
+    if result is not None and result.status != "failed":
+        warnings += sampling_warnings(s, result.samples_per_period)
     geometry_rows, iso_rows = mesh_geometry_rows(t, warnings)
     return {"natural_frequencies_hz": _clean(np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi)), "modes": modes,
             "static_load": loads, "geometry": geometry_rows, "iso6336": iso_rows, "state_kind": s.kind,
             "warnings": warnings}
+
+
+def unbalanced_torque_warnings(system) -> list[str]:
+    """What a train with no spring to ground does with a net applied torque along its rigid rotation.
+
+    The solver follows the vibration about the nominal rotation at the nominal mesh frequencies.
+    A net torque Q = rᵀT along a rigid-body mode r (M-normalised: J = rᵀMr) is taken by the dampers
+    to ground (c = rᵀCr > 0) at a steady extra rotation Q/c, or, with none, accelerates the train at
+    Q/J: the result is then the vibration about an accelerating rotation, valid while the speed
+    change over the time simulated is small against the nominal speed.
+
+    Parameters
+    ----------
+    system : Train or System
+
+    Returns
+    -------
+    list of str
+        One warning per unbalanced rigid-body mode (none for a grounded or balanced train).
+    """
+    s = model.as_system(system)
+    t = s.train
+    out = []
+    for r in s.rigid.T:
+        r = r / np.max(np.abs(r))
+        scale = float(np.abs(r * t.torque).sum())
+        Q = float(r @ t.torque)
+        if scale == 0.0 or abs(Q) <= 1e-9 * scale:
+            continue
+        J, c = float(r @ (t.inertia * r)), float(r @ t.damping @ r)
+        body = t.body_names[int(np.argmax(np.abs(r)))]
+        if c > 1e-12 * scale:
+            out.append(f"unbalanced torques: a net {Q:.4g} N·m acts on the train's rigid rotation (no spring to "
+                       f"ground); the dampers to ground take it at a steady {Q / c:.4g} rad/s over the nominal speed "
+                       f"of {body!r}: the result is the vibration about that rotation, at the nominal mesh frequencies")
+        else:
+            out.append(f"unbalanced torques: a net {Q:.4g} N·m acts on the train's rigid rotation and nothing takes "
+                       f"it (no spring or damper to ground): it accelerates at {Q / J:.4g} rad/s² ({body!r}); the "
+                       f"result is the vibration about an accelerating rotation at the nominal mesh frequencies, "
+                       f"valid while the speed change is small: balance the torques (torques: in the train file)")
+    return out
 
 
 def mesh_geometry_rows(train, warnings: list) -> tuple[list, list]:

@@ -152,9 +152,12 @@ COLUMNS: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("poincare_dte_m", "m", "stroboscopic δ at t = j·T over the steady window (a list; CSV: a JSON array)",
      ("bifurcation", "literature_omega")),
     # ---- figure-case verification
-    ("nolds_lle_per_s", "1/s", "largest Lyapunov exponent of the δ series by nolds (Rosenstein), a cross-check",
-     ("figure_cases",)),
+    ("nolds_lle_per_s", "1/s", "largest Lyapunov exponent by nolds (Rosenstein) from a δ series alone, an "
+     "independent cross-check of lle_per_s (nolds_series says which series)", ("figure_cases",)),
     ("nolds_samples", "-", "samples of δ given to nolds", ("figure_cases",)),
+    ("nolds_series", "-", "the series nolds measured: approach section (a periodic orbit: δ at t = j·kT on the "
+     "approach from rest, whose neighbours contract at λ1) or window (the steady window at its sample step)",
+     ("figure_cases",)),
     ("floquet_lle_per_s", "1/s", "largest Floquet exponent log|μ_1|/(kT) (periodic orbits; else NaN)",
      ("figure_cases",)),
     ("lyapunov_sum_per_s", "1/s", "sum of the Lyapunov spectrum (compare trace_per_s)", ("figure_cases",)),
@@ -232,6 +235,13 @@ COLUMNS: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("floquet_multipliers[].im", "-", "imaginary part", ("case_json",)),
     ("floquet_multipliers[].abs", "-", "modulus (< 1: stable)", ("case_json",)),
     ("message", "-", "why a case did not converge or failed (empty if ok)", ("case_json",)),
+    ("benettin_lle_per_s", "1/s", "largest Lyapunov exponent by Benettin's QR method: the estimate of a non-periodic "
+     "response (= lle), or with --benettin-check the cross-check of a periodic orbit's Floquet value; null when "
+     "not computed", ("case_json", "train_case_json")),
+    ("benettin_lle_error_per_s", "1/s", "its batch-means error estimate; null when not computed",
+     ("case_json", "train_case_json")),
+    ("lyapunov_stop", "-", "what ended Benettin's averaging: error target (λ1's error below lyapunov_rel_error·|λ1|) "
+     "or time cap (lyapunov_max_s reached first); empty when Benettin did not run", ("case_json", "train_case_json")),
     ("state_kind", "-", "integrated state: grounded [θ1, θ2, θ̇1, θ̇2], free [y, θ̇1, θ̇2] (kt1 = kt2 = 0) or "
      "free-sdof [y, ẏ] (also ct1 = ct2 = 0); y = rb1 θ1 − rb2 θ2", ("case_json",)),
     ("state_names", "-", "names of the state components (the order --x0 takes)", ("case_json",)),
@@ -383,7 +393,7 @@ def _options_entries():
     from gearstudy.dynamics.solver import SolverOptions  # noqa: WPS433 (the options' own field list)
 
     units = {"samples_per_period": "-", "rtol": "-", "max_transient_s": "s", "window_periods": "mesh periods",
-             "lyapunov_window_s": "s", "lyapunov_max_s": "s", "lyapunov_rtol": "-", "lyapunov_exponents": "-", "long_transient_s": "s",
+             "lyapunov_window_s": "s", "lyapunov_max_s": "s", "lyapunov_rel_error": "-", "lyapunov_exponents": "-", "long_transient_s": "s",
              "long_window_s": "s"}
     return [(f"options.{f.name}", units.get(f.name, "-"), f"solver option {f.name} (flag --{f.name.replace('_', '-')})",
              ("case_json", "train_case_json")) for f in dataclasses.fields(SolverOptions)]

@@ -37,6 +37,7 @@ from gearstudy.gearbox import model
 from gearstudy.gearbox.params import GearPair
 
 MAX_PERIOD = 16
+RENAMED_OPTIONS = {"lyapunov_rtol": "lyapunov_rel_error"}  # options of 0.2 read under their new names
 LONG_WINDOW = "long-window"
 LONG_SECTION_S = 0.02   # the long window's stroboscopic period: whole periods of the fastest mesh, about this long
 
@@ -86,10 +87,12 @@ class SolverOptions:
     lyapunov_window_s : float
         First Benettin averaging window (s), doubled until converged.  Default 1 s; > 0.
     lyapunov_max_s : float
-        Longest Benettin averaging window (s): the doubling stops there.  Default 32 s; > 0.
-    lyapunov_rtol : float
-        Benettin: the window doubles until the standard error of λ1 is below this fraction of
-        |λ1|.  Default 0.005; > 0.
+        The time cap of Benettin's averaging (s): the doubling stops there.  Default 256 s; > 0.
+    lyapunov_rel_error : float
+        Benettin's precision target: the window doubles until the batch-means error of λ1 is below
+        this fraction of |λ1| (of the slowest decay rate where λ1 is within 2 errors of 0: a
+        quasi-periodic response), or the time cap; ``CaseResult.lyapunov_stop`` says which stopped
+        it.  Default 0.02; > 0.
     lyapunov_exponents : int or None
         Benettin: the leading exponents it follows (None: all; periodic orbits get all of them, by
         Floquet).  Default None; a whole number ≥ 1, or None.
@@ -129,8 +132,8 @@ class SolverOptions:
     max_transient_s: float = 30.0    # give up (not converged) after this much simulated time
     window_periods: int = 64         # recorded steady window (rounded up to whole orbit periods)
     lyapunov_window_s: float = 1.0   # first Benettin averaging window, doubled until converged
-    lyapunov_max_s: float = 32.0
-    lyapunov_rtol: float = 0.005     # Benettin: the window doubles until the standard error is below this fraction of |LLE|
+    lyapunov_max_s: float = 256.0    # Benettin's time cap: 2 % on the chaotic free-shaft pair needs ~150 s
+    lyapunov_rel_error: float = 0.02  # Benettin: the window doubles until λ1's error is below this fraction of |λ1|
     lyapunov_exponents: int | None = None  # Benettin: the leading exponents it follows (None: all; periodic orbits: all, by Floquet)
     lyapunov: bool = True            # False: no exponents, no multipliers
     shooting: bool = True            # False: brute-force integration only (validation)
@@ -151,7 +154,7 @@ class SolverOptions:
         "window_periods": {"minimum": 2, "maximum": 100000},
         "lyapunov_window_s": {"exclusiveMinimum": 0.0},
         "lyapunov_max_s": {"exclusiveMinimum": 0.0},
-        "lyapunov_rtol": {"exclusiveMinimum": 0.0},
+        "lyapunov_rel_error": {"exclusiveMinimum": 0.0},
         "lyapunov_exponents": {"minimum": 1},
     }
     NULLABLE: typing.ClassVar[dict] = {"lyapunov_exponents": "null (all of them)"}  # options that may be None
@@ -196,7 +199,11 @@ class SolverOptions:
             An unknown option (the message lists the allowed ones), or a value out of range (as the
             constructor).
         """
-        items = tuple(sorted((values or {}).items()))
+        values = dict(values or {})
+        for old, new in RENAMED_OPTIONS.items():  # 0.2's names, still read
+            if old in values and new not in values:
+                values[new] = values.pop(old)
+        items = tuple(sorted(values.items()))
         try:
             return _options_from_items(cls, items)
         except TypeError:  # an unhashable value: validate it the long way
@@ -395,6 +402,7 @@ class CaseResult:
     convergence_m: np.ndarray  # transient: max |P_j − P_{j−k}| per fundamental period (metres)
     notes: tuple = ()          # what a reader must know (the long-window fallback says why it was used)
     mesh_periods_per_section: int = 1  # periods of the fastest mesh in the stroboscopic period
+    lyapunov_stop: str = ""            # what ended Benettin's averaging: "error target", "time cap" ("": not run)
 
     @property
     def samples_per_period(self) -> int | float:
@@ -662,7 +670,9 @@ class CaseResult:
             "impacts_per_period": self.impacts_per_period,
             "lle": self.lle_per_s, "lle_error": self.lle_error_per_s,
             "lyapunov_spectrum": [float(v) for v in self.lyapunov_spectrum_per_s],
-            "floquet_multipliers": _multipliers_json(fm),
+            "floquet_multipliers": multipliers_json(fm),
+            "benettin_lle_per_s": self.benettin_lle_per_s, "benettin_lle_error_per_s": self.benettin_error_per_s,
+            "lyapunov_stop": self.lyapunov_stop,
             "samples_per_period": self.samples_per_period, "message": self.message,
             "dte_mean": self.dte_mean_m, "dte_rms_osc": self.dte_rms_osc_m,
         }
@@ -687,14 +697,17 @@ class CaseResult:
             "fundamental_hz": self.fundamental_hz, "method": self.method, "transient_s": self.transient_s,
             "lle": self.lle_per_s, "lle_error": self.lle_error_per_s,
             "lyapunov_spectrum": [float(v) for v in self.lyapunov_spectrum_per_s],
-            "floquet_multipliers": _multipliers_json(self.floquet_multipliers),
-            "final_state": [float(v) for v in self.final_state], "samples_per_period": self.samples_per_period,
+            "floquet_multipliers": multipliers_json(self.floquet_multipliers),
+            "benettin_lle_per_s": self.benettin_lle_per_s, "benettin_lle_error_per_s": self.benettin_error_per_s,
+            "lyapunov_stop": self.lyapunov_stop, "final_state": [float(v) for v in self.final_state], "samples_per_period": self.samples_per_period,
             "samples_per_section": self.samples_per_section,
             "message": self.message, "notes": list(self.notes), "meshes": [m.summary() for m in self.meshes],
         }
 
 
-def _multipliers_json(fm):
+def multipliers_json(fm):
+    """Floquet multipliers as JSON objects ``{re, im, abs}`` (None stays None): the one form of
+    ``case --json`` and ``continue --json``."""
     return None if fm is None else [{"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))} for m in fm]
 
 
@@ -957,8 +970,20 @@ def _exponent_count(opts: SolverOptions, nx: int) -> int:
     return nx if opts.lyapunov_exponents is None else min(nx, opts.lyapunov_exponents)
 
 
+def lyapunov_stop(lle: float, error: float, elapsed_s: float, opts: SolverOptions, slowest_per_s: float) -> str:
+    """Why Benettin's averaging may stop now: "error target" (the batch-means error of λ1 below
+    ``lyapunov_rel_error``·|λ1|, or, λ1 within 2 errors of 0, below that fraction of the slowest decay
+    rate), "time cap" (``lyapunov_max_s`` reached), or "" (go on: the window doubles)."""
+    target = opts.lyapunov_rel_error * (abs(lle) if abs(lle) > 2 * error or not math.isfinite(slowest_per_s)
+                                        else slowest_per_s)
+    if error <= target:
+        return "error target"
+    return "time cap" if elapsed_s >= opts.lyapunov_max_s else ""
+
+
 def _benettin(case: _Case, x, n, region):
-    """Benettin spectrum from (x, n): (exponents, errors) after the averaging windows."""
+    """Benettin spectrum from (x, n) after the averaging windows: ((exponents, errors, why it stopped,
+    the state and step at its end), 0), or (None, the kernel's status)."""
     opts, tab, T = case.opts, case.tab, case.T
     nx = len(x)
     x = x.copy()
@@ -980,9 +1005,13 @@ def _benettin(case: _Case, x, n, region):
         cum = np.concatenate(logs)[:, :p]
         t_log = n_start * tab.h + T * np.arange(1, len(cum) + 1)
         exponents, errors = fit_exponents(t_log, cum)
-        if errors[0] <= opts.lyapunov_rtol * abs(exponents[0]) or len(cum) * T >= opts.lyapunov_max_s:
-            return (exponents, errors), 0
+        stop = lyapunov_stop(exponents[0], errors[0], len(cum) * T, opts, case.rates.min(initial=math.inf))
+        if stop:
+            return (exponents, errors, stop, x, n), 0
         target = 2 * len(cum)
+
+
+RESTARTS = 1  # a response still converging after the Lyapunov averaging (λ1 < 0) is settled again from there
 
 
 def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **option_values) -> CaseResult:
@@ -1049,6 +1078,11 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
             return _simulate_long(s_long, opts, x0)
         except ArithmeticError as exc:  # the kernel could not build a contact state's modal form
             return _failed_result(s_long, 1, 0.0, f"numerical failure in the long-window fallback: {exc}")
+    return _simulate(system, opts, x0, RESTARTS)
+
+
+def _simulate(system, opts: SolverOptions, x0, restarts: int) -> CaseResult:
+    """simulate() of a train with a short fundamental period: settle, window, exponents."""
     case = _Case(system, opts)
     s = case.system
     nx = s.nx
@@ -1081,6 +1115,10 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
     exponents, errors = np.full(nx, np.nan), np.full(nx, np.nan)
     floquet = st["multipliers"]
     benettin = None
+    # without contact switching (b = 0, or one contact state throughout, on every mesh) the system
+    # is linear: a growing response is a linear (parametric) instability, not chaos, and has no steady state
+    visited = win.visited.tolist()
+    linear = all(bj == 0.0 or sum(v) == 1 for bj, v in zip(s.mesh_arrays["b"].tolist(), visited))
     if opts.lyapunov:
         if period and floquet is None:
             flow = kernel.monodromy(case.tab, x_window.copy(), n_window, case.region_at_section(x_window), period)
@@ -1088,6 +1126,11 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
             floquet = mu[_multiplier_order(mu)]
         if period is None or opts.benettin_check:
             benettin, code = _benettin(case, x.copy(), n_window + recorded * case.N, win.region)
+            if code == kernel.DIVERGED and linear and period is None:
+                return _failed_result(s, case.N, n_window * case.tab.h,
+                                      "diverging: a linearly unstable response (parametric instability): no contact "
+                                      "switching, and the state grew beyond 1 m during the Lyapunov averaging: no "
+                                      "steady state")
             if code:
                 return _failed_result(s, case.N, n_window * case.tab.h, kernel.STATUS_MESSAGES[code])
         if period:
@@ -1096,14 +1139,16 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
                 return _failed_result(s, case.N, n_window * case.tab.h, kernel.STATUS_MESSAGES[kernel.DIVERGED])
             errors = np.zeros(nx)
         else:
-            exponents, errors = benettin
+            exponents, errors = benettin[:2]
     else:
         floquet = None
     lle, lle_err = float(exponents[0]), float(errors[0])
-    # without contact switching (b = 0, or one contact state throughout, on every mesh) the system
-    # is linear: a growing response is a linear (parametric) instability, not chaos, and has no steady state
-    visited = win.visited.tolist()
-    linear = all(bj == 0.0 or sum(v) == 1 for bj, v in zip(s.mesh_arrays["b"].tolist(), visited))
+    if not period and lle < -2 * lle_err and restarts > 0:
+        # still converging (a chaotic transient, a slow approach): the attractor is stable, so settle
+        # again from where the averaging ended (a section instant), the time spent counted as transient
+        later = _simulate(s, opts, benettin[3], restarts - 1)
+        elapsed = benettin[4] * case.tab.h
+        return dataclasses.replace(later, t_s=later.t_s + elapsed, transient_s=later.transient_s + elapsed)
     if period:
         motion, status, message = f"period-{period}", "ok", ""
     elif linear and lle > 2 * lle_err:
@@ -1151,7 +1196,7 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
         benettin_error_per_s=float(benettin[1][0]) if benettin else math.nan,
         message=message, t_s=t, angles_rad=q, rates_rad_s=qd, dtes_m=_repeat(dte_rec, repeats),
         dte_rates_m_s=_repeat(rate_rec, repeats), poincare=_repeat(win.poincare, repeats), final_state=x.copy(),
-        convergence_m=convergence)
+        convergence_m=convergence, lyapunov_stop=benettin[2] if benettin else "")
 
 
 def _multiplier_order(mu: np.ndarray) -> list:
@@ -1167,11 +1212,8 @@ def _repeat(a: np.ndarray, times: int) -> np.ndarray:
     return out
 
 
-def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000):
-    """The transient that shooting did not integrate: the trajectory's distance from the steady orbit.
-
-    The trajectory from x0 on the section, and its distance (metres on the line of action) from the
-    steady period-k orbit of ``res`` at the same phase, over res.transient_s.
+def approach_sections(system, res: CaseResult, x0=None, max_periods: int = 50_000):
+    """The trajectory from x0 on the stroboscopic section over the transient of ``res``.
 
     Parameters
     ----------
@@ -1187,6 +1229,45 @@ def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000
     Returns
     -------
     t_s : numpy.ndarray
+        (periods,) section instants j·T0, j = 1, 2, … (s), over ``res.transient_s``.
+    sections : numpy.ndarray
+        (periods, nx) the state at those instants. Both empty if ``res`` is not a periodic ``ok``
+        result.
+    """
+    s = model.as_system(system)
+    if res.period is None or res.status != "ok":
+        return np.zeros(0), np.zeros((0, s.nx))
+    tab = kernel.build_tables(s, res.samples_per_section)
+    T = s.train.fundamental_period_s
+    x = (model.static_equilibrium(s) if x0 is None else np.array(x0, dtype=float)).copy()
+    periods = int(min(max_periods, math.ceil(res.transient_s / T)))
+    flow = kernel.propagate(tab, x, 0, tab.code_at(x, 0), periods)
+    return np.arange(1, periods + 1) * T, flow.poincare
+
+
+def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000, sections=None):
+    """The transient that shooting did not integrate: the trajectory's distance from the steady orbit.
+
+    The trajectory from x0 on the section (:func:`approach_sections`), and its distance (metres on
+    the line of action) from the steady period-k orbit of ``res`` at the same phase, over
+    res.transient_s.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+        The system of ``res``.
+    res : CaseResult
+        A periodic result (status ``ok``, ``period`` not None) of :func:`simulate`.
+    x0 : array_like, optional
+        Start state at t = 0; default the static equilibrium.
+    max_periods : int
+        At most this many fundamental periods are integrated.
+    sections : tuple, optional
+        ``(t_s, sections)`` of :func:`approach_sections` if already integrated.
+
+    Returns
+    -------
+    t_s : numpy.ndarray
         (periods,) section instants j·T0, j = 1, 2, … (s).
     distance_m : numpy.ndarray
         (periods,) max over the state of |x_j − x*_j| scaled to metres on the lines of action (m).
@@ -1195,16 +1276,45 @@ def approach_history(system, res: CaseResult, x0=None, max_periods: int = 50_000
     if res.period is None or res.status != "ok":
         return np.zeros(0), np.zeros(0)
     s = model.as_system(system)
-    tab = kernel.build_tables(s, res.samples_per_section)
-    scale = model.state_scale_m(s)
+    t, states = sections if sections is not None else approach_sections(s, res, x0, max_periods)
     T = s.train.fundamental_period_s
-    x = (model.static_equilibrium(s) if x0 is None else np.array(x0, dtype=float)).copy()
-    periods = int(min(max_periods, math.ceil(res.transient_s / T)))
-    flow = kernel.propagate(tab, x, 0, tab.code_at(x, 0), periods)
     first = int(round(res.t_s[0] / T))  # the window starts after `first` periods
-    j = np.arange(1, periods + 1)
+    j = np.arange(1, len(t) + 1)
     orbit = res.poincare[(j - first - 1) % res.period]  # the orbit's section point at the same phase
-    return j * T, np.max(np.abs((flow.poincare - orbit) * scale), axis=1)
+    return t, np.max(np.abs((states - orbit) * model.state_scale_m(s)), axis=1)
+
+
+def nolds_series(system, res: CaseResult, sections=None):
+    """The δ series nolds' Rosenstein estimate can use for this case, its step and what it is.
+
+    A periodic orbit: δ of the first mesh on the stroboscopic section of the approach from rest
+    (:func:`approach_sections`; every ``period``-th section, step period·T0): nearest neighbours on
+    the contracting spiral are a turn apart and approach the orbit together, so their separation
+    shrinks at the largest (negative) exponent, which the method then measures. On the steady window
+    itself neighbours sit at exactly the same state (a repeated orbit: log 0) or at rounding
+    distance, whose apparent growth over a few samples (+10² to +10³ 1/s) has nothing to do with
+    the orbit. Anything else: δ over the steady window at its sample step.
+
+    Parameters
+    ----------
+    system : GearPair, Train or System
+    res : CaseResult
+    sections : tuple, optional
+        ``(t_s, sections)`` of :func:`approach_sections` if already integrated.
+
+    Returns
+    -------
+    series : numpy.ndarray
+    step_s : float
+    kind : str
+        ``"approach section"`` or ``"window"``.
+    """
+    if res.period and res.status == "ok":
+        t, states = sections if sections is not None else approach_sections(system, res)
+        delta = model.stroboscopic_dtes(system, states)[0][:, 0]
+        T = model.as_system(system).train.fundamental_period_s
+        return delta[::res.period], res.period * T, "approach section"
+    return res.dte_m, float(res.t_s[1] - res.t_s[0]) if len(res.t_s) > 1 else math.nan, "window"
 
 
 def _failed_result(system, N: int, transient_s: float, message: str, mesh_periods: int | None = None) -> CaseResult:
@@ -1252,7 +1362,7 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
     fastest-mesh periods) gives each mesh's contact-state fractions, onsets per second on each
     flank, δ extremes and its regime by the definitions; the Lyapunov spectrum is Benettin's over
     the window that follows (QR at every section, the window doubled until the error is below
-    ``lyapunov_rtol``·|λ1| or ``lyapunov_max_s``).  motion: quasi-periodic (|λ1| ≈ 0: within
+    ``lyapunov_rel_error``·|λ1| or ``lyapunov_max_s``).  motion: quasi-periodic (|λ1| ≈ 0: within
     2 err or QUASI_PERIODIC_RTOL of the slowest decay rate), else chaotic (λ1 > 0) or "periodic
     (T0)" (λ1 < 0): attracted to the response that repeats after T0, whose period is not resolved."""
     train = s.train
@@ -1338,7 +1448,9 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
                 cum.append(log_r.copy())
             t_log = n_window * tab.h + Ts * np.arange(1, len(cum) + 1)
             exponents, errors = fit_exponents(t_log, np.array(cum)[:, :p])
-            if errors[0] <= opts.lyapunov_rtol * abs(exponents[0]) or len(cum) * Ts >= opts.lyapunov_max_s:
+            positive = tab.system_rates()[tab.system_rates() > 0]
+            stop = lyapunov_stop(exponents[0], errors[0], len(cum) * Ts, opts, positive.min(initial=math.inf))
+            if stop:
                 break
             target = 2 * len(cum)
     lle, lle_err = float(exponents[0]), float(errors[0])
@@ -1377,4 +1489,5 @@ def _simulate_long(s, opts: SolverOptions, x0=None) -> CaseResult:
         transient_s=transient_s, method=method, meshes=tuple(meshes), lle_per_s=lle, lle_error_per_s=lle_err,
         lyapunov_spectrum_per_s=exponents, floquet_multipliers=None, benettin_lle_per_s=lle,
         benettin_error_per_s=lle_err, message=notes[0], t_s=t, angles_rad=q, rates_rad_s=qd, dtes_m=dte,
-        dte_rates_m_s=rate, poincare=poincare, final_state=x.copy(), convergence_m=np.zeros(0), notes=notes)
+        dte_rates_m_s=rate, poincare=poincare, final_state=x.copy(), convergence_m=np.zeros(0), notes=notes,
+        lyapunov_stop=stop if p else "")

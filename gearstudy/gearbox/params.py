@@ -337,3 +337,39 @@ def sample_physical_box(count: int, seed: int, base: GearPair | None = None) -> 
         values = {key: float(rng.uniform(*PHYSICAL_BOX[key])) for key in ("speed_rpm", "backlash_m", "er", "km")}
         pairs.append(base.replace(ct1=base.ct1 * scale, ct2=base.ct2 * scale, cm=base.cm * scale, **values))
     return pairs
+
+
+def load_pair(path) -> GearPair:
+    """A gear pair from a YAML file of parameters (``gearstudy case --config pair.yaml``).
+
+    The file maps parameter symbols to values, as ``--set`` takes them (``backlash_m: 3.2e-5``,
+    ``speed_rpm: 240``, ``mesh_damping: contact``); what it does not give keeps the paper's value.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    GearPair
+
+    Raises
+    ------
+    InputError
+        The file cannot be read as a mapping (:func:`gearstudy.core.yamlfile.read_mapping`), has a key
+        that is not a parameter, or a value out of its range; the message starts ``pair file NAME:``.
+    """
+    from pathlib import Path
+
+    from gearstudy.core.checks import as_number
+    from gearstudy.core.yamlfile import read_mapping
+
+    data = read_mapping(path, "pair file", SYMBOLS + ("mesh_damping",))
+    values = {str(k): (v if k == "mesh_damping" else as_number(v)) for k, v in data.items()}
+    for key, value in values.items():
+        if key in INTEGER_KEYS and isinstance(value, float) and value.is_integer():
+            values[key] = int(value)
+    try:
+        return GearPair().replace(**values)
+    except InputError as exc:
+        raise InputError(f"pair file {Path(path).name}: {exc}") from None

@@ -10,10 +10,9 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-import yaml
-
 from gearstudy.core.checks import as_number, check_number
 from gearstudy.core.errors import InputError
+from gearstudy.core.yamlfile import read_mapping
 from gearstudy.gearbox.planetary import stage_from_mapping
 from gearstudy.gearbox.train import (
     GROUND,
@@ -33,28 +32,12 @@ from gearstudy.gearbox.train import (
 )
 
 
-class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml: 10× faster to read
-    """YAML loader that refuses a key given twice in one mapping (PyYAML keeps the last)."""
-
-
-def _unique_mapping(loader, node, deep=False):
-    seen = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise InputError(f"line {key_node.start_mark.line + 1}: key {key!r} is given twice")
-        seen.add(key)
-    return yaml.SafeLoader.construct_mapping(loader, node, deep)
-
-
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
-
-
 def load_train(path) -> Train:
     """A train file (YAML, docs/trains.md) as a validated Train.
 
-    Read with libyaml when present; a key given twice in one mapping is an error (PyYAML would keep
-    the last). Numbers written ``1e5`` are read as numbers.
+    Read by :func:`gearstudy.core.yamlfile.read_mapping` (a regular UTF-8 file of at most 4 MiB, its
+    top-level keys checked before it is parsed, a key given twice in one mapping an error, a YAML
+    error with its line and column). Numbers written ``1e5`` are read as numbers.
 
     Parameters
     ----------
@@ -69,7 +52,8 @@ def load_train(path) -> Train:
     Raises
     ------
     InputError
-        The file does not exist, is not valid YAML, gives a key twice, or has a bad entry
+        The file does not exist, is a directory or not a regular file, is too large or not UTF-8
+        text, is not valid YAML, has an unknown top-level key, gives a key twice, or has a bad entry
         (:func:`train_from_mapping`): one line naming the key as the file writes it
         (``train file t.yaml: meshes[1] (stage2).km ...``).
 
@@ -79,16 +63,8 @@ def load_train(path) -> Train:
     >>> train = load_train("config/trains/two_stage.yaml")   # doctest: +SKIP
     >>> train.mesh_names, train.fundamental_hz                # doctest: +SKIP
     """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"train file {str(path)!r} does not exist")
-    try:
-        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)
-    except InputError as exc:
-        raise InputError(f"train file {path.name}: {exc}") from None
-    except yaml.YAMLError as exc:
-        raise InputError(f"train file {path.name}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    return train_from_mapping(data, source=f"train file {path.name}")
+    data = read_mapping(path, "train file", TRAIN_KEYS)
+    return train_from_mapping(data, source=f"train file {Path(path).name}")
 
 
 def _mapping(src: str, key: str, value, required: bool = True) -> dict:

@@ -295,8 +295,10 @@ VERIFICATION_ROWS = (
     ("trace", Markup("trace of the Jacobian, mean over the orbit (1/s)"), False),
     ("contact", Markup("time in contact, |<var>δ</var>| &gt; <var>b</var>"), False),
     ("sum_rel", Markup("relative difference"), False),
-    ("nolds", Markup(f"{_L1}, nolds time-series estimate (1/s)"), True),
+    ("nolds", Markup(f"{_L1}, nolds (Rosenstein) from δ alone (1/s)"), True),
+    ("nolds_series", Markup("its series"), False),
     ("nolds_n", Markup("nolds samples"), False),
+    ("nolds_rel", Markup("relative difference"), False),
     ("agree", Markup(f"sign agrees with the variational {_L1}"), False),
     ("conv_final", Markup("transient: final residual (µm)"), True),
     ("conv_t", Markup("transient: at <var>t</var> (s)"), False),
@@ -330,7 +332,9 @@ def _verification(data, mesh_damping="always") -> dict:
             "contact": fmt_pct(getattr(r, "contact_fraction", math.nan), 4),
             "sum_rel": fmt_num(rel_diff(r.lyapunov_sum_per_s, r.trace_per_s), 2),
             "nolds": fmt_num(r.nolds_lle_per_s, 3),
+            "nolds_series": as_text(getattr(r, "nolds_series", "window")),
             "nolds_n": fmt_int(r.nolds_samples),
+            "nolds_rel": fmt_num(rel_diff(r.lle_per_s, r.nolds_lle_per_s), 2),
             "agree": agree,
             "conv_final": fmt_num(conv["residual_m"].iloc[-1], 2, None, 1e6) if has_conv else DASH,
             "conv_t": fmt_num(conv["t_s"].iloc[-1], 3) if has_conv else DASH,
@@ -342,9 +346,12 @@ def _verification(data, mesh_damping="always") -> dict:
     xmax = fc["xcheck_dte_error"].max() if fc["xcheck_dte_error"].notna().any() else math.nan
     smax = max((rel_diff(a, b) for a, b in zip(fc["lyapunov_sum_per_s"], fc["trace_per_s"])
                 if finite(a) and finite(b)), default=math.nan)
+    nmax = max((rel_diff(a, b) for a, b in zip(fc["lle_per_s"], fc["nolds_lle_per_s"])
+                if finite(a) and finite(b)), default=math.nan)
     return {"cases": [as_text(f) for f in fc["figure"]], "rows": rows, "notes": notes,
             "agree_n": agree_n, "judged": judged, "xcheck_max": fmt_num(xmax, 2),
-            "sum_rel_max": fmt_num(smax, 2), "trace_constant": mesh_damping == "always",
+            "sum_rel_max": fmt_num(smax, 2), "nolds_rel_max": fmt_num(nmax, 2),
+            "trace_constant": mesh_damping == "always",
             "figure": embed_figure(data["figures"], "convergence", "transient convergence of the figure cases")}
 
 

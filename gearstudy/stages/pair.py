@@ -46,7 +46,7 @@ from gearstudy.config.study import (
 )
 from gearstudy.core.errors import InputError
 from gearstudy.core.io import write_table, write_text
-from gearstudy.dynamics.solver import SolverOptions, approach_history, simulate
+from gearstudy.dynamics.solver import SolverOptions, approach_history, approach_sections, nolds_series, simulate
 from gearstudy.gearbox import model
 from gearstudy.gearbox.apply import apply_param
 from gearstudy.stages.common import (
@@ -181,15 +181,20 @@ def stage_figure_case(config, out, name, outputs=None):
                                       window="rectangular" if res.period else "hann")
     strobe, strobe_rate = model.stroboscopic_dte(pair, res.poincare)
     # the approach from rest to the orbit that shooting found, integrated for the record
-    t_conv, distance = approach_history(pair, res)
+    sections = approach_sections(pair, res)
+    t_conv, distance = approach_history(pair, res, sections=sections)
     conv = pd.DataFrame({"t_s": t_conv, "residual_m": distance})
     row = pair_row(pair, res, case_id=name, figure=fig.get("label", name))
-    nolds_rate, nolds_n = nolds_lle(res.dte_m, dt, max_samples=config["nolds"]["max_samples"])
+    # nolds on a series it can measure: the approach to a periodic orbit on its section (30 sections of
+    # divergence fitted: neighbours a spiral turn apart), else the steady window
+    series, step_s, series_kind = nolds_series(pair, res, sections)
+    nolds_rate, nolds_n = nolds_lle(series, step_s, max_samples=config["nolds"]["max_samples"],
+                                    trajectory_len=30 if series_kind == "approach section" else 20)
     floquet = (floquet_exponents(res.floquet_multipliers, res.period * pair.mesh_period_s)[0]
                if res.floquet_multipliers is not None else math.nan)
     xerr = crosscheck(pair, res, periods=config["verification"]["crosscheck_periods"])
     contact = spectra.contact_fraction(res.dte_m, pair.backlash_m)
-    row.update(nolds_lle_per_s=nolds_rate, nolds_samples=nolds_n, floquet_lle_per_s=floquet,
+    row.update(nolds_lle_per_s=nolds_rate, nolds_samples=nolds_n, nolds_series=series_kind, floquet_lle_per_s=floquet,
                lyapunov_sum_per_s=float(res.lyapunov_spectrum_per_s.sum()),
                trace_per_s=mean_trace_per_s(pair, contact), contact_fraction=contact,
                xcheck_dte_error=xerr, samples_per_period=res.samples_per_period,

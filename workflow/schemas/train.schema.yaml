@@ -49,7 +49,8 @@ properties:
       max_transient_s: {type: number, exclusiveMinimum: 0, maximum: 10000, description: "give up (not converged) after this much simulated time (s)"}
       window_periods: {type: integer, minimum: 8, maximum: 100000, description: "recorded window, periods of the fastest mesh"}
       lyapunov_window_s: {type: number, exclusiveMinimum: 0, description: "first Lyapunov averaging window (s), doubled until converged"}
-      lyapunov_max_s: {type: number, exclusiveMinimum: 0, description: "longest Lyapunov averaging (s)"}
+      lyapunov_max_s: {type: number, exclusiveMinimum: 0, description: "Benettin's time cap (s): the averaging stops there if lyapunov_rel_error is not met (default 256)"}
+      lyapunov_rel_error: {type: number, exclusiveMinimum: 0, description: "Benettin's precision target: the averaging window doubles until the batch-means error of λ1 is below this fraction of |λ1|, or lyapunov_max_s (default 0.02)"}
       lyapunov_exponents: {type: [integer, "null"], minimum: 1, description: "Benettin: how many leading exponents it follows (null: all)"}
       long_transient_s: {type: number, exclusiveMinimum: 0, description: "T0 too long for shooting (long-window fallback): transient (s)"}
       long_window_s: {type: number, exclusiveMinimum: 0, description: "T0 too long for shooting: the classified window (s)"}
