@@ -132,7 +132,7 @@ def test_systems_built_as_the_run_meets_them_equal_all_built_up_front():
         tab, ramp = turbulent._ramp_tables(train, 32)
         if up_front:
             for code in range(3 ** tab.M):
-                tab.ensure(tab.key(code))
+                tab.ensure(code)
         x = x0.copy()
         ks = int(tab.N * 0.37)
         res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, ks, ks * tab.h)

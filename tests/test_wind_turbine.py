@@ -127,7 +127,7 @@ def test_identical_planets_at_low_torque_are_simulated_not_failed(train):
         "speed_rpm", 8.0)
     s = model.system_of(low)
     for code in (model.all_contact(s), model.contact_code([model.FREE] * s.n_meshes)):
-        A = model.assemble_region(code, 0, *s.structure)[0]
+        A = model.assemble(s, code, 0)[0]
         lam, V, Vinv, zero, n_modes, mode, weight = kernel.modal_forms(A)
         np.testing.assert_allclose(V @ np.diag(lam) @ Vinv, A, atol=1e-8 * np.abs(A).max())
         assert weight[:n_modes].sum() == len(lam)  # every eigenvalue real or in a pair
@@ -151,7 +151,7 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
     s = model.system_of(low)
     # hss, ps1 sun p1..p3, ps1 ring p1..p3, ps2 sun p1..p3, ps2 ring p1..p3 (0 back, 1 free, 2 drive)
     code = model.contact_code([2, 1, 2, 1, 2, 1, 2, 1, 1, 2, 1, 1, 2])
-    A = model.assemble_region(code, 0, *s.structure)[0]
+    A = model.assemble(s, code, 0)[0]
     lam, V, Vinv, zero, n_modes, mode, weight = kernel.modal_forms(A)
     assert weight[:n_modes].sum() == len(lam)
     np.testing.assert_allclose((V * lam) @ Vinv, A, atol=1e-8 * np.abs(A).max())

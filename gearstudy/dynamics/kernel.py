@@ -53,7 +53,14 @@ from gearstudy.gearbox.model import BACK, DRIVE, FREE
 
 MAX_CROSSINGS_PER_STEP = 16  # per mesh, a step is ≤ 1/16 of the fastest period: more is a numerical failure
 BLOWUP_M = 1.0  # |δ| beyond a metre is not a gear any more: report failure
-OK, DIVERGED, TOO_MANY_SWITCHES, MISSING = 0, 1, 2, 3
+OK, DIVERGED, TOO_MANY_SWITCHES, MISSING, HANDED_BACK = 0, 1, 2, 3, 4
+# System keys inside the compiled loop: (stage·STAGE_MULT + Σ_j state_j·W_j) mod 2^64, masked to 62 bits.
+# Up to EXACT_MESHES meshes W_j = 3^j and the contact part is the exact contact code; beyond, W_j are
+# fixed pseudo-random odd 62-bit numbers (a hash). Every lookup compares the slot's stored contact
+# states and stage with the current ones, so a collision costs a probe, never a wrong system.
+EXACT_MESHES = 39          # 3^39 < 2^63: the contact code of up to 39 meshes is an int64
+KEY_MASK = (1 << 62) - 1
+MAX_WAVED_MESHES = 62      # the stiffness stages of the rectangular waves are bits of an int64
 STATUS_MESSAGES = {
     DIVERGED: "numerical failure: non-finite or diverging state (|δ| > 1 m)",
     TOO_MANY_SWITCHES: f"numerical failure: more than {MAX_CROSSINGS_PER_STEP} contact switches within one sample step",
@@ -67,7 +74,7 @@ _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
-HARMONIC, PERIODS, POW3, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
+HARMONIC, PERIODS, WEIGHT, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP, RAMP_S, RAMP_W, RAMP_Z = range(5)   # Data.mat[slot, ·]: A, exp(A h); a torque ramp's S, W, Z
 VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2, VEC_XC0, VEC_XV0 = range(9)  # Data.vec[slot, ·]
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
@@ -99,8 +106,9 @@ class Data(NamedTuple):
         1: c_m acts only in contact, so crossings need a saltation matrix.
     n_angles : int
         Leading state components that are angles (the rest: rates).
-    n_stages : int
-        3^M: system key = stage code·3^M + contact code.
+    stage_mult : int
+        System key = (stage code·stage_mult + Σ_j state_j·W_j) & KEY_MASK (3^M and the exact contact
+        code for up to EXACT_MESHES meshes).
     tabulated : int
         1: ``wave`` and ``err`` hold every sample (else computed from the integer phase).
     any_waved : int
@@ -114,7 +122,7 @@ class Data(NamedTuple):
         AMPLITUDE (m: e_r + Σ e_n), LAG (the stiffness wave's km_lag in 1/N of the mesh period);
         rows M.., one per ``te_harmonics`` term.
     mesh_i : numpy.ndarray
-        (M + K, 6) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED, OWNER, RADIX.
+        (M + K, 6) HARMONIC index, PERIODS in T0, WEIGHT W_j of the system key, WAVED, OWNER, RADIX.
     cd, cv : numpy.ndarray
         (M, nx) δ_j = cd_j·x − e_j, δ̇_j = cv_j·x − ė_j.
     wave : numpy.ndarray
@@ -154,7 +162,7 @@ class Data(NamedTuple):
     omega0: float          # fundamental angular frequency 2π/T0 (rad/s)
     contact_damping: int   # 1: c_m acts only in contact, so crossings need a saltation matrix
     n_angles: int          # leading state components that are angles (the rest: rates)
-    n_stages: int          # 3^M: system key = stage code·3^M + contact code
+    stage_mult: int        # system key = (stage code·stage_mult + Σ_j state_j·W_j) & KEY_MASK
     tabulated: int         # 1: wave and err hold every sample (else computed from the integer phase)
     any_waved: int         # 1: some mesh has a stiffness wave
     ramped: int            # 1: a torque ramp (set_torque_ramp): x_p = VEC_P0 + VEC_P1·τ + VEC_P2·τ² + harmonics,
@@ -167,7 +175,7 @@ class Data(NamedTuple):
                            #   te_harmonics term e_n sin(n ω_j t + φ_n) (K = 0 without): ER e_n, PHI φ_n, OMEGA
                            #   n ω_j, the rest 0.  Rows, not arrays of their own: every array of Data costs each
                            #   compiled call its arguments
-    mesh_i: np.ndarray     # (M + K, 6) HARMONIC index, PERIODS in T0, POW3 = 3^j, WAVED (0/1: the rectangular
+    mesh_i: np.ndarray     # (M + K, 6) HARMONIC index, PERIODS in T0, WEIGHT W_j of the key, WAVED (0/1: the rectangular
                            #   wave), OWNER: the mesh j (a term's row: the mesh it belongs to), RADIX: the period L
                            #   (steps) of the smooth waves' joint phases on a smooth mesh, 0 else (_stage_events)
     cd: np.ndarray         # (M, nx) δ_j = cd_j·x − e_j
@@ -306,6 +314,14 @@ SMOOTH_SAMPLES, SMOOTH_SAMPLES_PER_ORDER, SMOOTH_SAMPLES_PER_MODE = 128, 64, 64
 # ---------------------------------------------------------------- the tables of one case
 
 _CAPACITY = 4
+SLOT_ARRAYS = ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj")  # one entry per system
+# the tables of the visited systems may take this much memory: each distinct combination of contact
+# states (and stiffness stages) the response visits is a system (tens to hundreds of kB each)
+MAX_TABLE_BYTES = 4 * 2**30
+
+
+class TooManySystems(ArithmeticError):
+    """The response visits more systems (contact-state combinations) than the tables may hold."""
 
 
 class Tables:
@@ -359,22 +375,28 @@ class Tables:
         N = int(samples_per_T0)
         M, nx, H = s.n_meshes, s.nx, len(s.harmonics)
         self.N, self.h, self.nx, self.M = N, s.train.fundamental_period_s / N, nx, M
-        self._keys = {}
+        self._keys = {}    # (stage code, contact code) -> slot: exact Python ints for any number of meshes
+        self._hkeys = []   # per slot: its key in the compiled loop's hash table
         self._drifts = []  # per slot: a free flight whose particular solution drifts
         self.ramp = None   # a TorqueRamp (torque_ramp): every system built gets its ramp tables
         self.structure = s.structure
         self._errors0 = None
         harm, mesh, mesh_i, wave, err = _case_arrays(s, N)
         self._backlash = mesh[:M, BACKLASH].tolist()
+        self._weights = mesh_i[:M, WEIGHT].tolist()
+        self._stage_mult = stage_multiplier(M)
+        self._need = np.zeros(2 * M + 1, dtype=np.int64)  # a system the loop needs: contact states, stage; scratch
         cap = _CAPACITY
         self.data = Data(
             N=N, h=self.h, omega0=s.omega0, contact_damping=int(s.contact_damping),
-            n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2), n_stages=3**M,
+            n_angles=nx - (len(s.train.bodies) if s.kind != "free-sdof" else nx // 2),
+            stage_mult=self._stage_mult,
             tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any() or mesh_i[:, RADIX].any()), ramped=0, harm=harm, mesh=mesh,
             mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
             mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 9, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
-            modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128), modes=np.zeros((cap, nx + 2), dtype=np.int64),
+            modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128),
+            modes=np.zeros((cap, nx + M + 3), dtype=np.int64),
             hvec=np.zeros((cap, 2, H, nx), dtype=np.complex128), proj=np.zeros((cap, 6, M)),
             hproj=np.zeros((cap, 2, H, M), dtype=np.complex128), mproj=np.zeros((cap, 2, M, nx), dtype=np.complex128),
             torques=np.zeros((3, 0)))
@@ -459,9 +481,25 @@ class Tables:
         """|Re λ| of every system built so far (decay rates, 1/s)."""
         return np.abs(self.data.lam[:len(self._keys)].real).ravel()
 
-    def key(self, code: int, stage: int = 0) -> int:
-        """The system key stage·3^M + code of a contact code and a stiffness-stage code."""
-        return int(stage) * self.data.n_stages + int(code)
+    def states_of(self, code: int) -> np.ndarray:
+        """The contact states (BACK, FREE, DRIVE per mesh, int64) of a contact code Σ_j state_j·3^j."""
+        out, c = np.empty(self.M, dtype=np.int64), int(code)
+        for j in range(self.M):
+            c, out[j] = divmod(c, 3)
+        return out
+
+    def code_of(self, states) -> int:
+        """The contact code Σ_j state_j·3^j of per-mesh contact states (a Python int: any M)."""
+        code = 0
+        for state in reversed(np.asarray(states[:self.M]).tolist()):
+            code = 3 * code + state
+        return code
+
+    def hash_key(self, states, stage: int) -> int:
+        """The key of a system in the compiled loop's hash table: (stage·stage_mult + Σ_j state_j·W_j)
+        mod 2^64, masked to 62 bits, as the loop computes it in wrapping int64 arithmetic."""
+        total = int(stage) * self._stage_mult + sum(int(w) * int(v) for w, v in zip(self._weights, states))
+        return total % 2**64 & KEY_MASK
 
     def slot(self, code: int, stage: int = 0) -> int:
         """The slot of a system, built if needed.
@@ -483,10 +521,8 @@ class Tables:
         InputError
             An undamped free flight (a repeated zero eigenvalue: no modal form).
         """
-        key = self.key(code, stage)
-        if key not in self._keys:
-            self.ensure(key)
-        return self._keys[key]
+        self.ensure(code, stage)
+        return self._keys[(int(stage), int(code))]
 
     def particular_rest(self, code: int) -> tuple[np.ndarray, bool]:
         """(x_c, drifts): the constant particular solution of the first-stage system of a contact
@@ -514,13 +550,15 @@ class Tables:
 
     # ---- building systems
 
-    def ensure(self, key: int) -> None:
-        """Build the system `key` if it is not built yet.
+    def ensure(self, code: int, stage: int = 0) -> None:
+        """Build the system of a contact code and a stiffness-stage code if it is not built yet.
 
         Parameters
         ----------
-        key : int
-            System key stage·3^M + contact code (:meth:`key`).
+        code : int
+            Contact code Σ_j state_j·3^j (any number of meshes).
+        stage : int
+            Stiffness-stage code (the rectangular waves' bits, the smooth waves' step place above).
 
         Raises
         ------
@@ -530,15 +568,15 @@ class Tables:
         ArithmeticError
             A system matrix whose eigenvalues are not in conjugate pairs.
         """
-        if key not in self._keys:
-            self._build(key)
+        if (int(stage), int(code)) not in self._keys:
+            self._build(int(code), int(stage))
 
-    def _build(self, key: int) -> None:
-        stage, code = divmod(key, self.data.n_stages)
+    def _build(self, code: int, stage: int) -> None:
+        states = self.states_of(code)
         if self.data.mesh_i[:, RADIX].any():
             A, g, gh = self.magnus_system(code, stage)
         else:
-            A, g, gh = model.assemble_region(code, stage, *self.structure)
+            A, g, gh = model.assemble_region(states, stage, *self.structure)
         try:
             lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
         except ArithmeticError as exc:
@@ -553,9 +591,12 @@ class Tables:
         d = self.data
         _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, d.h, d.omega0, d.harm, d.n_angles,
                    d.cd, d.cv, d.mesh, d.mesh_i, d.mat, d.vec, d.lam, d.modal, d.modes, d.hvec, d.proj, d.hproj, d.mproj)
-        self._keys[key] = slot
+        off = self.nx + 1  # the slot's contact states and stage, which every lookup compares
+        d.modes[slot, off:off + self.M], d.modes[slot, off + self.M] = states, stage
+        self._keys[(stage, code)] = slot
+        self._hkeys.append(self.hash_key(states, stage))
         self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
-        _insert(d.hash, key, slot)
+        _insert(d.hash, self._hkeys[-1], slot)
         if self.ramp is not None:
             self.ramp.add(self, slot)
 
@@ -586,20 +627,28 @@ class Tables:
             for j in smooth:   # mesh phase (mesh periods) at the node: (p_j k mod N + p_j c)/N
                 p = int(d.mesh_i[j, PERIODS])
                 factors[j, :] = s.train.meshes[j].stiffness_factor(((p * k) % d.N + p * c) / d.N)
-            systems.append(model.assemble_region(code, bits, *self.structure._replace(factors=factors)))
+            systems.append(model.assemble_region(self.states_of(code), bits,
+                                                 *self.structure._replace(factors=factors)))
         return magnus4(systems, d.harm * d.omega0, d.h)
 
     def _grow(self) -> None:
         d = self.data
         cap = 2 * d.mat.shape[0]
+        per_slot = sum(getattr(d, name)[0].nbytes for name in SLOT_ARRAYS) + 4 * 16
+        if cap * per_slot > MAX_TABLE_BYTES:
+            raise TooManySystems(
+                f"the response visits more than {len(self._keys)} combinations of contact states and stiffness "
+                f"stages ({per_slot / 1024:.0f} kB each for {self.nx} states and {self.M} meshes: over "
+                f"{MAX_TABLE_BYTES / 2**30:g} GiB): too many meshes rattle independently for tables of their "
+                "combinations (docs/trains.md, the practical limit)")
         grown = {}
-        for name in ("mat", "vec", "lam", "modal", "modes", "hvec", "proj", "hproj", "mproj"):
+        for name in SLOT_ARRAYS:
             old = getattr(d, name)
             new = np.zeros((cap,) + old.shape[1:], dtype=old.dtype)
             new[:len(old)] = old
             grown[name] = new
         table = _empty_hash(4 * cap)
-        for key, slot in self._keys.items():
+        for slot, key in enumerate(self._hkeys):
             _insert(table, key, slot)
         self.data = d._replace(hash=table, **grown)
 
@@ -686,6 +735,26 @@ def build_tables(system, samples_per_T0: int) -> Tables:
     return tab
 
 
+def key_weights(M: int) -> np.ndarray:
+    """W_j of the system key: 3^j (the exact contact code) for up to EXACT_MESHES meshes, else fixed
+    pseudo-random odd 62-bit numbers (splitmix64 of j), the same in every process."""
+    if M <= EXACT_MESHES:
+        return np.array([3**j for j in range(M)], dtype=np.int64)
+    out = []
+    for j in range(M):
+        z = (j + 1) * 0x9E3779B97F4A7C15 % 2**64
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9 % 2**64
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EB % 2**64
+        out.append(((z ^ (z >> 31)) & KEY_MASK) | 1)
+    return np.array(out, dtype=np.int64)
+
+
+def stage_multiplier(M: int) -> int:
+    """The stage code's factor in the system key: 3^M up to EXACT_MESHES meshes (then the key is
+    stage·3^M + contact code exactly, wrapping only beyond), else a fixed odd 62-bit number."""
+    return 3**M if M <= EXACT_MESHES else 0x2545F4914F6CDD1D & KEY_MASK
+
+
 def _empty_hash(cap: int) -> np.ndarray:
     table = np.zeros((2, cap), dtype=np.int64)
     table[0] = -1
@@ -709,11 +778,15 @@ def _case_arrays(s, N):
     if len(smooth):
         L = N // math.gcd(N, *[int(a["p"][j]) for j in smooth])
         radix[smooth] = L
-        if L * 6 ** s.n_meshes >= 2 ** 62:
+        if L * 2 ** s.n_meshes >= 2 ** 62:
             raise InputError(f"a smooth stiffness wave (km_harmonics) on a train of {s.n_meshes} meshes with {L} "
-                             "distinct step phases numbers more systems than a 64-bit key holds: a shorter fundamental "
-                             "period, or km_var (the rectangular wave)")
+                             "distinct step phases: their stage code (the step's place k mod L above one bit per mesh) "
+                             "does not fit 62 bits: a shorter fundamental period, or km_var (the rectangular wave)")
+    if s.n_meshes > MAX_WAVED_MESHES and (a["waved"].any() or len(smooth)):
+        raise InputError(f"stiffness waves (km_var, km_harmonics) on a train of {s.n_meshes} meshes: allowed on at "
+                         f"most {MAX_WAVED_MESHES} meshes (their stages are bits of a 64-bit code)")
     mesh_i = np.ascontiguousarray(np.column_stack([mesh_i, radix]))
+    mesh_i[:s.n_meshes, WEIGHT] = key_weights(s.n_meshes)
     if tabulate:
         wave = _harmonic_table(N, tuple(harm))
     else:  # read-only like the tabulated one: one array type in Data, one compiled loop
@@ -735,7 +808,7 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, 
         mesh[j, EM], mesh[j, ER], mesh[j, PHI], mesh[j, BACKLASH], mesh[j, SWITCH], mesh[j, OMEGA] = (
             em[j], er[j], phi[j], b[j], switch[j], w)
         mesh[j, AMPLITUDE], mesh[j, LAG] = amplitude[j], lag[j] * N   # the lag in units of 1/N period
-        mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, POW3], mesh_i[j, WAVED] = harmonic[j], p[j], 3**j, waved[j]
+        mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, WAVED] = harmonic[j], p[j], waved[j]
         mesh_i[j, OWNER] = j
         if tabulate:
             for k in range(N + 1):
@@ -780,16 +853,42 @@ def _insert(table, key, slot):
 
 
 @_compiled_only
-def _find(table, key):
+def _find(d, key, state, stage):
+    """The slot of the system with these contact states and stage code, or -1: open addressing on the
+    key, every match checked against the slot's stored states and stage (a hash collision probes on)."""
+    table = d.hash
     cap = table.shape[1]
+    M = state.shape[0]
+    off = d.modes.shape[1] - M - 2
     i = key % cap
     while True:
         k = table[0, i]
-        if k == key:
-            return table[1, i]
         if k < 0:
             return -1
+        if k == key:
+            slot = table[1, i]
+            same = d.modes[slot, off + M] == stage
+            j = 0
+            while same and j < M:
+                same = d.modes[slot, off + j] == state[j]
+                j += 1
+            if same:
+                return slot
         i = (i + 1) % cap
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _contact_key(d, state):
+    """Σ_j state_j·W_j in wrapping int64 arithmetic (the exact contact code up to EXACT_MESHES meshes)."""
+    code = np.int64(0)
+    for j in range(state.shape[0]):
+        code += state[j] * d.mesh_i[j, WEIGHT]
+    return code
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _system_key(d, code, stage):
+    return (stage * d.stage_mult + code) & KEY_MASK
 
 
 @functools.lru_cache(maxsize=256)  # a grid or sweep shares A across backlash and speed values
@@ -1094,12 +1193,13 @@ def _call(tab: Tables, x, n0, code, periods, Y, log_r, qr_every, record, steps=N
     stats = np.zeros((tab.M, 7))
     stats[:, 2], stats[:, 3] = np.inf, -np.inf
     i = 0
+    state = tab.states_of(code)
     while True:
-        code, status, i, key = _run(tab.data, x, n0, code, nsteps, i, Y, log_r, qr_every, record,
-                                    samples, poincare, cum_log, stats)
+        status, i = _run(tab.data, x, n0, state, nsteps, i, Y, log_r, qr_every, record, samples, poincare, cum_log,
+                         stats, tab._need)
         if status != MISSING:
-            return code, status, poincare, cum_log, samples, stats
-        tab.ensure(key)
+            return tab.code_of(state), status, poincare, cum_log, samples, stats
+        tab.ensure(tab.code_of(tab._need), int(tab._need[tab.M]))
 
 
 def propagate(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) -> Flow:
@@ -1314,7 +1414,8 @@ def shoot(tab: Tables, x_guess: np.ndarray, k: int, scale: np.ndarray, tol_stop:
     last = np.inf
     for _ in range(max_iter):
         x_end = x.copy()
-        flow = monodromy(tab, x_end, 0, region_code(tab.data, x, 0), k)
+        code = region_code(tab.data, x, 0) if tab.M <= EXACT_MESHES else tab.code_at(x, 0)  # compiled: int64
+        flow = monodromy(tab, x_end, 0, code, k)
         if flow.status != OK:
             return None
         outcome, last = newton_step(x, x_end, flow.jacobian, scale, tol_stop, tol_accept, last, dx)
@@ -1438,11 +1539,13 @@ def region_code(d, x, k):
     err = np.empty((d.cd.shape[0], 2))
     _phases(d, k, wave, err)
     code = 0
-    for j in range(d.cd.shape[0]):
+    power = 1
+    for j in range(d.cd.shape[0]):  # the exact contact code for up to EXACT_MESHES meshes (shoot asks no more)
         delta = -err[j, 0]
         for a in range(x.shape[0]):
             delta += d.cd[j, a] * x[a]
-        code += _region(delta, d.mesh[j, BACKLASH]) * d.mesh_i[j, POW3]
+        code += _region(delta, d.mesh[j, BACKLASH]) * power
+        power *= 3
     return code
 
 
@@ -1839,11 +1942,12 @@ def _rebase(d, slot, tau):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
-               d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, tau0):
+               d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, tau0, need):
     """One step that may change contact states or stiffness stages, piece by piece in modal form
-    (its own function: the loop around it compiles faster).  Returns (status, code, key, slot,
-    missing key); on MISSING, Y, stats and state are those at the step start and x is untouched.
-    tau0: the step start's τ of a torque ramp (Data.ramped)."""
+    (its own function: the loop around it compiles faster).  Returns (status, code, key, slot);
+    on MISSING ``need[:M + 1]`` holds the contact states and stage of the system needed, and Y,
+    stats and state are those at the step start (kept in ``need[M + 1:]``) and x is untouched.  tau0: the step start's τ of a torque
+    ramp (Data.ramped)."""
     N, h = d.N, d.h
     nx = x.shape[0]
     M = d.cd.shape[0]
@@ -1853,6 +1957,8 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
     if record:
         _copy2(stats, stats_save)
     code_start = code
+    for j in range(M):
+        need[M + 1 + j] = state[j]
     for hh in range(H):
         ang0[hh] = 2.0 * math.pi * ((d.harm[hh] * k) % N) / N
     s = 0.0
@@ -1898,8 +2004,8 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             j = ev_mesh[iev]
             stage = (stage & ~(1 << j)) | (ev_bit[iev] << j)
             iev += 1
-            key = stage * d.n_stages + code
-            slot = _find(d.hash, key)
+            key = _system_key(d, code, stage)
+            slot = _find(d, key, state, stage)
             if slot < 0:
                 missing = key
                 break
@@ -1913,10 +2019,10 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             on_mesh = jc
             on_sign = 1 if thr > 0.0 or (thr == 0.0 and nr == DRIVE) else -1
             old_slot, old_state = slot, state[jc]
-            code += (nr - old_state) * d.mesh_i[jc, POW3]
+            code += (nr - old_state) * d.mesh_i[jc, WEIGHT]
             state[jc] = nr
-            key = stage * d.n_stages + code
-            slot = _find(d.hash, key)
+            key = _system_key(d, code, stage)
+            slot = _find(d, key, state, stage)
             if slot < 0:
                 missing = key
                 break
@@ -1931,7 +2037,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                 stats[jc, 4 + nr] = 1.0
             crossings += 1
             if crossings > MAX_CROSSINGS_PER_STEP * M:
-                return TOO_MANY_SWITCHES, code, cur_key, slot, -1
+                return TOO_MANY_SWITCHES, code, cur_key, slot
         # δ and δ̇ of every mesh at the new piece start (the crossing mesh: on its surface)
         for hh in range(H):
             ang[hh] = ang0[hh] + d.harm[hh] * d.omega0 * s
@@ -1959,22 +2065,25 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
         if record:
             _copy2(stats_save, stats)
         for j in range(M):
-            state[j] = (code_start // d.mesh_i[j, POW3]) % 3
-        return MISSING, code_start, cur_key, slot, missing
+            need[j] = state[j]
+            state[j] = need[M + 1 + j]
+        need[M] = stage
+        return MISSING, code_start, cur_key, slot
     for a in range(nx):
         x[a] = xs[a]
-    return OK, code, cur_key, slot, -1
+    return OK, code, cur_key, slot
 
 
 @njit(cache=True, error_model="numpy")
-def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poincare, cum_log, stats):
+def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poincare, cum_log, stats, need):
     """Advance from step i0 to nsteps of global steps n0 + i (t = (n0 + i)·h); see the Python API.
 
-    x, Y, log_r are updated in place; Y of shape (0, 0) skips the tangent dynamics, and
-    qr_every = 0 propagates Y without re-orthonormalisation.  stats (M, 7) accumulates per mesh
-    [drive onsets, back onsets, δmin, δmax, visited BACK, FREE, DRIVE] when record is set.
-    Returns (contact code, status, step index, missing key): on MISSING the state, tangent and
-    statistics are those at the start of that step, so the call can resume there.
+    x, Y, log_r and ``state`` (the contact state of every mesh) are updated in place; Y of shape
+    (0, 0) skips the tangent dynamics, and qr_every = 0 propagates Y without re-orthonormalisation.
+    stats (M, 7) accumulates per mesh [drive onsets, back onsets, δmin, δmax, visited BACK, FREE,
+    DRIVE] when record is set.  Returns (status, step index): on MISSING ``need`` holds the contact
+    states and stage code of the system needed, and the state, tangent and statistics are those at
+    the start of that step, so the call can resume there.
     """
     N = d.N
     h = d.h
@@ -2001,7 +2110,6 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     err1 = np.empty((M, 2))
     ang0 = np.empty(H)
     ang = np.empty(H)
-    state = np.empty(M, dtype=np.int64)
     d0 = np.empty(M)
     v0 = np.empty(M)
     d1 = np.empty(M)
@@ -2011,8 +2119,7 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
     ev_s = np.empty(2 * M)
     ev_mesh = np.empty(2 * M, dtype=np.int64)
     ev_bit = np.empty(2 * M, dtype=np.int64)
-    for j in range(M):
-        state[j] = (code // d.mesh_i[j, POW3]) % 3
+    code = _contact_key(d, state)
     flags = record and samples.shape[1] > nx  # the torque-ramp driver's per-step contact states
     back0 = np.empty(M)
     jp = (n0 + i0) // N - n0 // N   # period ends passed before step i0
@@ -2026,11 +2133,14 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
         k = n % N
         if d.any_waved:
             stage, n_ev = _stage_events(d, k, ev_s, ev_mesh, ev_bit)
-        key = stage * d.n_stages + code
+        key = _system_key(d, code, stage)
         if key != cur_key:
-            slot = _find(d.hash, key)
+            slot = _find(d, key, state, stage)
             if slot < 0:
-                return code, MISSING, i, key
+                for j in range(M):
+                    need[j] = state[j]
+                need[M] = stage
+                return MISSING, i
             if d.ramped:
                 _ramp_slot(d, slot)
             cur_key = key
@@ -2101,13 +2211,11 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
             if tangent:
                 _matmul_into(d.mat[slot, SYS_EXP], Y, Ytmp)
         else:
-            status, code, cur_key, slot, missing = _slow_step(
+            status, code, cur_key, slot = _slow_step(
                 d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
-                d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, i * h)
-            if status == MISSING:
-                return code, MISSING, i, missing
+                d0, v0, xs, z, ang0, ang, dd, vv, zt, Ytmp, Ysave, stats_save, i * h, need)
             if status != OK:
-                return code, status, i, -1
+                return status, i
             for j in range(M):
                 dj1, vj1 = -err1[j, 0], -err1[j, 1]
                 for a in range(nx):
@@ -2141,13 +2249,13 @@ def _run(d, x, n0, code, nsteps, i0, Y, log_r, qr_every, record, samples, poinca
         if k + 1 == N:
             for j in range(M):  # a diverging state is caught at the period end (NaN fails the test too)
                 if not (abs(d1[j]) < BLOWUP_M and math.isfinite(v1[j])):
-                    return code, DIVERGED, i, -1
+                    return DIVERGED, i
             if jp < poincare.shape[0]:
                 for a in range(nx):
                     poincare[jp, a] = x[a]
                     cum_log[jp, a] = log_r[a]
             jp += 1
-    return code, OK, nsteps, -1
+    return OK, nsteps
 
 
 def loop_helpers(data: Data) -> list:
@@ -2178,7 +2286,7 @@ def loop_helpers(data: Data) -> list:
             (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, i, f)), (_ramp_slot, (D, i)),
             (_modal_coeffs, (D, i, v, v, c)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
-            (_copy2, (m, m)), (_find, (typeof(data.hash), i))]
+            (_copy2, (m, m)), (_find, (D, i, types.int64[::1], i))]
 
 
 # ---------------------------------------------------------------- torque ramps (a turbulent input)
@@ -2455,16 +2563,18 @@ def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.
     kmin = np.full((K - 1, M), np.inf)
     kmax = np.full((K - 1, M), -np.inf)
     pos = np.zeros(3, dtype=np.int64)        # piece, block start in it, step in the block
+    state = tab.states_of(code)
     while True:
-        code, status, missing = _ramp_run(tab.data, x, int(code), knots, knot_steps, block, float(knot_s), pos,
-                                          samples, counts, stats, per, flag, kp, kb, kmin, kmax, RAMP_CALL_STEPS)
-        if status != MISSING:
-            break
-        if missing < 0:  # handed back after RAMP_CALL_STEPS
+        status = _ramp_run(tab.data, x, state, knots, knot_steps, block, float(knot_s), pos, samples, counts, stats,
+                           per, flag, kp, kb, kmin, kmax, RAMP_CALL_STEPS, tab._need)
+        if status == HANDED_BACK:  # after RAMP_CALL_STEPS
             if progress is not None:
                 progress(int(pos[0]) * knot_steps + int(pos[1]), (K - 1) * knot_steps)
             continue
-        tab.ensure(int(missing))
+        if status != MISSING:
+            break
+        tab.ensure(tab.code_of(tab._need), int(tab._need[M]))
+    code = tab.code_of(state)
     done = int(pos[0]) * knot_steps + int(pos[1]) + int(pos[2])
     return RampRun(int(code), int(status), done, counts, stats[:, 0].astype(np.int64), stats[:, 1].astype(np.int64),
                    kmin.min(axis=0), kmax.max(axis=0), per[:, 0].copy(), per[:, 1].copy(), per[:, 3].copy(), kp, kb,
@@ -2489,11 +2599,11 @@ def _close_period(per, flag, kp, kb, j):
 
 
 @njit(cache=True, error_model="numpy")
-def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts, stats, per, flag, kp, kb, kmin,
-              kmax, call_steps):
-    """One _run call per block (a fundamental period, or the piece between knots), from ``pos``;
-    returns (code, status, missing key): on MISSING pos holds the step to resume at (missing −1:
-    handed back after ``call_steps`` steps, at a block start)."""
+def _ramp_run(d, x, state, knots, knot_steps, block, knot_s, pos, samples, counts, stats, per, flag, kp, kb, kmin,
+              kmax, call_steps, need):
+    """One _run call per block (a fundamental period, or the piece between knots), from ``pos``,
+    the contact states in ``state`` (in place); returns the status: on MISSING pos holds the step to
+    resume at and ``need`` the system needed; HANDED_BACK after ``call_steps`` steps, at a block start."""
     N = d.N
     nx = x.shape[0]
     M = d.cd.shape[0]
@@ -2507,7 +2617,7 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
     done = 0
     while pos[0] < knots.shape[0] - 1:
         if done >= call_steps:
-            return code, MISSING, -1
+            return HANDED_BACK
         kn, off = pos[0], pos[1]
         steps = min(block, knot_steps - off)
         n0 = np.int64(kn) * knot_steps + off
@@ -2520,14 +2630,11 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
             for j in range(M):
                 stats[j, 4], stats[j, 5], stats[j, 6] = 0.0, 0.0, 0.0
                 stats[j, 2], stats[j, 3] = np.inf, -np.inf
-        code, status, i, missing = _run(d, x, n0, code, steps + zero, pos[2], no, log_r, zero, record, samples,
-                                        poincare, cum, stats)
-        if status == MISSING:
-            pos[2] = i
-            return code, status, missing
+        status, i = _run(d, x, n0, state, steps + zero, pos[2], no, log_r, zero, record, samples, poincare, cum,
+                         stats, need)
         if status != OK:
             pos[2] = i
-            return code, status, -1
+            return status
         for i in range(steps):
             k = n0 + i
             for j in range(M):
@@ -2549,4 +2656,4 @@ def _ramp_run(d, x, code, knots, knot_steps, block, knot_s, pos, samples, counts
     for j in range(M):
         _close_period(per, flag, kp, kb, j)
         per[j, 4] = -1
-    return code, OK, -1
+    return OK

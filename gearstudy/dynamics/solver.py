@@ -1050,16 +1050,14 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
         An option unknown or out of range (:class:`SolverOptions`); ``x0`` not nx finite numbers; a
         system the kernel cannot propagate (an undamped free flight, a smooth stiffness wave with
         more systems than a 64-bit key holds).
-    ArithmeticError
-        A contact state's system matrix without a modal form (eigenvalues not in conjugate pairs);
-        the long-window fallback returns this as status ``failed`` instead.
 
     Notes
     -----
     Numerical failures are not raised: a diverging state (|δ| > 1 m or non-finite), more than 16
     contact switches per mesh within one sample step, a linearly unstable response (parametric
-    instability: no contact switching, λ1 > 0) or a contact state without a modal form in the
-    long-window fallback give a CaseResult with status ``failed`` and the reason in ``message``.
+    instability: no contact switching, λ1 > 0), a contact state without a modal form, or more visited
+    contact-state combinations than the tables hold (kernel.MAX_TABLE_BYTES) give a CaseResult with status
+    ``failed`` and the reason in ``message``.
 
     References
     ----------
@@ -1078,7 +1076,10 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
             return _simulate_long(s_long, opts, x0)
         except ArithmeticError as exc:  # the kernel could not build a contact state's modal form
             return _failed_result(s_long, 1, 0.0, f"numerical failure in the long-window fallback: {exc}")
-    return _simulate(system, opts, x0, RESTARTS)
+    try:
+        return _simulate(system, opts, x0, RESTARTS)
+    except ArithmeticError as exc:  # the kernel: a system without a modal form, more systems than the tables hold
+        return _failed_result(model.as_system(system), 1, 0.0, f"numerical failure: {exc}")
 
 
 def _simulate(system, opts: SolverOptions, x0, restarts: int) -> CaseResult:

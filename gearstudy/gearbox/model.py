@@ -463,7 +463,7 @@ def assemble(s: System, code: int, stage: int):
     tuple of numpy.ndarray
         (A, g, ĝ) as :func:`region_system`.
     """
-    return assemble_region(int(code), int(stage), *s.structure)
+    return assemble_region(np.array(contact_states(code, s.n_meshes), dtype=np.int64), int(stage), *s.structure)
 
 
 def _njit_on_first_call(**options):
@@ -487,7 +487,7 @@ def _njit_on_first_call(**options):
 
 
 @_njit_on_first_call(cache=True, error_model="numpy")  # compiled: built for every visited system of every case
-def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h,
+def assemble_region(states, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em, er_c, mesh_h, omega_h,
                     te_mesh, te_c, te_h, torque, T, S, identity):
     """The linear system of one contact region and stiffness stage, from a :class:`Structure`.
 
@@ -501,12 +501,12 @@ def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors,
 
     Parameters
     ----------
-    code : int
-        Contact code Σ_j state_j·3^j.
+    states : numpy.ndarray
+        (M,) int64 contact state of every mesh (BACK, FREE, DRIVE): any number of meshes.
     stage : int
         Stage code Σ_j stage_j·2^j.
     inv_m, K0, C0, lines, km, cm, cm_free, factors, b, em : numpy.ndarray
-        Fields of :class:`Structure`, in its order (``assemble_region(code, stage, *system.structure)``).
+        Fields of :class:`Structure`, in its order (``assemble_region(states, stage, *system.structure)``).
     er_c, mesh_h, omega_h, te_mesh, te_c, te_h, torque, T, S : numpy.ndarray
         The rest of its fields.
     identity : bool
@@ -530,7 +530,7 @@ def assemble_region(code, stage, inv_m, K0, C0, lines, km, cm, cm_free, factors,
     k_mesh = np.empty(lines.shape[0])
     d_mesh = np.empty(lines.shape[0])
     for j in range(lines.shape[0]):
-        state = (code // 3**j) % 3
+        state = states[j]
         one_pair = (stage >> j) & 1
         k = 0.0 if state == 1 else km[j] * factors[j, one_pair]
         d = cm_free[j] if state == 1 else cm[j]
