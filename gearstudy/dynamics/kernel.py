@@ -577,14 +577,7 @@ class Tables:
             A, g, gh = self.magnus_system(code, stage)
         else:
             A, g, gh = model.assemble_region(states, stage, *self.structure)
-        try:
-            lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
-        except ArithmeticError as exc:
-            if "repeated zero" not in str(exc):
-                raise
-            raise InputError("an undamped free flight (a repeated zero eigenvalue: free shafts, or planets with both "
-                             "meshes open) is not supported: set cm > 0 with mesh_damping 'always', or ct1 > 0 and "
-                             "ct2 > 0") from None
+        lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
         slot = len(self._keys)
         if slot == self.data.mat.shape[0]:
             self._grow()
@@ -940,6 +933,7 @@ def _modal_forms(A):
 
 
 IMAG_NOISE = 1e-13   # |Im λ| below this × max|λ| is rounding: the eigenvalue is real
+ZERO_CLUSTER = 1e-6  # |λ| below this × max|λ|, if several: the zero eigenvalue of free flights
 
 
 def _modal_forms_of(A, w, v):
@@ -948,27 +942,78 @@ def _modal_forms_of(A, w, v):
     # with the eigenvalue: a slow real mode of a stiff train came out as −0.0399 − 1.2e-13j and, taken
     # for half of a conjugate pair, was dropped from the modal form
     w = np.where(np.abs(w.imag) <= 1e-12 * np.abs(w) + IMAG_NOISE * np.abs(w).max(), w.real + 0j, w)
-    Vinv = np.linalg.inv(v)
     small = np.flatnonzero(np.abs(w) <= 1e-10 * np.abs(w).max())
-    if len(small) > 1:
+    zero = np.zeros(n, dtype=np.int64)  # 1 at the zero eigenvalues of damped free flights, 2: undamped ones
+    # a defective zero (a flight's angle and rate) comes out of eig split by about √eps·|A|: the
+    # cluster of several zeros is taken wider than a single one
+    cluster = np.flatnonzero(np.abs(w) <= ZERO_CLUSTER * np.abs(w).max())
+    if len(cluster) > 1:
+        small = cluster
         # several free flights at once (planets with both meshes open): a modal form exists if the
-        # zero eigenvalue is semisimple (its null space has the full multiplicity; each flight damped)
-        _, sv, Vt = np.linalg.svd(A)
+        # zero eigenvalue is semisimple (its null space has the full multiplicity; each flight damped).
+        # The rank is decided on the balanced matrix D⁻¹ A D: A mixes metres and radians per second,
+        # and its unbalanced singular values put a slow rate mode (0.07 of 1.2e9) below any threshold
+        from scipy.linalg import matrix_balance
+
+        scale = matrix_balance(A, permute=False, separate=True)[1][0]
+        B = A / scale[:, None] * scale[None, :]
+        _, sv, Vt = np.linalg.svd(B)
         null = int(np.sum(sv <= 1e-10 * sv.max()))
-        if null < len(small):
-            raise ArithmeticError("repeated zero eigenvalue: no modal form")
+        if null < len(small):  # an undamped flight: a Jordan block, its angle growing with its rate
+            lam, VB, VBinv, zero = _flight_form(B, w, len(small))
+            return _representatives(lam, scale[:, None] * VB, VBinv / scale[None, :], zero)
         v = v.copy()
-        v[:, small] = Vt[-len(small):].T.conj()  # an orthonormal basis of the null space
-        Vinv = np.linalg.inv(v)
-    zero = np.zeros(n, dtype=np.int64)  # 1 at the zero eigenvalues of free flights
+        v[:, small] = scale[:, None] * Vt[-len(small):].T.conj()  # a basis of the null space
+    Vinv = np.linalg.inv(v)
     zero[small] = 1
     w[small] = 0.0
+    return _representatives(w, v, Vinv, zero)
+
+
+def _flight_form(A, w, d_zero):
+    """The modal form of a system with an undamped free flight (a loose gear, an idler or a planet
+    with its meshes open and no damping on its motion): the zero eigenvalue is defective.
+
+    The invariant subspace of the zero cluster is split off by an ordered real Schur form and a
+    Sylvester equation (A Z = Z T, T = [[T11, T12], [0, T22]]; T11 X − X T22 = −T12 block-diagonalises
+    it): A [U_N, U_R] = [U_N, U_R] diag(A_N, A_R), A_N nilpotent (A_N² = 0: a flight's angle grows
+    linearly with its rate). The rest is modal as usual; on the flight subspace exp(A s) = I + A s
+    exactly, so its members (``zero`` 2, weight −1) carry a constant and a slope (the kernel's
+    ``_modal_coeffs``) instead of an exponential (Golub & Van Loan, Matrix Computations, 4th ed.,
+    7.6: the block diagonalisation of a Schur form)."""
+    from scipy.linalg import schur, solve_sylvester
+
+    n = A.shape[0]
+    tol = ZERO_CLUSTER * np.abs(w).max()
+    T, Z, d = schur(A, output="real", sort=lambda re, im: math.hypot(re, im) <= tol)
+    if d != d_zero:
+        raise ArithmeticError("an undamped free flight whose zero eigenvalues do not separate from the others")
+    X = solve_sylvester(T[:d, :d], -T[d:, d:], -T[:d, d:])
+    U_N, U_R = Z[:, :d], Z[:, :d] @ X + Z[:, d:]
+    W_N, W_R = Z[:, :d].T - X @ Z[:, d:].T, Z[:, d:].T
+    w_R, v_R = np.linalg.eig(T[d:, d:].astype(np.complex128))
+    w_R = np.where(np.abs(w_R.imag) <= 1e-12 * np.abs(w_R) + IMAG_NOISE * np.abs(w).max(), w_R.real + 0j, w_R)
+    V = np.concatenate([U_N.astype(np.complex128), U_R @ v_R], axis=1)
+    Vinv = np.concatenate([W_N.astype(np.complex128), np.linalg.solve(v_R, W_R)], axis=0)
+    lam = np.concatenate([np.zeros(d, dtype=np.complex128), w_R])
+    zero = np.zeros(n, dtype=np.int64)
+    zero[:d] = 2
+    return lam, V, Vinv, zero
+
+
+def _representatives(w, v, Vinv, zero):
+    """(w, v, Vinv, zero, n_modes, mode, weight): one representative per real eigenvalue (weight 1)
+    or conjugate pair (weight 2); a member of an undamped flight's block is its own (weight −1)."""
+    n = len(w)
     # one representative per real eigenvalue (weight 1) or conjugate pair (weight 2)
     mode = np.zeros(n, dtype=np.int64)
     weight = np.zeros(n)
     m = 0
     for j in range(n):
-        if w[j].imag == 0.0:
+        if zero[j] == 2:
+            mode[m], weight[m] = j, -1.0
+            m += 1
+        elif w[j].imag == 0.0:
             mode[m], weight[m] = j, 1.0
             m += 1
         elif w[j].imag > 0.0:
@@ -978,7 +1023,7 @@ def _modal_forms_of(A, w, v):
                 raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
             mode[m], weight[m] = j, 2.0
             m += 1
-    if weight.sum() != n:  # every eigenvalue once: a real one, or one of a conjugate pair
+    if np.abs(weight).sum() != n:  # every eigenvalue once: a real one, or one of a conjugate pair
         raise ArithmeticError("eigenvalues of a real system matrix are not in conjugate pairs")
     for a in (w, v, Vinv, zero, mode, weight):
         a.flags.writeable = False  # shared by every system with this A
@@ -1136,6 +1181,15 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
         vec[slot, VEC_P2, i] = 0.0
         vec[slot, VEC_XC0, i] = xc[i]
         vec[slot, VEC_XV0, i] = xv[i]
+    flight = False
+    for j in range(n):
+        flight = flight or zero[j] == 2
+    if flight:  # constant forcing on an undamped flight: x_p = x_c + x_v s + A x_v s²/2 (A² x_v = 0)
+        for i in range(n):
+            acc = 0.0
+            for q in range(n):
+                acc += A[i, q] * xv[q]
+            vec[slot, VEC_P2, i] = 0.5 * acc
     shifted = np.empty((n, n), dtype=np.complex128)
     xh = np.empty(n, dtype=np.complex128)
     for hh in range(H):
@@ -1156,7 +1210,11 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
             vc += cv[j, i] * xc[i]
             vv += cv[j, i] * xv[i]
         proj[slot, PR_DC, j], proj[slot, PR_DV, j], proj[slot, PR_VC, j], proj[slot, PR_VV, j] = dc, dv, vc, vv
-        proj[slot, PR_DA, j], proj[slot, PR_VA, j] = 0.0, 0.0
+        da = va = 0.0
+        for i in range(n):
+            da += cd[j, i] * vec[slot, VEC_P2, i]
+            va += cv[j, i] * vec[slot, VEC_P2, i]
+        proj[slot, PR_DA, j], proj[slot, PR_VA, j] = da, va
         for hh in range(H):
             dh = vh = 0j
             for i in range(n):
@@ -1565,11 +1623,24 @@ def _modal_coeffs(d, slot, x, ang, z):
         for i in range(nx):
             xh = d.hvec[slot, HV_X, hh, i]
             y[i] -= xh.real * c - xh.imag * sn
+    flight = d.vec[slot, VEC_WEIGHT, 0] < 0.0  # an undamped flight: its members come first
+    ay = np.empty(nx if flight else 0)
+    if flight:
+        for i in range(nx):
+            acc = 0.0
+            for q in range(nx):
+                acc += d.mat[slot, SYS_A, i, q] * y[q]
+            ay[i] = acc
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         acc = 0j
         for i in range(nx):
             acc += d.modal[slot, MODAL_VINV, j, i] * y[i]
+        if d.vec[slot, VEC_WEIGHT, m] < 0.0:  # a flight member: constant (real part) and slope (imaginary)
+            slope = 0.0
+            for i in range(nx):
+                slope += (d.modal[slot, MODAL_VINV, j, i] * ay[i]).real
+            acc = complex(acc.real, slope)
         z[m] = acc
 
 
@@ -1590,8 +1661,13 @@ def _delta_at(d, slot, jm, z, ang, s):
     vv -= d.mesh[jm, ER] * w * math.cos(a)
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
-        ez = np.exp(d.lam[slot, j] * s) * z[m]
         wm = d.vec[slot, VEC_WEIGHT, m]
+        if wm < 0.0:  # a member of an undamped flight: exp(A s) = I + A s on its block
+            c = z[m].real + z[m].imag * s
+            dd += d.mproj[slot, MP_D, jm, j].real * c
+            vv += d.mproj[slot, MP_V, jm, j].real * c
+            continue
+        ez = np.exp(d.lam[slot, j] * s) * z[m]
         dd += wm * (d.mproj[slot, MP_D, jm, j] * ez).real
         vv += wm * (d.mproj[slot, MP_V, jm, j] * ez).real
     return dd, vv
@@ -1619,8 +1695,14 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
                 vout[j] -= d.mesh[j, ER] * d.mesh[j, OMEGA] * (c * cp - sn * sp)
     for m in range(d.modes[slot, 0]):
         jm = d.modes[slot, 1 + m]
-        ez = np.exp(d.lam[slot, jm] * s) * z[m]
         wm = d.vec[slot, VEC_WEIGHT, m]
+        if wm < 0.0:  # a member of an undamped flight
+            c = z[m].real + z[m].imag * s
+            for j in range(M):
+                dout[j] += d.mproj[slot, MP_D, j, jm].real * c
+                vout[j] += d.mproj[slot, MP_V, j, jm].real * c
+            continue
+        ez = np.exp(d.lam[slot, jm] * s) * z[m]
         for j in range(M):
             dout[j] += wm * (d.mproj[slot, MP_D, j, jm] * ez).real
             vout[j] += wm * (d.mproj[slot, MP_V, j, jm] * ez).real
@@ -1644,9 +1726,28 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
         for i in range(nx):
             for k in range(p):
                 Ytmp[i, k] = 0.0
+    flight = tangent and d.vec[slot, VEC_WEIGHT, 0] < 0.0
+    AY = np.empty((nx, p) if flight else (0, 0))
+    if flight:  # an undamped flight's block: (I + A s) on it needs A Y
+        _product(d.mat[slot, SYS_A], Y, AY)
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         w = d.vec[slot, VEC_WEIGHT, m]
+        if w < 0.0:  # a member of an undamped flight: constant plus slope, exp(A s) = I + A s there
+            c = z[m].real + z[m].imag * s
+            for i in range(nx):
+                out[i] += d.modal[slot, MODAL_V, i, j].real * c
+            if tangent:
+                for k in range(p):
+                    acc = 0.0
+                    for b in range(nx):
+                        acc += d.modal[slot, MODAL_VINV, j, b].real * (Y[b, k] + s * AY[b, k])
+                    zt[k] = acc
+                for i in range(nx):
+                    v = d.modal[slot, MODAL_V, i, j].real
+                    for k in range(p):
+                        Ytmp[i, k] += v * zt[k].real
+            continue
         e = np.exp(d.lam[slot, j] * s)
         ez = e * z[m]
         for i in range(nx):
@@ -2186,10 +2287,13 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                     p0 += xh[hh, a].real * wave0[hh, 0] - xh[hh, a].imag * wave0[hh, 1]
                 xp0[a] = p0
         xp_slot = slot
+        flight = not d.ramped and d.vec[slot, VEC_WEIGHT, 0] < 0.0  # an undamped flight: x_p quadratic in s
         for a in range(nx):
             acc = xp1[a] + xv[a] * h
             if d.ramped:
                 acc += xql[a]
+            elif flight:
+                acc += d.vec[slot, VEC_P2, a] * (h * h)
             for bb in range(nx):
                 acc += Phi[a, bb] * (x[bb] - xp0[bb])
             xn[a] = acc
@@ -2340,6 +2444,11 @@ class TorqueRamp(NamedTuple):
             The system's slot.
         """
         d = tab.data
+        if d.vec[slot, VEC_WEIGHT, 0] < 0.0:
+            raise InputError("a torque ramp (turbulent wind) on a train whose response meets an undamped free flight "
+                             "(a loose gear or planet with its meshes open and no damping on its motion): its "
+                             "particular solution is not quadratic in time; give the mesh damping mesh_damping: "
+                             "always, or the body a damper")
         A = d.mat[slot, SYS_A]
         lam = d.lam[slot]
         zero = lam == 0.0

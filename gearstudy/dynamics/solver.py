@@ -857,7 +857,12 @@ def _settle(case: _Case, x, n, region):
         n += periods * N
         done += periods
         points.append(flow.poincare)
-        recent = np.concatenate(points[-3:])[-4 * MAX_PERIOD - CHUNK_HISTORY:]
+        # the last section points over as many chunks as they span (a long T0: chunks of one period)
+        keep, count, first = 4 * MAX_PERIOD + CHUNK_HISTORY, 0, len(points)
+        while first > 0 and count < keep:
+            first -= 1
+            count += len(points[first])
+        recent = np.concatenate(points[first:])[-keep:]
         if opts.shooting and done >= next_shot:
             next_shot *= GROWTH
             trajectory = np.concatenate([x_start[None]] + points)
@@ -1152,14 +1157,15 @@ def _simulate(system, opts: SolverOptions, x0, restarts: int) -> CaseResult:
         return dataclasses.replace(later, t_s=later.t_s + elapsed, transient_s=later.transient_s + elapsed)
     if period:
         motion, status, message = f"period-{period}", "ok", ""
+    elif abs(lle) <= max(2 * lle_err, QUASI_PERIODIC_RTOL * case.rates.min()):
+        # first: a neutral exponent (6.6e-23 ± 0 1/s, a free rotation's) is neither growth nor chaos
+        motion, status, message = "quasi-periodic", "ok", ""
     elif linear and lle > 2 * lle_err:
         return _failed_result(s, case.N, n_window * case.tab.h,
                               "diverging: a linearly unstable response (parametric instability), growing at "
                               f"LLE {lle:.3g} ± {lle_err:.2g} 1/s: no steady state")
     elif lle > 2 * lle_err:
         motion, status, message = "chaotic", "ok", ""
-    elif abs(lle) <= max(2 * lle_err, QUASI_PERIODIC_RTOL * case.rates.min()):
-        motion, status, message = "quasi-periodic", "ok", ""
     else:
         motion, status = "unclassified", "not converged"
         message = (f"Poincaré points did not repeat (period <= {MAX_PERIOD}) to rtol={opts.rtol:g} within "
