@@ -45,6 +45,7 @@ SLOW_TESTS = (
     "tests/test_smooth_stiffness.py::test_phased_planetary_stage_with_smooth_stiffness_against_the_reference",  # ~17 s
     "tests/test_torque_ramp.py::test_free_planets_under_a_ramp_are_the_reference",  # ~11 s reference
     "tests/test_large_trains.py::test_a_200_mesh_chain_end_to_end_against_the_reference",  # ~70 s: 402 states
+    "tests/test_train_box.py::test_the_box_is_answered",  # 9 trains of the box, 0.1–11 s each
 )
 SLURM_MODULES = ("tests/slurm/",)
 

@@ -518,8 +518,10 @@ class Tables:
 
         Raises
         ------
-        InputError
-            An undamped free flight (a repeated zero eigenvalue: no modal form).
+        ArithmeticError
+            A system matrix with no modal form (eigenvalues not in conjugate pairs, or an undamped
+            flight's zero eigenvalues that do not separate from the others): the solver reports it as a
+            failed case.
         """
         self.ensure(code, stage)
         return self._keys[(int(stage), int(code))]
@@ -542,8 +544,10 @@ class Tables:
 
         Raises
         ------
-        InputError
-            An undamped free flight (a repeated zero eigenvalue: no modal form).
+        ArithmeticError
+            A system matrix with no modal form (eigenvalues not in conjugate pairs, or an undamped
+            flight's zero eigenvalues that do not separate from the others): the solver reports it as a
+            failed case.
         """
         slot = self.slot(code)
         return self.data.vec[slot, VEC_XC].copy(), self._drifts[slot]
@@ -562,11 +566,10 @@ class Tables:
 
         Raises
         ------
-        InputError
-            An undamped free flight (a repeated zero eigenvalue: free shafts, or planets with both
-            meshes open): not supported; the message says which damping to set.
         ArithmeticError
-            A system matrix whose eigenvalues are not in conjugate pairs.
+            A system matrix with no modal form (eigenvalues not in conjugate pairs, or an undamped
+            flight's zero eigenvalues that do not separate from the others): the solver reports it as a
+            failed case.
         """
         if (int(stage), int(code)) not in self._keys:
             self._build(int(code), int(stage))
@@ -575,9 +578,11 @@ class Tables:
         states = self.states_of(code)
         if self.data.mesh_i[:, RADIX].any():
             A, g, gh = self.magnus_system(code, stage)
+            n_zero = None  # a step's propagator's logarithm: no K and C of its own
         else:
             A, g, gh = model.assemble_region(states, stage, *self.structure)
-        lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A)
+            n_zero = model.zero_eigenvalues(states, stage, self.structure)
+        lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A, n_zero)
         slot = len(self._keys)
         if slot == self.data.mat.shape[0]:
             self._grow()
@@ -720,8 +725,9 @@ def build_tables(system, samples_per_T0: int) -> Tables:
     Raises
     ------
     InputError
-        The all-in-contact system is an undamped free flight, or a smooth stiffness wave has more
-        step systems than a 64-bit key holds.
+        A smooth stiffness wave has more step systems than a 64-bit key holds.
+    ArithmeticError
+        The all-in-contact system has no modal form.
     """
     tab = Tables(system, samples_per_T0)
     tab.ensure(model.all_contact(tab.system))
@@ -885,11 +891,11 @@ def _system_key(d, code, stage):
 
 
 @functools.lru_cache(maxsize=256)  # a grid or sweep shares A across backlash and speed values
-def _modal_forms_cached(shape, A_bytes):
-    return _modal_forms(np.frombuffer(A_bytes).reshape(shape))
+def _modal_forms_cached(shape, A_bytes, n_zero):
+    return _modal_forms(np.frombuffer(A_bytes).reshape(shape), n_zero)
 
 
-def modal_forms(A):
+def modal_forms(A, n_zero=None):
     """Modal form of a system matrix A: (lam, V, Vinv, zero, n_modes, mode, weight).
 
     zero: 1 at the zero eigenvalues of free flights, 0 elsewhere; several only if semisimple, each
@@ -901,6 +907,9 @@ def modal_forms(A):
     ----------
     A : numpy.ndarray
         (nx, nx) real system matrix (1/s).
+    n_zero : int, optional
+        How many zero eigenvalues A has (:func:`gearstudy.gearbox.model.zero_eigenvalues`, from K and
+        C); left out, those of modulus below ``ZERO_CLUSTER``·max|λ| (several) or 1e-10·max|λ| (one).
 
     Returns
     -------
@@ -915,38 +924,43 @@ def modal_forms(A):
         A repeated zero eigenvalue that is not semisimple (no modal form), or eigenvalues not in
         conjugate pairs.
     """
-    return _modal_forms_cached(A.shape, np.ascontiguousarray(A, dtype=float).tobytes())
+    return _modal_forms_cached(A.shape, np.ascontiguousarray(A, dtype=float).tobytes(),
+                               None if n_zero is None else int(n_zero))
 
 
-def _modal_forms(A):
+def _modal_forms(A, n_zero=None):
     """The eigen-decomposition by numpy (LAPACK), outside the compiled code: numba's linear
     algebra would cost seconds of compilation at every cold start, and this runs once per A."""
     try:
-        return _modal_forms_of(A, *np.linalg.eig(A.astype(np.complex128)))
+        return _modal_forms_of(A, *np.linalg.eig(A.astype(np.complex128)), n_zero)
     except ArithmeticError as exc:
         if "conjugate pairs" not in str(exc):
             raise
     # repeated eigenvalues (the modes of identical planets): the complex solver can split a
     # degenerate pair unevenly; the real one returns exact conjugate pairs
     w, v = np.linalg.eig(A)
-    return _modal_forms_of(A, w.astype(np.complex128), v.astype(np.complex128))
+    return _modal_forms_of(A, w.astype(np.complex128), v.astype(np.complex128), n_zero)
 
 
 IMAG_NOISE = 1e-13   # |Im λ| below this × max|λ| is rounding: the eigenvalue is real
+PARTICULAR_REFINEMENTS = 2  # sweeps of iterative refinement of a drifting particular solution
 ZERO_CLUSTER = 1e-6  # |λ| below this × max|λ|, if several: the zero eigenvalue of free flights
 
 
-def _modal_forms_of(A, w, v):
+def _modal_forms_of(A, w, v, n_zero=None):
     n = A.shape[0]
     # a real eigenvalue's rounding noise in the imaginary part scales with the matrix (|A|·eps), not
     # with the eigenvalue: a slow real mode of a stiff train came out as −0.0399 − 1.2e-13j and, taken
     # for half of a conjugate pair, was dropped from the modal form
     w = np.where(np.abs(w.imag) <= 1e-12 * np.abs(w) + IMAG_NOISE * np.abs(w).max(), w.real + 0j, w)
-    small = np.flatnonzero(np.abs(w) <= 1e-10 * np.abs(w).max())
     zero = np.zeros(n, dtype=np.int64)  # 1 at the zero eigenvalues of damped free flights, 2: undamped ones
-    # a defective zero (a flight's angle and rate) comes out of eig split by about √eps·|A|: the
-    # cluster of several zeros is taken wider than a single one
-    cluster = np.flatnonzero(np.abs(w) <= ZERO_CLUSTER * np.abs(w).max())
+    if n_zero is not None:  # counted from K and C: the n_zero eigenvalues nearest 0
+        cluster = small = np.argsort(np.abs(w), kind="stable")[:n_zero]
+    else:
+        small = np.flatnonzero(np.abs(w) <= 1e-10 * np.abs(w).max())
+        # a defective zero (a flight's angle and rate) comes out of eig split by about √eps·|A|: the
+        # cluster of several zeros is taken wider than a single one
+        cluster = np.flatnonzero(np.abs(w) <= ZERO_CLUSTER * np.abs(w).max())
     if len(cluster) > 1:
         small = cluster
         # several free flights at once (planets with both meshes open): a modal form exists if the
@@ -960,14 +974,24 @@ def _modal_forms_of(A, w, v):
         _, sv, Vt = np.linalg.svd(B)
         null = int(np.sum(sv <= 1e-10 * sv.max()))
         if null < len(small):  # an undamped flight: a Jordan block, its angle growing with its rate
-            lam, VB, VBinv, zero = _flight_form(B, w, len(small))
-            return _representatives(lam, scale[:, None] * VB, VBinv / scale[None, :], zero)
+            # the split is made on A and on B, and the better kept (V V⁻¹ nearest I): balancing can
+            # couple a slow damped rate to the flight (cond V 2.5e8 against 3.3e5 on A, a jump of
+            # 1e-5 of the DTE range at every entry into the flight) or save a split A cannot make
+            lam, V, Vinv, zero = min((_flight_form(A, w, len(small)), _scaled(_flight_form(B, w, len(small)), scale)),
+                                     key=lambda form: np.abs(form[1] @ form[2] - np.eye(n)).max())
+            return _representatives(lam, V, Vinv, zero)
         v = v.copy()
         v[:, small] = scale[:, None] * Vt[-len(small):].T.conj()  # a basis of the null space
     Vinv = np.linalg.inv(v)
     zero[small] = 1
     w[small] = 0.0
     return _representatives(w, v, Vinv, zero)
+
+
+def _scaled(form, scale):
+    """A modal form of D⁻¹ A D as one of A (D = diag(scale))."""
+    lam, V, Vinv, zero = form
+    return lam, scale[:, None] * V, Vinv / scale[None, :], zero
 
 
 def _flight_form(A, w, d_zero):
@@ -984,7 +1008,9 @@ def _flight_form(A, w, d_zero):
     from scipy.linalg import schur, solve_sylvester
 
     n = A.shape[0]
-    tol = ZERO_CLUSTER * np.abs(w).max()
+    size = np.sort(np.abs(w))
+    # between the cluster and the rest (as eig sees them; Schur's are A's own, balanced or not)
+    tol = math.sqrt(size[d_zero - 1] * size[d_zero]) if size[d_zero - 1] > 0 else 0.5 * size[d_zero]
     T, Z, d = schur(A, output="real", sort=lambda re, im: math.hypot(re, im) <= tol)
     if d != d_zero:
         raise ArithmeticError("an undamped free flight whose zero eigenvalues do not separate from the others")
@@ -1163,16 +1189,28 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
         _solve(A, minus_g, xc)
     else:
         # constant forcing along the null directions drives a drift x_c + xv·s:
-        # xv = Σ_{λ_j=0} V_j (Vinv_j·g), x_c = −Σ_{λ_j≠0} V_j (Vinv_j·g) / λ_j
-        for j in range(n):
-            coef = 0j
-            for i in range(n):
-                coef += Vinv[j, i] * g[i]
-            for i in range(n):
-                if zero[j]:
-                    xv[i] += (V[i, j] * coef).real
-                else:
-                    xc[i] -= (V[i, j] * coef / lam[j]).real
+        # xv = Σ_{λ_j=0} V_j (Vinv_j·g), x_c = −Σ_{λ_j≠0} V_j (Vinv_j·g) / λ_j.
+        # Then refined on its residual x_v − A x_c − g: a slow damped rate beside a free angle
+        # (λ = −0.16 beside 0, |A| 2·10⁴) leaves the modal sums a residual of 3e-6 m/s on an open
+        # mesh, and a residual is a force: the trajectory drifts by it every step
+        rhs = np.empty(n)
+        for i in range(n):
+            rhs[i] = g[i]
+        for sweep in range(1 + PARTICULAR_REFINEMENTS):
+            for j in range(n):
+                coef = 0j
+                for i in range(n):
+                    coef += Vinv[j, i] * rhs[i]
+                for i in range(n):
+                    if zero[j]:
+                        xv[i] += (V[i, j] * coef).real
+                    else:
+                        xc[i] -= (V[i, j] * coef / lam[j]).real
+            for i in range(n):  # the residual, solved for again
+                acc = g[i] - xv[i]
+                for q in range(n):
+                    acc += A[i, q] * xc[q]
+                rhs[i] = acc
     for i in range(n):
         vec[slot, VEC_XC, i] = xc[i]
         vec[slot, VEC_XV, i] = xv[i]
@@ -1284,8 +1322,8 @@ def propagate(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) ->
 
     Raises
     ------
-    InputError
-        A system met on the way is an undamped free flight.
+    ArithmeticError
+        A system met on the way has no modal form (the solver: a failed case).
     """
     code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, NO_TANGENT, np.zeros(len(x)), 0, False)
     return Flow(code, status, poincare, NO_TANGENT, _NO_SAMPLES)
@@ -1315,8 +1353,8 @@ def monodromy(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int) ->
 
     Raises
     ------
-    InputError
-        A system met on the way is an undamped free flight.
+    ArithmeticError
+        A system met on the way has no modal form (the solver: a failed case).
     """
     M = np.eye(len(x))
     code, status, poincare, _, _, _ = _call(tab, x, n0, region, periods, M, np.zeros(len(x)), 0, False)
@@ -1359,8 +1397,8 @@ def benettin(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int, Y: 
 
     Raises
     ------
-    InputError
-        A system met on the way is an undamped free flight.
+    ArithmeticError
+        A system met on the way has no modal form (the solver: a failed case).
 
     References
     ----------
@@ -1405,8 +1443,8 @@ def record_window(tab: Tables, x: np.ndarray, n0: int, region: int, periods: int
 
     Raises
     ------
-    InputError
-        A system met on the way is an undamped free flight.
+    ArithmeticError
+        A system met on the way has no modal form (the solver: a failed case).
     """
     log_r = np.zeros(len(x)) if log_r is None else log_r
     code, status, poincare, _, samples, stats = _call(tab, x, n0, region, periods, Y, log_r, qr_every, True, steps)
@@ -2653,8 +2691,8 @@ def ramp_run(tab: Tables, ramp: TorqueRamp, x: np.ndarray, code: int, knots: np.
 
     Raises
     ------
-    InputError
-        A system met on the way is an undamped free flight.
+    ArithmeticError
+        A system met on the way has no modal form (the solver: a failed case).
     """
     knots = np.ascontiguousarray(knots, dtype=float)
     K, M, N = knots.shape[0], tab.M, tab.N

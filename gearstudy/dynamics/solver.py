@@ -1053,8 +1053,7 @@ def simulate(system, options: SolverOptions | dict | None = None, *, x0=None, **
     ------
     InputError
         An option unknown or out of range (:class:`SolverOptions`); ``x0`` not nx finite numbers; a
-        system the kernel cannot propagate (an undamped free flight, a smooth stiffness wave with
-        more systems than a 64-bit key holds).
+        smooth stiffness wave with more systems than a 64-bit key holds.
 
     Notes
     -----
@@ -1170,6 +1169,13 @@ def _simulate(system, opts: SolverOptions, x0, restarts: int) -> CaseResult:
         motion, status = "unclassified", "not converged"
         message = (f"Poincaré points did not repeat (period <= {MAX_PERIOD}) to rtol={opts.rtol:g} within "
                    f"{opts.max_transient_s:g} s and LLE {lle:.3g} ± {lle_err:.3g} 1/s is neither > 0 nor ≈ 0")
+        if lle < 0.0 and len(convergence):
+            # the cause, measured: a stable response whose section points do not contract as λ1 says
+            moving = float(np.median(convergence[-8:]))
+            message += (f": λ1 says a stable response (section points contracting by {math.exp(lle * case.T):.2g} a "
+                        f"period), but they still move by {moving:.2g} m a period against a tolerance of "
+                        f"{case.tol:.2g} m: the propagation's error per period is above the tolerance here "
+                        f"(contact switches beside slow damped modes); a looser rtol may settle it")
 
     t = (n_window + np.arange(W * case.N)) * case.tab.h
     # statistics over the recorded periods (exact for an orbit), arrays over the window; the

@@ -585,6 +585,41 @@ def assemble_region(states, stage, inv_m, K0, C0, lines, km, cm, cm_free, factor
     return A, gr, ghr
 
 
+def zero_eigenvalues(states, stage, structure: Structure) -> int:
+    """How many zero eigenvalues the integrated system of one region and stage has (with multiplicity).
+
+    Decided on the full system's K and C (symmetric, positive semidefinite), not on A's eigenvalues:
+    a free angle for every vector of null K, and its rate too where no damper acts on it (null K ∩
+    null C: an undamped flight, a Jordan block), less the rigid-body angles (and rates, ``free-sdof``)
+    the reduction drops. A's eigenvalues cannot tell a split defective zero (about √eps·|A|) from a
+    slow damped rate (−2.2 1/s beside 3·10⁶ in a train on dampers).
+
+    Parameters
+    ----------
+    states : numpy.ndarray
+        (M,) int64 contact state of every mesh.
+    stage : int
+        Stage code Σ_j stage_j·2^j.
+    structure : Structure
+        The system's (:attr:`System.structure`).
+
+    Returns
+    -------
+    int
+    """
+    n = structure.inv_m.shape[0]
+    eye = np.eye(2 * n)
+    F = assemble_region(states, stage, *structure[:-3], eye, eye, True)[0]
+    K = -F[n:, :n] / structure.inv_m[:, None]
+    C = -F[n:, n:] / structure.inv_m[:, None]
+    k, U = np.linalg.eigh((K + K.T) / 2)
+    null = U[:, np.abs(k) <= _NULL_RTOL * max(np.abs(k).max(), 1.0)]
+    c_scale = max(np.abs(np.linalg.eigvalsh((C + C.T) / 2)).max(), 1.0)
+    c = np.linalg.eigvalsh(null.T @ ((C + C.T) / 2) @ null) if null.shape[1] else np.zeros(0)
+    undamped = int(np.sum(np.abs(c) <= _NULL_RTOL * c_scale))
+    return null.shape[1] + undamped - (2 * n - structure.T.shape[0])
+
+
 def region_systems(pair):
     """(A, g, ĝ) of every linear system of a *single-mesh* system, stacked: index stage·3 + region.
 
