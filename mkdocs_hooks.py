@@ -2,16 +2,15 @@
 
 - ``index.md``: the README (links into ``docs/`` made relative).
 - ``config_reference.md``: from the schemas' descriptions and defaults (:mod:`gearstudy.config.schema_doc`).
-- ``<!-- cli-help: COMMAND -->`` in a page: replaced by ``gearstudy COMMAND --help``.
-- ``<!-- include-yaml: PATH -->``: the file PATH of the repository as a YAML code block.
-- ``<!-- train-mesh-keys -->``: the train file's mesh keys from ``gearstudy.gearbox.train.MESH_SPEC``.
+- ``pygments.css``: the code blocks' colours (Pygments highlights at build time: the site needs no
+  network, where the theme's highlight.js would come from a CDN).
+- Sphinx roles in the API pages become links.
+
+The generated blocks inside the pages (``--help`` texts, included files, the train file's keys) are
+committed with the pages (:mod:`gearstudy.docblocks`), so a page reads complete outside the site too.
 """
 from __future__ import annotations
 
-import contextlib
-import io
-import math
-import os
 import re
 import sys
 from pathlib import Path
@@ -29,9 +28,6 @@ import gearstudy  # noqa: E402
 
 assert Path(gearstudy.__file__).resolve().parent == ROOT / "gearstudy", gearstudy.__file__
 
-CLI_HELP = re.compile(r"<!-- cli-help: ([a-z]+) -->")
-INCLUDE = re.compile(r"<!-- include-yaml: ([A-Za-z0-9_./-]+) -->")
-
 
 def on_files(files, config):
     from gearstudy.config.schema_doc import config_reference_markdown
@@ -40,42 +36,10 @@ def on_files(files, config):
     # the site's front page is the README, its links made relative to docs/
     front = (ROOT / "README.md").read_text(encoding="utf-8").replace("](docs/", "](")
     files.append(File.generated(config, "index.md", content=front))
+    from pygments.formatters import HtmlFormatter
+
+    files.append(File.generated(config, "pygments.css", content=HtmlFormatter(style="friendly").get_style_defs(".codehilite")))
     return files
-
-
-def _cli_help(command: str) -> str:
-    from gearstudy import cli
-
-    out = io.StringIO()
-    os.environ["COLUMNS"] = "100"  # argparse wraps to the terminal: the same text on every machine
-    with contextlib.redirect_stdout(out), contextlib.suppress(SystemExit):
-        cli.main([command, "--help"])
-    return f"```text\n{out.getvalue().rstrip()}\n```"
-
-
-def _mesh_keys() -> str:
-    from gearstudy.gearbox.train import MESH_SPEC, range_text
-
-    lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|",
-             "| `name` | - | required | a name without `.`, not a body's | the mesh's name (`--set NAME.KEY=…`) |",
-             "| `driver`, `driven` | - | required | body names | the driving and the driven body |"]
-    for key, (default, unit, text, lower, inclusive, upper, upper_inclusive) in MESH_SPEC.items():
-        shown = "required" if default is None else ("none" if isinstance(default, float) and math.isnan(default)
-                                                    else f"{default:g}")
-        allowed = range_text(lower, inclusive, upper, upper_inclusive)
-        if key == "km_var":
-            allowed += " and < 1/(ε − 1)"
-        lines.append(f"| `{key}` | {unit} | {shown} | {allowed} | {text} |")
-    lines.append("| `te_harmonics` | - | none | a list of `{order, amplitude_m, phase_rad}` (order ≥ 2 once each, "
-                 "amplitude ≥ 0 m, phase rad, default 0) | transmission-error harmonics n ≥ 2 "
-                 "([below](#transmission-error-harmonics)) |")
-    return "\n".join(lines)
-
-
-def on_page_markdown(markdown, page, config, files):
-    markdown = CLI_HELP.sub(lambda m: _cli_help(m.group(1)), markdown)
-    markdown = INCLUDE.sub(lambda m: f"```yaml\n{(ROOT / m.group(1)).read_text(encoding='utf-8').rstrip()}\n```", markdown)
-    return markdown.replace("<!-- train-mesh-keys -->", _mesh_keys())
 
 
 # Sphinx roles in docstrings (``:func:`simulate```, ``:class:`~gearstudy.gearbox.train.Train```):

@@ -647,7 +647,7 @@ def main(argv=None) -> int:
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     pair_options(p)
     p.add_argument("--param", required=True, help="pair: backlash_m, cm, speed_rpm, damping_scale; train: speed_rpm, "
-                   "<mesh>.<key>, <body>.inertia")
+                   "<mesh>.<key>, <body>.inertia, <body>.torque")
     p.add_argument("--from", dest="start", type=float, required=True)
     p.add_argument("--to", dest="stop", type=float, required=True)
     p.add_argument("--points", type=count, required=True, help="points per direction (a whole number, 1e3 allowed)")
@@ -662,7 +662,7 @@ def main(argv=None) -> int:
     pair_options(p)
     from gearstudy.analysis.continuation import CONTINUATION_PARAMS
     p.add_argument("--param", required=True, help="pair: " + ", ".join(CONTINUATION_PARAMS) + "; train: speed_rpm, "
-                   "<mesh>.<key>, <body>.inertia")
+                   "<mesh>.<key>, <body>.inertia, <body>.torque")
     p.add_argument("--from", dest="start", type=float, required=True)
     p.add_argument("--to", dest="stop", type=float, required=True)
     p.add_argument("--seeds", type=count, default=6, help="parameter values seeded by brute-force sweeps (>= 1; "

@@ -19,7 +19,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "gearstudy"
 # layer of each subpackage (and top-level module): an import may point to a lower layer, or
 # stay inside its own subpackage
 LAYERS = {"core": 0, "gearbox": 1, "dynamics": 2, "reference": 2, "analysis": 3, "loads": 3, "config": 4,
-          "plots": 5, "report": 5, "stages": 6, "cli": 7, "warm": 7, "": 7}
+          "plots": 5, "report": 5, "stages": 6, "cli": 7, "warm": 7, "docblocks": 7, "": 7}
 # what a layer may not import although it lies below: the cross-check stays independent, figures and
 # the report never simulate, the DAG build stays cheap
 FORBIDDEN = {"reference": {"gearbox", "dynamics", "analysis", "loads"},

@@ -90,3 +90,20 @@ def test_the_dimensionless_examples_in_model_md_are_what_the_code_gives():
         res = simulate(from_dimensionless(zeta, F, eps, float(omega)))
         assert (res.motion, res.regime) == (motion, regime), omega
         assert res.lle_per_s == pytest.approx(float(lle.replace("−", "-")), rel=0.25 if motion == "chaotic" else 0.01)
+
+
+def test_the_generated_blocks_of_the_pages_are_committed_and_current():
+    """Every page reads complete outside the site: no bare placeholder, and each generated block
+    (--help texts, included files, the train file's keys) is what the code gives now."""
+    from gearstudy import docblocks
+
+    for page in sorted((ROOT / "docs").rglob("*.md")):
+        text = page.read_text(encoding="utf-8")
+        heads = re.findall(r"<!-- (cli-help|include-yaml|train-mesh-keys)(?::[^>]*)? -->", text)
+        assert len(heads) == text.count("<!-- /cli-help -->") + text.count("<!-- /include-yaml -->") \
+            + text.count("<!-- /train-mesh-keys -->"), f"{page.name}: a generated block without its end marker"
+    assert docblocks.stale_pages(ROOT) == [], "stale: run python -m gearstudy.docblocks"
+    trains = (ROOT / "docs" / "trains.md").read_text(encoding="utf-8")
+    for key in ("`geometry`", "`km_harmonics`", "`face_width_mm`", "required, or from `geometry`"):
+        assert key in trains
+    assert "```yaml\nbodies:" in trains or "```yaml\n#" in trains

@@ -158,6 +158,41 @@ def test_iso_tr_6336_30_example_1():
     assert g.load_factor == 1.0
 
 
+def test_iso_tr_6336_30_example_1_with_the_wheel_named_first():
+    """Gear 1 of ISO 6336's q′ is the pinion whichever gear is named first (or drives): the same
+    example with the 103-tooth wheel as gear 1 gives the example's c′_th and c′ (the old code took
+    the first-named gear as ISO's gear 1: c′_th 16.63, −6.9 %)."""
+    g = mesh_parameters(103, 17, module_m=8e-3, face_width_m=0.1, x1=0.0, x2=0.145, helix_angle_deg=15.8,
+                        dedendum_coef=1.4, centre_distance_m=0.5, specific_load_n_per_mm=1273.5)
+    assert (g.zn1, g.zn2) == pytest.approx((114.543, 18.905), abs=5e-4)   # reported in the order given
+    assert g.c_th_N_per_mm_um == pytest.approx(17.85584, abs=1e-5)
+    assert g.c_prime_N_per_mm_um == pytest.approx(12.37047, abs=1e-5)
+
+
+def test_the_stiffness_does_not_depend_on_which_gear_is_named_first():
+    """k_m, c′ and c_γα over many external pairs, spur and helical, shifted, both orders: equal to
+    rounding, and equal to q′ written out with the pinion (fewer teeth) as ISO's gear 1."""
+    rng = np.random.default_rng(30)
+    checked = 0
+    while checked < 200:
+        z1, z2 = (int(z) for z in rng.integers(14, 120, size=2))
+        x1, x2 = (float(x) for x in rng.uniform(-0.3, 0.8, size=2))
+        beta_deg = float(rng.choice([0.0, rng.uniform(5.0, 30.0)]))
+        common = dict(module_m=float(rng.uniform(2e-3, 2e-2)), face_width_m=0.05, helix_angle_deg=beta_deg)
+        try:
+            a = mesh_parameters(z1, z2, x1=x1, x2=x2, **common)
+        except ValueError:        # interference, pointed teeth, ε_α <= 1: not this test's subject
+            continue
+        b = mesh_parameters(z2, z1, x1=x2, x2=x1, **common)
+        for key in ("km_N_m", "c_prime_N_per_mm_um", "c_gamma_alpha_N_per_mm_um", "contact_ratio", "q_prime_mm_um_per_N"):
+            assert getattr(b, key) == pytest.approx(getattr(a, key), rel=1e-12), (z1, z2, key)
+        (zp, xp), (zw, xw) = sorted([(a.zn1, x1), (a.zn2, x2)])
+        q = (0.04723 + 0.15551 / zp + 0.25791 / zw - 0.00635 * xp - 0.11654 * xp / zp - 0.00193 * xw
+             - 0.24188 * xw / zw + 0.00529 * xp ** 2 + 0.00182 * xw ** 2)
+        assert a.q_prime_mm_um_per_N == pytest.approx(q, rel=1e-13)
+        checked += 1
+
+
 @pytest.mark.parametrize("z1, z2, m, x1, x2, beta_deg, h_fP, alpha_deg", [
     (19, 60, 4e-3, 0.4, 0.1, 0.0, 1.25, 20.0),
     (23, 71, 3e-3, 0.25, -0.15, 12.0, 1.25, 20.0),

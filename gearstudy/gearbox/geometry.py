@@ -46,7 +46,8 @@ c_γ", Method B (the estimate for solid steel gears at the specific load F_t K_A
 * virtual tooth numbers z_n = z / (cos² β_b cos β) (the form the ISO/TR 6336-30 worked example
   uses; the older approximation z/cos³ β differs by 1 % at β = 15.8°); ring: z_n2 = ∞
 * q′ = C1 + C2/z_n1 + C3/z_n2 + C4 x1 + C5 x1/z_n1 + C6 x2 + C7 x2/z_n2 + C8 x1² + C9 x2²
-  (mm·µm/N), C1…C9 = 0.04723, 0.15551, 0.25791, −0.00635, −0.11654, −0.00193, −0.24188,
+  (mm·µm/N) with gear 1 the pinion (the gear with fewer teeth; a ring is never the pinion),
+  whichever of the two is ``z1`` here and whichever drives: the regression is not symmetric, C1…C9 = 0.04723, 0.15551, 0.25791, −0.00635, −0.11654, −0.00193, −0.24188,
   0.00529, 0.00182 (the regression is stated for −0.5 ≤ x1 + x2 ≤ 2.0)
 * c′_th = 1/q′, c′ = c′_th C_M C_R C_B cos β × (E/E_st) [× (F_t K_A/(b·100 N/mm))^0.25 below
   100 N/mm], C_M = 0.8, C_R = gear blank factor (1 for solid blanks),
@@ -155,7 +156,9 @@ class MeshGeometry:
     Attributes
     ----------
     z1, z2 : int
-        Teeth of gear 1 (pinion; the planet of a ring mesh) and gear 2 (a ring's as a positive number).
+        Teeth of gear 1 and gear 2 as given (a ring is gear 2, its teeth a positive number; the planet of
+        a ring mesh is gear 1). ISO 6336's q′ takes the gear with fewer teeth as its gear 1 whatever
+        the order here.
     internal : bool
         Gear 2 is an internal gear (ring).
     module_m : float
@@ -410,9 +413,7 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
     zn_factor = math.cos(beta_b) ** 2 * math.cos(beta)
     zn1 = z1 / zn_factor
     zn2 = math.inf if internal else z2 / zn_factor
-    C = ISO_C
-    q = (C[0] + C[1] / zn1 + C[2] / zn2 + C[3] * x1 + C[4] * x1 / zn1 + C[5] * x2 + C[6] * x2 / zn2
-         + C[7] * x1 * x1 + C[8] * x2 * x2)
+    q = _q_prime(zn1, x1, zn2, x2) if zn1 <= zn2 else _q_prime(zn2, x2, zn1, x1)
     c_th = 1.0 / q
     c_b = (1.0 + 0.5 * (1.2 - dedendum_coef)) * (1.0 - 0.02 * (20.0 - pressure_angle_deg))
     e_ratio = youngs_modulus_pa / E_STEEL_PA
@@ -431,6 +432,14 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
                 C_R=float(gear_blank_factor), C_B=c_b, material_factor=e_ratio, load_factor=load,
                 c_prime_N_per_mm_um=c_prime, c_gamma_alpha_N_per_mm_um=c_gamma_alpha,
                 youngs_modulus_pa=float(youngs_modulus_pa), poisson=float(poisson))
+
+
+def _q_prime(zn_pinion, x_pinion, zn_wheel, x_wheel):
+    """ISO 6336-1 Method B's q′ (mm·µm/N). The regression is not symmetric: its gear 1 is the pinion
+    (fewer teeth), whichever gear drives and whichever is named first."""
+    C = ISO_C
+    return (C[0] + C[1] / zn_pinion + C[2] / zn_wheel + C[3] * x_pinion + C[4] * x_pinion / zn_pinion
+            + C[5] * x_wheel + C[6] * x_wheel / zn_wheel + C[7] * x_pinion * x_pinion + C[8] * x_wheel * x_wheel)
 
 
 _N_PER_MM_UM_TIMES_M = 1e9   # c [N/(mm·µm)] × b [m] → N/m: × 1e3 (m → mm) × 1e6 (N/µm → N/m)

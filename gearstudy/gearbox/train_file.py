@@ -211,7 +211,8 @@ def parse_override(text: str) -> tuple[str, float | str]:
     Parameters
     ----------
     text : str
-        ``<mesh>.<key>=VALUE``, ``<body>.inertia=VALUE``, ``speed_rpm=VALUE`` or ``mesh_damping=contact``.
+        ``<mesh>.<key>=VALUE``, ``<body>.inertia=VALUE``, ``<body>.torque=VALUE``, ``speed_rpm=VALUE`` or
+        ``mesh_damping=contact``.
 
     Returns
     -------
@@ -227,7 +228,7 @@ def parse_override(text: str) -> tuple[str, float | str]:
     key, sep, value = text.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise InputError(f"override {text!r} must look like KEY=VALUE (<mesh>.<key>, <body>.inertia, speed_rpm)")
+        raise InputError(f"override {text!r} must look like KEY=VALUE (<mesh>.<key>, <body>.inertia, <body>.torque, speed_rpm)")
     if key == "mesh_damping":
         return key, value.strip()
     try:
