@@ -6,7 +6,9 @@ in a page under ``docs/``; its content is generated here, never typed:
 - ``cli-help: COMMAND``: ``gearstudy COMMAND --help`` at 100 columns;
 - ``include-yaml: PATH``: the repository's file PATH as a YAML code block;
 - ``train-mesh-keys``: the train file's mesh keys and geometry keys, from
-  ``gearstudy.gearbox.train.MESH_SPEC`` and ``GEOMETRY_SPEC``.
+  ``gearstudy.gearbox.train.MESH_SPEC`` and ``GEOMETRY_SPEC``;
+- ``train-solid-keys``: the keys of shafts given by their dimensions and of gear blanks
+  (``SHAFT_DIMENSION_SPEC``, ``BLANK_SPEC``).
 
 ``python -m gearstudy.docblocks`` rewrites the blocks of every page; ``--check`` only says which
 are stale (exit 1). ``tests/test_docs.py`` runs the check, so a changed option, file or key shows
@@ -54,7 +56,7 @@ def include_yaml(path: str, root: Path = ROOT) -> str:
 def train_mesh_keys() -> str:
     """The mesh keys of a train file, then the keys of a mesh's ``geometry`` block (Markdown tables)."""
     from gearstudy.core.checks import range_text
-    from gearstudy.gearbox.train import GEOMETRY_SPEC, MESH_SPEC
+    from gearstudy.gearbox.train import GEOMETRY_SPEC, GEOMETRY_UPPER, MESH_SPEC
 
     from_geometry = {"rb_driver": "required, or from `geometry`", "rb_driven": "required, or from `geometry`",
                      "km": "required, or from `geometry.face_width_mm`",
@@ -84,11 +86,26 @@ def train_mesh_keys() -> str:
               "`gearstudy.gearbox.geometry` has the formulas):",
               "",
               "| key | unit | default | allowed |", "|---|---|---|---|"]
-    upper = {"pressure_angle_deg": (45.0, False), "poisson": (0.5, False)}
     for key, (default, unit, _, _, lower, inclusive) in GEOMETRY_SPEC.items():
         shown = "required" if default is None else ("optional" if default == "" else f"{default:g}")
-        lines.append(f"| `{key}` | {unit} | {shown} | {range_text(lower, inclusive, *upper.get(key, (math.inf, True)))} |")
+        lines.append(f"| `{key}` | {unit} | {shown} | {range_text(lower, inclusive, *GEOMETRY_UPPER.get(key, (math.inf, True)))} |")
     return "\n".join(lines)
+
+
+def train_solid_keys() -> str:
+    """The keys of a shaft given by its dimensions and of a gear ``blank`` (Markdown tables)."""
+    from gearstudy.core.checks import range_text
+    from gearstudy.gearbox.train import BLANK_SPEC, SHAFT_DIMENSION_SPEC
+
+    out = []
+    for title, table in (("a shaft's dimensions, instead of `k` (`SHAFT_DIMENSION_SPEC`)", SHAFT_DIMENSION_SPEC),
+                         ("a `blank`, instead of `inertia` (`BLANK_SPEC`)", BLANK_SPEC)):
+        out += [f"The keys of {title}:", "", "| key | unit | default | allowed |", "|---|---|---|---|"]
+        for key, (default, unit, _, lower, inclusive) in table.items():
+            out.append(f"| `{key}` | {unit} | {'required' if default is None else f'{default:g}'} | "
+                       f"{range_text(lower, inclusive)} |")
+        out.append("")
+    return "\n".join(out).rstrip()
 
 
 def render(name: str, argument: str | None, root: Path = ROOT) -> str:
@@ -99,10 +116,12 @@ def render(name: str, argument: str | None, root: Path = ROOT) -> str:
         return include_yaml(argument, root)
     if name == "train-mesh-keys":
         return train_mesh_keys()
+    if name == "train-solid-keys":
+        return train_solid_keys()
     raise KeyError(f"unknown documentation block {name!r}")
 
 
-GENERATED = ("cli-help", "include-yaml", "train-mesh-keys")
+GENERATED = ("cli-help", "include-yaml", "train-mesh-keys", "train-solid-keys")
 
 
 def refresh(text: str, root: Path = ROOT) -> str:

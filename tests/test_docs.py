@@ -99,9 +99,9 @@ def test_the_generated_blocks_of_the_pages_are_committed_and_current():
 
     for page in sorted((ROOT / "docs").rglob("*.md")):
         text = page.read_text(encoding="utf-8")
-        heads = re.findall(r"<!-- (cli-help|include-yaml|train-mesh-keys)(?::[^>]*)? -->", text)
-        assert len(heads) == text.count("<!-- /cli-help -->") + text.count("<!-- /include-yaml -->") \
-            + text.count("<!-- /train-mesh-keys -->"), f"{page.name}: a generated block without its end marker"
+        heads = re.findall(r"<!-- (cli-help|include-yaml|train-mesh-keys|train-solid-keys)(?::[^>]*)? -->", text)
+        ends = sum(text.count(f"<!-- /{name} -->") for name in docblocks.GENERATED)
+        assert len(heads) == ends, f"{page.name}: a generated block without its end marker"
     assert docblocks.stale_pages(ROOT) == [], "stale: run python -m gearstudy.docblocks"
     trains = (ROOT / "docs" / "trains.md").read_text(encoding="utf-8")
     for key in ("`geometry`", "`km_harmonics`", "`face_width_mm`", "required, or from `geometry`"):

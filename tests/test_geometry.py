@@ -297,7 +297,8 @@ def test_high_contact_ratio_has_no_two_pair_wave():
     (dict(poisson=0.5), r"geometry\.poisson = 0\.5 is out of range: allowed >= 0 and < 0\.5$"),
     (dict(helix_angle_deg=-10.0), r"geometry\.helix_angle_deg = -10 is out of range: allowed >= 0 and < 45 deg"),
     (dict(gear_blank_factor=1.2), r"geometry\.gear_blank_factor = 1\.2 is out of range: allowed > 0 and <= 1$"),
-    (dict(centre_distance_m=0.3995), r"geometry\.centre_distance_m = 0\.3995 is out of range: allowed >= 0\.39975 m \(the zero-backlash"),
+    (dict(centre_distance_m=0.3995), r"geometry\.centre_distance_m = 0\.3995 is out of range: allowed >= 0\.399746 m \(the zero-backlash centre "
+     r"distance of x1, x2, 0\.39975 m, less 1e-05"),
     (dict(addendum_coef=0.3), r"geometry\.contact_ratio = 0\.\d+ is out of range: allowed > 1 \(the gears do not mesh"),
     (dict(z1=6, x1=0.6), r"geometry\.ra\d_m = .* is out of range: allowed < .* m \(pointed tooth"),
     (dict(z1=12, z2=98), r"geometry\.ra2_m = 0\.325 is out of range: allowed <= 0\.3\d+ m \(involute interference"),

@@ -100,8 +100,9 @@ import math
 from gearstudy.core.checks import check_number
 from gearstudy.core.errors import InputError
 
-__all__ = ["MeshGeometry", "mesh_parameters", "km_from_geometry", "face_width_for_km",
-           "ISO_C", "E_STEEL_PA", "C_M"]
+__all__ = ["MeshGeometry", "mesh_parameters", "km_from_geometry", "face_width_for_km", "blank_factor",
+           "helical_stiffness_harmonics", "HELICAL_ORDERS",
+           "ISO_C", "E_STEEL_PA", "C_M", "CENTRE_DISTANCE_RTOL"]
 
 # ISO 6336-1, clause 9, Method B: q' regression constants C1 ... C9 (mm·µm/N).
 ISO_C = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)
@@ -109,6 +110,44 @@ C_M = 0.8                  # theoretical correction factor (ISO 6336-1, clause 9
 E_STEEL_PA = 2.06e11       # E_st = 206 000 N/mm², the modulus the method's fit assumes
 SPECIFIC_LOAD_MIN = 100.0  # N/mm: c' is load independent above this specific load
 Z_MIN = 6                  # a geometric floor for either gear (undercut is not checked)
+# a printed working centre distance may lie this far (relative) below the zero-backlash value of its
+# printed, rounded profile shifts (NREL 5-MW stage 1: 2.3 µm of 863 mm, 2.7e-6)
+CENTRE_DISTANCE_RTOL = 1e-5
+
+
+def blank_factor(web_thickness_m, rim_thickness_m, face_width_m, *, module_m) -> float:
+    """ISO 6336-1's gear blank factor C_R of a webbed blank: 1 + ln(b_s/b)/(5 e^{s_R/(5 m_n)}).
+
+    Parameters
+    ----------
+    web_thickness_m : float
+        b_s, the web's thickness (m, > 0).
+    rim_thickness_m : float
+        s_R, the rim's thickness below the roots (m, > 0).
+    face_width_m : float
+        b (m, > 0).
+    module_m : float
+        m_n (m, > 0).
+
+    Returns
+    -------
+    float
+        C_R (≤ 1; 1 for b_s/b ≥ 1.2, a blank as stiff as a solid one).
+
+    Raises
+    ------
+    InputError
+        b_s/b below 0.2 or s_R/m_n below 1 (outside the formula's range).
+    """
+    _check("web_thickness_m", web_thickness_m, 0.0, False, unit="m")
+    _check("rim_thickness_m", rim_thickness_m, 0.0, False, unit="m")
+    ratio = web_thickness_m / face_width_m
+    _check("web_thickness_m / face_width_m", ratio, 0.2, True, why="ISO 6336-1's C_R formula holds for b_s/b >= 0.2")
+    _check("rim_thickness_m / module_m", rim_thickness_m / module_m, 1.0, True,
+           why="ISO 6336-1's C_R formula holds for s_R/m_n >= 1")
+    if ratio >= 1.2:
+        return 1.0
+    return min(1.0, 1.0 + math.log(ratio) / (5.0 * math.exp(rim_thickness_m / (5.0 * module_m))))
 
 
 def _fmt(value) -> str:
@@ -181,6 +220,15 @@ class MeshGeometry:
         a (m).
     centre_distance_m : float
         Working centre distance a_w (m).
+    zero_backlash_centre_distance_m : float
+        a_w0, the centre distance of the shifts x1, x2 with zero backlash (m).
+    implied_backlash_m : float
+        (a_w − a_w0) sin α_wt: the backlash the centre distance gives, along the line of action, as the
+        half-width of the dead zone (m; the model's ``backlash_m``). Slightly negative when a printed
+        a_w lies within the tolerance below a_w0 (the rounding of printed shifts).
+    tip_alteration1_m, tip_alteration2_m : float
+        Tip alteration k·m_n of each gear (m; negative shortens the tooth; 0 when printed tip
+        diameters were given instead).
     r1_m, r2_m : float
         Reference radii (m).
     rb1_m, rb2_m : float
@@ -244,6 +292,10 @@ class MeshGeometry:
     x2: float
     reference_centre_distance_m: float  # a
     centre_distance_m: float            # a_w (working)
+    zero_backlash_centre_distance_m: float  # a_w0 of the shifts
+    implied_backlash_m: float           # (a_w − a_w0) sin α_wt, along the line of action
+    tip_alteration1_m: float            # k·m_n (negative shortens the tooth)
+    tip_alteration2_m: float
     r1_m: float                         # reference radii
     r2_m: float
     rb1_m: float                        # base radii z m_t/2 cos α_t
@@ -297,7 +349,8 @@ class MeshGeometry:
 
 def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addendum_coef, dedendum_coef,
                          youngs_modulus_pa, poisson, helix_angle_deg, centre_distance_m, internal,
-                         gear_blank_factor, specific_load_n_per_mm):
+                         gear_blank_factor, specific_load_n_per_mm, tip_alteration1_m=0.0, tip_alteration2_m=0.0,
+                         tip_diameter1_m=None, tip_diameter2_m=None, root_diameter1_m=None, root_diameter2_m=None):
     """Validated geometry and ISO stiffness per unit face width (everything but b)."""
     if not isinstance(internal, bool):
         raise InputError(f"geometry.internal must be True or False, got {internal!r}")
@@ -324,6 +377,17 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
     _check("poisson", poisson, 0.0, True, 0.5, False)
     _check("helix_angle_deg", helix_angle_deg, 0.0, True, 45.0, False, unit="deg")
     _check("gear_blank_factor", gear_blank_factor, 0.0, False, 1.0, True)
+    _check("tip_alteration1_m", tip_alteration1_m, unit="m")
+    _check("tip_alteration2_m", tip_alteration2_m, unit="m")
+    for i, (diameter, alteration) in enumerate(((tip_diameter1_m, tip_alteration1_m),
+                                                (tip_diameter2_m, tip_alteration2_m)), 1):
+        if diameter is not None and alteration != 0.0:
+            raise InputError(f"geometry.tip_diameter{i}_m and geometry.tip_alteration{i}_m: give one of them "
+                             f"(the tip diameter as printed, or the tip alteration k·m_n)")
+    for key, value in (("tip_diameter1_m", tip_diameter1_m), ("tip_diameter2_m", tip_diameter2_m),
+                       ("root_diameter1_m", root_diameter1_m), ("root_diameter2_m", root_diameter2_m)):
+        if value is not None:
+            _check(key, value, 0.0, False, unit="m")
     if specific_load_n_per_mm is not None:
         _check("specific_load_n_per_mm", specific_load_n_per_mm, 0.0, False, unit="N/mm")
 
@@ -336,10 +400,20 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
     sign = -1.0 if internal else 1.0          # ISO 21771: z2 < 0 for the ring
     r1, r2 = z1 * m_t / 2.0, z2 * m_t / 2.0
     rb1, rb2 = r1 * math.cos(alpha_t), r2 * math.cos(alpha_t)
-    ra1 = r1 + m_n * (addendum_coef + x1)
+    # tips and roots: from the basic rack, the shift and the tip alteration k·m_n (negative shortens the
+    # tooth), unless printed diameters are given
+    ra1 = r1 + m_n * (addendum_coef + x1) + tip_alteration1_m
     rf1 = r1 - m_n * (dedendum_coef - x1)
-    ra2 = r2 + sign * m_n * (addendum_coef + x2)
+    ra2 = r2 + sign * (m_n * (addendum_coef + x2) + tip_alteration2_m)
     rf2 = r2 - sign * m_n * (dedendum_coef - x2)
+    ra1, ra2 = (ra1 if tip_diameter1_m is None else tip_diameter1_m / 2.0,
+                ra2 if tip_diameter2_m is None else tip_diameter2_m / 2.0)
+    rf1, rf2 = (rf1 if root_diameter1_m is None else root_diameter1_m / 2.0,
+                rf2 if root_diameter2_m is None else root_diameter2_m / 2.0)
+    for key, ra, rf, ring in (("tip_diameter1_m", ra1, rf1, False), ("tip_diameter2_m", ra2, rf2, internal)):
+        if (ra <= rf) if not ring else (ra >= rf):
+            raise _out_of_range(key, 2.0 * ra, f"{'>' if not ring else '<'} the root diameter {_fmt(2.0 * rf)}", "m",
+                                "the tooth would have no height")
     a_ref = m_t * (z2 + sign * z1) / 2.0 if internal else m_t * (z1 + z2) / 2.0
 
     # Working pressure angle and centre distance (zero backlash unless a larger a_w is given).
@@ -349,12 +423,16 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
         raise _out_of_range("x1 + x2", x1 + x2, f"{'<' if internal else '>'} {_fmt(bound)}",
                             why="the working pressure angle would be <= 0")
     alpha_wt = _inv_inverse(inv_wt)
-    a_w = a_ref * math.cos(alpha_t) / math.cos(alpha_wt)
+    a_w = a_w0 = a_ref * math.cos(alpha_t) / math.cos(alpha_wt)
     if centre_distance_m is not None:
-        _check("centre_distance_m", centre_distance_m, a_w * (1.0 - 1e-12), True, unit="m",
-               why="the zero-backlash centre distance of x1, x2; closer, the flanks would overlap")
+        _check("centre_distance_m", centre_distance_m, a_w0 * (1.0 - CENTRE_DISTANCE_RTOL), True, unit="m",
+               why=f"the zero-backlash centre distance of x1, x2, {a_w0:.6g} m, less {CENTRE_DISTANCE_RTOL:g} of it "
+                   f"for the rounding of printed shifts; closer, the flanks would overlap")
         a_w = float(centre_distance_m)
         alpha_wt = math.acos(a_ref * math.cos(alpha_t) / a_w)
+    # the backlash the centre distance implies, along the line of action (half the normal backlash
+    # 2 (a_w − a_w0) sin α_wt: the model's b); negative within the tolerance: the rounding's overlap
+    implied_backlash = (a_w - a_w0) * math.sin(alpha_wt)
 
     # Tips: the ring's tip circle must lie outside its base circle.
     if internal and ra2 <= rb2:
@@ -427,6 +505,8 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
                 working_pressure_angle_deg=math.degrees(alpha_wt), helix_angle_deg=float(helix_angle_deg),
                 base_helix_angle_deg=math.degrees(beta_b), x1=float(x1), x2=float(x2),
                 reference_centre_distance_m=a_ref, centre_distance_m=a_w, r1_m=r1, r2_m=r2, rb1_m=rb1, rb2_m=rb2,
+                zero_backlash_centre_distance_m=a_w0, implied_backlash_m=implied_backlash,
+                tip_alteration1_m=float(tip_alteration1_m), tip_alteration2_m=float(tip_alteration2_m),
                 ra1_m=ra1, ra2_m=ra2, rf1_m=rf1, rf2_m=rf2, base_pitch_m=p_bt, path_of_contact_m=g_alpha,
                 contact_ratio=eps_alpha, zn1=zn1, zn2=zn2, q_prime_mm_um_per_N=q, c_th_N_per_mm_um=c_th,
                 C_R=float(gear_blank_factor), C_B=c_b, material_factor=e_ratio, load_factor=load,
@@ -448,7 +528,9 @@ _N_PER_MM_UM_TIMES_M = 1e9   # c [N/(mm·µm)] × b [m] → N/m: × 1e3 (m → m
 def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, x1=0.0, x2=0.0,
                     addendum_coef=1.0, dedendum_coef=1.25, youngs_modulus_pa=E_STEEL_PA, poisson=0.3,
                     helix_angle_deg=0.0, centre_distance_m=None, internal=False, gear_blank_factor=1.0,
-                    specific_load_n_per_mm=None) -> MeshGeometry:
+                    specific_load_n_per_mm=None, tip_alteration1_m=0.0, tip_alteration2_m=0.0,
+                    tip_diameter1_m=None, tip_diameter2_m=None, root_diameter1_m=None, root_diameter2_m=None,
+                    web_thickness_m=None, rim_thickness_m=None) -> MeshGeometry:
     """Geometry, contact ratio, ISO 6336-1 Method B stiffness and the stiffness wave of a gear pair.
 
     The formulas, assumptions and checks are in the module docstring. Beyond the ranges below, a
@@ -484,12 +566,22 @@ def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, 
     helix_angle_deg : float
         β (deg, ≥ 0 and < 45).
     centre_distance_m : float, optional
-        Working centre distance a_w (m), not below the zero-backlash value of x1, x2 (default: that
-        value). A larger one gives the flanks backlash; the tips stay as they are.
+        Working centre distance a_w (m), not below the zero-backlash value a_w0 of x1, x2 by more than
+        ``CENTRE_DISTANCE_RTOL`` (default: a_w0). A larger one gives the flanks backlash
+        (``implied_backlash_m``); the tips stay as they are.
     internal : bool
         Gear 2 is a ring (internal gear); gear 1 the planet or pinion inside it.
     gear_blank_factor : float
         C_R (> 0 and ≤ 1; default 1, solid blanks).
+    tip_alteration1_m, tip_alteration2_m : float
+        Tip alteration k·m_n of each gear (m; default 0; negative shortens the tooth): r_a = r + m_n(h_a* + x)
+        + k m_n (ring: r_a2 = r2 − m_n(h_a* + x2) − k2 m_n).
+    tip_diameter1_m, tip_diameter2_m, root_diameter1_m, root_diameter2_m : float, optional
+        Diameters as printed on a drawing (m), instead of the basic rack's (a tip diameter excludes the
+        gear's tip alteration).
+    web_thickness_m, rim_thickness_m : float, optional
+        b_s and s_R of a webbed blank, both or neither: C_R by :func:`blank_factor` (instead of
+        ``gear_blank_factor``).
     specific_load_n_per_mm : float, optional
         F_t K_A/b (N/mm, > 0); below 100 N/mm c′ is scaled by (F_t K_A/(b·100 N/mm))^0.25. Default:
         assumed ≥ 100 N/mm.
@@ -517,12 +609,23 @@ def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, 
     >>> GearPair().replace(**g.gear_pair_overrides())                    # doctest: +SKIP
     """
     _check("face_width_m", face_width_m, 0.0, False, unit="m")
+    if (web_thickness_m is None) != (rim_thickness_m is None):
+        raise InputError("geometry.web_thickness_m and geometry.rim_thickness_m: give both (a webbed blank) or neither")
+    if web_thickness_m is not None:
+        if gear_blank_factor != 1.0:
+            raise InputError("geometry.gear_blank_factor: given as well as the web and rim thickness, from which "
+                             "ISO 6336-1 gives it: give one of them")
+        _check("module_m", module_m, 0.0, False, unit="m")
+        gear_blank_factor = blank_factor(web_thickness_m, rim_thickness_m, face_width_m, module_m=module_m)
     d = _stiffness_per_width(z1=z1, z2=z2, module_m=module_m, pressure_angle_deg=pressure_angle_deg, x1=x1,
                              x2=x2, addendum_coef=addendum_coef, dedendum_coef=dedendum_coef,
                              youngs_modulus_pa=youngs_modulus_pa, poisson=poisson,
                              helix_angle_deg=helix_angle_deg, centre_distance_m=centre_distance_m,
                              internal=internal, gear_blank_factor=gear_blank_factor,
-                             specific_load_n_per_mm=specific_load_n_per_mm)
+                             specific_load_n_per_mm=specific_load_n_per_mm, tip_alteration1_m=tip_alteration1_m,
+                             tip_alteration2_m=tip_alteration2_m, tip_diameter1_m=tip_diameter1_m,
+                             tip_diameter2_m=tip_diameter2_m, root_diameter1_m=root_diameter1_m,
+                             root_diameter2_m=root_diameter2_m)
     b = float(face_width_m)
     eps = d["contact_ratio"]
     km = d["c_gamma_alpha_N_per_mm_um"] * b * _N_PER_MM_UM_TIMES_M
@@ -536,6 +639,56 @@ def mesh_parameters(z1, z2, *, module_m, face_width_m, pressure_angle_deg=20.0, 
     beta = math.radians(d["helix_angle_deg"])
     return MeshGeometry(face_width_m=b, overlap_ratio=b * math.sin(beta) / (math.pi * d["module_m"]),
                         km_N_m=km, k_one_pair_N_m=k_one, km_var=km_var, k_two_pair_N_m=k_two, **d)
+
+
+HELICAL_ORDERS = 12   # harmonics of a helical mesh's stiffness wave (the n-th falls off as 1/n²)
+
+
+def helical_stiffness_harmonics(contact_ratio: float, overlap_ratio: float, km_var: float,
+                                orders: int = HELICAL_ORDERS) -> tuple[tuple[int, float, float], ...]:
+    """The stiffness wave of a helical mesh as ``km_harmonics`` terms (order, k_n, ψ_n).
+
+    The mesh stiffness is taken proportional to the total length of the contact lines in the field
+    of action, scaled so that a spur mesh (ε_β = 0) gives the package's rectangular wave exactly:
+    k(t) = k_m (1 + km_var ε_α (L(τ)/L̄ − 1)), τ = f t − km_lag. In the field of action (ε_α base
+    pitches long, ε_β pitches of lead across the face) the contact lines are oblique, so the
+    number of tooth pairs of a spur mesh, n(τ) = ε_α + Σ_n (2 sin(π n ε_α)/(π n)) cos(2π n τ − π n ε_α)
+    (two pairs while τ mod 1 < ε_α − 1), is averaged over the transverse sections across the face,
+    each shifted by its lead, v ∈ [−ε_β/2, ε_β/2] (the mid-face section is the reference). The
+    average multiplies harmonic n by sinc(π n ε_β) = sin(π n ε_β)/(π n ε_β):
+
+        L/L̄ − 1 = Σ_n A_n cos(2π n τ − π n ε_α),  A_n = 2 sin(π n ε_α)/(π n ε_α) · sinc(π n ε_β),
+
+    which vanishes at whole-number ε_β. As ``km_harmonics`` (k(t) = k_m(1 − Σ k_n cos(2π n τ + ψ_n))):
+    k_n = km_var ε_α |A_n| and ψ_n = −π n ε_α + (π if A_n > 0 else 0).
+
+    Parameters
+    ----------
+    contact_ratio : float
+        ε_α (> 1).
+    overlap_ratio : float
+        ε_β (> 0).
+    km_var : float
+        The rectangular wave's depth (:attr:`MeshGeometry.km_var`).
+    orders : int
+        How many harmonics (the tail beyond falls off as 1/n²).
+
+    Returns
+    -------
+    tuple of (int, float, float)
+        (order, amplitude, phase_rad), orders whose amplitude is below 1e-12 left out.
+    """
+    _check("contact_ratio", contact_ratio, 1.0, False)
+    _check("overlap_ratio", overlap_ratio, 0.0, False)
+    terms = []
+    for n in range(1, int(orders) + 1):
+        x = math.pi * n * overlap_ratio
+        a = 2.0 * math.sin(math.pi * n * contact_ratio) / (math.pi * n * contact_ratio) * math.sin(x) / x
+        k = km_var * contact_ratio * abs(a)
+        if k > 1e-12:
+            psi = -math.pi * n * contact_ratio + (math.pi if a > 0.0 else 0.0)
+            terms.append((n, k, math.remainder(psi, 2.0 * math.pi)))
+    return tuple(terms)
 
 
 def km_from_geometry(z1, z2, *, module_m, face_width_m, **geometry) -> float:

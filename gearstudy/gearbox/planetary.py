@@ -62,11 +62,14 @@ from fractions import Fraction
 from gearstudy.core.checks import as_number, check_number
 from gearstudy.core.errors import InputError
 from gearstudy.gearbox.train import (
+    BLANK_SPEC,
     GROUND,
     MESH_SPEC,
     Body,
     Mesh,
     apply_geometry,
+    blank_from_mapping,
+    block_as_dict,
     geometry_as_dict,
     km_harmonics_as_list,
     parse_geometry,
@@ -78,9 +81,12 @@ from gearstudy.gearbox.train import (
 PRESSURE_ANGLE_DEG = 20.0
 # rb/z of sun, ring and planet, and the pin radius against (rb_s + rb_p)/cos α, may differ by this
 GEOMETRY_RTOL = 0.02
+# a profile-shifted stage: the pin radius at most this far (relative) above the smaller zero-backlash
+# working centre distance of its two meshes
+CLOSURE_RTOL = 1e-3
 STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_angle_deg", "set")
 MEMBER_KEYS = {"sun": ("body", "z", "rb"), "ring": ("body", "z", "rb"), "carrier": ("body", "r")}
-PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "angles_deg")
+PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "blank", "angles_deg")
 LAW_KEYS = ("km", "cm", "backlash_m", "em", "er", "phi", "km_var", "contact_ratio")
 LAW_FILE_KEYS = LAW_KEYS + ("te_harmonics", "km_harmonics", "geometry")
 LAW_DEFAULTS = {"phi": 0.0, "km_var": 0.0, "contact_ratio": 1.6}
@@ -152,11 +158,12 @@ class PlanetaryStage:
     sun, ring, carrier : str
         Bodies of the train, or ``GROUND`` (at most one of them).
     z_sun, z_ring, z_planet : int
-        Teeth; z_ring = z_sun + 2 z_planet.
+        Teeth; z_ring = z_sun + 2 z_planet for standard gears, else the working centre distances close.
     rb_sun, rb_ring, rb_planet : float
         Base radii (m).
     r_carrier : float
-        Pin radius r_c (m), (rb_sun + rb_planet)/cos α.
+        Pin radius r_c (m): (rb_sun + rb_planet)/cos α, or with geometry blocks the working centre
+        distance of both meshes.
     n_planets : int
         N.
     planet_inertia : float
@@ -169,6 +176,12 @@ class PlanetaryStage:
         Planet positions (deg); () = equally spaced.
     pressure_angle_deg : float
         α (deg), for the pin radius.
+    ring_sun_lag : float or None
+        γ_rs of a stage whose geometry blocks give profile shifts (:func:`ring_sun_lag`); None: the
+        standard-gear value frac((z_p + 1)/2).
+    planet_blank : tuple
+        The planets' ``blank`` block (gearstudy.gearbox.train.BLANK_SPEC) their inertia and mass came
+        from; () when typed.
 
     References
     ----------
@@ -198,6 +211,8 @@ class PlanetaryStage:
     ring_law: MeshLaw
     angles_deg: tuple[float, ...] = ()   # () = equally spaced
     pressure_angle_deg: float = PRESSURE_ANGLE_DEG
+    ring_sun_lag: float | None = None    # γ_rs of profile-shifted planets (from the geometry); None: standard
+    planet_blank: tuple = ()             # the planets' blank block their inertia and mass came from
 
     # ---- names
 
@@ -256,6 +271,8 @@ class PlanetaryStage:
     @property
     def ring_sun_phase(self) -> float:
         """γ_rs: lag of a planet's ring–planet mesh behind its sun–planet mesh (periods)."""
+        if self.ring_sun_lag is not None:
+            return self.ring_sun_lag
         return self._frac(Fraction(self.z_planet + 1, 2))
 
     def sun_phase(self, i: int) -> float:
@@ -380,7 +397,8 @@ class PlanetaryStage:
                "ring": {"body": self.ring, "z": self.z_ring, "rb": self.rb_ring},
                "carrier": {"body": self.carrier, "r": self.r_carrier},
                "planets": {"n": self.n_planets, "z": self.z_planet, "rb": self.rb_planet,
-                           "inertia": self.planet_inertia, "mass": self.planet_mass},
+                           **({"blank": block_as_dict(self.planet_blank, BLANK_SPEC)} if self.planet_blank else
+                              {"inertia": self.planet_inertia, "mass": self.planet_mass})},
                "meshes": {"sun": law(self.sun_law), "ring": law(self.ring_law)}}
         if self.angles_deg:
             out["planets"]["angles_deg"] = list(self.angles_deg)
@@ -468,8 +486,15 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
     z_p = check_number(f"{pw}.z", _get(pw, planets, "z"), 3, True, integer=True)
     rb_p = (None if "rb" not in planets and _has_geometry(spec)
             else check_number(f"{pw}.rb", _get(pw, planets, "rb"), 0.0, False, unit="m"))
-    inertia = check_number(f"{pw}.inertia", _get(pw, planets, "inertia"), 0.0, False, unit="kg·m²")
-    mass = check_number(f"{pw}.mass", _get(pw, planets, "mass"), 0.0, True, unit="kg")
+    blank = ()
+    if "blank" in planets:
+        given = [k for k in ("inertia", "mass") if k in planets]
+        if given:
+            raise InputError(f"{pw}.{given[0]}: given as well as planets.blank, from which it follows: give one of them")
+        inertia, mass, blank = blank_from_mapping(f"{pw}.blank", planets["blank"])
+    else:
+        inertia = check_number(f"{pw}.inertia", _get(pw, planets, "inertia"), 0.0, False, unit="kg·m²")
+        mass = check_number(f"{pw}.mass", _get(pw, planets, "mass"), 0.0, True, unit="kg")
     angles = ()
     if "angles_deg" in planets:
         raw = planets["angles_deg"]
@@ -481,13 +506,15 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             raise InputError(f"{pw}.angles_deg = {list(angles)}: two planets at one angle")
     alpha = check_number(f"{where}.pressure_angle_deg", _as(spec.get("pressure_angle_deg", PRESSURE_ANGLE_DEG)),
                          0.0, False, 45.0, False, unit="deg")
-    laws, centre = {}, None
+    laws, centre, geometries = {}, None, {}
     meshes = _mapping(f"{where}.meshes", spec.get("meshes") if "meshes" in spec else _missing(where, "meshes"))
     _known(f"{where}.meshes", meshes, ("sun", "ring"))
     z_s, z_r = numbers[("sun", "z")], numbers[("ring", "z")]
-    if z_r != z_s + 2 * z_p:
-        raise InputError(f"{where}.ring.z = {z_r}: the stage does not close: z_ring = z_sun + 2·z_planet = "
-                         f"{z_s + 2 * z_p} is needed")
+    shifted = all(isinstance(meshes.get(side), dict) and "geometry" in meshes[side] for side in ("sun", "ring"))
+    if not shifted and z_r != z_s + 2 * z_p:
+        raise InputError(f"{where}.ring.z = {z_r}: the stage does not close: standard gears need z_ring = z_sun + "
+                         f"2·z_planet = {z_s + 2 * z_p} (profile-shifted gears: give both meshes a geometry block "
+                         f"with their shifts; their working centre distances must then agree)")
     for side in ("sun", "ring"):
         lw = f"{where}.meshes.{side}"
         entry = _mapping(lw, meshes.get(side) if side in meshes else _missing(f"{where}.meshes", side))
@@ -499,13 +526,15 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             member = side
             rb_key = (member, "rb")
             given = {"z_driver": numbers[(member, "z")], "z_driven": z_p, "rb_driver": numbers[rb_key],
-                     "rb_driven": rb_p, **{k: _as(entry[k]) for k in ("km", "contact_ratio", "km_var") if k in entry}}
+                     "rb_driven": rb_p, **{k: _as(entry[k]) for k in ("km", "contact_ratio", "km_var") if k in entry},
+                     "km_harmonics": bool(entry.get("km_harmonics"))}
             derived = apply_geometry(lw, given, geometry, internal=side == "ring")
             numbers[rb_key], rb_p = given["rb_driver"], given["rb_driven"]
             entry = {**entry, **{k: given[k] for k in ("km", "contact_ratio", "km_var") if k in given}}
+            from gearstudy.gearbox.train import mesh_geometry
+            geometries[side] = mesh_geometry(geometry, numbers[(member, "z")], z_p, side == "ring", f"{lw}.geometry")
             if side == "sun":
-                from gearstudy.gearbox.train import mesh_geometry
-                centre = mesh_geometry(geometry, z_s, z_p, False, f"{lw}.geometry").centre_distance_m
+                centre = geometries[side].centre_distance_m
         values = {}
         for key in LAW_KEYS:
             value = _get(lw, entry, key) if (key in entry or key not in LAW_DEFAULTS) else LAW_DEFAULTS[key]
@@ -519,6 +548,8 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             else ()
         km_harmonics = parse_km_harmonics(f"{lw}.km_harmonics", entry["km_harmonics"]) if "km_harmonics" in entry \
             else ()
+        if "km_harmonics" in derived:
+            km_harmonics = given["km_harmonics"]
         laws[side] = MeshLaw(**values, te_harmonics=te_harmonics, km_harmonics=km_harmonics, geometry=geometry,
                              derived=derived)
     for key, value in (("sun.rb", numbers[("sun", "rb")]), ("ring.rb", numbers[("ring", "rb")]), ("planets.rb", rb_p)):
@@ -538,10 +569,16 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             raise InputError(f"{where}.{key} = {rb:g} m is out of proportion to the tooth numbers: rb/z must equal "
                              f"the sun's {pitch:.6g} m within {100 * GEOMETRY_RTOL:g} % (rb = {z * pitch:.6g} m), "
                              f"got {rb / z:.6g} m")
-    want = (rb_s + rb_p) / math.cos(math.radians(alpha))
-    if abs(r_c / want - 1.0) > GEOMETRY_RTOL:
-        raise InputError(f"{where}.carrier.r = {r_c:g} m: the pin radius must be (rb_sun + rb_planet)/cos α = "
-                         f"{want:.6g} m (α = {alpha:g}°, pressure_angle_deg) within {100 * GEOMETRY_RTOL:g} %")
+    ring_sun_lag = None
+    # standard gears (no shift, z_ring = z_sun + 2 z_planet) keep the standard check and γ_rs
+    shifted = shifted and (z_r != z_s + 2 * z_p or any(g.x1 or g.x2 for g in geometries.values()))
+    if shifted:
+        ring_sun_lag = _close_shifted_stage(where, geometries["sun"], geometries["ring"], r_c)
+    else:
+        want = (rb_s + rb_p) / math.cos(math.radians(alpha))
+        if abs(r_c / want - 1.0) > GEOMETRY_RTOL:
+            raise InputError(f"{where}.carrier.r = {r_c:g} m: the pin radius must be (rb_sun + rb_planet)/cos α = "
+                             f"{want:.6g} m (α = {alpha:g}°, pressure_angle_deg) within {100 * GEOMETRY_RTOL:g} %")
     # ---- assembly
     if not angles and (z_s + z_r) % n:
         raise InputError(f"{pw}.n = {n}: equally spaced planets cannot be assembled: (z_sun + z_ring)/n = "
@@ -559,7 +596,55 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
     return PlanetaryStage(name=name, sun=members["sun"], ring=members["ring"], carrier=members["carrier"],
                           z_sun=z_s, z_ring=z_r, z_planet=z_p, rb_sun=rb_s, rb_ring=rb_r, rb_planet=rb_p,
                           r_carrier=r_c, n_planets=n, planet_inertia=inertia, planet_mass=mass,
-                          sun_law=laws["sun"], ring_law=laws["ring"], angles_deg=angles, pressure_angle_deg=alpha)
+                          sun_law=laws["sun"], ring_law=laws["ring"], angles_deg=angles, pressure_angle_deg=alpha,
+                          ring_sun_lag=ring_sun_lag, planet_blank=blank)
+
+
+def _close_shifted_stage(where: str, sun, ring, r_c: float) -> float:
+    """Check that a profile-shifted stage closes, and return its γ_rs.
+
+    The sun–planet and ring–planet working centre distances of zero backlash (each from its own
+    working pressure angle, ``gearstudy.gearbox.geometry``) must agree with each other and with the
+    pin radius r_c: r_c not below either by more than ``CENTRE_DISTANCE_RTOL`` (the rounding of
+    printed shifts), nor above by more than ``CLOSURE_RTOL`` (a gap that large is a wrong shift, not
+    backlash). The planet's profile shift must be the same in both blocks.
+
+    γ_rs (the ring–planet mesh's lag behind the sun–planet mesh of one planet, periods) from the
+    involute geometry: the sun-side and ring-side pitch points lie on one line through the planet's
+    centre, on opposite sides; with the sun pushing the planet's flank whose involute starts at
+    base-circle angle φ, a tooth passes the sun-side pitch point at φ = inv α_w,sp and the other flank
+    the ring-side one at φ' = π − inv α_w,rp, the flanks ψ_b = π/(2 z_p) + 2 x_p tan α_n/z_p + inv α_t
+    apart on either side of the tooth's centre line, so
+
+        γ_rs = frac(z_p (inv α_w,sp + inv α_w,rp − 2ψ_b − π)/(2π)),
+
+    frac((z_p + 1)/2) for standard gears (0 or 1/2). For the sun turning in the stage's + sense
+    relative to the carrier (the lag mirrors, frac(−γ_rs), in the other sense; identical for
+    standard gears); zero backlash (the pitch-point passage as the reference).
+    """
+    from gearstudy.gearbox.geometry import CENTRE_DISTANCE_RTOL
+
+    a_sun, a_ring = sun.zero_backlash_centre_distance_m, ring.zero_backlash_centre_distance_m
+    if abs(sun.x2 - ring.x1) > 1e-12:
+        raise InputError(f"{where}.meshes: the planet's profile shift is {sun.x2:g} in meshes.sun.geometry.x_driven "
+                         f"and {ring.x1:g} in meshes.ring.geometry.x_driven: one planet, one shift")
+    lower, upper = max(a_sun, a_ring) * (1.0 - CENTRE_DISTANCE_RTOL), min(a_sun, a_ring) * (1.0 + CLOSURE_RTOL)
+    if not lower <= r_c <= upper:
+        raise InputError(f"{where}: the stage does not close: the working centre distances of zero backlash are "
+                         f"{a_sun * 1e3:.6g} mm (sun–planet) and {a_ring * 1e3:.6g} mm (ring–planet), the pin radius "
+                         f"{r_c * 1e3:.6g} mm; allowed: the pin radius at most {CENTRE_DISTANCE_RTOL:g} below the larger "
+                         f"and {CLOSURE_RTOL:g} above the smaller (change the shifts or carrier.r)")
+
+    def inv(phi):
+        return math.tan(phi) - phi
+
+    alpha_t = math.radians(sun.transverse_pressure_angle_deg)
+    a_ref_sp, a_ref_rp = sun.reference_centre_distance_m, ring.reference_centre_distance_m
+    inv_sp = inv(math.acos(a_ref_sp * math.cos(alpha_t) / r_c))   # working pressure angles at the pin radius
+    inv_rp = inv(math.acos(a_ref_rp * math.cos(alpha_t) / r_c))
+    z_p, x_p = sun.z2, sun.x2
+    psi_b = math.pi / (2 * z_p) + 2.0 * x_p * math.tan(math.radians(sun.pressure_angle_deg)) / z_p + inv(alpha_t)
+    return PlanetaryStage._frac(z_p * (inv_sp + inv_rp - 2.0 * psi_b - math.pi) / (2.0 * math.pi))
 
 
 def _has_geometry(spec) -> bool:

@@ -69,17 +69,51 @@ KM_HARMONIC_KEYS = ("order", "amplitude", "phase_rad")
 GEOMETRY_SPEC = {
     "module_mm": (None, "mm", 1e-3, "module_m", 0.0, False),
     "pressure_angle_deg": (20.0, "deg", 1.0, "pressure_angle_deg", 0.0, False),
+    "helix_angle_deg": (0.0, "deg", 1.0, "helix_angle_deg", 0.0, True),
     "face_width_mm": ("", "mm", 1e-3, "face_width_m", 0.0, False),
+    "centre_distance_mm": ("", "mm", 1e-3, "centre_distance_m", 0.0, False),
     "x_driver": (0.0, "-", 1.0, "x1", -math.inf, True),
     "x_driven": (0.0, "-", 1.0, "x2", -math.inf, True),
+    "tip_alteration_driver_mm": (0.0, "mm", 1e-3, "tip_alteration1_m", -math.inf, True),
+    "tip_alteration_driven_mm": (0.0, "mm", 1e-3, "tip_alteration2_m", -math.inf, True),
+    "tip_diameter_driver_mm": ("", "mm", 1e-3, "tip_diameter1_m", 0.0, False),
+    "tip_diameter_driven_mm": ("", "mm", 1e-3, "tip_diameter2_m", 0.0, False),
+    "root_diameter_driver_mm": ("", "mm", 1e-3, "root_diameter1_m", 0.0, False),
+    "root_diameter_driven_mm": ("", "mm", 1e-3, "root_diameter2_m", 0.0, False),
     "addendum_coef": (1.0, "-", 1.0, "addendum_coef", 0.0, False),
     "dedendum_coef": (1.25, "-", 1.0, "dedendum_coef", 0.0, False),
     "youngs_modulus_Pa": (2.06e11, "Pa", 1.0, "youngs_modulus_pa", 0.0, False),
     "poisson": (0.3, "-", 1.0, "poisson", 0.0, True),
+    "gear_blank_factor": (1.0, "-", 1.0, "gear_blank_factor", 0.0, False),
+    "web_thickness_mm": ("", "mm", 1e-3, "web_thickness_m", 0.0, False),
+    "rim_thickness_mm": ("", "mm", 1e-3, "rim_thickness_m", 0.0, False),
+    "specific_load_N_per_mm": ("", "N/mm", 1.0, "specific_load_n_per_mm", 0.0, False),
 }
 GEOMETRY_KEYS = tuple(GEOMETRY_SPEC)
+# upper bounds of geometry keys (value, inclusive); the others have none
+GEOMETRY_UPPER = {"pressure_angle_deg": (45.0, False), "helix_angle_deg": (45.0, False), "poisson": (0.5, False),
+                  "gear_blank_factor": (1.0, True)}
+# the keys of one gear of the pair (…_driver / …_driven, x_driver / x_driven)
+GEOMETRY_GEAR_KEYS = tuple(k for k in GEOMETRY_SPEC if k.endswith(("_driver", "_driven", "driver_mm", "driven_mm")))
 # what a geometry block gives a mesh (with a face width: also km); rb_* typed as well must agree to this
 GEOMETRY_RB_RTOL = 0.01
+# a shaft given by its dimensions instead of k (gearstudy.gearbox.solids): key -> (default (None:
+# required), unit, SI factor, lower, lower inclusive)
+SHAFT_DIMENSION_SPEC = {
+    "diameter_mm": (None, "mm", 1e-3, 0.0, False),
+    "length_mm": (None, "mm", 1e-3, 0.0, False),
+    "bore_mm": (0.0, "mm", 1e-3, 0.0, True),
+    "shear_modulus_Pa": (8.0e10, "Pa", 1.0, 0.0, False),
+    "density_kg_m3": (7850.0, "kg/m³", 1.0, 0.0, False),
+}
+# a body's (or the planets') ``blank`` block instead of a typed inertia (gearstudy.gearbox.solids)
+BLANK_SPEC = {
+    "tip_diameter_mm": (None, "mm", 1e-3, 0.0, False),
+    "root_diameter_mm": (None, "mm", 1e-3, 0.0, False),
+    "face_width_mm": (None, "mm", 1e-3, 0.0, False),
+    "bore_mm": (0.0, "mm", 1e-3, 0.0, True),
+    "density_kg_m3": (7850.0, "kg/m³", 1.0, 0.0, False),
+}
 INTEGER_KEYS = ("z_driver", "z_driven")
 TRAIN_KEYS = ("bodies", "shafts", "meshes", "planetary", "torques", "speed", "mesh_damping")
 
@@ -265,14 +299,106 @@ def te_harmonics_as_list(terms) -> list[dict]:
 
 # ---------------------------------------------------------------- geometry blocks (issue 20)
 
+def _parse_block(where: str, spec, table: dict) -> tuple[tuple[str, float], ...]:
+    """A block of numbers in the file's units, checked key by key against ``table``, defaults filled in."""
+    if not isinstance(spec, dict):
+        raise InputError(f"{where} must be a mapping of {', '.join(table)}, got {type(spec).__name__}")
+    unknown = sorted(set(spec) - set(table), key=str)
+    if unknown:
+        raise InputError(f"{where}.{unknown[0]}: unknown key: allowed {', '.join(table)}")
+    out = []
+    for key, (default, unit, _, lower, inclusive) in table.items():
+        if key not in spec and default is None:
+            raise InputError(f"{where}.{key}: missing ({unit}, {range_text(lower, inclusive)})")
+        value = as_number(spec[key]) if key in spec else default
+        out.append((key, check_number(f"{where}.{key}", value, lower, inclusive, unit=unit)))
+    return tuple(out)
+
+
+def shaft_from_dimensions(where: str, spec) -> tuple[float, float, tuple]:
+    """k, the shaft's own polar inertia and the checked block, from a shaft's dimension keys.
+
+    Parameters
+    ----------
+    where : str
+        Names the shaft in messages ('train file x: shafts[0]').
+    spec : dict
+        The shaft's dimension keys (``SHAFT_DIMENSION_SPEC``): diameter_mm and length_mm required,
+        bore_mm (0), shear_modulus_Pa (80 GPa) and density_kg_m3 (7850) optional.
+
+    Returns
+    -------
+    (float, float, tuple)
+        k = G J/L (N·m/rad), I = ρ J L (kg·m²), and the block ((key, value), ...).
+
+    Raises
+    ------
+    InputError
+        A missing key, or a value out of range (a bore not smaller than the diameter).
+    """
+    from gearstudy.gearbox.solids import shaft_properties
+
+    block = _parse_block(where, spec, SHAFT_DIMENSION_SPEC)
+    v = {key: value * SHAFT_DIMENSION_SPEC[key][2] for key, value in block}
+    if v["bore_mm"] >= v["diameter_mm"]:
+        raise InputError(f"{where}.bore_mm = {dict(block)['bore_mm']:g} mm is out of range: allowed < diameter_mm "
+                         f"= {dict(block)['diameter_mm']:g} mm")
+    k, inertia = shaft_properties(v["diameter_mm"], v["length_mm"], v["bore_mm"], v["shear_modulus_Pa"],
+                                  v["density_kg_m3"], where)
+    return k, inertia, block
+
+
+def blank_from_mapping(where: str, spec) -> tuple[float, float, tuple]:
+    """Polar inertia, mass and the checked block of a gear ``blank`` (``BLANK_SPEC``).
+
+    Parameters
+    ----------
+    where : str
+        Names the block in messages ('train file x: bodies.pinion.blank').
+    spec : dict
+        tip_diameter_mm, root_diameter_mm and face_width_mm required; bore_mm (0) and density_kg_m3
+        (7850) optional.
+
+    Returns
+    -------
+    (float, float, tuple)
+        I (kg·m²), m (kg) (:func:`gearstudy.gearbox.solids.blank_properties`) and the block.
+
+    Raises
+    ------
+    InputError
+        A missing key or a value out of range (tip not above root, bore not below the root).
+    """
+    from gearstudy.gearbox.solids import blank_properties
+
+    block = _parse_block(where, spec, BLANK_SPEC)
+    v = {key: value * BLANK_SPEC[key][2] for key, value in block}
+    mm = dict(block)
+    if v["tip_diameter_mm"] <= v["root_diameter_mm"]:
+        raise InputError(f"{where}.tip_diameter_mm = {mm['tip_diameter_mm']:g} mm is out of range: allowed > "
+                         f"root_diameter_mm = {mm['root_diameter_mm']:g} mm")
+    if v["bore_mm"] >= v["root_diameter_mm"]:
+        raise InputError(f"{where}.bore_mm = {mm['bore_mm']:g} mm is out of range: allowed < root_diameter_mm "
+                         f"= {mm['root_diameter_mm']:g} mm")
+    inertia, mass = blank_properties(v["tip_diameter_mm"], v["root_diameter_mm"], v["face_width_mm"], v["bore_mm"],
+                                     v["density_kg_m3"], where)
+    return inertia, mass, block
+
+
+def block_as_dict(block, table: dict) -> dict:
+    """A checked block as a train file writes it (defaults left out)."""
+    return {k: v for k, v in block if v != table[k][0]}
+
+
 def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
     """A mesh's ``geometry`` block, checked key by key, defaults filled in (issue 20).
 
-    Keys (``GEOMETRY_SPEC``): ``module_mm`` (required, mm, > 0), ``pressure_angle_deg`` (deg, > 0 and
-    < 45, default 20), ``face_width_mm`` (mm, > 0, optional: with it the block gives k_m),
-    ``x_driver``, ``x_driven`` (profile shifts, default 0), ``addendum_coef`` (> 0, default 1),
-    ``dedendum_coef`` (> 0, default 1.25), ``youngs_modulus_Pa`` (Pa, > 0, default 2.06e11) and
-    ``poisson`` (≥ 0 and < 0.5, default 0.3).
+    Keys (``GEOMETRY_SPEC``, upper bounds ``GEOMETRY_UPPER``; the table in docs/trains.md): the
+    module (required), pressure and helix angle, face width (optional: with it the block gives k_m),
+    centre distance; per gear (``…_driver``, ``…_driven``) the profile shift, and the tip alteration
+    k·m_n or the tip and root diameters as printed; the basic rack (``addendum_coef``,
+    ``dedendum_coef``), E, Poisson's ratio, the gear blank factor C_R or the web and rim thickness it
+    follows from, the specific load.
 
     Parameters
     ----------
@@ -306,11 +432,7 @@ def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
             value = default
         else:
             value = as_number(spec[key])
-        upper, upper_inclusive = math.inf, True
-        if key == "pressure_angle_deg":
-            upper, upper_inclusive = 45.0, False
-        elif key == "poisson":
-            upper, upper_inclusive = 0.5, False
+        upper, upper_inclusive = GEOMETRY_UPPER.get(key, (math.inf, True))
         out.append((key, check_number(f"{where}.{key}", value, lower, inclusive, upper, upper_inclusive, unit)))
     return tuple(out)
 
@@ -352,15 +474,17 @@ def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False
     kwargs = {GEOMETRY_SPEC[k][3]: v * GEOMETRY_SPEC[k][2] for k, v in g.items()}
     kwargs["face_width_m"] = face_width_m if face_width_m is not None else kwargs.get("face_width_m", 1.0)
     z1, z2 = (z_driven, z_driver) if internal else (z_driver, z_driven)
-    if internal:
-        kwargs["x1"], kwargs["x2"] = kwargs["x2"], kwargs["x1"]
+    names = {spec[3]: key for key, spec in GEOMETRY_SPEC.items()}
+    if internal:  # gear 1 of the geometry is the planet (the mesh's driven gear)
+        swap = {"1": "2", "2": "1"}
+        kwargs = {(a[:-3] + swap[a[-3]] + "_m" if a.endswith(("1_m", "2_m")) else
+                   a[:-1] + swap[a[-1]] if a in ("x1", "x2") else a): v for a, v in kwargs.items()}
+        names = {(a[:-3] + swap[a[-3]] + "_m" if a.endswith(("1_m", "2_m")) else
+                  a[:-1] + swap[a[-1]] if a in ("x1", "x2") else a): k for a, k in names.items()}
     try:
         return mesh_parameters(z1, z2, internal=internal, **kwargs)
     except ValueError as exc:
         text = str(exc)
-        names = {spec[3]: key for key, spec in GEOMETRY_SPEC.items()}
-        if internal:
-            names.update(x1="x_driven", x2="x_driver")
         for arg, key in sorted(names.items(), key=lambda kv: -len(kv[0])):
             text = text.replace(f"geometry.{arg} ", f"geometry.{key} ")
         raise InputError(f"{where}: {text}") from None
@@ -371,7 +495,9 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
 
     Base radii z·m·cos α/2 (given ones must agree within 1 %), contact_ratio = ε_α (unless given),
     and with a face width km = c_γα·b and km_var from the one- and two-pair levels (a given km_var
-    stays); module_m is set from the block as well.
+    stays); a helical mesh (β > 0) gets instead the smooth wave of its contact lines' length as
+    ``km_harmonics`` (:func:`gearstudy.gearbox.geometry.helical_stiffness_harmonics`) unless km_var or
+    km_harmonics is given; module_m is set from the block as well.
 
     Parameters
     ----------
@@ -388,7 +514,8 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
     Returns
     -------
     tuple of str
-        The keys it set (of rb_driver, rb_driven, contact_ratio, km, km_var; module_m not listed).
+        The keys it set (of rb_driver, rb_driven, contact_ratio, km, km_var, km_harmonics; module_m not
+        listed).
 
     Raises
     ------
@@ -420,7 +547,14 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
                              f"{g.km_N_m:.6g} N/m: give one of them")
         values["km"] = g.km_N_m
         derived.append("km")
-        if values.get("km_var") is None:
+        if values.get("km_var") is None and g.overlap_ratio > 0.0 and not values.get("km_harmonics"):
+            # a helical mesh: the wave of the contact lines' length, smooth (gearstudy.gearbox.geometry)
+            from gearstudy.gearbox.geometry import helical_stiffness_harmonics
+
+            values["km_var"] = 0.0
+            values["km_harmonics"] = helical_stiffness_harmonics(g.contact_ratio, g.overlap_ratio, g.km_var)
+            derived += ["km_var", "km_harmonics"]
+        elif values.get("km_var") is None and not values.get("km_harmonics"):
             values["km_var"] = g.km_var
             derived.append("km_var")
     elif values.get("km") is None:
@@ -521,9 +655,13 @@ class Body:
         Non-empty, without ``.``, not ``ground`` (a planet is named by its stage, ``<stage>.p1``).
     inertia : float
         Polar inertia (kg·m², > 0).
+    blank : tuple
+        The train file's ``blank`` block it was computed from (:func:`gearstudy.gearbox.solids.blank_properties`),
+        () when typed.
     """
     name: str
     inertia: float        # polar inertia (kg·m²)
+    blank: tuple = ()     # the file's blank block ((key, value), ...) the inertia came from; () if typed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -540,11 +678,19 @@ class Shaft:
         Torsional stiffness (N·m/rad, ≥ 0).
     c : float
         Torsional damping (N·m·s/rad, ≥ 0).
+    inertia : float
+        The shaft's own polar inertia (kg·m², ≥ 0), lumped half onto each end body (a ground end's
+        half is lost).
+    dimensions : tuple
+        The train file's dimension keys it was computed from ((key, value), ...; ``SHAFT_DIMENSION_SPEC``),
+        () when k was typed.
     """
     a: str
     b: str                # a body, or GROUND
     k: float              # torsional stiffness (N·m/rad)
     c: float              # torsional damping (N·m·s/rad)
+    inertia: float = 0.0  # its own polar inertia (kg·m²), half to each end
+    dimensions: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -856,7 +1002,7 @@ class Train:
             torques = tuple((b, v) for b, v in self.torques if b != owner) + ((owner, value),)
             return dataclasses.replace(self, torques=torques)
         if field == "inertia":
-            bodies = tuple(dataclasses.replace(b, inertia=value) if b.name == owner else b for b in self.bodies)
+            bodies = tuple(dataclasses.replace(b, inertia=value, blank=()) if b.name == owner else b for b in self.bodies)
             return dataclasses.replace(self, bodies=bodies)
         meshes = tuple(_set_mesh(m, field, value) if m.name == owner else m for m in self.meshes)
         return dataclasses.replace(self, meshes=meshes)
@@ -950,8 +1096,12 @@ class Train:
         """(inertia, K, C, lines, torque) built in one pass."""
         n, index = len(self.bodies), self.index
         K, C = np.zeros((n, n)), np.zeros((n, n))
+        inertia = np.array([b.inertia for b in self.bodies])
         for s in self.shafts:
             i = index[s.a]
+            inertia[i] += 0.5 * s.inertia   # the shaft's inertia lumped half onto each end
+            if s.b != GROUND:
+                inertia[index[s.b]] += 0.5 * s.inertia
             K[i, i] += s.k
             C[i, i] += s.c
             if s.b != GROUND:
@@ -967,7 +1117,6 @@ class Train:
         torque = np.zeros(n)
         for body, value in self.torques:
             torque[index[body]] += value
-        inertia = np.array([b.inertia for b in self.bodies])
         for stage in self.stages:  # the planets' mass rides on the carrier
             if stage.carrier != GROUND:
                 inertia[index[stage.carrier]] += stage.carrier_inertia_added
@@ -975,7 +1124,8 @@ class Train:
 
     @property
     def inertia(self) -> np.ndarray:
-        """Polar inertia of every body (kg·m²), the carriers with their planets' mass N·m_p·r_c²."""
+        """Polar inertia of every body (kg·m²): with half of each shaft's own inertia at either end, and the
+        carriers with their planets' mass N·m_p·r_c²."""
         return self._matrices[0]
 
     @property
@@ -1049,8 +1199,11 @@ class Train:
                 "mesh_damping": self.mesh_damping,
             }
         out = {
-            "bodies": {b.name: {"inertia": b.inertia} for b in self.bodies if b.name not in own_bodies},
-            "shafts": [{"between": [s.a, s.b], "k": s.k, "c": s.c} for s in self.shafts],
+            "bodies": {b.name: ({"blank": block_as_dict(b.blank, BLANK_SPEC)} if b.blank else {"inertia": b.inertia})
+                       for b in self.bodies if b.name not in own_bodies},
+            "shafts": [{"between": [s.a, s.b], **({"k": s.k} if not s.dimensions else
+                                                  block_as_dict(s.dimensions, SHAFT_DIMENSION_SPEC)), "c": s.c}
+                       for s in self.shafts],
             "meshes": [mesh_dict(m) for m in self.meshes if m.name not in own_meshes],
             "torques": dict(self.torques),
             "speed": {"body": self.speed_body, "rpm": self.speed_rpm},

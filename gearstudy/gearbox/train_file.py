@@ -20,15 +20,18 @@ from gearstudy.gearbox.train import (
     MESH_KEYS,
     MESH_NUMBERS,
     MESH_SPEC,
+    SHAFT_DIMENSION_SPEC,
     TRAIN_KEYS,
     Body,
     Mesh,
     Shaft,
     Train,
     apply_geometry,
+    blank_from_mapping,
     parse_geometry,
     parse_km_harmonics,
     parse_te_harmonics,
+    shaft_from_dimensions,
 )
 
 
@@ -114,21 +117,35 @@ def train_from_mapping(data, source: str = "train") -> Train:
     bodies = []
     for name, spec in _mapping(src, "bodies", data["bodies"]).items():
         spec = _mapping(src, f"bodies.{name}", spec)
-        _known(src, f"bodies.{name}", spec, ("inertia",))
-        if "inertia" not in spec:
-            raise InputError(f"{src}: bodies.{name}.inertia: missing (kg·m², > 0)")
-        bodies.append(Body(str(name), as_number(spec["inertia"])))
+        _known(src, f"bodies.{name}", spec, ("inertia", "blank"))
+        if ("inertia" in spec) == ("blank" in spec):
+            raise InputError(f"{src}: bodies.{name}: give inertia (kg·m², > 0) or blank (the gear's dimensions), "
+                             f"{'not both' if 'inertia' in spec else 'one of them'}")
+        if "blank" in spec:
+            inertia, _, block = blank_from_mapping(f"{src}: bodies.{name}.blank", spec["blank"])
+            bodies.append(Body(str(name), inertia, blank=block))
+        else:
+            bodies.append(Body(str(name), as_number(spec["inertia"])))
     shafts = []
     for i, spec in enumerate(data.get("shafts") or []):
         spec = _mapping(src, f"shafts[{i}]", spec)
-        _known(src, f"shafts[{i}]", spec, ("between", "k", "c"))
+        _known(src, f"shafts[{i}]", spec, ("between", "k", "c") + tuple(SHAFT_DIMENSION_SPEC))
         ends = spec.get("between")
         if not (isinstance(ends, list) and len(ends) == 2):
             raise InputError(f"{src}: shafts[{i}].between must be a list of two names [body, body or {GROUND}], "
                              f"got {ends!r}")
-        for key in ("k", "c"):
-            if key not in spec:
-                raise InputError(f"{src}: shafts[{i}].{key}: missing")
+        dimensions = {k: v for k, v in spec.items() if k in SHAFT_DIMENSION_SPEC}
+        if "c" not in spec:
+            raise InputError(f"{src}: shafts[{i}].c: missing")
+        if dimensions:
+            if "k" in spec:
+                raise InputError(f"{src}: shafts[{i}].k: given as well as the shaft's dimensions "
+                                 f"({', '.join(dimensions)}), from which k = G·J/L follows: give one of them")
+            k, inertia, block = shaft_from_dimensions(f"{src}: shafts[{i}]", dimensions)
+            shafts.append(Shaft(str(ends[0]), str(ends[1]), k, as_number(spec["c"]), inertia, block))
+            continue
+        if "k" not in spec:
+            raise InputError(f"{src}: shafts[{i}].k: missing (N·m/rad; or diameter_mm and length_mm)")
         shafts.append(Shaft(str(ends[0]), str(ends[1]), as_number(spec["k"]), as_number(spec["c"])))
     meshes_spec = data.get("meshes")
     if meshes_spec is None and data.get("planetary"):
@@ -147,16 +164,19 @@ def train_from_mapping(data, source: str = "train") -> Train:
                 raise InputError(f"{where}.module_m: given as well as geometry.module_mm: give one of them")
             given = {k: (as_number(spec[k]) if k in spec else None) for k in
                      ("z_driver", "z_driven", "rb_driver", "rb_driven", "contact_ratio", "km", "km_var")}
+            given["km_harmonics"] = bool(spec.get("km_harmonics"))
             for key in ("z_driver", "z_driven"):
                 if given[key] is None:
                     raise InputError(f"{where}.{key}: missing")
                 check_number(f"{where}.{key}", given[key], 1, True, integer=True)
             derived = apply_geometry(where, given, geometry)
-            spec = {**spec, **{k: v for k, v in given.items() if v is not None}}
+            spec = {**spec, **{k: v for k, v in given.items() if v is not None and k != "km_harmonics"}}
         te_harmonics = parse_te_harmonics(f"{where}.te_harmonics", spec["te_harmonics"]) if "te_harmonics" in spec \
             else ()
         km_harmonics = parse_km_harmonics(f"{where}.km_harmonics", spec["km_harmonics"]) if "km_harmonics" in spec \
             else ()
+        if "km_harmonics" in derived:
+            km_harmonics = given["km_harmonics"]
         for key in MESH_KEYS:
             if key in ("geometry", "te_harmonics", "km_harmonics"):
                 continue
