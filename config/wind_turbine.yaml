@@ -1,7 +1,8 @@
-# The NREL 5-MW drivetrain (issue 20 part 3): `snakemake --cores 2 --configfile config/wind_turbine.yaml`.
-# Its T0 (19 rotor turns, 49 761 HSS mesh periods) is too long for shooting: every case is
-# classified from a long window (gearstudy.solver, "long-window"), and the continuation runs on the
-# reduced model of the high-speed stage (gearstudy.reduction), whose T0 is one mesh period.
+# The NREL 5-MW drivetrain with Nejad et al.'s published gearbox (config/trains/wind_turbine.yaml):
+# `snakemake --cores 2 --configfile config/wind_turbine.yaml`. Its T0 (38 rotor turns, 87 875 HSS
+# mesh periods) is too long for shooting: every case is classified from a long window
+# (gearstudy.dynamics.solver, "long-window"), and the continuation runs on the reduced model of the
+# high-speed stage (gearstudy.gearbox.reduction), whose T0 is one mesh period.
 title: "NREL 5-MW drivetrain: which gearbox stage rattles between cut-in and rated rotor speed?"
 train: config/trains/wind_turbine.yaml
 train_set: {}
@@ -17,7 +18,7 @@ solver:
   lyapunov_exponents: 2         # λ1 (and λ2) decide the motion; the figure cases follow all 27 (sum = trace)
 figures:
   - {name: rated, label: "rated torque 4.18 MN·m (LSS)"}
-  - {name: partial, label: "25 % of rated torque", set: {rotor.torque: -1045018.6, generator.torque: 10773.3876}}
+  - {name: partial, label: "25 % of rated torque", set: {rotor.torque: -1045018.6, generator.torque: 10845.598}}
 speed:                          # rotor speeds from cut-in (6.9 rpm) to rated (12.1 rpm)
   from: 6.9
   to: 12.1
@@ -26,7 +27,7 @@ speed:                          # rotor speeds from cut-in (6.9 rpm) to rated (1
   chunk: 8
 continuation:                   # periodic orbits around the mesh resonances in the operating range
   reduce_to: hss                # the HSS mesh, the rest of the drivetrain lumped rigidly at its shafts' far ends
-  harmonics: [1, 2, 3]          # 3 × the HSS mesh frequency meets its mesh mode (1284 Hz) at 9.8 rpm
+  harmonics: [1, 2, 3]          # 2 × and 3 × the HSS mesh frequency meet its mesh mode (948 Hz) at 12.3 and 8.2 rpm
   speed_rpm: {band: 0.1, from: 6.9, to: 12.1}
   seed_points: 3
   max_period: 2
@@ -47,26 +48,27 @@ envelope:
   torque_at_rated_N_m: null      # the train file's torques are the rated load (4.18 MN·m at the rotor)
   chunk_bins: 12
 
-turbulence:                      # a 10-minute run (the drivetrain's 13 meshes: about 130 s of CPU at 6 m/s)
+turbulence:                      # a 10-minute run (the drivetrain's 13 meshes: about 100 s of CPU)
   turbulence_class: B            # the reference turbine's design class (IEC 61400-1 class I B, I_ref 0.14)
   hub_height_m: 90.0             # NREL/TP-500-38060 Table 1-1
   duration_s: 600.0
-  dt_s: 0.1                      # knots a whole number of steps apart (T0 = 94-165 s is longer)
+  dt_s: 0.1                      # knots a whole number of steps apart (T0 = 188-330 s is longer)
   seed: 21
-  wind_m_s: [6.0]                # below rated, where the stages lose contact (10 m/s: 155 s, contact losses
-                                 # 0.1-0.3 % of the time, no back flank)
+  wind_m_s: [10.0]               # below rated: the stages lose contact for moments. At 6 and 8 m/s, where they
+                                 # lose it often, this gearbox's turbulent run ends in a numerical failure (a
+                                 # planet's ring mesh switching at every rounding under the torque ramp; issue 35)
   chunk_bins: 1
 
 tolerances:
-  # ASSUMPTION: the sun-planet backlash of each intermediate-stage planet scatters by ±15 µm about the
-  # file's 290 µm (planet-pin position and tooth-thickness tolerances; a torsional model sees a position
-  # error as a backlash difference), at 5 m/s (6.9 rpm, 0.56 MN·m) where that stage rattles: which
-  # planet carries the load, and which rattles, is then decided by the tolerances.
-  wind_m_s: 5.0
+  # ASSUMPTION: the sun-planet backlash of each low-speed-stage planet scatters by ±15 µm about the
+  # file's 614 µm (planet-pin position and tooth-thickness tolerances; a torsional model sees a position
+  # error as a backlash difference), at 4 m/s (6.9 rpm) where that stage rattles: which planet carries
+  # the load, and which rattles, is then decided by the tolerances.
+  wind_m_s: 4.0
   parameters:
-    ps2.sun-p1.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
-    ps2.sun-p2.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
-    ps2.sun-p3.backlash_m: {dist: uniform, low: 2.75e-4, high: 3.05e-4}
+    ps1.sun-p1.backlash_m: {dist: uniform, low: 5.99e-4, high: 6.29e-4}
+    ps1.sun-p2.backlash_m: {dist: uniform, low: 5.99e-4, high: 6.29e-4}
+    ps1.sun-p3.backlash_m: {dist: uniform, low: 5.99e-4, high: 6.29e-4}
   samples: 128
   seed: 5
   chunk: 64

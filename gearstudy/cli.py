@@ -408,6 +408,10 @@ def _train_case(args) -> int:
     out["options"] = dataclasses.asdict(opts)
     panel = train_panel(train, res)
     out["sanity"] = panel
+    geometry = {r["mesh"]: r["geometry"] for r in panel["iso6336"] if "geometry" in r}
+    for mesh in out["meshes"]:
+        if mesh["name"] in geometry:
+            mesh["geometry"] = geometry[mesh["name"]]
     if _case_outputs(args, out, res, timeseries, lambda: res.timeseries(system), plot,
                      lambda: _train_case_figure(system, res, phase, plot)):
         return NUMERICAL_FAILURE

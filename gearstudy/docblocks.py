@@ -56,7 +56,7 @@ def include_yaml(path: str, root: Path = ROOT) -> str:
 def train_mesh_keys() -> str:
     """The mesh keys of a train file, then the keys of a mesh's ``geometry`` block (Markdown tables)."""
     from gearstudy.core.checks import range_text
-    from gearstudy.gearbox.train import GEOMETRY_SPEC, GEOMETRY_UPPER, MESH_SPEC
+    from gearstudy.gearbox.train import GEOMETRY_SPEC, GEOMETRY_UPPER, MESH_SPEC, STIFFNESS_WAVES
 
     from_geometry = {"rb_driver": "required, or from `geometry`", "rb_driven": "required, or from `geometry`",
                      "km": "required, or from `geometry.face_width_mm`",
@@ -89,6 +89,8 @@ def train_mesh_keys() -> str:
     for key, (default, unit, _, _, lower, inclusive) in GEOMETRY_SPEC.items():
         shown = "required" if default is None else ("optional" if default == "" else f"{default:g}")
         lines.append(f"| `{key}` | {unit} | {shown} | {range_text(lower, inclusive, *GEOMETRY_UPPER.get(key, (math.inf, True)))} |")
+    lines.append(f"| `stiffness_wave` | - | {STIFFNESS_WAVES[0]} | {' or '.join(STIFFNESS_WAVES)} (a helical mesh: the "
+                 f"smooth wave of its contact lines, or the rectangular ISO wave of ε_α) |")
     return "\n".join(lines)
 
 

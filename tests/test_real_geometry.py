@@ -198,19 +198,25 @@ def _flank_angle(r_b, r_ref, half_angle_ref, side, radius):
     return shift - side * point(u_at(radius))[1]
 
 
+@pytest.mark.parametrize("sense", [1, -1])
 @pytest.mark.parametrize("stage", [S1, S2, dict(S2, sun=(18, 0.0, 0, 0), planet=(36, 0.0, 0, 0), ring=(90, 0.0, 0, 0))],
                          ids=["stage1", "stage2", "standard"])
-def test_ring_sun_lag_of_a_shifted_planet_from_its_flanks_built_point_by_point(stage):
-    """γ_rs: turn the planet (−θ, as the sun drives it) from a tooth's flank on the sun-side pitch point
-    to the next tooth's other flank on the ring-side pitch point; the pitch points divide the centre
-    distance in the tooth ratio, the flanks are involutes through the reference-circle thickness."""
+def test_ring_sun_lag_of_a_shifted_planet_from_its_flanks_built_point_by_point(stage, sense):
+    """γ_rs: turn the planet from a tooth's flank on the sun-side pitch point to the next tooth's other
+    flank on the ring-side pitch point (−θ when the sun turns in the θ sense relative to the carrier,
+    ``sun_sense`` 1; +θ for −1); the pitch points divide the centre distance in the tooth ratio, the
+    flanks are involutes through the reference-circle thickness."""
     zs, zp, zr = stage["sun"][0], stage["planet"][0], stage["ring"][0]
     xp, m = stage["planet"][1], stage["m"]
     if stage["ring"][2]:
-        st = train_from_mapping(_stage(stage, r_c=stage["a"])).stages[0]
+        spec = _stage(stage, r_c=stage["a"])
+        spec["planetary"][0]["sun_sense"] = sense
+        st = train_from_mapping(spec).stages[0]
+        assert train_from_mapping(train_from_mapping(spec).as_dict()).stages[0].ring_sun_phase == st.ring_sun_phase
         r_c = stage["a"]
     else:                                          # standard gears: the usual closed form
         spec = _stage(stage)
+        spec["planetary"][0]["sun_sense"] = sense
         for side in ("sun", "ring"):
             g = spec["planetary"][0]["meshes"][side]["geometry"]
             for key in [k for k in g if "diameter" in k]:
@@ -225,7 +231,7 @@ def test_ring_sun_lag_of_a_shifted_planet_from_its_flanks_built_point_by_point(s
     beta_sun = -_flank_angle(r_b, r_ref, half, +1, r_sun_pitch)                  # + flank at angle 0
     beta_ring = math.pi - _flank_angle(r_b, r_ref, half, -1, r_ring_pitch)       # − flank at angle π
     pitch = 2 * math.pi / zp
-    lag = ((beta_sun - beta_ring) % pitch) / pitch
+    lag = ((sense * (beta_sun - beta_ring)) % pitch) / pitch
     assert min(abs(lag - st.ring_sun_phase), 1 - abs(lag - st.ring_sun_phase)) < 1e-9
     if not stage["ring"][2]:
         assert st.ring_sun_phase == ((zp + 1) / 2) % 1
@@ -279,3 +285,69 @@ def test_whole_number_overlap_ratio_has_no_wave_and_a_helical_mesh_gets_the_smoo
     assert mesh.km_harmonics == helical_stiffness_harmonics(g.contact_ratio, g.overlap_ratio, g.km_var)
     again = train_from_mapping(train_from_mapping(spec).as_dict()).meshes[0]
     assert again.km_harmonics == mesh.km_harmonics
+
+
+def test_case_json_gives_each_geometry_mesh_its_geometry(tmp_path):
+    """``case --train --json``: every mesh with a geometry block has ``geometry`` with exactly the
+    documented keys, the numbers of ``mesh_parameters`` for the same gears; a typed mesh has none."""
+    import contextlib
+    import io
+    import json
+
+    import yaml
+
+    from gearstudy import cli
+    from gearstudy.analysis.sanity import GEOMETRY_JSON_KEYS
+
+    spec = _stage(S1, r_c=S1["a"])
+    spec["bodies"]["out"] = {"inertia": 10.0}
+    spec["meshes"] = [{"name": "typed", "driver": "sun", "driven": "out", "z_driver": 40, "z_driven": 20,
+                       "rb_driver": 0.4, "rb_driven": 0.2, "km": 1e9, "cm": 1e3, "backlash_m": 1e-4, "em": 0.0,
+                       "er": 0.0}]
+    spec["shafts"].append({"between": ["out", "ground"], "k": 1e6, "c": 10.0})
+    path = tmp_path / "stage.yaml"
+    path.write_text(yaml.safe_dump(spec), encoding="utf-8")
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert cli.main(["case", "--train", str(path), "--json", "--no-lyapunov"]) in (0, 4)
+    meshes = {m["name"]: m for m in json.loads(out.getvalue())["meshes"]}
+    assert "geometry" not in meshes["typed"]
+    for name, expected in (("ps.sun-p2", _pair(S1, "sun", "planet")), ("ps.ring-p3", _pair(S1, "planet", "ring", True))):
+        geometry = meshes[name]["geometry"]
+        assert tuple(geometry) == GEOMETRY_JSON_KEYS
+        for key in GEOMETRY_JSON_KEYS:
+            assert geometry[key] == pytest.approx(getattr(expected, key), rel=1e-12), (name, key)
+
+
+def test_a_helical_mesh_can_take_the_rectangular_iso_wave_instead():
+    spec = {"bodies": {"pinion": {"inertia": 2.55}, "wheel": {"inertia": 424.0}},
+            "shafts": [{"between": ["wheel", "ground"], "k": 1e9, "c": 1e4}],
+            "meshes": [{"name": "hss", "driver": "pinion", "driven": "wheel", "z_driver": 24, "z_driven": 95, "cm": 8e4,
+                        "backlash_m": 2.6e-4, "em": 0.0, "er": 6e-6,
+                        "geometry": {"module_mm": 14, "helix_angle_deg": 10, "face_width_mm": 360,
+                                     "stiffness_wave": "rectangular"}}],
+            "speed": {"body": "pinion", "rpm": 1165.9}}
+    mesh = train_from_mapping(spec).meshes[0]
+    g = mesh_parameters(24, 95, module_m=0.014, face_width_m=0.36, helix_angle_deg=10)
+    assert mesh.km_harmonics == () and mesh.km_var == pytest.approx(g.km_var, rel=1e-14)
+    assert train_from_mapping(train_from_mapping(spec).as_dict()).meshes[0].km_var == mesh.km_var
+    spec["meshes"][0]["geometry"]["stiffness_wave"] = "smooth"
+    with pytest.raises(InputError, match=r"geometry\.stiffness_wave = 'smooth': allowed contact_lines, rectangular"):
+        train_from_mapping(spec)
+
+
+def test_static_load_of_the_shipped_shifted_stage_is_the_torque_balance():
+    """config/trains/shifted_planetary.yaml: each planet's sun and ring meshes carry the same force,
+    the carrier torque over N (rb_sun + rb_ring) (a planet's torque balance; the carrier's lever arms
+    rb_s + rb_p and rb_r − rb_p of a shifted stage differ, their sum does not), though the two meshes'
+    stiffness waves differ (the panel once took the mean k_m with the two-pair δ: 257 against 287 kN)."""
+    from pathlib import Path
+
+    from gearstudy.analysis import sanity
+    from gearstudy.gearbox.train_file import load_train
+
+    train = load_train(Path(__file__).resolve().parents[1] / "config" / "trains" / "shifted_planetary.yaml")
+    st = train.stages[0]
+    expected = -dict(train.torques)["carrier"] / (st.n_planets * (st.rb_sun + st.rb_ring))
+    for row in sanity.train_panel(train)["static_load"]:
+        assert row["flank"] == "drive" and row["force_N"] == pytest.approx(expected, rel=1e-9), row

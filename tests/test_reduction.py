@@ -54,7 +54,9 @@ def test_the_stages_mesh_modes_keep_their_frequencies(drivetrain, name):
             continue
         f = m["frequency_hz"]
         nearest = min(full, key=lambda x: abs(x["frequency_hz"] - f))
-        assert nearest["frequency_hz"] == pytest.approx(f, rel=5e-4)
+        # measured 0.07 % (ps1), 0.19 % (ps2), 1e-5 (hss): the published gearbox's stiff shafts make the
+        # rigid lumping cost more than soft ones did (5e-4 before)
+        assert nearest["frequency_hz"] == pytest.approx(f, rel=3e-3)
         assert set(nearest["energy_share"]) >= mine and sum(nearest["energy_share"][k] for k in mine) > 0.3
         found += 1
     assert found >= 1
@@ -62,18 +64,29 @@ def test_the_stages_mesh_modes_keep_their_frequencies(drivetrain, name):
 
 @pytest.mark.parametrize("rpm", [8.0, 9.6])
 def test_the_reduced_hss_orbit_is_the_full_drivetrains_window(drivetrain, rpm):
-    """The full drivetrain (13 meshes, every excitation, long window) against the periodic orbit of
-    the HSS stage's reduced model: measured 1.2 % and 0.7 % of the DTE range, the same regime."""
+    """The full drivetrain (13 meshes, long window) against the periodic orbit of the HSS stage's
+    reduced model. With the planetary stages not exciting (no transmission error, no stiffness wave)
+    the reduced model is the full train's HSS to 1 % of the DTE range. With them on, the published
+    gearbox's stiff shafts carry the planetary meshes' parametric excitation to the HSS: its DTE range
+    is 1.22 and 1.25 times the reduced model's (the regime the same)."""
     t = drivetrain.with_value("speed_rpm", rpm)
+    quiet = t
+    for m in t.meshes:
+        if m.name != "hss":
+            quiet = quiet.with_value(f"{m.name}.er", 0.0).with_value(f"{m.name}.km_var", 0.0)
     cfg = load_config(ROOT / "config" / "wind_turbine.yaml")
-    full = simulate(t, **{**solver_options(cfg), "long_window_s": 1.0, "lyapunov": False})
-    hss = next(m for m in full.meshes if m.name == "hss")
-    red = stage_model(t, "hss").train
-    r = simulate(red)
-    assert r.period == 1 and r.meshes[0].regime == hss.regime
-    span = hss.dte_max_m - hss.dte_min_m
-    assert abs(r.meshes[0].dte_min_m - hss.dte_min_m) < 0.03 * span
-    assert abs(r.meshes[0].dte_max_m - hss.dte_max_m) < 0.03 * span
+    r = simulate(stage_model(t, "hss").train)
+    assert r.period == 1
+    spans = {}
+    for name, train in (("quiet", quiet), ("full", t)):
+        full = simulate(train, **{**solver_options(cfg), "long_window_s": 1.0, "lyapunov": False})
+        hss = next(m for m in full.meshes if m.name == "hss")
+        assert r.meshes[0].regime == hss.regime
+        spans[name] = hss.dte_max_m - hss.dte_min_m
+        if name == "quiet":
+            assert abs(r.meshes[0].dte_min_m - hss.dte_min_m) < 0.01 * spans[name]
+            assert abs(r.meshes[0].dte_max_m - hss.dte_max_m) < 0.01 * spans[name]
+    assert spans["full"] > 1.1 * (r.meshes[0].dte_max_m - r.meshes[0].dte_min_m)
 
 
 def test_a_name_that_is_no_stage_is_one_error(drivetrain):
@@ -84,8 +97,17 @@ def test_a_name_that_is_no_stage_is_one_error(drivetrain):
 
 def test_the_5mw_study_continues_the_hss_resonance_and_refuses_the_full_train():
     cfg = load_config(ROOT / "config" / "wind_turbine.yaml")
-    (lo, hi, label), = resonance_windows(cfg)
-    assert lo < 9.8 < hi and "hss × 3" in label     # 3 f_hss = 1284 Hz, the HSS mesh mode
+    drivetrain = load_train(TRAIN)
+    red = stage_model(drivetrain, "hss").train
+    mode_hz = max(model.natural_frequencies_hz(model.system_of(red)))          # the HSS mesh mode, 948 Hz
+    hss_hz_per_rpm = next(m for m in drivetrain.meshes if m.name == "hss").z_driver \
+        * float(drivetrain.speed_ratio("pinion")) / 60.0                         # per rotor rpm
+    windows = {label.split(" at ")[0]: (lo, hi) for lo, hi, label in resonance_windows(cfg)}
+    assert set(windows) == {"hss × 3", "hss × 2"}   # 3 f_hss meets it at 8.2 rpm, 2 f_hss at 12.3 (rated 12.1)
+    for k in (3, 2):
+        lo, hi = windows[f"hss × {k}"]
+        speed = mode_hz / (k * hss_hz_per_rpm)
+        assert lo < min(speed, 12.1 - 1e-9) <= hi
     bad = copy.deepcopy(cfg)
     del bad["continuation"]["reduce_to"]
     with pytest.raises(InputError, match="give continuation.reduce_to"):

@@ -149,7 +149,9 @@ def test_documented_names_carry_units():
               # per flank: the unit before the flank (impacts_per_s_drive)
               "impacts_per_s_drive", "impacts_per_s_back",
               # the threshold fit's names (gearstudy.loads.tolerances.backlash_threshold), in metres
-              "b_star", "b_median", "spread"}
+              "b_star", "b_median", "spread",
+              # issue 30's exact key of case --json's meshes[].geometry (km in N/m, as MeshGeometry has it)
+              "km_N_m"}
     for name, unit, meaning, where in dictionary.dictionary():
         assert meaning and where and set(where) <= set(dictionary.OUTPUTS), name
         # the unit sits on the leaf, or on its parent for a per-flank or per-name group (impacts_per_s.drive)

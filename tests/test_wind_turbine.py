@@ -22,11 +22,16 @@ TRAIN = ROOT / "config" / "trains" / "wind_turbine.yaml"
 # NREL/TP-500-38060 (Jonkman et al. 2009), as cited in the train file
 ROTOR_INERTIA = 38_759_228.0            # kg·m² about the LSS
 GENERATOR_INERTIA = 534.116             # kg·m² about the HSS
-DRIVE_SHAFT_K = 867_637_000.0           # N·m/rad
 DRIVE_SHAFT_C = 6_215_000.0             # N·m·s/rad
-RATED_ROTOR_RPM, RATED_GENERATOR_RPM, RATIO = 12.1, 1173.7, 97
+RATED_ROTOR_RPM = 12.1
 RATED_POWER_W = 5.296610e6              # mechanical
 REGION2_K = 0.0255764                   # N·m/rpm² (HSS)
+# Nejad et al. 2016, Table V (shared/FACTS.md): teeth per stage, modules, face widths, centre distances
+TEETH = {"ps1": (19, 17, 56), "ps2": (18, 36, 93), "hss": (24, 95)}
+RATIO = Fraction(56 + 19, 19) * Fraction(93 + 18, 18) * Fraction(95, 24)   # 1 : 96.354
+CENTRE_DISTANCE_M = {"ps1": 0.863, "ps2": 0.584, "hss": 0.861}
+LSS_MM = (700, 2000)                    # the SIMPACK model's LSS, diameter × length
+G_PA = 8.0e10
 
 
 @pytest.fixture(scope="module")
@@ -34,34 +39,46 @@ def train():
     return load_train(TRAIN)
 
 
-def test_ships_and_parses_with_its_published_constants(train):
+def test_ships_the_published_gearbox_with_its_constants(train):
     inertia = {b.name: b.inertia for b in train.bodies}
     assert inertia["rotor"] == ROTOR_INERTIA
     assert inertia["generator"] == GENERATOR_INERTIA
     (lss,) = [s for s in train.shafts if {s.a, s.b} == {"rotor", "carrier1"}]
-    assert (lss.k, lss.c) == (DRIVE_SHAFT_K, DRIVE_SHAFT_C)
+    d, length = LSS_MM[0] * 1e-3, LSS_MM[1] * 1e-3
+    assert lss.k == pytest.approx(G_PA * math.pi * d ** 4 / 32 / length, rel=1e-14) and lss.c == DRIVE_SHAFT_C
     assert train.speed_body == "rotor" and train.speed_rpm == RATED_ROTOR_RPM
     torque = dict(train.torques)
     rated = RATED_POWER_W / (RATED_ROTOR_RPM * 2 * math.pi / 60)
     assert abs(torque["rotor"]) == pytest.approx(rated, rel=1e-6)            # 4.18e6 N·m
-    assert torque["rotor"] + RATIO * torque["generator"] == pytest.approx(0.0, abs=1e-6 * rated)
+    assert torque["rotor"] + float(RATIO) * torque["generator"] == pytest.approx(0.0, abs=1e-6 * rated)
     (gen,) = [s for s in train.shafts if s.a == "generator" and s.b == "ground"]
-    assert gen.c == pytest.approx(2 * REGION2_K * RATED_GENERATOR_RPM * 60 / (2 * math.pi), rel=1e-4)  # N·m·s/rad
+    generator_rpm = RATED_ROTOR_RPM * float(RATIO)
+    assert gen.c == pytest.approx(2 * REGION2_K * generator_rpm * 60 / (2 * math.pi), rel=1e-4)  # N·m·s/rad
+    for st in train.stages:
+        assert (st.z_sun, st.z_planet, st.z_ring) == TEETH[st.name] and st.r_carrier == CENTRE_DISTANCE_M[st.name]
+        assert st.z_ring != st.z_sun + 2 * st.z_planet          # profile-shifted: closed by a_w
+    (hss,) = [m for m in train.meshes if m.name == "hss"]
+    assert (hss.z_driver, hss.z_driven) == TEETH["hss"] and dict(hss.geometry)["helix_angle_deg"] == 10
     text = TRAIN.read_text()
-    for value in ("6.9", "12.1", "1173.7", "97:1", "534.116", "867 637 000", "6 215 000", "38 759 228", "5.296610"):
+    for value in ("12.1", "534.116", "6215000.0", "38759228.0", "5.296610", "Table V", "96.354"):
         assert value in text
 
 
-def test_overall_ratio_is_97_and_the_generator_runs_at_rated_speed(train):
-    ratio = train.speed_ratio("generator")
-    assert ratio == Fraction(97)
-    assert float(ratio) * train.speed_rpm == pytest.approx(RATED_GENERATOR_RPM, rel=1e-3)
+def test_overall_ratio_is_the_published_one(train):
+    assert train.speed_ratio("generator") == RATIO
+    assert float(RATIO) == pytest.approx(96.354, abs=5e-4)
     assert len(train.stages) == 2 and all(st.n_planets == 3 for st in train.stages)
 
 
+def test_the_published_stages_give_their_published_contact_ratio(train):
+    """FACTS.md: the stage-1 sun–planet mesh has ε_α = 1.115 with its published tips."""
+    (m,) = [m for m in train.meshes if m.name == "ps1.sun-p1"]
+    assert m.contact_ratio == pytest.approx(1.115, abs=5e-4)
+
+
 def test_fundamental_period_too_long_for_shooting(train):
-    assert train.long_period and max(train.harmonics) == 49761 > MAX_HARMONIC
-    assert train.fundamental_period_s == pytest.approx(19 * 60 / 12.1)     # 19 rotor turns
+    assert train.long_period and max(train.harmonics) > MAX_HARMONIC
+    assert train.fundamental_period_s == pytest.approx(38 * 60 / 12.1)     # 38 rotor turns
 
 
 def test_every_mesh_is_statically_loaded_on_its_drive_flank(train):
@@ -168,3 +185,27 @@ def test_an_unloaded_drivetrain_is_not_called_chaotic(train):
     res = simulate(idle, long_transient_s=0.3, long_window_s=0.4, lyapunov_window_s=0.2, lyapunov_max_s=0.4)
     assert res.status == "ok" and {m.regime for m in res.meshes} == {"no-contact"}
     assert abs(res.lle_per_s) < 1e-9 and res.motion == "quasi-periodic"
+
+
+def test_damped_zero_eigenvalues_of_a_badly_scaled_region_are_counted_not_guessed(train):
+    """A region of the 5-MW with 8 meshes open has four zero eigenvalues, every one damped (mesh
+    damping acts always): semisimple. The balanced matrix's fourth-smallest singular value is
+    2e-10 of the largest (rotor 3.9e7 kg·m² beside a pinion of 9), so a rank threshold took it for
+    an undamped flight (a Jordan block), and a turbulent run refused the region. Counted from K and
+    C (zero_eigenvalues(..., flights=True)) it gets its eigenvector basis."""
+    from gearstudy.dynamics import kernel
+    from gearstudy.gearbox import model
+
+    system = model.system_of(train)
+    open_meshes = {"hss", "ps1.sun-p2", "ps1.ring-p1", "ps1.ring-p3", "ps2.sun-p1", "ps2.sun-p2", "ps2.sun-p3",
+                   "ps2.ring-p3"}
+    states = np.array([model.FREE if name in open_meshes else model.DRIVE for name in train.mesh_names], dtype=np.int64)
+    n_zero, n_flight = model.zero_eigenvalues(states, 0, system.structure, flights=True)
+    assert (n_zero, n_flight) == (4, 0)
+    A = model.assemble_region(states, 0, *system.structure)[0]
+    lam, V, Vinv, zero, *_ , weight = kernel.modal_forms(A, n_zero, n_flight)
+    assert sorted(zero.tolist()).count(1) == 4 and 2 not in zero and (weight >= 0).all()
+    assert np.abs(V @ Vinv - np.eye(len(A))).max() < 1e-9
+    assert np.abs(A @ V - V * lam).max() < 1e-9 * np.abs(A).max()
+    guessed = kernel.modal_forms(A, n_zero)   # the rank guess: a flight form (weight −1)
+    assert (guessed[-1] < 0).any()

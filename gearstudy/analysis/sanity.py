@@ -47,6 +47,9 @@ from gearstudy.gearbox.params import GearPair
 
 PRESSURE_ANGLE_DEG = 20.0
 GEOMETRY_TOLERANCE = 0.05     # relative difference beyond which the geometry check warns
+# the keys of a mesh's ``geometry`` in ``gearstudy case --train … --json`` (a mesh with a geometry block)
+GEOMETRY_JSON_KEYS = ("contact_ratio", "overlap_ratio", "centre_distance_m", "working_pressure_angle_deg",
+                      "c_prime_N_per_mm_um", "c_gamma_alpha_N_per_mm_um", "km_N_m", "km_var")
 ZERO = 1e-6                   # |λ| (and ω) below this fraction of the largest: a rigid-body zero
 HEAVY_DAMPING_RATIO = 0.5     # ζ at or above which a mode shows no resonance peak worth the name
 BACKLASH_FACTOR = 10.0        # a backlash this far below or above ISO/TR 10064-2's j_bn,min is "far outside"
@@ -466,7 +469,11 @@ def train_panel(train, result=None) -> dict:
     delta = s.cd @ rest - s.mesh_arrays["em"]
     loads = []
     for j, m in enumerate(t.meshes):
-        force = m.km * float(model.dead_zone(delta[j], m.backlash_m))
+        # the stiffness the equilibrium is solved with: the first stage of the wave, two tooth pairs
+        # (k_m for a mesh without a rectangular wave); the mean k_m with that δ broke the balance of
+        # a planet whose two meshes have different waves
+        k_rest = m.km * (1.0 + m.km_var * (2.0 - m.contact_ratio)) if m.km_var > 0.0 else m.km
+        force = k_rest * float(model.dead_zone(delta[j], m.backlash_m))
         flank = "drive" if delta[j] > m.backlash_m else ("back" if delta[j] < -m.backlash_m else "none")
         loads.append({"mesh": m.name, "dte_m": float(delta[j]), "force_N": force, "flank": flank})
         if flank == "back":
@@ -554,7 +561,10 @@ def mesh_geometry_rows(train, warnings: list) -> tuple[list, list]:
         Per mesh: ``mesh``, ``z_driver``, ``z_driven``, ``module_m``, ``pressure_angle_deg``,
         ``internal``, ``contact_ratio_iso``, ``c_prime_N_per_mm_um``,
         ``c_gamma_alpha_N_per_mm_um``, ``km_N_per_m``, ``km_source`` (typed or geometry),
-        ``face_width_m``, ``face_width_over_module``.
+        ``face_width_m``, ``face_width_over_module``, ``overlap_ratio``, ``centre_distance_m``,
+        ``working_pressure_angle_deg``, ``implied_backlash_m`` (of the centre distance, along the line
+        of action), ``km_var_iso`` (the rectangular wave's depth); with a geometry block also
+        ``geometry``, the mesh's entry of ``case --json`` (``GEOMETRY_JSON_KEYS``).
     """
     from gearstudy.gearbox.train import GEOMETRY_SPEC, mesh_geometry
 
@@ -593,7 +603,18 @@ def mesh_geometry_rows(train, warnings: list) -> tuple[list, list]:
                "c_prime_N_per_mm_um": per_width.c_prime_N_per_mm_um,
                "c_gamma_alpha_N_per_mm_um": per_width.c_gamma_alpha_N_per_mm_um, "km_N_per_m": m.km,
                "km_source": "typed" if typed else "geometry", "face_width_m": b,
-               "face_width_over_module": b / m.module_m}
+               "face_width_over_module": b / m.module_m,
+               "overlap_ratio": b * per_width.overlap_ratio,   # ε_β is linear in b
+               "centre_distance_m": per_width.centre_distance_m,
+               "working_pressure_angle_deg": per_width.working_pressure_angle_deg,
+               "implied_backlash_m": per_width.implied_backlash_m, "km_var_iso": per_width.km_var}
+        if m.geometry:  # what case --json gives per mesh (GEOMETRY_JSON_KEYS)
+            row["geometry"] = {"contact_ratio": per_width.contact_ratio, "overlap_ratio": row["overlap_ratio"],
+                               "centre_distance_m": per_width.centre_distance_m,
+                               "working_pressure_angle_deg": per_width.working_pressure_angle_deg,
+                               "c_prime_N_per_mm_um": per_width.c_prime_N_per_mm_um,
+                               "c_gamma_alpha_N_per_mm_um": per_width.c_gamma_alpha_N_per_mm_um,
+                               "km_N_m": per_width.km_N_m * b, "km_var": per_width.km_var}
         iso_rows.append(row)
         if typed and b / m.module_m < 2.0:
             warnings.append(f"geometry: mesh {m.name!r}: k_m = {m.km:.4g} N/m with module {1e3 * m.module_m:g} mm "
@@ -626,8 +647,11 @@ def format_train_panel(panel: dict) -> str:
     for r in panel.get("iso6336", []):
         what = ("k_m typed in: ISO 6336-1 needs a face width of" if r["km_source"] == "typed"
                 else "face width")
+        helical = f", ε_β = {r['overlap_ratio']:.4g}" if r["overlap_ratio"] > 0.0 else ""
         lines.append(f"ISO 6336-1 (mesh {r['mesh']}, module {1e3 * r['module_m']:g} mm): ε_α = "
-                     f"{r['contact_ratio_iso']:.4g}, c_γα = {r['c_gamma_alpha_N_per_mm_um']:.4g} N/(mm·µm); {what} "
-                     f"{1e3 * r['face_width_m']:.4g} mm for k_m = {r['km_N_per_m']:.4g} N/m")
+                     f"{r['contact_ratio_iso']:.4g}{helical}, c_γα = {r['c_gamma_alpha_N_per_mm_um']:.4g} N/(mm·µm); {what} "
+                     f"{1e3 * r['face_width_m']:.4g} mm for k_m = {r['km_N_per_m']:.4g} N/m; a_w = "
+                     f"{1e3 * r['centre_distance_m']:.6g} mm, α_w = {r['working_pressure_angle_deg']:.4g}°"
+                     + (f", backlash of a_w {1e6 * r['implied_backlash_m']:.3g} µm" if r["implied_backlash_m"] else ""))
     lines += [f"warning: {w}" for w in panel["warnings"]]
     return "\n".join(lines)

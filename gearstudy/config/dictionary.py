@@ -515,6 +515,16 @@ TRAIN_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
         ("meshes[].force_rms", "N", "RMS of the total mesh force"), ("meshes[].force_max", "N", "peak |force|"),
         ("meshes[].poincare_dte_m", "m", "δ at t = j·T0 over the window"),
         ("meshes[].poincare_dte_rate_m_s", "m/s", "δ̇ at t = j·T0"),
+        ("meshes[].geometry", "-", "a mesh with a geometry block: what ISO 6336 and the involute geometry give"),
+        ("meshes[].geometry.contact_ratio", "-", "transverse contact ratio ε_α (with the tips as given)"),
+        ("meshes[].geometry.overlap_ratio", "-", "overlap ratio ε_β = b sin β/(π m_n); 0 for spur gears"),
+        ("meshes[].geometry.centre_distance_m", "m", "working centre distance a_w"),
+        ("meshes[].geometry.working_pressure_angle_deg", "deg", "transverse working pressure angle α_wt"),
+        ("meshes[].geometry.c_prime_N_per_mm_um", "N/(mm·µm)", "single stiffness c′ (ISO 6336-1 Method B)"),
+        ("meshes[].geometry.c_gamma_alpha_N_per_mm_um", "N/(mm·µm)", "mesh stiffness c_γα = c′(0.75 ε_α + 0.25)"),
+        ("meshes[].geometry.km_N_m", "N/m", "mean mesh stiffness c_γα·b"),
+        ("meshes[].geometry.km_var", "-", "depth of the rectangular stiffness wave (a helical mesh: before the "
+         "overlap smooths it into km_harmonics)"),
         ("sanity.state_kind", "-", "grounded or free"),
         ("sanity.natural_frequencies_hz", "Hz", "natural frequencies, every mesh in contact"),
         ("sanity.modes[].frequency_hz", "Hz", "mode frequency"),
@@ -540,7 +550,13 @@ TRAIN_ENTRIES: list[tuple[str, str, str, tuple[str, ...]]] = [
             ("c_gamma_alpha_N_per_mm_um", "N/(mm·µm)", "mesh stiffness c_γα per unit face width"),
             ("km_N_per_m", "N/m", "the mesh's k_m"), ("km_source", "-", "typed (in the file) or geometry"),
             ("face_width_m", "m", "the face width (typed k_m: the width ISO 6336 needs for it)"),
-            ("face_width_over_module", "-", "face width in modules"))],
+            ("face_width_over_module", "-", "face width in modules"),
+            ("overlap_ratio", "-", "overlap ratio ε_β"), ("centre_distance_m", "m", "working centre distance a_w"),
+            ("working_pressure_angle_deg", "deg", "transverse working pressure angle α_wt"),
+            ("implied_backlash_m", "m", "the backlash a_w gives beyond the shifts' zero-backlash value, along "
+             "the line of action"),
+            ("km_var_iso", "-", "the rectangular stiffness wave's depth from ISO's c′ and c_γα"),
+            ("geometry", "-", "a mesh with a geometry block: its meshes[].geometry of case --json"))],
         ("sanity.warnings", "-", "warnings (a back-flank or unloaded mesh, base radii off the module)"))],
 ]
 

@@ -578,11 +578,11 @@ class Tables:
         states = self.states_of(code)
         if self.data.mesh_i[:, RADIX].any():
             A, g, gh = self.magnus_system(code, stage)
-            n_zero = None  # a step's propagator's logarithm: no K and C of its own
+            n_zero = n_flight = None  # a step's propagator's logarithm: no K and C of its own
         else:
             A, g, gh = model.assemble_region(states, stage, *self.structure)
-            n_zero = model.zero_eigenvalues(states, stage, self.structure)
-        lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A, n_zero)
+            n_zero, n_flight = model.zero_eigenvalues(states, stage, self.structure, flights=True)
+        lam, V, Vinv, zero, n_modes, mode, weight = modal_forms(A, n_zero, n_flight)
         slot = len(self._keys)
         if slot == self.data.mat.shape[0]:
             self._grow()
@@ -891,11 +891,11 @@ def _system_key(d, code, stage):
 
 
 @functools.lru_cache(maxsize=256)  # a grid or sweep shares A across backlash and speed values
-def _modal_forms_cached(shape, A_bytes, n_zero):
-    return _modal_forms(np.frombuffer(A_bytes).reshape(shape), n_zero)
+def _modal_forms_cached(shape, A_bytes, n_zero, n_flight):
+    return _modal_forms(np.frombuffer(A_bytes).reshape(shape), n_zero, n_flight)
 
 
-def modal_forms(A, n_zero=None):
+def modal_forms(A, n_zero=None, n_flight=None):
     """Modal form of a system matrix A: (lam, V, Vinv, zero, n_modes, mode, weight).
 
     zero: 1 at the zero eigenvalues of free flights, 0 elsewhere; several only if semisimple, each
@@ -910,6 +910,11 @@ def modal_forms(A, n_zero=None):
     n_zero : int, optional
         How many zero eigenvalues A has (:func:`gearstudy.gearbox.model.zero_eigenvalues`, from K and
         C); left out, those of modulus below ``ZERO_CLUSTER``·max|λ| (several) or 1e-10·max|λ| (one).
+    n_flight : int, optional
+        How many of them are undamped flights (Jordan blocks), from K and C as well; left out, decided
+        by the rank of the balanced matrix (a badly scaled train, rotor 3.9e7 kg·m² beside a pinion of
+        9, can put a damped zero's null vector below any rank threshold: counted, it need not be
+        guessed).
 
     Returns
     -------
@@ -925,21 +930,21 @@ def modal_forms(A, n_zero=None):
         conjugate pairs.
     """
     return _modal_forms_cached(A.shape, np.ascontiguousarray(A, dtype=float).tobytes(),
-                               None if n_zero is None else int(n_zero))
+                               None if n_zero is None else int(n_zero), None if n_flight is None else int(n_flight))
 
 
-def _modal_forms(A, n_zero=None):
+def _modal_forms(A, n_zero=None, n_flight=None):
     """The eigen-decomposition by numpy (LAPACK), outside the compiled code: numba's linear
     algebra would cost seconds of compilation at every cold start, and this runs once per A."""
     try:
-        return _modal_forms_of(A, *np.linalg.eig(A.astype(np.complex128)), n_zero)
+        return _modal_forms_of(A, *np.linalg.eig(A.astype(np.complex128)), n_zero, n_flight)
     except ArithmeticError as exc:
         if "conjugate pairs" not in str(exc):
             raise
     # repeated eigenvalues (the modes of identical planets): the complex solver can split a
     # degenerate pair unevenly; the real one returns exact conjugate pairs
     w, v = np.linalg.eig(A)
-    return _modal_forms_of(A, w.astype(np.complex128), v.astype(np.complex128), n_zero)
+    return _modal_forms_of(A, w.astype(np.complex128), v.astype(np.complex128), n_zero, n_flight)
 
 
 IMAG_NOISE = 1e-13   # |Im λ| below this × max|λ| is rounding: the eigenvalue is real
@@ -947,7 +952,7 @@ PARTICULAR_REFINEMENTS = 2  # sweeps of iterative refinement of a drifting parti
 ZERO_CLUSTER = 1e-6  # |λ| below this × max|λ|, if several: the zero eigenvalue of free flights
 
 
-def _modal_forms_of(A, w, v, n_zero=None):
+def _modal_forms_of(A, w, v, n_zero=None, n_flight=None):
     n = A.shape[0]
     # a real eigenvalue's rounding noise in the imaginary part scales with the matrix (|A|·eps), not
     # with the eigenvalue: a slow real mode of a stiff train came out as −0.0399 − 1.2e-13j and, taken
@@ -972,8 +977,8 @@ def _modal_forms_of(A, w, v, n_zero=None):
         scale = matrix_balance(A, permute=False, separate=True)[1][0]
         B = A / scale[:, None] * scale[None, :]
         _, sv, Vt = np.linalg.svd(B)
-        null = int(np.sum(sv <= 1e-10 * sv.max()))
-        if null < len(small):  # an undamped flight: a Jordan block, its angle growing with its rate
+        defective = (int(np.sum(sv <= 1e-10 * sv.max())) < len(small)) if n_flight is None else n_flight > 0
+        if defective:  # an undamped flight: a Jordan block, its angle growing with its rate
             # the split is made on A and on B, and the better kept (V V⁻¹ nearest I): balancing can
             # couple a slow damped rate to the flight (cond V 2.5e8 against 3.3e5 on A, a jump of
             # 1e-5 of the DTE range at every entry into the flight) or save a split A cannot make

@@ -585,7 +585,7 @@ def assemble_region(states, stage, inv_m, K0, C0, lines, km, cm, cm_free, factor
     return A, gr, ghr
 
 
-def zero_eigenvalues(states, stage, structure: Structure) -> int:
+def zero_eigenvalues(states, stage, structure: Structure, flights: bool = False):
     """How many zero eigenvalues the integrated system of one region and stage has (with multiplicity).
 
     Decided on the full system's K and C (symmetric, positive semidefinite), not on A's eigenvalues:
@@ -602,10 +602,13 @@ def zero_eigenvalues(states, stage, structure: Structure) -> int:
         Stage code Σ_j stage_j·2^j.
     structure : Structure
         The system's (:attr:`System.structure`).
+    flights : bool
+        Also return how many of them are undamped flights (Jordan blocks: dim null K ∩ null C, less
+        the rigid-body rate the reduction drops).
 
     Returns
     -------
-    int
+    int, or (int, int) with ``flights``
     """
     n = structure.inv_m.shape[0]
     eye = np.eye(2 * n)
@@ -615,9 +618,16 @@ def zero_eigenvalues(states, stage, structure: Structure) -> int:
     k, U = np.linalg.eigh((K + K.T) / 2)
     null = U[:, np.abs(k) <= _NULL_RTOL * max(np.abs(k).max(), 1.0)]
     c_scale = max(np.abs(np.linalg.eigvalsh((C + C.T) / 2)).max(), 1.0)
-    c = np.linalg.eigvalsh(null.T @ ((C + C.T) / 2) @ null) if null.shape[1] else np.zeros(0)
-    undamped = int(np.sum(np.abs(c) <= _NULL_RTOL * c_scale))
-    return null.shape[1] + undamped - (2 * n - structure.T.shape[0])
+    c, W = np.linalg.eigh(null.T @ ((C + C.T) / 2) @ null) if null.shape[1] else (np.zeros(0), np.zeros((0, 0)))
+    free = np.abs(c) <= _NULL_RTOL * c_scale
+    undamped = int(np.sum(free))
+    total = null.shape[1] + undamped - (2 * n - structure.T.shape[0])
+    if not flights:
+        return total
+    # a Jordan block wherever an undamped direction keeps its angle in the integrated state (the
+    # reduction drops the rigid-body angle: its rate, if undamped, is a simple zero)
+    angles = structure.T[:, :n] @ (null @ W[:, free])
+    return total, (int(np.linalg.matrix_rank(angles, tol=1e-8 * max(np.abs(angles).max(), 1.0))) if undamped else 0)
 
 
 def region_systems(pair):

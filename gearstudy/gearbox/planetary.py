@@ -84,7 +84,7 @@ GEOMETRY_RTOL = 0.02
 # a profile-shifted stage: the pin radius at most this far (relative) above the smaller zero-backlash
 # working centre distance of its two meshes
 CLOSURE_RTOL = 1e-3
-STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_angle_deg", "set")
+STAGE_KEYS = ("name", "sun", "ring", "carrier", "planets", "meshes", "pressure_angle_deg", "sun_sense", "set")
 MEMBER_KEYS = {"sun": ("body", "z", "rb"), "ring": ("body", "z", "rb"), "carrier": ("body", "r")}
 PLANET_KEYS = ("n", "z", "rb", "inertia", "mass", "blank", "angles_deg")
 LAW_KEYS = ("km", "cm", "backlash_m", "em", "er", "phi", "km_var", "contact_ratio")
@@ -179,6 +179,9 @@ class PlanetaryStage:
     ring_sun_lag : float or None
         γ_rs of a stage whose geometry blocks give profile shifts (:func:`ring_sun_lag`); None: the
         standard-gear value frac((z_p + 1)/2).
+    sun_sense : int
+        1 when the sun turns relative to the carrier in the stage's θ sense, −1 against it (only the
+        phasing of profile-shifted planets depends on it).
     planet_blank : tuple
         The planets' ``blank`` block (gearstudy.gearbox.train.BLANK_SPEC) their inertia and mass came
         from; () when typed.
@@ -213,6 +216,7 @@ class PlanetaryStage:
     pressure_angle_deg: float = PRESSURE_ANGLE_DEG
     ring_sun_lag: float | None = None    # γ_rs of profile-shifted planets (from the geometry); None: standard
     planet_blank: tuple = ()             # the planets' blank block their inertia and mass came from
+    sun_sense: int = 1                   # the sun turns relative to the carrier with (1) or against (−1) θ
 
     # ---- names
 
@@ -404,6 +408,8 @@ class PlanetaryStage:
             out["planets"]["angles_deg"] = list(self.angles_deg)
         if self.pressure_angle_deg != PRESSURE_ANGLE_DEG:
             out["pressure_angle_deg"] = self.pressure_angle_deg
+        if self.sun_sense != 1:
+            out["sun_sense"] = self.sun_sense
         return out
 
 
@@ -569,11 +575,15 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
             raise InputError(f"{where}.{key} = {rb:g} m is out of proportion to the tooth numbers: rb/z must equal "
                              f"the sun's {pitch:.6g} m within {100 * GEOMETRY_RTOL:g} % (rb = {z * pitch:.6g} m), "
                              f"got {rb / z:.6g} m")
+    sun_sense = check_number(f"{where}.sun_sense", _as(spec.get("sun_sense", 1)), -1, True, 1, True, integer=True)
+    if sun_sense == 0:
+        raise InputError(f"{where}.sun_sense = 0: allowed 1 (the sun turns in the θ sense relative to the carrier) "
+                         f"or -1 (against it)")
     ring_sun_lag = None
     # standard gears (no shift, z_ring = z_sun + 2 z_planet) keep the standard check and γ_rs
     shifted = shifted and (z_r != z_s + 2 * z_p or any(g.x1 or g.x2 for g in geometries.values()))
     if shifted:
-        ring_sun_lag = _close_shifted_stage(where, geometries["sun"], geometries["ring"], r_c)
+        ring_sun_lag = _close_shifted_stage(where, geometries["sun"], geometries["ring"], r_c, sun_sense)
     else:
         want = (rb_s + rb_p) / math.cos(math.radians(alpha))
         if abs(r_c / want - 1.0) > GEOMETRY_RTOL:
@@ -597,10 +607,10 @@ def stage_from_mapping(spec, where: str) -> PlanetaryStage:
                           z_sun=z_s, z_ring=z_r, z_planet=z_p, rb_sun=rb_s, rb_ring=rb_r, rb_planet=rb_p,
                           r_carrier=r_c, n_planets=n, planet_inertia=inertia, planet_mass=mass,
                           sun_law=laws["sun"], ring_law=laws["ring"], angles_deg=angles, pressure_angle_deg=alpha,
-                          ring_sun_lag=ring_sun_lag, planet_blank=blank)
+                          ring_sun_lag=ring_sun_lag, planet_blank=blank, sun_sense=sun_sense)
 
 
-def _close_shifted_stage(where: str, sun, ring, r_c: float) -> float:
+def _close_shifted_stage(where: str, sun, ring, r_c: float, sun_sense: int = 1) -> float:
     """Check that a profile-shifted stage closes, and return its γ_rs.
 
     The sun–planet and ring–planet working centre distances of zero backlash (each from its own
@@ -618,9 +628,10 @@ def _close_shifted_stage(where: str, sun, ring, r_c: float) -> float:
 
         γ_rs = frac(z_p (inv α_w,sp + inv α_w,rp − 2ψ_b − π)/(2π)),
 
-    frac((z_p + 1)/2) for standard gears (0 or 1/2). For the sun turning in the stage's + sense
-    relative to the carrier (the lag mirrors, frac(−γ_rs), in the other sense; identical for
-    standard gears); zero backlash (the pitch-point passage as the reference).
+    frac((z_p + 1)/2) for standard gears (0 or 1/2). That is for the sun turning in the stage's θ
+    sense relative to the carrier (``sun_sense`` 1); against it (−1) the planet turns the other way
+    and the lag mirrors, frac(−γ_rs) (the same for standard gears). Zero backlash (the pitch-point
+    passage as the reference of both meshes).
     """
     from gearstudy.gearbox.geometry import CENTRE_DISTANCE_RTOL
 
@@ -644,7 +655,7 @@ def _close_shifted_stage(where: str, sun, ring, r_c: float) -> float:
     inv_rp = inv(math.acos(a_ref_rp * math.cos(alpha_t) / r_c))
     z_p, x_p = sun.z2, sun.x2
     psi_b = math.pi / (2 * z_p) + 2.0 * x_p * math.tan(math.radians(sun.pressure_angle_deg)) / z_p + inv(alpha_t)
-    return PlanetaryStage._frac(z_p * (inv_sp + inv_rp - 2.0 * psi_b - math.pi) / (2.0 * math.pi))
+    return PlanetaryStage._frac(sun_sense * z_p * (inv_sp + inv_rp - 2.0 * psi_b - math.pi) / (2.0 * math.pi))
 
 
 def _has_geometry(spec) -> bool:

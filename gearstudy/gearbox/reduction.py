@@ -1,6 +1,6 @@
 """The reduced model of one stage of a gear train, for what needs a short fundamental period.
 
-A train whose tooth numbers hunt (the NREL 5-MW: T0 = 94 s at rated speed) has no periodic orbit
+A train whose tooth numbers hunt (the NREL 5-MW: T0 = 188 s at rated speed) has no periodic orbit
 that shooting can reach, so it cannot be continued; one stage alone can.  The reduced model of a
 stage (a planetary stage, or a parallel mesh) keeps
 
@@ -91,7 +91,8 @@ def stage_model(train: Train, name: str) -> Reduced:
         if st.name != name:
             members = [b for b in (st.sun, st.ring, st.carrier) if b != GROUND]
             links += [(members[0], b) for b in members[1:] + list(st.planet_names)]
-    shafts = spec["shafts"]
+    # shafts as plain k and c: their own inertia is already in train.inertia, at both ends
+    shafts = [{"between": [s.a, s.b], "k": s.k, "c": s.c} for s in train.shafts]
     between = [s for s in shafts if GROUND not in s["between"]]
     # the parts outside the stage: connected by links and by shafts that do not touch it
     outside = set(n) - core - kept_planets
@@ -126,10 +127,8 @@ def stage_model(train: Train, name: str) -> Reduced:
     bodies, torques, ground = {}, {}, {}
     for b, root in owner.items():
         r = n[b] / n[root]
-        if b in core:  # as the train file has it (a kept stage adds its planets' mass itself)
-            j = next(x.inertia for x in train.bodies if x.name == b)
-        else:
-            j = inertia[b]
+        # with its shafts' share; a kept stage adds its planets' mass to its carrier itself
+        j = inertia[b] - sum(st.carrier_inertia_added for st in train.stages if st.name == name and st.carrier == b)
         bodies[root] = bodies.get(root, 0.0) + j * float(r * r)
         torques[root] = torques.get(root, 0.0) + torque[b] * float(r)
         if b in core:

@@ -89,7 +89,10 @@ GEOMETRY_SPEC = {
     "rim_thickness_mm": ("", "mm", 1e-3, "rim_thickness_m", 0.0, False),
     "specific_load_N_per_mm": ("", "N/mm", 1.0, "specific_load_n_per_mm", 0.0, False),
 }
-GEOMETRY_KEYS = tuple(GEOMETRY_SPEC)
+# a helical mesh's stiffness wave: the contact lines' (smooth, km_harmonics; the default) or the
+# rectangular ISO wave of its transverse contact ratio (km_var: an upper bound, fast)
+STIFFNESS_WAVES = ("contact_lines", "rectangular")
+GEOMETRY_KEYS = tuple(GEOMETRY_SPEC) + ("stiffness_wave",)
 # upper bounds of geometry keys (value, inclusive); the others have none
 GEOMETRY_UPPER = {"pressure_angle_deg": (45.0, False), "helix_angle_deg": (45.0, False), "poisson": (0.5, False),
                   "gear_blank_factor": (1.0, True)}
@@ -419,10 +422,14 @@ def parse_geometry(where: str, spec) -> tuple[tuple[str, float], ...]:
     """
     if not isinstance(spec, dict):
         raise InputError(f"{where} must be a mapping of {', '.join(GEOMETRY_KEYS)}, got {type(spec).__name__}")
-    unknown = sorted(set(spec) - set(GEOMETRY_SPEC), key=str)
+    unknown = sorted(set(spec) - set(GEOMETRY_KEYS), key=str)
     if unknown:
         raise InputError(f"{where}.{unknown[0]}: unknown geometry key: allowed {', '.join(GEOMETRY_KEYS)}")
     out = []
+    if "stiffness_wave" in spec:
+        if spec["stiffness_wave"] not in STIFFNESS_WAVES:
+            raise InputError(f"{where}.stiffness_wave = {spec['stiffness_wave']!r}: allowed {', '.join(STIFFNESS_WAVES)}")
+        out.append(("stiffness_wave", spec["stiffness_wave"]))
     for key, (default, unit, _, _, lower, inclusive) in GEOMETRY_SPEC.items():
         if key not in spec:
             if default is None:
@@ -471,7 +478,7 @@ def mesh_geometry(geometry, z_driver: int, z_driven: int, internal: bool = False
     from gearstudy.gearbox.geometry import mesh_parameters
 
     g = dict(geometry)
-    kwargs = {GEOMETRY_SPEC[k][3]: v * GEOMETRY_SPEC[k][2] for k, v in g.items()}
+    kwargs = {GEOMETRY_SPEC[k][3]: v * GEOMETRY_SPEC[k][2] for k, v in g.items() if k in GEOMETRY_SPEC}
     kwargs["face_width_m"] = face_width_m if face_width_m is not None else kwargs.get("face_width_m", 1.0)
     z1, z2 = (z_driven, z_driver) if internal else (z_driver, z_driven)
     names = {spec[3]: key for key, spec in GEOMETRY_SPEC.items()}
@@ -497,7 +504,8 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
     and with a face width km = c_γα·b and km_var from the one- and two-pair levels (a given km_var
     stays); a helical mesh (β > 0) gets instead the smooth wave of its contact lines' length as
     ``km_harmonics`` (:func:`gearstudy.gearbox.geometry.helical_stiffness_harmonics`) unless km_var or
-    km_harmonics is given; module_m is set from the block as well.
+    km_harmonics is given or the block says ``stiffness_wave: rectangular`` (the ISO wave of ε_α, an
+    upper bound of the variation, and fast); module_m is set from the block as well.
 
     Parameters
     ----------
@@ -547,7 +555,9 @@ def apply_geometry(where: str, values: dict, geometry, internal: bool = False) -
                              f"{g.km_N_m:.6g} N/m: give one of them")
         values["km"] = g.km_N_m
         derived.append("km")
-        if values.get("km_var") is None and g.overlap_ratio > 0.0 and not values.get("km_harmonics"):
+        wave = dict(geometry).get("stiffness_wave", "contact_lines")
+        if values.get("km_var") is None and g.overlap_ratio > 0.0 and not values.get("km_harmonics") \
+                and wave == "contact_lines":
             # a helical mesh: the wave of the contact lines' length, smooth (gearstudy.gearbox.geometry)
             from gearstudy.gearbox.geometry import helical_stiffness_harmonics
 
@@ -575,7 +585,7 @@ def geometry_as_dict(geometry) -> dict:
     -------
     dict
     """
-    return {k: v for k, v in geometry if v != GEOMETRY_SPEC[k][0]}
+    return {k: v for k, v in geometry if k not in GEOMETRY_SPEC or v != GEOMETRY_SPEC[k][0]}
 
 
 def mesh_group_label(names, universe=None, every: bool = True) -> str:

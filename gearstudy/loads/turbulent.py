@@ -4,7 +4,7 @@ are held.
 The torque series is given at knots and is linear in time between them: within a piece
 T(t) = T_a + (t − t_a)·Ṫ.  Knots are a whole number of fundamental periods T0 apart when T0 is
 no longer than the requested spacing (the pair: mesh periods), else a whole number of steps (a
-train whose T0 is long, the NREL 5-MW's: 94 s) (:func:`knot_spacing`).  The torques enter the
+train whose T0 is long, the NREL 5-MW's: 188 s) (:func:`knot_spacing`).  The torques enter the
 constant forcing of every linear system affinely, g(T) = g(T0) + G (T − T0), and not its matrix
 A, so a linear ramp has an exact particular solution, a polynomial in time per contact region:
 
