@@ -100,7 +100,7 @@ import math
 from gearstudy.core.checks import check_number
 from gearstudy.core.errors import InputError
 
-__all__ = ["MeshGeometry", "mesh_parameters", "km_from_geometry", "face_width_for_km", "blank_factor",
+__all__ = ["MeshGeometry", "mesh_parameters", "involute", "km_from_geometry", "face_width_for_km", "blank_factor",
            "helical_stiffness_harmonics", "HELICAL_ORDERS",
            "ISO_C", "E_STEEL_PA", "C_M", "CENTRE_DISTANCE_RTOL"]
 
@@ -167,7 +167,7 @@ def _check(key, value, lower=-math.inf, lower_inclusive=True, upper=math.inf, up
                  show=_fmt)
 
 
-def _inv(angle: float) -> float:
+def involute(angle: float) -> float:
     """Involute function inv φ = tan φ − φ."""
     return math.tan(angle) - angle
 
@@ -417,9 +417,9 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
     a_ref = m_t * (z2 + sign * z1) / 2.0 if internal else m_t * (z1 + z2) / 2.0
 
     # Working pressure angle and centre distance (zero backlash unless a larger a_w is given).
-    inv_wt = _inv(alpha_t) + 2.0 * math.tan(alpha_n) * (x1 + x2) / (z1 + sign * z2)
+    inv_wt = involute(alpha_t) + 2.0 * math.tan(alpha_n) * (x1 + x2) / (z1 + sign * z2)
     if inv_wt <= 0.0:
-        bound = -_inv(alpha_t) * (z1 + sign * z2) / (2.0 * math.tan(alpha_n))
+        bound = -involute(alpha_t) * (z1 + sign * z2) / (2.0 * math.tan(alpha_n))
         raise _out_of_range("x1 + x2", x1 + x2, f"{'<' if internal else '>'} {_fmt(bound)}",
                             why="the working pressure angle would be <= 0")
     alpha_wt = _inv_inverse(inv_wt)
@@ -443,11 +443,11 @@ def _stiffness_per_width(*, z1, z2, module_m, pressure_angle_deg, x1, x2, addend
                                        ("ra2_m", z2, r2, rb2, ra2, x2, internal)):
         half = (math.pi / 2.0 + 2.0 * x * math.tan(alpha_n)) / z   # s_t/(2r) = s_t/(z m_t)
         if not ring:       # external tooth thins outwards: ψ(r) = s/(2r) + inv α_t − inv α(r)
-            r_pointed = rb / math.cos(_inv_inverse(half + _inv(alpha_t)))
+            r_pointed = rb / math.cos(_inv_inverse(half + involute(alpha_t)))
             if ra >= r_pointed:
                 raise _out_of_range(key, ra, f"< {_fmt(r_pointed)}", "m", "pointed tooth: zero tip thickness")
         else:              # ring tooth thins inwards: ψ(r) = s/(2r) − inv α_t + inv α(r)
-            target = _inv(alpha_t) - half
+            target = involute(alpha_t) - half
             if target > 0.0:
                 r_pointed = rb / math.cos(_inv_inverse(target))
                 if ra <= r_pointed:

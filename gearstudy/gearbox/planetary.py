@@ -633,7 +633,7 @@ def _close_shifted_stage(where: str, sun, ring, r_c: float, sun_sense: int = 1) 
     and the lag mirrors, frac(−γ_rs) (the same for standard gears). Zero backlash (the pitch-point
     passage as the reference of both meshes).
     """
-    from gearstudy.gearbox.geometry import CENTRE_DISTANCE_RTOL
+    from gearstudy.gearbox.geometry import CENTRE_DISTANCE_RTOL, involute as inv
 
     a_sun, a_ring = sun.zero_backlash_centre_distance_m, ring.zero_backlash_centre_distance_m
     if abs(sun.x2 - ring.x1) > 1e-12:
@@ -645,9 +645,6 @@ def _close_shifted_stage(where: str, sun, ring, r_c: float, sun_sense: int = 1) 
                          f"{a_sun * 1e3:.6g} mm (sun–planet) and {a_ring * 1e3:.6g} mm (ring–planet), the pin radius "
                          f"{r_c * 1e3:.6g} mm; allowed: the pin radius at most {CENTRE_DISTANCE_RTOL:g} below the larger "
                          f"and {CLOSURE_RTOL:g} above the smaller (change the shifts or carrier.r)")
-
-    def inv(phi):
-        return math.tan(phi) - phi
 
     alpha_t = math.radians(sun.transverse_pressure_angle_deg)
     a_ref_sp, a_ref_rp = sun.reference_centre_distance_m, ring.reference_centre_distance_m
