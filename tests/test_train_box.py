@@ -4,8 +4,8 @@ contact-only damping with loose gears and planets, stiffness waves, reversed loa
 
 Each train must come back ``ok``; a short periodic one is re-integrated by the independent reference
 (`gearstudy.reference.train`) from its own first state (the DTE over one period to 1e-6 of each
-mesh's range). The loose planets that chatter (more than 16 contact switches in a sample step) are a
-strict xfail until that is resolved. The whole box (120 trains) is ``benchmarks/train_box.py``
+mesh's range). The loose planets that chattered (more than 16 contact switches in a sample step
+beside a slow damped rate) are answered. The whole box (120 trains) is ``benchmarks/train_box.py``
 (``train_box_unanswered``), too long for the test command's budget.
 """
 from __future__ import annotations
@@ -33,7 +33,7 @@ FAST = [2, 11]
 # answered, simulated only (the reference over their T0 of 0.1–11 s takes minutes); the chaotic
 # ones of the first 16 (6, 10, 12, 13: 2–65 s each) are left to benchmarks/train_box.py
 SLOW = [0, 1, 3, 4, 5, 7, 8, 9, 14]
-CHATTER = 15  # loose planets (contact-only damping): more than 16 contact switches in a sample step
+CHATTER = 15  # loose planets (contact-only damping): chattered (more than 16 contact switches in a sample step)
 
 
 def _answered(i: int):
@@ -63,8 +63,10 @@ def test_the_box_is_answered(i):
     _answered(i)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 35 open: chatter of loose planets is not yet resolved")
-def test_loose_planets_chattering_are_answered():
+def test_loose_planets_that_chattered_are_answered():
+    """A loose planet beside a slow damped rate (λ = 0.21 1/s next to 8.5e3): the particular solution
+    and the homogeneous part cancelled to five digits of δ̇, and the planet switched at every
+    rounding (more than 16 contact switches in a sample step). The slow block carries it now."""
     _answered(CHATTER)
 
 

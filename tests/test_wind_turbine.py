@@ -146,8 +146,8 @@ def test_identical_planets_at_low_torque_are_simulated_not_failed(train):
     for code in (model.all_contact(s), model.contact_code([model.FREE] * s.n_meshes)):
         A = model.assemble(s, code, 0)[0]
         lam, V, Vinv, zero, n_modes, mode, weight = kernel.modal_forms(A)
-        np.testing.assert_allclose(V @ np.diag(lam) @ Vinv, A, atol=1e-8 * np.abs(A).max())
-        assert weight[:n_modes].sum() == len(lam)  # every eigenvalue real or in a pair
+        np.testing.assert_allclose(_rebuilt(A, lam, V, Vinv, zero), A, atol=1e-8 * np.abs(A).max())
+        assert np.abs(weight[:n_modes]).sum() == len(lam)  # every eigenvalue real, in a pair or in the slow block
     res = simulate(low, long_transient_s=0.05, long_window_s=0.1, lyapunov_window_s=0.05, lyapunov_max_s=0.1)
     assert res.status == "ok", res.message
     assert all(m.regime in ("no-impact", "single-sided", "double-sided", "no-contact") for m in res.meshes)
@@ -170,8 +170,8 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
     code = model.contact_code([2, 1, 2, 1, 2, 1, 2, 1, 1, 2, 1, 1, 2])
     A = model.assemble(s, code, 0)[0]
     lam, V, Vinv, zero, n_modes, mode, weight = kernel.modal_forms(A)
-    assert weight[:n_modes].sum() == len(lam)
-    np.testing.assert_allclose((V * lam) @ Vinv, A, atol=1e-8 * np.abs(A).max())
+    assert np.abs(weight[:n_modes]).sum() == len(lam)
+    np.testing.assert_allclose(_rebuilt(A, lam, V, Vinv, zero), A, atol=1e-8 * np.abs(A).max())
     res = simulate(low, long_transient_s=0.05, long_window_s=0.03, lyapunov_window_s=0.05, lyapunov_max_s=0.1)
     assert res.status == "ok", res.message
     err = reference_train.crosscheck(low.as_dict(expanded=True), res, periods=1)
@@ -179,12 +179,24 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
 
 
 def test_an_unloaded_drivetrain_is_not_called_chaotic(train):
-    """No torque: every mesh floats in its backlash, the free rotations give λ1 of rounding size
-    (2.7e-13 1/s with a batch error of 3e-28) — zero, not chaos."""
+    """No torque: the meshes float in their backlash from the rest state at +b (the HSS mesh touches
+    its drive flank now and then, 0.009 impacts a period), the free rotations give λ1 ≈ 0 (2.7e-13
+    1/s with a batch error of 3e-28 before the slow block, 7e-4 1/s with the grazing contacts) —
+    quasi-periodic, not chaos; the window is the independent reference's (2.5e-9 of each range)."""
     idle = train.with_value("rotor.torque", 0.0).with_value("generator.torque", 0.0).with_value("speed_rpm", 6.9)
     res = simulate(idle, long_transient_s=0.3, long_window_s=0.4, lyapunov_window_s=0.2, lyapunov_max_s=0.4)
-    assert res.status == "ok" and {m.regime for m in res.meshes} == {"no-contact"}
-    assert abs(res.lle_per_s) < 1e-9 and res.motion == "quasi-periodic"
+    assert res.status == "ok" and {m.regime for m in res.meshes} <= {"no-contact", "single-sided"}
+    assert all(m.impacts_per_period["back"] == 0 and m.impacts_per_period["drive"] < 0.1 for m in res.meshes)
+    assert abs(res.lle_per_s) < 1e-2 and res.motion == "quasi-periodic"
+    err = reference_train.crosscheck(idle.as_dict(expanded=True), res, periods=4)
+    assert np.all(err < 1e-7), err
+
+
+def _rebuilt(A, lam, V, Vinv, zero):
+    """A from its modal form: V_R diag(λ_R) W_R on the modes, A U_N W_N on the slow block (whose A_N
+    is not diagonal); a split that is not invariant does not rebuild A."""
+    N = zero == 2
+    return ((V[:, ~N] * lam[~N]) @ Vinv[~N]).real + A @ (V[:, N] @ Vinv[N]).real
 
 
 def test_damped_zero_eigenvalues_of_a_badly_scaled_region_are_counted_not_guessed(train):
@@ -192,7 +204,9 @@ def test_damped_zero_eigenvalues_of_a_badly_scaled_region_are_counted_not_guesse
     damping acts always): semisimple. The balanced matrix's fourth-smallest singular value is
     2e-10 of the largest (rotor 3.9e7 kg·m² beside a pinion of 9), so a rank threshold took it for
     an undamped flight (a Jordan block), and a turbulent run refused the region. Counted from K and
-    C (zero_eigenvalues(..., flights=True)) it gets its eigenvector basis."""
+    C (zero_eigenvalues(..., flights=True)) they are semisimple zeros; with the slow relative
+    rotation beside them they form the slow block (its series in s, no particular solution that
+    cancels to 1/(|λ| h))."""
     from gearstudy.dynamics import kernel
     from gearstudy.gearbox import model
 
@@ -204,8 +218,11 @@ def test_damped_zero_eigenvalues_of_a_badly_scaled_region_are_counted_not_guesse
     assert (n_zero, n_flight) == (4, 0)
     A = model.assemble_region(states, 0, *system.structure)[0]
     lam, V, Vinv, zero, *_ , weight = kernel.modal_forms(A, n_zero, n_flight)
-    assert sorted(zero.tolist()).count(1) == 4 and 2 not in zero and (weight >= 0).all()
+    # the four zeros and the slow relative rotation beside them (|λ| < 1e-4 of the fastest) form the
+    # slow block; the zeros are exactly 0, the slow mode keeps its decay rate
+    size = np.sort(np.abs(np.linalg.eigvals(A)))
+    slow = int(np.sum(size < kernel.SLOW_RATIO * size[-1]))
+    assert slow > n_zero and (zero == 2).sum() == slow and (weight < 0).sum() == slow
+    assert (lam[:n_zero] == 0).all() and (np.abs(lam[n_zero:slow]) > 0).all()
     assert np.abs(V @ Vinv - np.eye(len(A))).max() < 1e-9
-    assert np.abs(A @ V - V * lam).max() < 1e-9 * np.abs(A).max()
-    guessed = kernel.modal_forms(A, n_zero)   # the rank guess: a flight form (weight −1)
-    assert (guessed[-1] < 0).any()
+    np.testing.assert_allclose(_rebuilt(A, lam, V, Vinv, zero), A, atol=1e-9 * np.abs(A).max())

@@ -75,8 +75,10 @@ _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
 EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, WEIGHT, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
-SYS_A, SYS_EXP, RAMP_S, RAMP_W, RAMP_Z = range(5)   # Data.mat[slot, ·]: A, exp(A h); a torque ramp's S, W, Z
-VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2, VEC_XC0, VEC_XV0 = range(9)  # Data.vec[slot, ·]
+SYS_A, SYS_EXP, SYS_AN, RAMP_S, RAMP_W, RAMP_Z, RAMP_WG = range(7)  # Data.mat[slot, ·]: A, exp(A h), the slow
+#   block's A_N; a torque ramp's S, W, Z and W_N G
+VEC_G, VEC_XC, VEC_XV, VEC_WEIGHT, VEC_P0, VEC_P1, VEC_P2, VEC_XC0, VEC_XV0, VEC_GN, VEC_GN0, VEC_GD, VEC_QH = range(13)
+#   Data.vec[slot, ·]; the slow block's forcing W_N g (now, as built) and its rate, and its forced step response
 MODAL_V, MODAL_VINV = 0, 1                           # Data.modal[slot, ·]
 HV_G, HV_X = 0, 1                                    # Data.hvec[slot, ·, h]: ĝ_h, x̂_h
 PR_DC, PR_DV, PR_VC, PR_VV, PR_DA, PR_VA = range(6)  # Data.proj[slot, ·, j]
@@ -135,11 +137,11 @@ class Data(NamedTuple):
     hash : numpy.ndarray
         (2, cap) open addressing: system key (−1: empty), its slot.
     mat : numpy.ndarray
-        (S, 2, nx, nx) SYS_A: the system matrix, SYS_EXP: exp(A h); with a torque ramp
-        (S, 5, nx, nx), also RAMP_S, RAMP_W, RAMP_Z.
+        (S, 3, nx, nx) SYS_A: the system matrix, SYS_EXP: exp(A h), SYS_AN: the slow block's
+        A_N (top left); with a torque ramp (S, 7, nx, nx), also RAMP_S, RAMP_W, RAMP_Z, RAMP_WG.
     vec : numpy.ndarray
-        (S, 9, nx) the constant forcing g, the particular solution's constant, drift and
-        quadratic parts, the mode weights, and the ramp's parts.
+        (S, 13, nx) the constant forcing g, the particular solution's constant, drift and
+        quadratic parts, the mode weights, the ramp's parts, and the slow block's forcing.
     lam : numpy.ndarray
         (S, nx) eigenvalues of A (complex, 1/s).
     modal : numpy.ndarray
@@ -186,15 +188,18 @@ class Data(NamedTuple):
     wave: np.ndarray       # (N+1, H, 2) cos, sin of the harmonic angles at the samples (tabulated)
     err: np.ndarray        # (N+1, M, 2) e_j, ė_j at the samples (tabulated)
     hash: np.ndarray       # (2, cap) open addressing: system key (−1: empty), its slot
-    mat: np.ndarray        # (S, 2, nx, nx) SYS_A: system matrix, SYS_EXP: exp(A h); with a torque ramp (S, 5, nx,
-                           #   nx), RAMP_S, RAMP_W, RAMP_Z in the first q columns (q torques: torque_ramp)
-    vec: np.ndarray        # (S, 9, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
-                           #   VEC_XV·s + VEC_P2·s² + Re Σ_h x̂_h e^{i p_h ω0 t} (VEC_XV ≠ 0 only for a free
-                           #   flight without restoring force: the secular drift, s from the piece start; VEC_P2
-                           #   ≠ 0 only for such a flight under a torque ramp); VEC_WEIGHT: 1 for a real mode, 2
-                           #   for a conjugate pair (Re of one member, doubled); VEC_P0, VEC_P1: the ramp's
-                           #   constant and linear parts at τ = 0 (read only when ramped); VEC_XC0, VEC_XV0:
-                           #   VEC_XC, VEC_XV as built (a ramp's x_c0, x_v0)
+    mat: np.ndarray        # (S, 3, nx, nx) SYS_A: system matrix, SYS_EXP: exp(A h), SYS_AN: the slow block's
+                           #   A_N = W_N A U_N (top left d × d); with a torque ramp (S, 7, nx, nx), RAMP_S, RAMP_W,
+                           #   RAMP_Z, RAMP_WG (W_N G) in the first q columns (q torques: torque_ramp)
+    vec: np.ndarray        # (S, 13, nx) VEC_G: constant forcing g; particular solution x_p = VEC_XC +
+                           #   VEC_XV·s + VEC_P2·s² + Re Σ_h x̂_h e^{i p_h ω0 t} (VEC_XV ≠ 0 only for a damped
+                           #   free flight without restoring force: the secular drift, s from the piece start;
+                           #   VEC_P2 ≠ 0 only for such a flight under a torque ramp); VEC_WEIGHT: 1 for a real
+                           #   mode, 2 for a conjugate pair (Re of one member, doubled), −1 for a member of the
+                           #   slow block; VEC_P0, VEC_P1: the ramp's constant and linear parts at τ = 0 (read only
+                           #   when ramped); VEC_XC0, VEC_XV0: VEC_XC, VEC_XV as built (a ramp's x_c0, x_v0);
+                           #   VEC_GN, VEC_GD: the slow block's forcing W_N g and its rate (now), VEC_GN0: W_N g
+                           #   as built, VEC_QH: its forced response over a step, U_N h φ1(A_N h) W_N g
     lam: np.ndarray        # (S, nx) eigenvalues of A (complex)
     modal: np.ndarray      # (S, 2, nx, nx) MODAL_V: eigenvectors (columns), MODAL_VINV: their inverse
     modes: np.ndarray      # (S, nx + 2) number of representative modes (one per real eigenvalue or
@@ -402,7 +407,7 @@ class Tables:
             tabulated=int(len(wave) > 0), any_waved=int(mesh_i[:, WAVED].any() or mesh_i[:, RADIX].any()), ramped=0, harm=harm, mesh=mesh,
             mesh_i=mesh_i,
             cd=s.cd, cv=s.cv, wave=wave, err=err, hash=_empty_hash(4 * cap),
-            mat=np.zeros((cap, 2, nx, nx)), vec=np.zeros((cap, 9, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
+            mat=np.zeros((cap, 3, nx, nx)), vec=np.zeros((cap, 13, nx)), lam=np.zeros((cap, nx), dtype=np.complex128),
             modal=np.zeros((cap, 2, nx, nx), dtype=np.complex128),
             modes=np.zeros((cap, nx + M + 3), dtype=np.int64),
             hvec=np.zeros((cap, 2, H, nx), dtype=np.complex128), proj=np.zeros((cap, 6, M)),
@@ -601,7 +606,7 @@ class Tables:
         d.modes[slot, off:off + self.M], d.modes[slot, off + self.M] = states, stage
         self._keys[(stage, code)] = slot
         self._hkeys.append(self.hash_key(states, stage))
-        self._drifts.append(bool(d.vec[slot, VEC_XV].any()))
+        self._drifts.append(bool(d.vec[slot, VEC_XV].any() or d.vec[slot, VEC_GN0].any()))
         _insert(d.hash, self._hkeys[-1], slot)
         if self.ramp is not None:
             self.ramp.add(self, slot)
@@ -906,8 +911,9 @@ def _modal_forms_cached(shape, A_bytes, n_zero, n_flight):
 def modal_forms(A, n_zero=None, n_flight=None):
     """Modal form of a system matrix A: (lam, V, Vinv, zero, n_modes, mode, weight).
 
-    zero: 1 at the zero eigenvalues of free flights, 0 elsewhere; several only if semisimple, each
-    flight damped.  mode: one representative eigenvalue index per real eigenvalue or conjugate
+    zero: 1 at the zero eigenvalues of damped free flights (semisimple), 2 at the members of the slow
+    block (an undamped flight, or modes slower than SLOW_RATIO·max|λ|: :func:`_slow_block_size`), 0
+    elsewhere.  mode: one representative eigenvalue index per real eigenvalue or conjugate
     pair, weight 1 or 2.  Depends on A alone (not on backlash, speed or the forcing), so it is
     computed once per distinct A; the arrays are shared and must not be modified.
 
@@ -958,6 +964,10 @@ def _modal_forms(A, n_zero=None, n_flight=None):
 IMAG_NOISE = 1e-13   # |Im λ| below this × max|λ| is rounding: the eigenvalue is real
 PARTICULAR_REFINEMENTS = 2  # sweeps of iterative refinement of a drifting particular solution
 ZERO_CLUSTER = 1e-6  # |λ| below this × max|λ|, if several: the zero eigenvalue of free flights
+SLOW_RATIO = 1e-4    # |λ| below this × max|λ| (beside zeros): a mode too slow for a particular solution
+SLOW_GAP = 10.0      # the slow block ends where the next |λ| is at least this many times larger
+BLOCK_TERMS = 12     # degree of the slow block's series exp(A_N s) (‖A_N‖ h ≤ BLOCK_NORM_STEP)
+BLOCK_NORM_STEP = 0.2  # (0.2)^13/13! ≈ 1e-18: the series is exact to rounding over a step
 
 
 def _modal_forms_of(A, w, v, n_zero=None, n_flight=None):
@@ -974,6 +984,7 @@ def _modal_forms_of(A, w, v, n_zero=None, n_flight=None):
         # a defective zero (a flight's angle and rate) comes out of eig split by about √eps·|A|: the
         # cluster of several zeros is taken wider than a single one
         cluster = np.flatnonzero(np.abs(w) <= ZERO_CLUSTER * np.abs(w).max())
+    d_slow = _slow_block_size(w, len(cluster) if len(cluster) > 1 else len(small))
     if len(cluster) > 1:
         small = cluster
         # several free flights at once (planets with both meshes open): a modal form exists if the
@@ -986,19 +997,61 @@ def _modal_forms_of(A, w, v, n_zero=None, n_flight=None):
         B = A / scale[:, None] * scale[None, :]
         _, sv, Vt = np.linalg.svd(B)
         defective = (int(np.sum(sv <= 1e-10 * sv.max())) < len(small)) if n_flight is None else n_flight > 0
-        if defective:  # an undamped flight: a Jordan block, its angle growing with its rate
-            # the split is made on A and on B, and the better kept (V V⁻¹ nearest I): balancing can
-            # couple a slow damped rate to the flight (cond V 2.5e8 against 3.3e5 on A, a jump of
-            # 1e-5 of the DTE range at every entry into the flight) or save a split A cannot make
-            lam, V, Vinv, zero = min((_flight_form(A, w, len(small)), _scaled(_flight_form(B, w, len(small)), scale)),
-                                     key=lambda form: np.abs(form[1] @ form[2] - np.eye(n)).max())
-            return _representatives(lam, V, Vinv, zero)
+        if defective or d_slow > len(small):  # an undamped flight (a Jordan block), or a slow mode beside
+            return _representatives(*_block_form(A, w, max(d_slow, len(small)), len(small)))
         v = v.copy()
         v[:, small] = scale[:, None] * Vt[-len(small):].T.conj()  # a basis of the null space
+    elif d_slow > len(small):  # a slow mode (beside a free angle, or alone)
+        return _representatives(*_block_form(A, w, d_slow, len(small)))
     Vinv = np.linalg.inv(v)
     zero[small] = 1
     w[small] = 0.0
     return _representatives(w, v, Vinv, zero)
+
+
+def _slow_block_size(w, n_zero):
+    """How many eigenvalues (the n_zero zeros first) form the slow block: those below SLOW_RATIO·max|λ|,
+    if the next is SLOW_GAP times larger (else up to the first such gap below 1e-2·max|λ|); n_zero if
+    there is no slow mode or no gap.  A mode that slow cannot carry a particular solution: x_p's
+    −(W_j g)/λ_j and the homogeneous part cancel to 1/(|λ| h) of the step's motion (λ = 0.21 1/s
+    beside 8.5e3 lost five digits of δ̇ and made a loose planet chatter), so its motion is a series
+    in s instead, forced exactly."""
+    size = np.sort(np.abs(w))
+    n, top = len(size), size[-1] if len(size) else 0.0
+    d = max(n_zero, int(np.sum(size <= SLOW_RATIO * top)))
+    while d < n and size[d] < 1e-2 * top:
+        if d > 0 and size[d] >= SLOW_GAP * size[d - 1]:
+            break
+        d += 1
+    if d <= n_zero or d >= n or size[d] < SLOW_GAP * size[d - 1]:
+        return n_zero
+    return d
+
+
+def _block_form(A, w, d_slow, n_zero):
+    """The slow block split off on A and on its balanced matrix B = D⁻¹ A D, the better kept: the
+    smaller invariance residual |A U_N − U_N A_N| (as B sees it) plus |V V⁻¹ − I|.  Balancing can
+    couple a slow damped rate to a flight (cond V 2.5e8 against 3.3e5 on A) or save a split A
+    cannot make; A's own split can leave a residual of 1e-6 against 1e-9 on B (a loose planet beside
+    a slow rate), and that residual acts as a force on the block.  The block's eigenvalues are eig's
+    (its n_zero smallest exactly 0): the decay rates the solver reads (transients, tolerances)."""
+    from scipy.linalg import matrix_balance
+
+    n = A.shape[0]
+    scale = matrix_balance(A, permute=False, separate=True)[1][0]
+    B = A / scale[:, None] * scale[None, :]
+    forms = []
+    for form in (_flight_form(A, w, d_slow), _scaled(_flight_form(B, w, d_slow), scale)):
+        _, V, Vinv, _ = form
+        U, W = V[:, :d_slow].real, Vinv[:d_slow].real
+        R = (A @ U - U @ (W @ A @ U)) / scale[:, None]
+        bad = np.abs(R).max() / (np.abs(B).max() * np.abs(U / scale[:, None]).max())
+        forms.append((bad + np.abs(V @ Vinv - np.eye(n)).max(), form))
+    lam, V, Vinv, zero = min(forms, key=lambda f: f[0])[1]
+    lam = lam.copy()
+    lam[:d_slow] = w[np.argsort(np.abs(w), kind="stable")[:d_slow]]
+    lam[:n_zero] = 0.0
+    return lam, V, Vinv, zero
 
 
 def _scaled(form, scale):
@@ -1008,16 +1061,18 @@ def _scaled(form, scale):
 
 
 def _flight_form(A, w, d_zero):
-    """The modal form of a system with an undamped free flight (a loose gear, an idler or a planet
-    with its meshes open and no damping on its motion): the zero eigenvalue is defective.
+    """The modal form of a system with a slow block: an undamped free flight (a loose gear, an idler
+    or a planet with its meshes open and no damping on its motion: the zero eigenvalue is defective),
+    or modes too slow for a particular solution beside it.
 
-    The invariant subspace of the zero cluster is split off by an ordered real Schur form and a
-    Sylvester equation (A Z = Z T, T = [[T11, T12], [0, T22]]; T11 X − X T22 = −T12 block-diagonalises
-    it): A [U_N, U_R] = [U_N, U_R] diag(A_N, A_R), A_N nilpotent (A_N² = 0: a flight's angle grows
-    linearly with its rate). The rest is modal as usual; on the flight subspace exp(A s) = I + A s
-    exactly, so its members (``zero`` 2, weight −1) carry a constant and a slope (the kernel's
-    ``_modal_coeffs``) instead of an exponential (Golub & Van Loan, Matrix Computations, 4th ed.,
-    7.6: the block diagonalisation of a Schur form)."""
+    The invariant subspace of the d_zero smallest eigenvalues is split off by an ordered real Schur
+    form and a Sylvester equation (A Z = Z T, T = [[T11, T12], [0, T22]]; T11 X − X T22 = −T12
+    block-diagonalises it): A [U_N, U_R] = [U_N, U_R] diag(A_N, A_R). The rest is modal as usual; on
+    the block x = U_N c with ċ = A_N c + W_N g, whose members (``zero`` 2, weight −1) carry the series
+    of exp(A_N s) and its forced response in s (the kernel's ``_modal_coeffs``, ``_block_forced``;
+    ‖A_N‖ h is small, so BLOCK_TERMS terms are exact to rounding) instead of an exponential and a
+    particular solution (Golub & Van Loan, Matrix Computations, 4th ed., 7.6: the block
+    diagonalisation of a Schur form)."""
     from scipy.linalg import schur, solve_sylvester
 
     n = A.shape[0]
@@ -1157,6 +1212,42 @@ def _expm_balanced(A, balance):
     return result
 
 
+@_compiled_only
+def _block_size(d, slot):
+    """How many members the slow block of the system in ``slot`` has (they come first)."""
+    m = 0
+    while m < d.modes[slot, 0] and d.vec[slot, VEC_WEIGHT, m] < 0.0:
+        m += 1
+    return m
+
+
+@njit(cache=True, error_model="numpy")
+def _block_forced(AN, V, gn, gd, blk, h, out):
+    """out += U_N (h φ1(A_N h) g_N + h² φ2(A_N h) ġ_N): the slow block's response over h to the forcing
+    g_N + ġ_N s from rest (φ_k by their series to BLOCK_TERMS, Horner form)."""
+    a1 = np.empty(blk)
+    a2 = np.empty(blk)
+    t1 = np.empty(blk)
+    t2 = np.empty(blk)
+    for m in range(blk):
+        a1[m], a2[m] = gn[m], gd[m]
+    for k in range(BLOCK_TERMS, 0, -1):
+        for m in range(blk):
+            acc1 = acc2 = 0.0
+            for q in range(blk):
+                acc1 += AN[m, q] * a1[q]
+                acc2 += AN[m, q] * a2[q]
+            t1[m], t2[m] = acc1, acc2
+        for m in range(blk):
+            a1[m] = gn[m] + h / (k + 1) * t1[m]
+            a2[m] = gd[m] + h / (k + 2) * t2[m]
+    for i in range(out.shape[0]):
+        acc = 0.0
+        for m in range(blk):
+            acc += V[i, m].real * (h * a1[m] + 0.5 * h * h * a2[m])
+        out[i] += acc
+
+
 @njit(cache=True, error_model="numpy")
 def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, omega0, harm, n_angles, cd, cv, mesh,
                mesh_i, mat, vec, lams, modal, modes, hvec, proj, hproj, mproj):
@@ -1195,7 +1286,56 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
             mat[slot, SYS_EXP, i, j] = Phi[i, j]
     xc = np.zeros(n)
     xv = np.zeros(n)
-    if zero.sum() == 0:
+    blk = 0  # the slow block's members come first (zero 2)
+    while blk < n and zero[blk] == 2:
+        blk += 1
+    if blk > 0:
+        # the slow block carries its own forcing (its series in s); the particular solution is the
+        # rest's: A x_c + (I − Π_N) g = 0, Π_N = U_N W_N, refined on its residual
+        AU = np.zeros((n, blk))
+        for i in range(n):
+            for b in range(blk):
+                acc = 0.0
+                for q in range(n):
+                    acc += A[i, q] * V[q, b].real
+                AU[i, b] = acc
+        for a in range(blk):
+            for b in range(blk):
+                acc = 0.0
+                for i in range(n):
+                    acc += Vinv[a, i].real * AU[i, b]
+                mat[slot, SYS_AN, a, b] = acc
+            gn = 0.0
+            for i in range(n):
+                gn += Vinv[a, i].real * g[i]
+            vec[slot, VEC_GN, a] = gn
+            vec[slot, VEC_GN0, a] = gn
+            vec[slot, VEC_GD, a] = 0.0
+        rhs = np.empty(n)
+        for i in range(n):
+            acc = g[i]
+            for a in range(blk):
+                acc -= V[i, a].real * vec[slot, VEC_GN, a]
+            rhs[i] = acc
+        for sweep in range(1 + PARTICULAR_REFINEMENTS):
+            for j in range(blk, n):
+                coef = 0j
+                for i in range(n):
+                    coef += Vinv[j, i] * rhs[i]
+                for i in range(n):
+                    xc[i] -= (V[i, j] * coef / lam[j]).real
+            for i in range(n):
+                acc = g[i]
+                for a in range(blk):
+                    acc -= V[i, a].real * vec[slot, VEC_GN, a]
+                for q in range(n):
+                    acc += A[i, q] * xc[q]
+                rhs[i] = acc
+        qh = np.zeros(n)
+        _block_forced(mat[slot, SYS_AN], V, vec[slot, VEC_GN], vec[slot, VEC_GD], blk, h, qh)
+        for i in range(n):
+            vec[slot, VEC_QH, i] = qh[i]
+    elif zero.sum() == 0:
         minus_g = np.empty(n)
         for i in range(n):
             minus_g[i] = -g[i]
@@ -1232,15 +1372,6 @@ def _fill_slot(slot, A, g, gh, lam, V, Vinv, zero, n_modes, mode, weight, h, ome
         vec[slot, VEC_P2, i] = 0.0
         vec[slot, VEC_XC0, i] = xc[i]
         vec[slot, VEC_XV0, i] = xv[i]
-    flight = False
-    for j in range(n):
-        flight = flight or zero[j] == 2
-    if flight:  # constant forcing on an undamped flight: x_p = x_c + x_v s + A x_v s²/2 (A² x_v = 0)
-        for i in range(n):
-            acc = 0.0
-            for q in range(n):
-                acc += A[i, q] * xv[q]
-            vec[slot, VEC_P2, i] = 0.5 * acc
     shifted = np.empty((n, n), dtype=np.complex128)
     xh = np.empty(n, dtype=np.complex128)
     for hh in range(H):
@@ -1677,30 +1808,42 @@ def _modal_coeffs(d, slot, x, ang, z):
         for i in range(nx):
             xh = d.hvec[slot, HV_X, hh, i]
             y[i] -= xh.real * c - xh.imag * sn
-    flight = d.vec[slot, VEC_WEIGHT, 0] < 0.0  # an undamped flight: its members come first
-    ay = np.empty(nx if flight else 0)
-    if flight:
-        for i in range(nx):
-            acc = 0.0
-            for q in range(nx):
-                acc += d.mat[slot, SYS_A, i, q] * y[q]
-            ay[i] = acc
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         acc = 0j
         for i in range(nx):
             acc += d.modal[slot, MODAL_VINV, j, i] * y[i]
-        if d.vec[slot, VEC_WEIGHT, m] < 0.0:  # a flight member: constant (real part) and slope (imaginary)
-            slope = 0.0
-            for i in range(nx):
-                slope += (d.modal[slot, MODAL_VINV, j, i] * ay[i]).real
-            acc = complex(acc.real, slope)
         z[m] = acc
+    blk = _block_size(d, slot)
+    # the slow block: c(s) = Σ_k c_k s^k with k c_k = A_N c_{k−1} + g_N [k = 1] + ġ_N [k = 2]
+    # (ċ = A_N c + g_N + ġ_N s), c_k in z[k nx + m]
+    for k in range(1, BLOCK_TERMS + 1 if blk else 0):
+        for m in range(blk):
+            acc = 0.0
+            for q in range(blk):
+                acc += d.mat[slot, SYS_AN, m, q] * z[(k - 1) * nx + q].real
+            if k == 1:
+                acc += d.vec[slot, VEC_GN, m]
+            elif k == 2:
+                acc += d.vec[slot, VEC_GD, m]
+            z[k * nx + m] = acc / k
+    for i in range(nx * (BLOCK_TERMS + 1), z.shape[0]):  # no offsets until _start_piece sets them
+        z[i] = 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _series(z, m, s, nx):
+    """c_m(s) = Σ_k c_k s^k of slow-block member m (coefficients in z[k nx + m])."""
+    c = z[BLOCK_TERMS * nx + m].real
+    for k in range(BLOCK_TERMS - 1, -1, -1):
+        c = c * s + z[k * nx + m].real
+    return c
 
 
 @_compiled_only
 def _delta_at(d, slot, jm, z, ang, s):
     """(δ, δ̇) of mesh jm at offset s from a piece start with modal coefficients z and angles ang."""
+    nx, M = d.cd.shape[1], d.cd.shape[0]
     dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * s + d.proj[slot, PR_DA, jm] * (s * s)
     vv = d.proj[slot, PR_VC, jm] + d.proj[slot, PR_VV, jm] * s + d.proj[slot, PR_VA, jm] * (s * s)
     for hh in range(d.harm.shape[0]):
@@ -1716,15 +1859,16 @@ def _delta_at(d, slot, jm, z, ang, s):
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         wm = d.vec[slot, VEC_WEIGHT, m]
-        if wm < 0.0:  # a member of an undamped flight: exp(A s) = I + A s on its block
-            c = z[m].real + z[m].imag * s
+        if wm < 0.0:  # a member of the slow block: its series in s
+            c = _series(z, m, s, nx)
             dd += d.mproj[slot, MP_D, jm, j].real * c
             vv += d.mproj[slot, MP_V, jm, j].real * c
             continue
         ez = np.exp(d.lam[slot, j] * s) * z[m]
         dd += wm * (d.mproj[slot, MP_D, jm, j] * ez).real
         vv += wm * (d.mproj[slot, MP_V, jm, j] * ez).real
-    return dd, vv
+    zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
+    return dd + z[zo + nx + jm].real, vv + z[zo + nx + M + jm].real
 
 
 @_compiled_only
@@ -1732,6 +1876,7 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
     """(δ_j, δ̇_j) of every mesh at offset s (as _delta_at, the harmonics' and modes' exponentials
     computed once for all meshes)."""
     M = d.cd.shape[0]
+    nx = d.cd.shape[1]
     H = d.harm.shape[0]
     for j in range(M):
         dout[j] = d.proj[slot, PR_DC, j] + d.proj[slot, PR_DV, j] * s + d.proj[slot, PR_DA, j] * (s * s)
@@ -1750,8 +1895,8 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
     for m in range(d.modes[slot, 0]):
         jm = d.modes[slot, 1 + m]
         wm = d.vec[slot, VEC_WEIGHT, m]
-        if wm < 0.0:  # a member of an undamped flight
-            c = z[m].real + z[m].imag * s
+        if wm < 0.0:  # a member of the slow block: its series in s
+            c = _series(z, m, s, nx)
             for j in range(M):
                 dout[j] += d.mproj[slot, MP_D, j, jm].real * c
                 vout[j] += d.mproj[slot, MP_V, j, jm].real * c
@@ -1760,6 +1905,10 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
         for j in range(M):
             dout[j] += wm * (d.mproj[slot, MP_D, j, jm] * ez).real
             vout[j] += wm * (d.mproj[slot, MP_V, j, jm] * ez).real
+    zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
+    for j in range(M):
+        dout[j] += z[zo + nx + j].real
+        vout[j] += z[zo + nx + M + j].real
 
 
 @_compiled_only
@@ -1780,27 +1929,40 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
         for i in range(nx):
             for k in range(p):
                 Ytmp[i, k] = 0.0
-    flight = tangent and d.vec[slot, VEC_WEIGHT, 0] < 0.0
-    AY = np.empty((nx, p) if flight else (0, 0))
-    if flight:  # an undamped flight's block: (I + A s) on it needs A Y
-        _product(d.mat[slot, SYS_A], Y, AY)
+    blk = _block_size(d, slot)
+    if tangent and blk:  # the slow block: U_N exp(A_N s) W_N Y, the series in Horner form
+        WY = np.empty((blk, p))
+        E = np.empty((blk, p))
+        T = np.empty((blk, p))
+        for m in range(blk):
+            for k in range(p):
+                acc = 0.0
+                for b in range(nx):
+                    acc += d.modal[slot, MODAL_VINV, m, b].real * Y[b, k]
+                WY[m, k] = acc
+                E[m, k] = acc
+        for kk in range(BLOCK_TERMS, 0, -1):
+            for m in range(blk):
+                for k in range(p):
+                    acc = 0.0
+                    for q in range(blk):
+                        acc += d.mat[slot, SYS_AN, m, q] * E[q, k]
+                    T[m, k] = acc
+            for m in range(blk):
+                for k in range(p):
+                    E[m, k] = WY[m, k] + s / kk * T[m, k]
+        for i in range(nx):
+            for m in range(blk):
+                v = d.modal[slot, MODAL_V, i, m].real
+                for k in range(p):
+                    Ytmp[i, k] += v * E[m, k]
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         w = d.vec[slot, VEC_WEIGHT, m]
-        if w < 0.0:  # a member of an undamped flight: constant plus slope, exp(A s) = I + A s there
-            c = z[m].real + z[m].imag * s
+        if w < 0.0:  # a member of the slow block: its series in s
+            c = _series(z, m, s, nx)
             for i in range(nx):
                 out[i] += d.modal[slot, MODAL_V, i, j].real * c
-            if tangent:
-                for k in range(p):
-                    acc = 0.0
-                    for b in range(nx):
-                        acc += d.modal[slot, MODAL_VINV, j, b].real * (Y[b, k] + s * AY[b, k])
-                    zt[k] = acc
-                for i in range(nx):
-                    v = d.modal[slot, MODAL_V, i, j].real
-                    for k in range(p):
-                        Ytmp[i, k] += v * zt[k].real
             continue
         e = np.exp(d.lam[slot, j] * s)
         ez = e * z[m]
@@ -1816,8 +1978,29 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
                 v = d.modal[slot, MODAL_V, i, j]
                 for k in range(p):
                     Ytmp[i, k] += (v * zt[k]).real
+    zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
+    for i in range(nx):
+        out[i] += z[zo + i].real
     if tangent:
         _copy2(Ytmp, Y)
+
+
+@_compiled_only
+def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
+    """Start a piece from the state itself: offsets in z that make the modal form give x, δ = dd and
+    δ̇ = vv at s = 0 exactly (x(s) = x + X(s) − X(0)).  The modal form reproduces a state only to
+    |V V⁻¹ − I|·|x| (1.9e-12 m of δ on a 5-MW mesh), and two meshes switching within picoseconds of
+    each other then put the first one back across the surface it had just crossed: chatter."""
+    nx, M = d.cd.shape[1], d.cd.shape[0]
+    zo = nx * (BLOCK_TERMS + 1)
+    no = np.empty((0, 0))
+    _propagate_modal(d, slot, z, ang, 0.0, tmp, no, no, np.empty(0, dtype=np.complex128), False)
+    for i in range(nx):
+        z[zo + i] = x[i] - tmp[i]
+    for j in range(M):
+        m0, v0 = _delta_at(d, slot, j, z, ang, 0.0)
+        z[zo + nx + j] = dd[j] - m0
+        z[zo + nx + M + j] = vv[j] - v0
 
 
 @_compiled_only
@@ -2078,7 +2261,8 @@ def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
 def _rebase(d, slot, tau):
     """A torque ramp: the particular solution of the system in ``slot`` restarted at τ (the modal form
     restarts it at every piece start): VEC_XC = P0 + P1 τ + P2 τ², VEC_XV = P1 + 2 P2 τ, and their
-    δ, δ̇ projections."""
+    δ, δ̇ projections; the slow block's forcing at τ."""
+    _block_ramp(d, slot, tau)
     nx = d.cd.shape[1]
     for i in range(nx):
         p1, p2 = d.vec[slot, VEC_P1, i], d.vec[slot, VEC_P2, i]
@@ -2093,6 +2277,19 @@ def _rebase(d, slot, tau):
             vv += d.cv[j, i] * d.vec[slot, VEC_XV, i]
         d.proj[slot, PR_DC, j], d.proj[slot, PR_DV, j] = dc, dv
         d.proj[slot, PR_VC, j], d.proj[slot, PR_VV, j] = vc, vv
+
+
+@_compiled_only
+def _block_ramp(d, slot, tau):
+    """A torque ramp: the slow block's forcing at τ, W_N g(T(τ)) and its rate W_N G Ṫ (VEC_GN, VEC_GD)."""
+    q = d.torques.shape[1]
+    for m in range(_block_size(d, slot)):
+        gn, gd = d.vec[slot, VEC_GN0, m], 0.0
+        for c in range(q):
+            rate = d.torques[TQ_RATE, c]
+            gn += d.mat[slot, RAMP_WG, m, c] * (d.torques[TQ_T, c] - d.torques[TQ_0, c] + rate * tau)
+            gd += d.mat[slot, RAMP_WG, m, c] * rate
+        d.vec[slot, VEC_GN, m], d.vec[slot, VEC_GD, m] = gn, gd
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -2124,6 +2321,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
     on_mesh, on_sign = np.int64(-1), np.int64(0)  # typed, not literal: one compiled _first_crossing
     d_end = np.empty(M)
     v_end = np.empty(M)
+    x_tmp = np.empty(nx)
     crossings = 0
     iev = 0
     missing = -1
@@ -2135,6 +2333,8 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
         if d.ramped:  # the ramp's particular solution restarted at this piece's start
             _rebase(d, slot, tau0 + s)
         _modal_coeffs(d, slot, xs, ang, z)
+        if _block_size(d, slot):
+            _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp)
         _deltas_at(d, slot, z, ang, end - s, d_end, v_end)
         sc, jc, nr, thr = -1.0, -1, 0, 0.0
         for j in range(M):
@@ -2258,7 +2458,7 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
     Ytmp = np.empty(Y.shape)
     Ysave = np.empty(Y.shape)
     stats_save = np.empty((M, 7))
-    z = np.empty(nx, dtype=np.complex128)
+    z = np.empty(nx * (BLOCK_TERMS + 2) + 2 * M, dtype=np.complex128)  # modal coefficients, the slow block's series, offsets
     wave0 = np.empty((H, 2))
     wave1 = np.empty((H, 2))
     err0 = np.empty((M, 2))
@@ -2343,16 +2543,22 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                     p0 += xh[hh, a].real * wave0[hh, 0] - xh[hh, a].imag * wave0[hh, 1]
                 xp0[a] = p0
         xp_slot = slot
-        flight = not d.ramped and d.vec[slot, VEC_WEIGHT, 0] < 0.0  # an undamped flight: x_p quadratic in s
         for a in range(nx):
             acc = xp1[a] + xv[a] * h
             if d.ramped:
                 acc += xql[a]
-            elif flight:
-                acc += d.vec[slot, VEC_P2, a] * (h * h)
             for bb in range(nx):
                 acc += Phi[a, bb] * (x[bb] - xp0[bb])
             xn[a] = acc
+        if d.vec[slot, VEC_WEIGHT, 0] < 0.0:  # the slow block's forced response over the step
+            if d.ramped:
+                blk = _block_size(d, slot)
+                _block_ramp(d, slot, i * h)
+                _block_forced(d.mat[slot, SYS_AN], d.modal[slot, MODAL_V], d.vec[slot, VEC_GN], d.vec[slot, VEC_GD],
+                              blk, h, xn)
+            else:
+                for a in range(nx):
+                    xn[a] += d.vec[slot, VEC_QH, a]
         suspect = n_ev > 0
         for j in range(M):
             dj0, vj0, dj1, vj1 = -err0[j, 0], -err0[j, 1], -err1[j, 0], -err1[j, 1]
@@ -2501,15 +2707,21 @@ class TorqueRamp(NamedTuple):
             The system's slot.
         """
         d = tab.data
-        if d.vec[slot, VEC_WEIGHT, 0] < 0.0:
-            raise InputError("a torque ramp (turbulent wind) on a train whose response meets an undamped free flight "
-                             "(a loose gear or planet with its meshes open and no damping on its motion): its "
-                             "particular solution is not quadratic in time; give the mesh damping mesh_damping: "
-                             "always, or the body a damper")
         A = d.mat[slot, SYS_A]
         lam = d.lam[slot]
         zero = lam == 0.0
-        if zero.any():  # a free flight: A⁺ and Π from its modal form
+        blk = int(np.sum(d.vec[slot, VEC_WEIGHT] < 0.0))
+        q = self.G.shape[1]
+        if blk:  # the slow block carries its own forcing (W_N G); the particular solution is the rest's
+            V, Vinv = d.modal[slot, MODAL_V], d.modal[slot, MODAL_VINV]
+            inv = np.zeros(len(lam), dtype=complex)
+            inv[blk:] = 1.0 / lam[blk:]
+            Gm = Vinv @ self.G
+            S = -(V @ (inv[:, None] * Gm)).real
+            W = -(V @ ((inv * inv)[:, None] * Gm)).real
+            Z = np.zeros_like(S)
+            d.mat[slot, RAMP_WG, :blk, :q] = Gm[:blk].real
+        elif zero.any():  # a free flight: A⁺ and Π from its modal form
             V, Vinv = d.modal[slot, MODAL_V], d.modal[slot, MODAL_VINV]
             inv = np.where(zero, 0.0, 1.0 / np.where(zero, 1.0, lam))
             Gm = Vinv @ self.G
@@ -2520,7 +2732,6 @@ class TorqueRamp(NamedTuple):
             S = -np.linalg.solve(A, self.G)
             W = np.linalg.solve(A, S)
             Z = np.zeros_like(S)
-        q = self.G.shape[1]
         d.mat[slot, RAMP_S, :, :q], d.mat[slot, RAMP_W, :, :q], d.mat[slot, RAMP_Z, :, :q] = S, W, Z
         d.modes[slot, -1] = 0
 
@@ -2566,8 +2777,8 @@ def torque_ramp(tab: Tables, G: np.ndarray, T0) -> TorqueRamp:
         raise InputError(f"a torque ramp on {q} torques: allowed at most {tab.nx} (the state's size)")
     torques = np.zeros((3, q))
     torques[TQ_0] = torques[TQ_T] = ramp.T0
-    mat = np.zeros((cap, 5, tab.nx, tab.nx))
-    mat[:, :2] = d.mat
+    mat = np.zeros((cap, 7, tab.nx, tab.nx))
+    mat[:, :3] = d.mat
     tab.data = d._replace(ramped=1, mat=mat, torques=torques)
     tab.ramp = ramp
     for slot in range(len(tab._keys)):
