@@ -1989,8 +1989,9 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
 def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
     """Start a piece from the state itself: offsets in z that make the modal form give x, δ = dd and
     δ̇ = vv at s = 0 exactly (x(s) = x + X(s) − X(0)).  The modal form reproduces a state only to
-    |V V⁻¹ − I|·|x| (1.9e-12 m of δ on a 5-MW mesh), and two meshes switching within picoseconds of
-    each other then put the first one back across the surface it had just crossed: chatter."""
+    |V V⁻¹ − I|·|x| (1.9e-12 m of δ on a 5-MW mesh, 1e-14 m beside a δ scale of 1e-5), and two meshes
+    switching within picoseconds of each other (identical planets) then put the first one back across
+    the surface it had just crossed: chatter."""
     nx, M = d.cd.shape[1], d.cd.shape[0]
     zo = nx * (BLOCK_TERMS + 1)
     no = np.empty((0, 0))
@@ -2333,7 +2334,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
         if d.ramped:  # the ramp's particular solution restarted at this piece's start
             _rebase(d, slot, tau0 + s)
         _modal_coeffs(d, slot, xs, ang, z)
-        if _block_size(d, slot):
+        if M > 1 or _block_size(d, slot):  # (one mesh cannot be put back across its surface by another)
             _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp)
         _deltas_at(d, slot, z, ang, end - s, d_end, v_end)
         sc, jc, nr, thr = -1.0, -1, 0, 0.0

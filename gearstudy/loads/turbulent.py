@@ -28,8 +28,9 @@ in back contact or an entry into it), in seconds; per piece between knots the fr
 periods and the extremes of δ (the time series of the report's figure).
 
 A smooth stiffness wave (km_harmonics) is refused: its steps are Magnus exponentials, whose
-forcing is not the torques' G.  An undamped free flight (a repeated zero eigenvalue) met during
-the run ends it with that status.
+forcing is not the torques' G.  An undamped free flight (a loose gear or planet) met during the run
+is propagated like any region: its slow block carries the ramp's forcing g(τ) = g + G (T + Ṫ τ)
+exactly in its series.
 """
 from __future__ import annotations
 
@@ -213,8 +214,7 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
     Returns
     -------
     dict
-        ``status`` (``ok``, or the kernel's message of a numerical failure, or the undamped free
-        flight met mid-run: then every statistic is NaN), ``meshes`` (per mesh: ``name``,
+        ``status`` (``ok``, or the kernel's message of a numerical failure), ``meshes`` (per mesh: ``name``,
         ``fraction`` of the sample instants in back, free, drive contact, ``impacts_drive``,
         ``impacts_back`` (contact onsets), ``dte_min_m``, ``dte_max_m`` (m),
         ``longest_double_sided_s`` (s: the longest run of consecutive mesh periods with a
@@ -237,26 +237,11 @@ def run(system, knots, knot_periods: int | None, x0, *, samples_per_period: int 
     tab, ramp = _ramp_tables(system, samples_per_period)
     ks, knot_s = _steps(tab, knot_periods, knot_steps)
     x = np.array(x0, dtype=float).copy()
-    try:
-        tell = None if progress is None else (lambda done, total: progress(done * tab.h, total * tab.h))
-        forces = _force_terms(s) if force_history else None
-        res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, ks, knot_s, tell, forces)
-        status = "ok" if res.status == kernel.OK else kernel.STATUS_MESSAGES.get(res.status, f"status {res.status}")
-    except InputError as exc:  # a region met mid-run that has no modal form: the run stops there
-        if "free flight" not in str(exc):
-            raise
-        res, status = None, str(exc)
+    tell = None if progress is None else (lambda done, total: progress(done * tab.h, total * tab.h))
+    forces = _force_terms(s) if force_history else None
+    res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, ks, knot_s, tell, forces)
+    status = "ok" if res.status == kernel.OK else kernel.STATUS_MESSAGES.get(res.status, f"status {res.status}")
     T = s.train.fundamental_period_s
-    if res is None:
-        nan, pieces = math.nan, np.full((knots.shape[0] - 1, tab.M), math.nan)
-        return {"status": status, "meshes": [{"name": m.name, "fraction": [nan] * 3, "impacts_drive": nan,
-                                              "impacts_back": nan, "dte_min_m": nan, "dte_max_m": nan,
-                                              "longest_double_sided_s": nan, "double_sided_fraction": nan,
-                                              "flanks": dict.fromkeys(("drive_only", "back_only", "both", "none"), nan)}
-                                             for m in s.train.meshes],
-                "duration_s": nan, "periods": 0, "planned_periods": (knots.shape[0] - 1) * ks / tab.N,
-                "final_state": x, "knot_back_fraction": pieces, "knot_dte_min_m": pieces, "knot_dte_max_m": pieces,
-                "samples_per_T0": tab.N, "wall_s": time.perf_counter() - start}
     periods_in_T0 = tab.data.mesh_i[:tab.M, kernel.PERIODS]
     meshes = []
     for m, mesh in enumerate(s.train.meshes):
@@ -333,7 +318,6 @@ def window(system, knots, knot_periods: int | None, x0, *,
         Knots not a finite (K ≥ 2, q) array; not exactly one of knot_periods and knot_steps, or
         not a whole number ≥ 1; a smooth stiffness wave (km_harmonics): not supported with torque
         ramps.
-        Also an undamped free flight met on the way.
     RuntimeError
         A numerical failure of the kernel (the status message).
     """
