@@ -54,20 +54,17 @@ turbulence:                      # a 10-minute run (the drivetrain's 13 meshes: 
   duration_s: 600.0
   dt_s: 0.1                      # knots a whole number of steps apart (T0 = 188-330 s is longer)
   seed: 21
-  wind_m_s: [10.0]               # below rated: the stages lose contact for moments. At 6 and 8 m/s, where they
-                                 # lose it often, this gearbox's turbulent run ends in a numerical failure (a
-                                 # planet's ring mesh switching at every rounding under the torque ramp; issue 35)
+  wind_m_s: [6.0]                # below rated, where the stages lose contact often: rattle under turbulence
   chunk_bins: 1
 
 fatigue:
-  # A reduced IEC 61400-1 DLC 1.2 set (ASSUMPTION, for the study's few-minute budget): 4 bins x 2 seeds x 60 s
+  # A reduced IEC 61400-1 DLC 1.2 set (ASSUMPTION, for the study's few-minute budget): 5 bins x 2 seeds x 60 s
   # instead of every bin x 6 seeds x 600 s (23 simulated hours, about 5 CPU hours at the 5-MW's 0.22 s per simulated
-  # second). Below 10 m/s this gearbox's turbulent runs fail numerically (issue 35), so the set starts at 10 m/s.
-  # The full set: seeds: 6, duration_s: 600, wind_m_s: null.
+  # second). The full set: seeds: 6, duration_s: 600, wind_m_s: null.
   seeds: 2
   duration_s: 60.0
   seed: 21
-  wind_m_s: [10.0, 14.0, 18.0, 22.0]
+  wind_m_s: [6.0, 10.0, 14.0, 18.0, 22.0]
   # ASSUMPTION: S-N curves of mesh force through each mesh's static force at rated at the knee: ISO 6336-2
   # pitting (slope 6.6, 5e7 cycles) and ISO 6336-3 bending (slope 8.7, 3e6 cycles), case-hardened steel
   sn_curves:

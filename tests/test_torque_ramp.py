@@ -171,3 +171,23 @@ def test_mesh_periods_are_each_meshs_own():
     for j, P in enumerate(tab.data.mesh_i[:tab.M, kernel.PERIODS]):
         assert res.periods[j] == len(np.unique(steps * P // tab.N))
         assert res.knot_periods[:, j].sum() == res.periods[j]
+
+
+def test_a_torque_ramp_over_a_loose_idler_is_the_reference():
+    """A loose idler (contact-only damping) flies undamped whenever both its meshes are open; a torque
+    ramp over such a flight was refused. Its slow block carries the ramp's forcing in its series:
+    the window against the train reference, ±60 % on the pinion's torque, knots a period apart."""
+    from test_loose_gears import idler_train
+
+    train = train_from_mapping(idler_train())
+    knots = 0.5 * (1 + 0.6 * np.random.default_rng(4).uniform(-1, 1, (4, 1)))
+    tab, ramp = turbulent._ramp_tables(train, 32)
+    w, r = _window_and_reference(train, knots, tab.N)
+    scale = np.ptp(w["dte_m"], axis=0)
+    assert (np.abs(r.dte_m - w["dte_m"][1:]).max(axis=0) <= 1e-6 * scale).all()
+    assert list(r.drive) == list(w["onsets_drive"]) and list(r.back) == list(w["onsets_back"])
+    assert w["onsets_back"].sum() > 0 and w["onsets_drive"].sum() > 0   # it rattles on both flanks
+    x = simulate(turbulent.with_torques(train, knots[0])).final_state
+    res = kernel.ramp_run(tab, ramp, x, tab.code_at(x, 0), knots, tab.N, tab.N * tab.h)
+    flights = [slot for slot in tab._keys.values() if (tab.data.vec[slot, kernel.VEC_WEIGHT] < 0).any()]
+    assert res.status == kernel.OK and flights  # the flight (both meshes open) was met under the ramp

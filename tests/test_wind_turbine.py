@@ -179,15 +179,13 @@ def test_a_slow_real_mode_is_not_taken_for_half_a_conjugate_pair(train):
 
 
 def test_an_unloaded_drivetrain_is_not_called_chaotic(train):
-    """No torque: the meshes float in their backlash from the rest state at +b (the HSS mesh touches
-    its drive flank now and then, 0.009 impacts a period), the free rotations give λ1 ≈ 0 (2.7e-13
-    1/s with a batch error of 3e-28 before the slow block, 7e-4 1/s with the grazing contacts) —
-    quasi-periodic, not chaos; the window is the independent reference's (2.5e-9 of each range)."""
+    """No torque: every mesh floats in its backlash, the free rotations give λ1 of rounding size
+    (2.7e-13 1/s with a batch error of 3e-28) — zero, not chaos; the window is the independent
+    reference's."""
     idle = train.with_value("rotor.torque", 0.0).with_value("generator.torque", 0.0).with_value("speed_rpm", 6.9)
     res = simulate(idle, long_transient_s=0.3, long_window_s=0.4, lyapunov_window_s=0.2, lyapunov_max_s=0.4)
-    assert res.status == "ok" and {m.regime for m in res.meshes} <= {"no-contact", "single-sided"}
-    assert all(m.impacts_per_period["back"] == 0 and m.impacts_per_period["drive"] < 0.1 for m in res.meshes)
-    assert abs(res.lle_per_s) < 1e-2 and res.motion == "quasi-periodic"
+    assert res.status == "ok" and {m.regime for m in res.meshes} == {"no-contact"}
+    assert abs(res.lle_per_s) < 1e-9 and res.motion == "quasi-periodic"
     err = reference_train.crosscheck(idle.as_dict(expanded=True), res, periods=4)
     assert np.all(err < 1e-7), err
 

@@ -563,7 +563,17 @@ class Tables:
             failed case.
         """
         slot = self.slot(code)
-        return self.data.vec[slot, VEC_XC].copy(), self._drifts[slot]
+        d = self.data
+        rest = d.vec[slot, VEC_XC].copy()
+        blk = int(np.sum(d.vec[slot, VEC_WEIGHT] < 0.0))
+        if not blk:
+            return rest, self._drifts[slot]
+        # the slow block's own rest: A_N c = −W_N g (least squares: its free angles, if any, drift)
+        A_N, g_N = d.mat[slot, SYS_AN, :blk, :blk], d.vec[slot, VEC_GN0, :blk]
+        c = np.linalg.lstsq(A_N, -g_N, rcond=None)[0]
+        rest += d.modal[slot, MODAL_V, :, :blk].real @ c
+        drifts = bool(np.abs(A_N @ c + g_N).max() > 1e-9 * max(np.abs(g_N).max(), 1e-300))
+        return rest, drifts
 
     # ---- building systems
 
@@ -606,7 +616,7 @@ class Tables:
         d.modes[slot, off:off + self.M], d.modes[slot, off + self.M] = states, stage
         self._keys[(stage, code)] = slot
         self._hkeys.append(self.hash_key(states, stage))
-        self._drifts.append(bool(d.vec[slot, VEC_XV].any() or d.vec[slot, VEC_GN0].any()))
+        self._drifts.append(bool(d.vec[slot, VEC_XV].any()))  # a slow block's: particular_rest
         _insert(d.hash, self._hkeys[-1], slot)
         if self.ramp is not None:
             self.ramp.add(self, slot)
@@ -1019,6 +1029,8 @@ def _slow_block_size(w, n_zero):
     size = np.sort(np.abs(w))
     n, top = len(size), size[-1] if len(size) else 0.0
     d = max(n_zero, int(np.sum(size <= SLOW_RATIO * top)))
+    if d == n_zero:  # no slow mode beside the zeros
+        return n_zero
     while d < n and size[d] < 1e-2 * top:
         if d > 0 and size[d] >= SLOW_GAP * size[d - 1]:
             break
@@ -1986,7 +1998,7 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
 
 
 @_compiled_only
-def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
+def _start_piece(d, slot, z, ang, x, dd, vv, tmp, Y, Ytmp, zt):
     """Start a piece from the state itself: offsets in z that make the modal form give x, δ = dd and
     δ̇ = vv at s = 0 exactly (x(s) = x + X(s) − X(0)).  The modal form reproduces a state only to
     |V V⁻¹ − I|·|x| (1.9e-12 m of δ on a 5-MW mesh, 1e-14 m beside a δ scale of 1e-5), and two meshes
@@ -1994,8 +2006,7 @@ def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
     the surface it had just crossed: chatter."""
     nx, M = d.cd.shape[1], d.cd.shape[0]
     zo = nx * (BLOCK_TERMS + 1)
-    no = np.empty((0, 0))
-    _propagate_modal(d, slot, z, ang, 0.0, tmp, no, no, np.empty(0, dtype=np.complex128), False)
+    _propagate_modal(d, slot, z, ang, 0.0, tmp, Y, Ytmp, zt, False)  # the loop's arrays: one compiled signature
     for i in range(nx):
         z[zo + i] = x[i] - tmp[i]
     for j in range(M):
@@ -2335,7 +2346,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             _rebase(d, slot, tau0 + s)
         _modal_coeffs(d, slot, xs, ang, z)
         if M > 1 or _block_size(d, slot):  # (one mesh cannot be put back across its surface by another)
-            _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp)
+            _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp, Y, Ytmp, zt)
         _deltas_at(d, slot, z, ang, end - s, d_end, v_end)
         sc, jc, nr, thr = -1.0, -1, 0, 0.0
         for j in range(M):
@@ -2654,7 +2665,9 @@ def loop_helpers(data: Data) -> list:
             (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, i, f)), (_ramp_slot, (D, i)),
             (_modal_coeffs, (D, i, v, v, c)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
-            (_copy2, (m, m)), (_find, (D, i, types.int64[::1], i))]
+            (_copy2, (m, m)), (_find, (D, i, types.int64[::1], i)), (_block_size, (D, i)), (_block_ramp, (D, i, f)),
+            (_start_piece, (D, i, c, v, v, v, v, v, m, m, c)),
+            (_block_forced, (m, types.complex128[:, ::1], v, v, i, f, v))]
 
 
 # ---------------------------------------------------------------- torque ramps (a turbulent input)
