@@ -32,7 +32,7 @@ def _kinds(train) -> set:
 FAST = [2, 11]
 # answered, simulated only (the reference over their T0 of 0.1–11 s takes minutes); the chaotic
 # ones of the first 16 (6, 10, 12, 13: 2–65 s each) are left to benchmarks/train_box.py
-SLOW = [0, 1, 3, 4, 5, 7, 8, 9, 14]
+SLOW = [0, 1, 3, 4, 5, 7, 8, 9, 14, 18]  # 18: "not converged" beside slow damped modes before the slow block
 CHATTER = 15  # loose planets (contact-only damping): chattered (more than 16 contact switches in a sample step)
 
 

@@ -563,17 +563,7 @@ class Tables:
             failed case.
         """
         slot = self.slot(code)
-        d = self.data
-        rest = d.vec[slot, VEC_XC].copy()
-        blk = int(np.sum(d.vec[slot, VEC_WEIGHT] < 0.0))
-        if not blk:
-            return rest, self._drifts[slot]
-        # the slow block's own rest: A_N c = −W_N g (least squares: its free angles, if any, drift)
-        A_N, g_N = d.mat[slot, SYS_AN, :blk, :blk], d.vec[slot, VEC_GN0, :blk]
-        c = np.linalg.lstsq(A_N, -g_N, rcond=None)[0]
-        rest += d.modal[slot, MODAL_V, :, :blk].real @ c
-        drifts = bool(np.abs(A_N @ c + g_N).max() > 1e-9 * max(np.abs(g_N).max(), 1e-300))
-        return rest, drifts
+        return self.data.vec[slot, VEC_XC].copy(), self._drifts[slot]
 
     # ---- building systems
 
@@ -616,7 +606,7 @@ class Tables:
         d.modes[slot, off:off + self.M], d.modes[slot, off + self.M] = states, stage
         self._keys[(stage, code)] = slot
         self._hkeys.append(self.hash_key(states, stage))
-        self._drifts.append(bool(d.vec[slot, VEC_XV].any()))  # a slow block's: particular_rest
+        self._drifts.append(bool(d.vec[slot, VEC_XV].any() or d.vec[slot, VEC_GN0].any()))  # (a slow block: its zeros)
         _insert(d.hash, self._hkeys[-1], slot)
         if self.ramp is not None:
             self.ramp.add(self, slot)
@@ -1022,14 +1012,14 @@ def _modal_forms_of(A, w, v, n_zero=None, n_flight=None):
 def _slow_block_size(w, n_zero):
     """How many eigenvalues (the n_zero zeros first) form the slow block: those below SLOW_RATIO·max|λ|,
     if the next is SLOW_GAP times larger (else up to the first such gap below 1e-2·max|λ|); n_zero if
-    there is no slow mode or no gap.  A mode that slow cannot carry a particular solution: x_p's
+    there is no zero, no slow mode or no gap.  A mode that slow cannot carry a particular solution: x_p's
     −(W_j g)/λ_j and the homogeneous part cancel to 1/(|λ| h) of the step's motion (λ = 0.21 1/s
     beside 8.5e3 lost five digits of δ̇ and made a loose planet chatter), so its motion is a series
     in s instead, forced exactly."""
     size = np.sort(np.abs(w))
     n, top = len(size), size[-1] if len(size) else 0.0
     d = max(n_zero, int(np.sum(size <= SLOW_RATIO * top)))
-    if d == n_zero:  # no slow mode beside the zeros
+    if d == n_zero or n_zero == 0:  # no slow mode beside the zeros (alone, a slow mode keeps its modal form)
         return n_zero
     while d < n and size[d] < 1e-2 * top:
         if d > 0 and size[d] >= SLOW_GAP * size[d - 1]:
