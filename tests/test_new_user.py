@@ -7,9 +7,11 @@ Benettin cross-check, the pair file.
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -118,11 +120,20 @@ def test_counts_accept_exponent_form(tmp_path):
 def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
     out = tmp_path / "s.parquet"
     proc = subprocess.Popen(CLI + ["sweep", "--param", "backlash_m", "--from", "0", "--to", "1e-4", "--points",
-                                   "1e5", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6)  # past the start-up: 2·10⁵ points take minutes, so the sweep is running
+                                   "1e5", "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    err = []
+    pump = threading.Thread(target=lambda: err.extend(iter(lambda: proc.stderr.read(1), "")), daemon=True)
+    pump.start()
+    # interrupt once the sweep runs (its progress counts cases; 2·10⁵ points take minutes): on a busy
+    # machine the start-up (imports, numba's cache) took longer than a fixed wait
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and not re.search(r"\| *[1-9][0-9]*/200000", "".join(err)):
+        time.sleep(0.2)
     assert proc.poll() is None
     proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=60)
+    proc.wait(timeout=120)
+    pump.join(10)
+    stderr = "".join(err)
     assert proc.returncode == 130, stderr[-2000:]
     assert stderr.rstrip().endswith("gearstudy: interrupted") and "Traceback" not in stderr
     assert list(tmp_path.iterdir()) == []
