@@ -119,8 +119,13 @@ def test_counts_accept_exponent_form(tmp_path):
 
 def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
     out = tmp_path / "s.parquet"
-    proc = subprocess.Popen(CLI + ["sweep", "--param", "backlash_m", "--from", "0", "--to", "1e-4", "--points",
-                                   "1e5", "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    # as from a terminal: a suite started in the background (`cmd &` in a script) hands its children
+    # SIGINT ignored, and Python keeps it ignored, so the sweep starts with the default restored
+    default_sigint = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
+                      "os.execv(sys.executable, [sys.executable, '-m', 'gearstudy.cli', *sys.argv[1:]])")
+    proc = subprocess.Popen([sys.executable, "-c", default_sigint, "sweep", "--param", "backlash_m", "--from", "0",
+                             "--to", "1e-4", "--points", "1e5", "--out", str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     err = []
     pump = threading.Thread(target=lambda: err.extend(iter(lambda: proc.stderr.read(1), "")), daemon=True)
     pump.start()
