@@ -70,6 +70,11 @@ STATUS_MESSAGES = {
 # A compiled helper that only compiled code calls gets no Python or C entry point: each would unbox
 # all of Data's fields, and the wrappers were ~5 s of a cold start.  Calling one from Python crashes.
 _compiled_only = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+# A helper that allocates nothing and returns no array borrows its arguments: compiled with NRT it
+# increfs and decrefs every array of Data (~20 atomic operations each) at every call, which was a
+# third of a train's run time (perf: NRT_incref/NRT_decref); without NRT it touches no refcount.
+# What it calls is compiled the same way, so nothing below it may allocate.
+_borrowing = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True, _nrt=False)
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
@@ -1738,7 +1743,7 @@ def _region(delta, b):
     return FREE
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)  # borrowing (see _borrowing), and callable from Python
 def _phases(d, k, wave, err):
     """cos, sin of the harmonic angles and e_j, ė_j at sample k: from the tables, or from the
     exact integer phase 2π (p k mod N)/N."""
@@ -1797,12 +1802,11 @@ def region_code(d, x, k):
 # Modal form: x(s) = x_p + Σ_m w_m Re(V[:, j_m] e^{λ_j s} z_j) over one representative j_m of
 # each real eigenvalue (w = 1) or conjugate pair (w = 2): half the complex exponentials.
 
-@_compiled_only
-def _modal_coeffs(d, slot, x, ang, z):
+@_borrowing
+def _modal_coeffs(d, slot, x, ang, z, y):
     """z_m ← (V⁻¹ (x − x_p))_j for the representative modes of the system in `slot`, x_p at the
     harmonic angles `ang` (s = 0 from the piece start)."""
     nx = x.shape[0]
-    y = np.empty(nx)
     for i in range(nx):
         y[i] = x[i] - d.vec[slot, VEC_XC, i]
     for hh in range(d.harm.shape[0]):
@@ -1842,7 +1846,7 @@ def _series(z, m, s, nx):
     return c
 
 
-@_compiled_only
+@_borrowing
 def _delta_at(d, slot, jm, z, ang, s):
     """(δ, δ̇) of mesh jm at offset s from a piece start with modal coefficients z and angles ang."""
     nx, M = d.cd.shape[1], d.cd.shape[0]
@@ -1873,7 +1877,7 @@ def _delta_at(d, slot, jm, z, ang, s):
     return dd + z[zo + nx + jm].real, vv + z[zo + nx + M + jm].real
 
 
-@_compiled_only
+@_borrowing
 def _deltas_at(d, slot, z, ang, s, dout, vout):
     """(δ_j, δ̇_j) of every mesh at offset s (as _delta_at, the harmonics' and modes' exponentials
     computed once for all meshes)."""
@@ -1913,12 +1917,10 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
         vout[j] += z[zo + nx + M + j].real
 
 
-@_compiled_only
-def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
-    """out ← x(s) in the system of `slot`; with tangent also Y ← exp(A s) Y, mode by mode (the same
-    exponentials; never forming exp(A s): 2·nx² flops a mode and column instead of nx³ + nx² a column)."""
+@_borrowing
+def _modal_state(d, slot, z, ang, s, out):
+    """out ← x(s) in the system of `slot` from the piece's modal coefficients z and angles ang."""
     nx = out.shape[0]
-    p = Y.shape[1]
     for i in range(nx):
         out[i] = d.vec[slot, VEC_XC, i] + d.vec[slot, VEC_XV, i] * s + d.vec[slot, VEC_P2, i] * (s * s)
     for hh in range(d.harm.shape[0]):
@@ -1927,15 +1929,37 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
         for i in range(nx):
             xh = d.hvec[slot, HV_X, hh, i]
             out[i] += xh.real * c - xh.imag * sn
-    if tangent:
+    for m in range(d.modes[slot, 0]):
+        j = d.modes[slot, 1 + m]
+        w = d.vec[slot, VEC_WEIGHT, m]
+        if w < 0.0:  # a member of the slow block: its series in s
+            c = _series(z, m, s, nx)
+            for i in range(nx):
+                out[i] += d.modal[slot, MODAL_V, i, j].real * c
+            continue
+        ez = np.exp(d.lam[slot, j] * s) * z[m]
         for i in range(nx):
-            for k in range(p):
-                Ytmp[i, k] = 0.0
+            out[i] += w * (d.modal[slot, MODAL_V, i, j] * ez).real
+    zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
+    for i in range(nx):
+        out[i] += z[zo + i].real
+
+
+@_borrowing
+def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent, work):
+    """out ← x(s) in the system of `slot`; with tangent also Y ← exp(A s) Y, mode by mode (never
+    forming exp(A s): 2·nx² flops a mode and column instead of nx³ + nx² a column)."""
+    _modal_state(d, slot, z, ang, s, out)
+    if not tangent:
+        return
+    nx = out.shape[0]
+    p = Y.shape[1]
+    for i in range(nx):
+        for k in range(p):
+            Ytmp[i, k] = 0.0
     blk = _block_size(d, slot)
-    if tangent and blk:  # the slow block: U_N exp(A_N s) W_N Y, the series in Horner form
-        WY = np.empty((blk, p))
-        E = np.empty((blk, p))
-        T = np.empty((blk, p))
+    if blk:  # the slow block: U_N exp(A_N s) W_N Y, the series in Horner form
+        WY, E, T = work[0], work[1], work[2]
         for m in range(blk):
             for k in range(p):
                 acc = 0.0
@@ -1961,34 +1985,23 @@ def _propagate_modal(d, slot, z, ang, s, out, Y, Ytmp, zt, tangent):
     for m in range(d.modes[slot, 0]):
         j = d.modes[slot, 1 + m]
         w = d.vec[slot, VEC_WEIGHT, m]
-        if w < 0.0:  # a member of the slow block: its series in s
-            c = _series(z, m, s, nx)
-            for i in range(nx):
-                out[i] += d.modal[slot, MODAL_V, i, j].real * c
+        if w < 0.0:  # a member of the slow block (above)
             continue
         e = np.exp(d.lam[slot, j] * s)
-        ez = e * z[m]
+        for k in range(p):
+            acc = 0j
+            for b in range(nx):
+                acc += d.modal[slot, MODAL_VINV, j, b] * Y[b, k]
+            zt[k] = w * e * acc
         for i in range(nx):
-            out[i] += w * (d.modal[slot, MODAL_V, i, j] * ez).real
-        if tangent:
+            v = d.modal[slot, MODAL_V, i, j]
             for k in range(p):
-                acc = 0j
-                for b in range(nx):
-                    acc += d.modal[slot, MODAL_VINV, j, b] * Y[b, k]
-                zt[k] = w * e * acc
-            for i in range(nx):
-                v = d.modal[slot, MODAL_V, i, j]
-                for k in range(p):
-                    Ytmp[i, k] += (v * zt[k]).real
-    zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
-    for i in range(nx):
-        out[i] += z[zo + i].real
-    if tangent:
-        _copy2(Ytmp, Y)
+                Ytmp[i, k] += (v * zt[k]).real
+    _copy2(Ytmp, Y)
 
 
-@_compiled_only
-def _start_piece(d, slot, z, ang, x, dd, vv, tmp, Y, Ytmp, zt):
+@_borrowing
+def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
     """Start a piece from the state itself: offsets in z that make the modal form give x, δ = dd and
     δ̇ = vv at s = 0 exactly (x(s) = x + X(s) − X(0)).  The modal form reproduces a state only to
     |V V⁻¹ − I|·|x| (1.9e-12 m of δ on a 5-MW mesh, 1e-14 m beside a δ scale of 1e-5), and two meshes
@@ -1996,7 +2009,7 @@ def _start_piece(d, slot, z, ang, x, dd, vv, tmp, Y, Ytmp, zt):
     the surface it had just crossed: chatter."""
     nx, M = d.cd.shape[1], d.cd.shape[0]
     zo = nx * (BLOCK_TERMS + 1)
-    _propagate_modal(d, slot, z, ang, 0.0, tmp, Y, Ytmp, zt, False)  # the loop's arrays: one compiled signature
+    _modal_state(d, slot, z, ang, 0.0, tmp)
     for i in range(nx):
         z[zo + i] = x[i] - tmp[i]
     for j in range(M):
@@ -2005,7 +2018,7 @@ def _start_piece(d, slot, z, ang, x, dd, vv, tmp, Y, Ytmp, zt):
         z[zo + nx + M + j] = vv[j] - v0
 
 
-@_compiled_only
+@_borrowing
 def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     """Root of δ_jm(s) − thr in [a, c], sign(fa) ≠ sign(fc): Newton on the exact δ, δ̇ from the
     secant guess, falling back to bisection whenever a step leaves the bracket."""
@@ -2030,7 +2043,7 @@ def _root(d, slot, jm, z, ang, thr, a, fa, c, fc):
     return c
 
 
-@_compiled_only
+@_borrowing
 def _rate_root(d, slot, jm, z, ang, a, va, c):
     """Zero of δ̇_jm in [a, c] (sign change given, va = δ̇(a)) on the exact modal form: regula falsi
     with the Illinois step (superlinear: a handful of evaluations where bisection needs ~47), the
@@ -2154,7 +2167,7 @@ def _first_crossing(d, slot, jm, r, z, ang, length, d0, v0, d1, v1, on_surface):
     return best_s, best_r, best_thr
 
 
-@_compiled_only
+@_borrowing
 def _extremum(d, slot, jm, z, ang, length, v_start, stats):
     """Widen [stats[jm, 2], stats[jm, 3]] = [δmin, δmax] by δ at the zero of δ̇ in (0, length)."""
     v = _delta_at(d, slot, jm, z, ang, _rate_root(d, slot, jm, z, ang, 0.0, v_start, length))[0]
@@ -2259,7 +2272,7 @@ def _stage_events(d, k, ev_s, ev_mesh, ev_bit):
     return stage, count
 
 
-@_compiled_only
+@_borrowing
 def _rebase(d, slot, tau):
     """A torque ramp: the particular solution of the system in ``slot`` restarted at τ (the modal form
     restarts it at every piece start): VEC_XC = P0 + P1 τ + P2 τ², VEC_XV = P1 + 2 P2 τ, and their
@@ -2324,6 +2337,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
     d_end = np.empty(M)
     v_end = np.empty(M)
     x_tmp = np.empty(nx)
+    work = np.empty((3, nx, Y.shape[1]))  # the slow block's tangent (_propagate_modal)
     crossings = 0
     iev = 0
     missing = -1
@@ -2334,9 +2348,9 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             ang[hh] = ang0[hh] + d.harm[hh] * d.omega0 * s
         if d.ramped:  # the ramp's particular solution restarted at this piece's start
             _rebase(d, slot, tau0 + s)
-        _modal_coeffs(d, slot, xs, ang, z)
+        _modal_coeffs(d, slot, xs, ang, z, x_tmp)
         if M > 1 or _block_size(d, slot):  # (one mesh cannot be put back across its surface by another)
-            _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp, Y, Ytmp, zt)
+            _start_piece(d, slot, z, ang, xs, dd, vv, x_tmp)
         _deltas_at(d, slot, z, ang, end - s, d_end, v_end)
         sc, jc, nr, thr = -1.0, -1, 0, 0.0
         for j in range(M):
@@ -2353,7 +2367,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                     if vv[j] * v_end[j] < 0.0:
                         _extremum(d, slot, j, z, ang, piece, vv[j], stats)
         if sc < 0.0:
-            _propagate_modal(d, slot, z, ang, end - s, xs, Y, Ytmp, zt, tangent)
+            _propagate_modal(d, slot, z, ang, end - s, xs, Y, Ytmp, zt, tangent, work)
             if end == h:
                 break
             # a stiffness changes at a fixed instant: the state is continuous, no saltation
@@ -2371,7 +2385,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             cur_key = key
             on_mesh, on_sign = np.int64(-1), np.int64(0)  # typed, not literal: one compiled _first_crossing
         else:
-            _propagate_modal(d, slot, z, ang, sc, xs, Y, Ytmp, zt, tangent)
+            _propagate_modal(d, slot, z, ang, sc, xs, Y, Ytmp, zt, tangent, work)
             s += sc
             on_mesh = jc
             on_sign = 1 if thr > 0.0 or (thr == 0.0 and nr == DRIVE) else -1
@@ -2610,7 +2624,7 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                             ang0[hh] = 2.0 * math.pi * ((d.harm[hh] * k) % N) / N
                         if d.ramped:
                             _rebase(d, slot, i * h)
-                        _modal_coeffs(d, slot, x_start, ang0, z)
+                        _modal_coeffs(d, slot, x_start, ang0, z, xn)
                         have_z = True
                     _extremum(d, slot, j, z, ang0, h, v0[j], stats)
         if tangent and qr_every > 0 and ((n + 1) % qr_every == 0 or (k + 1) == N):
@@ -2651,12 +2665,12 @@ def loop_helpers(data: Data) -> list:
     D, i, f = typeof(data), types.int64, types.float64
     v, c, m = types.float64[::1], types.complex128[::1], types.float64[:, ::1]
     return [(_deltas_at, (D, i, c, v, f, v, v)), (_delta_at, (D, i, i, c, v, f)),
-            (_propagate_modal, (D, i, c, v, f, v, m, m, c, types.boolean)), (_root, (D, i, i, c, v, f, f, f, f, f)),
+            (_propagate_modal, (D, i, c, v, f, v, m, m, c, types.boolean, types.float64[:, :, ::1])), (_root, (D, i, i, c, v, f, f, f, f, f)),
             (_rate_root, (D, i, i, c, v, f, f, f)), (_rebase, (D, i, f)), (_ramp_slot, (D, i)),
-            (_modal_coeffs, (D, i, v, v, c)),
+            (_modal_coeffs, (D, i, v, v, c, v)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
             (_copy2, (m, m)), (_find, (D, i, types.int64[::1], i)), (_block_size, (D, i)), (_block_ramp, (D, i, f)),
-            (_start_piece, (D, i, c, v, v, v, v, v, m, m, c)),
+            (_start_piece, (D, i, c, v, v, v, v, v)), (_modal_state, (D, i, c, v, f, v)),
             (_block_forced, (m, types.complex128[:, ::1], v, v, i, f, v))]
 
 
