@@ -2498,6 +2498,8 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
     cur_key = -1
     slot = -1
     xp_slot = -1
+    view_slot = -1
+    Phi, xc_slot, xv_slot, xh = d.mat[0, SYS_EXP], d.vec[0, VEC_XC], d.vec[0, VEC_XV], d.hvec[0, HV_X]
     stage, n_ev = 0, 0
     _phases(d, (n0 + i0) % N, wave1, err1)
     for i in range(i0, nsteps):
@@ -2535,7 +2537,9 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                 err1[j, 0], err1[j, 1] = d.err[k + 1, j, 0], d.err[k + 1, j, 1]
         else:
             _phases(d, k + 1, wave1, err1)
-        Phi, xc, xv, xh = d.mat[slot, SYS_EXP], d.vec[slot, VEC_XC], d.vec[slot, VEC_XV], d.hvec[slot, HV_X]
+        if slot != view_slot:  # views made once per system met, not per step (each costs two refcount atomics)
+            Phi, xc_slot, xv_slot, xh = d.mat[slot, SYS_EXP], d.vec[slot, VEC_XC], d.vec[slot, VEC_XV], d.hvec[slot, HV_X]
+            view_slot = slot
         if d.ramped:  # torque ramp: x_p and its slope at this step's start (no reuse of the last step's end)
             tau = i * h
             for a in range(nx):
@@ -2543,8 +2547,8 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                 xcl[a] = d.vec[slot, VEC_P0, a] + p1 * tau + p2 * (tau * tau)
                 xvl[a] = p1 + 2.0 * p2 * tau
                 xql[a] = p2 * (h * h)
-            xc, xv = xcl, xvl
             xp_slot = -1
+        xc, xv = (xcl, xvl) if d.ramped else (xc_slot, xv_slot)
         if xp_slot == slot:
             for a in range(nx):
                 xp0[a] = xp1[a]
@@ -2591,7 +2595,7 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
             for a in range(nx):
                 x[a] = xn[a]
             if tangent:
-                _matmul_into(d.mat[slot, SYS_EXP], Y, Ytmp)
+                _matmul_into(Phi, Y, Ytmp)
         else:
             status, code, cur_key, slot = _slow_step(
                 d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s, ev_mesh, ev_bit, tangent, record,
