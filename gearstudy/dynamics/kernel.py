@@ -1870,7 +1870,8 @@ def _delta_at(d, slot, jm, z, ang, s):
             dd += d.mproj[slot, MP_D, jm, j].real * c
             vv += d.mproj[slot, MP_V, jm, j].real * c
             continue
-        ez = np.exp(d.lam[slot, j] * s) * z[m]
+        # exp(0) z = z exactly: a piece start (_start_piece) needs no exponentials
+        ez = z[m] if s == 0.0 else np.exp(d.lam[slot, j] * s) * z[m]
         dd += wm * (d.mproj[slot, MP_D, jm, j] * ez).real
         vv += wm * (d.mproj[slot, MP_V, jm, j] * ez).real
     zo = nx * (BLOCK_TERMS + 1)  # the piece's offsets (_start_piece)
@@ -2013,41 +2014,9 @@ def _start_piece(d, slot, z, ang, x, dd, vv, tmp):
     for i in range(nx):
         z[zo + i] = x[i] - tmp[i]
     for j in range(M):
-        m0, v0 = _delta_start(d, slot, j, z, ang)
+        m0, v0 = _delta_at(d, slot, j, z, ang, 0.0)
         z[zo + nx + j] = dd[j] - m0
         z[zo + nx + M + j] = vv[j] - v0
-
-
-@_borrowing
-def _delta_start(d, slot, jm, z, ang):
-    """_delta_at(d, slot, jm, z, ang, 0.0) without offsets, bit for bit, without its exponentials:
-    at s = 0 every term of _delta_at reduces exactly (s·c = 0, a + 0 = a, exp(0) z = z), so only the
-    harmonics' sines and cosines are left (a 27-mode 5-MW mesh: 27 complex exponentials saved)."""
-    nx = d.cd.shape[1]
-    dd = d.proj[slot, PR_DC, jm] + d.proj[slot, PR_DV, jm] * 0.0 + d.proj[slot, PR_DA, jm] * 0.0
-    vv = d.proj[slot, PR_VC, jm] + d.proj[slot, PR_VV, jm] * 0.0 + d.proj[slot, PR_VA, jm] * 0.0
-    for hh in range(d.harm.shape[0]):
-        a = ang[hh] + d.harm[hh] * d.omega0 * 0.0
-        c, sn = math.cos(a), math.sin(a)
-        dh, vh = d.hproj[slot, HP_D, hh, jm], d.hproj[slot, HP_V, hh, jm]
-        dd += dh.real * c - dh.imag * sn
-        vv += vh.real * c - vh.imag * sn
-    w = d.mesh[jm, OMEGA]
-    a = ang[d.mesh_i[jm, HARMONIC]] + w * 0.0 + d.mesh[jm, PHI]
-    dd -= d.mesh[jm, EM] + d.mesh[jm, ER] * math.sin(a)
-    vv -= d.mesh[jm, ER] * w * math.cos(a)
-    for m in range(d.modes[slot, 0]):
-        j = d.modes[slot, 1 + m]
-        wm = d.vec[slot, VEC_WEIGHT, m]
-        if wm < 0.0:  # a member of the slow block: its series at s = 0 is its first coefficient
-            c = _series(z, m, 0.0, nx)
-            dd += d.mproj[slot, MP_D, jm, j].real * c
-            vv += d.mproj[slot, MP_V, jm, j].real * c
-            continue
-        ez = z[m]
-        dd += wm * (d.mproj[slot, MP_D, jm, j] * ez).real
-        vv += wm * (d.mproj[slot, MP_V, jm, j] * ez).real
-    return dd, vv
 
 
 @_borrowing
@@ -2706,7 +2675,7 @@ def loop_helpers(data: Data) -> list:
             (_modal_coeffs, (D, i, v, v, c, v)),
             (_extremum, (D, i, i, c, v, f, f, m)), (_rhs_slot, (D, i, v, v, v)), (_matmul_into, (m, m, m)),
             (_copy2, (m, m)), (_find, (D, i, types.int64[::1], i)), (_block_size, (D, i)), (_block_ramp, (D, i, f)),
-            (_start_piece, (D, i, c, v, v, v, v, v)), (_delta_start, (D, i, i, c, v)), (_modal_state, (D, i, c, v, f, v)),
+            (_start_piece, (D, i, c, v, v, v, v, v)), (_modal_state, (D, i, c, v, f, v)),
             (_block_forced, (m, types.complex128[:, ::1], v, v, i, f, v))]
 
 
