@@ -2359,11 +2359,14 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                                          on_sign if on_mesh == j else on_sign * 0)
             if sj >= 0.0 and (sc < 0.0 or sj < sc):
                 sc, jc, nr, thr = sj, j, rj, tj
+        if sc > 0.0:  # (d_end, v_end): δ, δ̇ where this piece ends
+            _deltas_at(d, slot, z, ang, sc, d_end, v_end)
+        elif sc == 0.0:
+            for j in range(M):
+                d_end[j], v_end[j] = dd[j], vv[j]
         if record:  # an extremum of some δ inside this piece of the step
             piece = end - s if sc < 0.0 else sc
             if piece > 0.0:
-                if sc >= 0.0:
-                    _deltas_at(d, slot, z, ang, piece, d_end, v_end)
                 for j in range(M):
                     if vv[j] * v_end[j] < 0.0:
                         _extremum(d, slot, j, z, ang, piece, vv[j], stats)
@@ -2410,23 +2413,30 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             crossings += 1
             if crossings > MAX_CROSSINGS_PER_STEP * M:
                 return TOO_MANY_SWITCHES, code, cur_key, slot
-        # δ and δ̇ of every mesh at the new piece start (the crossing mesh: on its surface)
+        # δ and δ̇ of every mesh at the new piece start (the crossing mesh: on its surface).  Where
+        # _start_piece sets them, they carry over from the piece just ended, whose modal form located
+        # the crossings: recomputed from xs they would jump by the modal round trip, enough to put a
+        # mesh that switched an instant before back across its surface (identical planets: chatter).
         for hh in range(H):
             ang[hh] = ang0[hh] + d.harm[hh] * d.omega0 * s
-        for j in range(M):
-            w = d.mesh[j, OMEGA]
-            a_j = ang[d.mesh_i[j, HARMONIC]] + d.mesh[j, PHI]
-            dj = -d.mesh[j, EM] - d.mesh[j, ER] * math.sin(a_j)
-            vj = -d.mesh[j, ER] * w * math.cos(a_j)
-            for a in range(nx):
-                dj += d.cd[j, a] * xs[a]
-                vj += d.cv[j, a] * xs[a]
-            dd[j], vv[j] = dj, vj
-        for r in range(M, d.mesh.shape[0]):  # te_harmonics terms
-            j = d.mesh_i[r, OWNER]
-            a_j = ang[d.mesh_i[r, HARMONIC]] + d.mesh[r, PHI]
-            dd[j] -= d.mesh[r, ER] * math.sin(a_j)
-            vv[j] -= d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a_j)
+        if M > 1 or _block_size(d, slot):
+            for j in range(M):
+                dd[j], vv[j] = d_end[j], v_end[j]
+        else:
+            for j in range(M):
+                w = d.mesh[j, OMEGA]
+                a_j = ang[d.mesh_i[j, HARMONIC]] + d.mesh[j, PHI]
+                dj = -d.mesh[j, EM] - d.mesh[j, ER] * math.sin(a_j)
+                vj = -d.mesh[j, ER] * w * math.cos(a_j)
+                for a in range(nx):
+                    dj += d.cd[j, a] * xs[a]
+                    vj += d.cv[j, a] * xs[a]
+                dd[j], vv[j] = dj, vj
+            for r in range(M, d.mesh.shape[0]):  # te_harmonics terms
+                j = d.mesh_i[r, OWNER]
+                a_j = ang[d.mesh_i[r, HARMONIC]] + d.mesh[r, PHI]
+                dd[j] -= d.mesh[r, ER] * math.sin(a_j)
+                vv[j] -= d.mesh[r, ER] * d.mesh[r, OMEGA] * math.cos(a_j)
         if on_mesh >= 0 and sc >= 0.0:
             dd[on_mesh] = thr  # on the surface by construction
             if tangent and d.contact_damping and vv[on_mesh] != 0.0:
