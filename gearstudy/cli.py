@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import functools
 import json
 import math
 import os
@@ -563,28 +564,10 @@ def _parameter_help() -> str:
     return "\n".join(lines)
 
 
-def main(argv=None) -> int:
-    """Run the ``gearstudy`` command line: parse the arguments and run the subcommand.
-
-    Subcommands: ``case``, ``sweep``, ``continue``, ``nondim``, ``dictionary``, ``warm`` and
-    ``stage`` (``gearstudy COMMAND --help``). Option values may be negative numbers
-    (``--backlash -1e-5``), and ``--x0`` and ``--dimensionless`` take several numbers;
-    ``--param backlash`` means ``backlash_m``.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The arguments after the program name (default ``sys.argv[1:]``).
-
-    Returns
-    -------
-    int
-        Exit status: 0 ok (or the subcommand's own status), 2 bad input (an
-        :class:`~gearstudy.core.errors.InputError` or a file that cannot be read or written: one
-        line ``gearstudy: error: …`` on stderr), 3 numerical failure (LinAlgError,
-        FloatingPointError, OverflowError, ZeroDivisionError). A usage error exits with status 2
-        (SystemExit); anything else is a bug and raises, with its traceback.
-    """
+@functools.cache
+def _parser() -> argparse.ArgumentParser:
+    """The command line's parser, built once a process (an in-process caller runs main() many times;
+    building it costs milliseconds of argparse and gettext)."""
     from gearstudy import __version__
 
     parser = _Parser(prog="gearstudy", description=plain_text(__doc__),
@@ -707,8 +690,32 @@ def main(argv=None) -> int:
     p.add_argument("--template", default=None, help="report template (report stage)")
     p.add_argument("--style", default=None, help="report stylesheet (report stage)")
     p.set_defaults(func=cmd_stage)
+    return parser
 
-    args = parser.parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
+
+def main(argv=None) -> int:
+    """Run the ``gearstudy`` command line: parse the arguments and run the subcommand.
+
+    Subcommands: ``case``, ``sweep``, ``continue``, ``nondim``, ``dictionary``, ``warm`` and
+    ``stage`` (``gearstudy COMMAND --help``). Option values may be negative numbers
+    (``--backlash -1e-5``), and ``--x0`` and ``--dimensionless`` take several numbers;
+    ``--param backlash`` means ``backlash_m``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 ok (or the subcommand's own status), 2 bad input (an
+        :class:`~gearstudy.core.errors.InputError` or a file that cannot be read or written: one
+        line ``gearstudy: error: …`` on stderr), 3 numerical failure (LinAlgError,
+        FloatingPointError, OverflowError, ZeroDivisionError). A usage error exits with status 2
+        (SystemExit); anything else is a bug and raises, with its traceback.
+    """
+    args = _parser().parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
     if getattr(args, "param", None) == "backlash":
         args.param = "backlash_m"
     try:

@@ -1,8 +1,8 @@
 """The suite's markers, set in one place, and its session set-up.
 
-``python -m pytest -q`` runs everything (CI; pytest-xdist spreads the modules over the cores).
-``python -m pytest -m "not slow"`` is the inner loop: every test below is marked ``slow`` here
-(not in its file) because it re-runs a pipeline, a package install, a cluster, or integrates with
+``python -m pytest -q -m "not slow"`` is the README's test command and the inner loop; CI runs
+``python -m pytest -q -m slow`` as well (pytest-xdist spreads the modules over the cores). Every test
+below is marked ``slow`` here (not in its file) because it re-runs a pipeline, a package install, a cluster, or integrates with
 the independent reference for seconds; what is left still catches the mutation audit's bugs
 (``tests/mutations/run_audit.py --fast``).
 """
@@ -46,6 +46,7 @@ SLOW_TESTS = (
     "tests/test_torque_ramp.py::test_free_planets_under_a_ramp_are_the_reference",  # ~11 s reference
     "tests/test_large_trains.py::test_a_200_mesh_chain_end_to_end_against_the_reference",  # ~70 s: 402 states
     "tests/test_train_box.py::test_the_box_is_answered",  # 9 trains of the box, 0.1–11 s each
+    "tests/test_train_box.py::test_every_train_of_the_whole_box_is_answered",  # 120 trains (GEARSTUDY_TRAIN_BOX=1)
 )
 SLURM_MODULES = ("tests/slurm/",)
 

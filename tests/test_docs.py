@@ -12,7 +12,8 @@ ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 CI = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
 INSTALL_AND_RUN = 'python3.11 -m venv .venv && . .venv/bin/activate && pip install -e ".[test]" && snakemake --cores 2'
-TESTS = ".venv/bin/python -m pytest -q"
+TESTS = '.venv/bin/python -m pytest -q -m "not slow"'
+SLOW = ".venv/bin/python -m pytest -q -m slow"
 
 
 def _bash_blocks(text):
@@ -29,6 +30,7 @@ def test_quickstart_is_two_commands_and_ci_runs_them():
     assert 'pip install -q -e ".[test]"' in CI and "mkdocs build --strict" in CI
     steps = [line for line in CI.splitlines() if line.strip() and not line.startswith(("#", "export"))]
     assert steps[-1].strip() == TESTS  # the README's test command is CI's last step
+    assert steps[-2].strip() == SLOW  # and the slow checks it leaves out run just before it
 
 
 def test_readme_links_resolve():

@@ -5,15 +5,21 @@ contact-only damping with loose gears and planets, stiffness waves, reversed loa
 Each train must come back ``ok``; a short periodic one is re-integrated by the independent reference
 (`gearstudy.reference.train`) from its own first state (the DTE over one period to 1e-6 of each
 mesh's range). The loose planets that chattered (more than 16 contact switches in a sample step
-beside a slow damped rate) are answered. The whole box (120 trains) is ``benchmarks/train_box.py``
-(``train_box_unanswered``), too long for the test command's budget.
+beside a slow damped rate) are answered, and identical planets switching together do not chatter. The whole box (120 trains) is ``benchmarks/train_box.py``
+(``train_box_unanswered``), too long for the test command's budget; with ``GEARSTUDY_TRAIN_BOX=1``
+the suite runs it too, a test per train (about 1.5 h on 2 cores:
+``GEARSTUDY_TRAIN_BOX=1 python -m pytest tests/test_train_box.py -m slow --dist load``).
 """
 from __future__ import annotations
+
+import functools
+import os
 
 import numpy as np
 import pytest
 
 from gearstudy import simulate
+from gearstudy.dynamics import kernel
 from gearstudy.gearbox.train_box import sample_train_box
 from gearstudy.reference import train as reference_train
 
@@ -68,6 +74,43 @@ def test_loose_planets_that_chattered_are_answered():
     and the homogeneous part cancelled to five digits of δ̇, and the planet switched at every
     rounding (more than 16 contact switches in a sample step). The slow block carries it now."""
     _answered(CHATTER)
+
+
+# box train 60 (4 identical planets beside two parallel meshes, mesh damping always) at the start of
+# the T0 in which its sun meshes reached the back flank together and chattered (at global step 2 N)
+PLANETS_TOGETHER = [2.4316590098101827, 0.5722411195031326, 0.19239617658158395, 0.06912647300592868,
+                    -1.0808910343344116, -1.0808910343344087, -1.0808910343344063, -1.0808910343344116,
+                    1.9744341097798015, -0.027553059205571388, 0.00017129412411067546, 0.018317763046501696,
+                    0.5089390124150596, 0.5089390124127172, 0.508939012413288, 0.5089390124140225]
+
+
+def test_identical_planets_switching_together_do_not_chatter():
+    """Four sun meshes reach the back flank within picoseconds of each other. With δ recomputed from
+    the state after each switch (its rounding, 1e-16 m beside angles of 1 rad, is above the tolerance
+    of being on a surface), each planet's switch put the one before back: more than 16 switches in a
+    sample step. δ now carries over from the piece that located the switch."""
+    train = sample_train_box(61, SEED)[60]
+    tab = kernel.build_tables(train, kernel.samples_per_T0_for(train, 32))
+    x, n0 = np.array(PLANETS_TOGETHER), 2 * tab.N
+    flow = kernel.propagate(tab, x, n0, tab.code_at(x, n0), 1)
+    assert flow.status == kernel.OK
+    assert np.all(np.isfinite(x))
+
+
+WHOLE_BOX = 120
+
+
+@functools.cache
+def _whole_box():
+    return sample_train_box(WHOLE_BOX, SEED)
+
+
+@pytest.mark.skipif(os.environ.get("GEARSTUDY_TRAIN_BOX") != "1",
+                    reason="the whole box takes about 1.5 h on 2 cores: GEARSTUDY_TRAIN_BOX=1 runs it")
+@pytest.mark.parametrize("i", range(WHOLE_BOX))
+def test_every_train_of_the_whole_box_is_answered(i):
+    res = simulate(_whole_box()[i])
+    assert res.status == "ok", f"train box {SEED}:{i}: {res.status}: {res.message}"
 
 
 def test_the_box_is_seeded():
