@@ -2488,7 +2488,6 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
     z = np.empty(nx * (BLOCK_TERMS + 2) + 2 * M, dtype=np.complex128)  # modal coefficients, the slow block's series, offsets
     wave0 = np.empty((H, 2))
     wave1 = np.empty((H, 2))
-    err0 = np.empty((M, 2))
     err1 = np.empty((M, 2))
     ang0 = np.empty(H)
     ang = np.empty(H)
@@ -2513,6 +2512,12 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
     Phi, xc_slot, xv_slot, xh = d.mat[0, SYS_EXP], d.vec[0, VEC_XC], d.vec[0, VEC_XV], d.hvec[0, HV_X]
     stage, n_ev = 0, 0
     _phases(d, (n0 + i0) % N, wave1, err1)
+    for j in range(M):  # δ, δ̇ at the first step's start; each later step starts where the last ended
+        dj1, vj1 = -err1[j, 0], -err1[j, 1]
+        for a in range(nx):
+            dj1 += d.cd[j, a] * x[a]
+            vj1 += d.cv[j, a] * x[a]
+        d1[j], v1[j] = dj1, vj1
     for i in range(i0, nsteps):
         n = n0 + i
         k = n % N
@@ -2539,8 +2544,6 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
         # are the next step's start (computed once).
         for hh in range(H):
             wave0[hh, 0], wave0[hh, 1] = wave1[hh, 0], wave1[hh, 1]
-        for j in range(M):
-            err0[j, 0], err0[j, 1] = err1[j, 0], err1[j, 1]
         if d.tabulated:  # inline: a call that takes the whole Data costs more than the step
             for hh in range(H):
                 wave1[hh, 0], wave1[hh, 1] = d.wave[k + 1, hh, 0], d.wave[k + 1, hh, 1]
@@ -2591,11 +2594,9 @@ def _run(d, x, n0, state, nsteps, i0, Y, log_r, qr_every, record, samples, poinc
                 for a in range(nx):
                     xn[a] += d.vec[slot, VEC_QH, a]
         suspect = n_ev > 0
-        for j in range(M):
-            dj0, vj0, dj1, vj1 = -err0[j, 0], -err0[j, 1], -err1[j, 0], -err1[j, 1]
+        for j in range(M):  # the step start's δ, δ̇: the last step's end (the same sums on the same x)
+            dj0, vj0, dj1, vj1 = d1[j], v1[j], -err1[j, 0], -err1[j, 1]
             for a in range(nx):
-                dj0 += d.cd[j, a] * x[a]
-                vj0 += d.cv[j, a] * x[a]
                 dj1 += d.cd[j, a] * xn[a]
                 vj1 += d.cv[j, a] * xn[a]
             d0[j], v0[j], d1[j], v1[j] = dj0, vj0, dj1, vj1
