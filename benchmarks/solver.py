@@ -51,7 +51,10 @@ The machine may be shared: timings are best (and median) of several repeats, and
 gearstudy / scipy runs are interleaved so that ratios are measured side by side.
 The last printed line is machine-readable:
 ``speedup_vs_scipy=<ratio> dte_error_gearstudy=<err> dte_error_scipy=<err> per_case_ms_median=<ms>
-train_case_ms_median=<ms> train_scipy_ratio=<ratio> compile_s=<s> compile_1proc_s=<s>``
+train_case_ms_median=<ms> train_scipy_ratio=<ratio> train_limit_ratio=<ratio> compile_s=<s> compile_1proc_s=<s>
+pair_case_ms_median=<ms> planetary_case_ms_median=<ms> wind_turbine_case_ms_median=<ms>
+pair_turbulent_600s_s=<s> pair_limit_ratio=<ratio> wind_turbine_turbulent_s_per_s=<s>
+wind_turbine_limit_ratio=<ratio> dlc12_pair_s=<s> dlc12_wind_turbine_s=<s>``
 (compile_s = the cold start of a run: ``gearstudy warm --no-ramp``, the pipeline's first job, on an
 empty numba cache (``NUMBA_CACHE_DIR`` a new temporary directory), wall seconds: a helper process
 on the second core compiles the loop's helpers and the tables' builders while the main one compiles
@@ -59,7 +62,13 @@ the Newton step and the propagation loop (``gearstudy.warm``);
 compile_1proc_s = the same compile in one process: import and first default case minus the same case warm;
 ratio = selected scipy run time / time of simulate, both reaching the same steady state at
 the stated accuracy; errors = "ext"; train_scipy_ratio = the train's scipy run time / median
-train case time).  ``--train-only`` runs part 8 alone; its last line has the two train keys.
+train case time).  ``--train-only`` runs parts 8–10 alone; its last line has their keys.
+9. Per case side by side: the pair, a three-planet stage, the NREL 5-MW drivetrain (medians).
+10. Turbulent runs as the envelope study runs them, one core: the pair's 10 minutes at 11 m/s and
+   the 5-MW's 20 s at 6 m/s (the run's own wall time after its steady start).  For these and the
+   two-stage orbit (``kernel.propagate`` over 5 T0) the limit ratio: the time per sample step over
+   the fast step's arithmetic (3 nx² + nx (4 H + 3) + 4 M nx flops: nx states, H harmonics, M
+   meshes) at this core's rate, measured on the same product at the same size.
 """
 from __future__ import annotations
 
@@ -202,15 +211,17 @@ def main(argv=None):
     ap.add_argument("--ref-rtol", type=float, default=3e-14, help="reference rtol (default 3e-14)")
     ap.add_argument("--max-run-s", type=float, default=60.0,
                     help="stop tightening a scipy method once one run takes longer than this")
-    ap.add_argument("--train-only", action="store_true", help="only the train benchmark (part 8)")
+    ap.add_argument("--train-only", action="store_true", help="only the trains: parts 8-10")
     a = ap.parse_args(argv)
     quick = a.quick
     if a.train_only:
         t_start = time.perf_counter()
         train = train_benchmark(quick, a.repeats or (1 if quick else 3))
-        planetary_benchmark(3 if quick else 5)
+        cases = planetary_benchmark(3 if quick else 5)
+        turbulent = turbulent_benchmark(quick)
         print(f"\ntotal benchmark wall time {time.perf_counter() - t_start:.1f} s")
-        print(train_keys(train) + f" compile_s={cold_warm_s():.3g} compile_1proc_s={cold_compile_s():.3g}")
+        print(train_keys(train) + f" compile_s={cold_warm_s():.3g} compile_1proc_s={cold_compile_s():.3g} "
+              + " ".join(f"{k}={v:.4g}" for k, v in {**cases, **turbulent}.items()))
         return
     reps = a.repeats or (1 if quick else 3)
     gs_reps = 5
@@ -389,7 +400,8 @@ def main(argv=None):
 
     # --- the two-stage train; the planetary stage and the 5-MW drivetrain beside the pair
     train = train_benchmark(quick, reps)
-    planetary_benchmark(3 if quick else 5)
+    cases = planetary_benchmark(3 if quick else 5)
+    turbulent = turbulent_benchmark(quick)
 
     compile_s, compile_1proc_s = cold_warm_s(), cold_compile_s()
     print("\nIEC DLC 1.2 sets (the issue-32 targets: the pair's <= 180 s, the 5-MW's <= 2700 s on 2 cores):")
@@ -400,7 +412,7 @@ def main(argv=None):
     print(f"speedup_vs_scipy={speedup:.4g} dte_error_gearstudy={gs_ext:.3e} "
           f"dte_error_scipy={srow['ext']:.3e} per_case_ms_median={np.median(per_case) * 1e3:.3g} "
           + train_keys(train) + f" compile_s={compile_s:.3g} compile_1proc_s={compile_1proc_s:.3g} "
-          + " ".join(f"{k}={v:.4g}" for k, v in dlc.items()))
+          + " ".join(f"{k}={v:.4g}" for k, v in {**cases, **turbulent, **dlc}.items()))
 
 
 COLD_CASE = """
@@ -476,19 +488,104 @@ def planetary_benchmark(repeats: int = 5) -> dict:
     stage = train_from_mapping(yaml.safe_load(PLANETARY_ONLY), source="planetary stage")
     cfg = load_config(REPO / "config" / "wind_turbine.yaml")
     wind, wind_opts = study_train(cfg), solver_options(cfg)
-    cases = (("pair (paper)", GearPair(), {}), ("three-planet stage (6 meshes)", stage, {}),
-             ("NREL 5-MW drivetrain (13 meshes)", wind, wind_opts))
+    cases = (("pair (paper)", "pair_case_ms_median", GearPair(), {}),
+             ("three-planet stage (6 meshes)", "planetary_case_ms_median", stage, {}),
+             ("NREL 5-MW drivetrain (13 meshes)", "wind_turbine_case_ms_median", wind, wind_opts))
     out = {}
     print("\nper-case time (median of warm runs):")
-    for label, system, opts in cases:
+    for label, key, system, opts in cases:
         res = simulate(system, **opts)
         times = []
         for _ in range(repeats):
             t0 = time.perf_counter()
             simulate(system, **opts)
             times.append(time.perf_counter() - t0)
-        out[label] = 1e3 * float(np.median(times))
-        print(f"  {label:34s} {out[label]:9.1f} ms  ({res.method or res.status}, {res.motion})")
+        out[key] = 1e3 * float(np.median(times))
+        print(f"  {label:34s} {out[key]:9.1f} ms  ({res.method or res.status}, {res.motion})")
+    return out
+
+
+@__import__("numba").njit(cache=True)
+def _matvec_loop(A, x, y, reps):
+    """y ← A (x − y) + x, reps times: the fast step's product at its size, as the loop writes it."""
+    n = x.shape[0]
+    for _ in range(reps):
+        for a in range(n):
+            acc = x[a]
+            for b in range(n):
+                acc += A[a, b] * (x[b] - y[b])
+            y[a] = acc
+    return y
+
+
+def machine_flops(nx: int) -> float:
+    """This core's rate (flop/s) on the fast step's product at size nx (3 flops an entry), best of 5."""
+    rng = np.random.default_rng(0)
+    A = rng.standard_normal((nx, nx)) * (0.5 / nx)
+    x, y = rng.standard_normal(nx), np.zeros(nx)
+    reps = max(1, int(2e7 // (3 * nx * nx)))
+    _matvec_loop(A, x, y, 1)
+    best = min(timeit.repeat(lambda: _matvec_loop(A, x, y, reps), number=1, repeat=5))
+    return 3.0 * nx * nx * reps / best
+
+
+def step_flops(tab) -> int:
+    """Arithmetic of one fast sample step of ``gearstudy.dynamics.kernel._run`` (no switch): the
+    particular solution at the step end (4 per harmonic and state), the product Φ (x − x_p) with its
+    sums (3 nx²), the drift and rate terms (3 nx), and δ, δ̇ of each mesh at the step end (4 nx)."""
+    nx, M, H = tab.nx, tab.M, tab.data.harm.shape[0]
+    return 3 * nx * nx + nx * (4 * H + 3) + 4 * M * nx
+
+
+def limit_line(label: str, tab, seconds_per_step: float) -> float:
+    """Print and return the ratio of a measured time per step to the fast step's arithmetic at this
+    core's measured rate (1 = the loop runs at the speed of its own flops)."""
+    flops = step_flops(tab)
+    rate = machine_flops(tab.nx)
+    ratio = seconds_per_step / (flops / rate)
+    print(f"  {label}: {seconds_per_step * 1e9:.0f} ns a step; the fast step's {flops} flops at this core's "
+          f"{rate / 1e9:.2f} Gflop/s take {flops / rate * 1e9:.0f} ns: limit ratio {ratio:.3g}")
+    return ratio
+
+
+def _study_config(name: str) -> dict:
+    from gearstudy.config.study import load_config
+
+    cfg = load_config(REPO / "config" / "config.yaml")
+    for k, v in load_config(REPO / "config" / name).items():   # Snakemake's merge: key by key, one level down
+        cfg[k] = {**cfg[k], **v} if isinstance(v, dict) and isinstance(cfg.get(k), dict) else v
+    return cfg
+
+
+def turbulent_benchmark(quick: bool) -> dict:
+    """Issue 33's turbulent runs, one core: the pair's 10-minute run at 11 m/s (config/envelope.yaml)
+    and the 5-MW's at 6 m/s (config/wind_turbine.yaml) over 20 s (quick: 60 s and 5 s, scaled), as
+    the study runs them (``gearstudy.stages.envelope.turbulent_bin``: the run's own wall time, after
+    its steady start); and each run's time per sample step against the arithmetic limit."""
+    from gearstudy.config import envelope as ec
+    from gearstudy.dynamics import kernel
+    from gearstudy.stages import envelope as es
+
+    out = {}
+    print("\nturbulent runs (one core; issue-33 targets: the pair's 600 s <= 2 s, the 5-MW <= 0.05 s per simulated s):")
+    for key, limit_key, name, wind, duration in (
+            ("pair_turbulent_600s_s", "pair_limit_ratio", "envelope.yaml", 11.0, 60.0 if quick else 600.0),
+            ("wind_turbine_turbulent_s_per_s", "wind_turbine_limit_ratio", "wind_turbine.yaml", 6.0, 5.0 if quick else 20.0)):
+        cfg = _study_config(name)
+        rows = ec.bin_rows(ec.envelope_section(cfg))
+        row = min((r for r in rows if r["rotor_rpm"] > 0), key=lambda r: abs(r["wind_m_s"] - wind))
+        for seconds in (1.0, duration):  # a short run first: the compiled driver loaded, the tables built
+            cfg["turbulence"] = {**cfg["turbulence"], "duration_s": seconds}
+            res = es.turbulent_bin(cfg, row)
+        wall = float(res[0]["wall_s"])
+        system = es.turbulent_input(cfg, row)["system"]
+        n_T0 = kernel.samples_per_T0_for(model.as_system(system), es.solver_opts(cfg).samples_per_period)
+        tab = kernel.build_tables(system, n_T0)
+        steps = duration / tab.h
+        out[key] = wall * 600.0 / duration if key.startswith("pair") else wall / duration
+        print(f"  {name} at {row['wind_m_s']:g} m/s: {duration:g} s simulated in {wall:.2f} s ({res[0]['status']}; "
+              f"{steps:.3g} steps of {tab.nx} states, {tab.M} meshes): {key}={out[key]:.4g}")
+        out[limit_key] = limit_line("time per step", tab, wall / steps)
     return out
 
 
@@ -524,7 +621,8 @@ def dlc_benchmark(quick: bool) -> dict:
 
 
 def train_keys(train: dict) -> str:
-    return f"train_case_ms_median={train['case_ms']:.4g} train_scipy_ratio={train['ratio']:.4g}"
+    return (f"train_case_ms_median={train['case_ms']:.4g} train_scipy_ratio={train['ratio']:.4g} "
+            f"train_limit_ratio={train['limit']:.3g}")
 
 
 def cli_train_case(path, rpm) -> str:
@@ -715,7 +813,18 @@ def train_benchmark(quick: bool, reps: int) -> dict:
               f"most accurate run, ext error {scipy_row['ext']:.2e} > target {target:.2e}"))
     print(f"scipy from rest to the steady state: {scipy_row['t']:.2f} s ({how}); "
           f"ratio scipy / gearstudy case = {ratio:.4g}x")
-    return {"case_ms": case_ms, "ratio": ratio, "scipy_s": scipy_row["t"], "gs_err": gs_err}
+    # the propagation loop alone on the orbit (from its state at a section point), against the arithmetic
+    from gearstudy.dynamics import kernel
+
+    tab = kernel.build_tables(train, N)
+    periods = 5
+    kernel.propagate(tab, np.array(res.final_state), 0, tab.code_at(np.array(res.final_state), 0), 1)
+    x = np.array(res.final_state)
+    t0 = time.perf_counter()
+    kernel.propagate(tab, x, 0, tab.code_at(x, 0), periods)
+    per_step = (time.perf_counter() - t0) / (periods * N)
+    limit = limit_line(f"two-stage orbit, {periods} T0 of kernel.propagate ({N} steps a T0)", tab, per_step)
+    return {"case_ms": case_ms, "ratio": ratio, "scipy_s": scipy_row["t"], "gs_err": gs_err, "limit": limit}
 
 
 def per_case_times(count):
