@@ -78,7 +78,7 @@ _borrowing = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_c
 
 
 # layouts of the grouped arrays of Data (one array per role keeps the compiled calls cheap)
-EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG = range(8)  # Data.mesh[r, ·]
+EM, ER, PHI, BACKLASH, SWITCH, OMEGA, AMPLITUDE, LAG, COS_PHI, SIN_PHI = range(10)  # Data.mesh[r, ·]
 HARMONIC, PERIODS, WEIGHT, WAVED, OWNER, RADIX = range(6)  # Data.mesh_i[r, ·]
 SYS_A, SYS_EXP, SYS_AN, RAMP_S, RAMP_W, RAMP_Z, RAMP_WG = range(7)  # Data.mat[slot, ·]: A, exp(A h), the slow
 #   block's A_N; a torque ramp's S, W, Z and W_N G
@@ -817,7 +817,7 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, 
                te_phase, te_p, te_harmonic, lag):
     M = em.shape[0]
     K = te_mesh.shape[0]
-    mesh = np.zeros((M + K, 8))
+    mesh = np.zeros((M + K, 10))
     mesh_i = np.zeros((M + K, 5), dtype=np.int64)
     err = np.empty((N + 1 if tabulate else 0, M, 2))
     for j in range(M):
@@ -825,6 +825,7 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, 
         mesh[j, EM], mesh[j, ER], mesh[j, PHI], mesh[j, BACKLASH], mesh[j, SWITCH], mesh[j, OMEGA] = (
             em[j], er[j], phi[j], b[j], switch[j], w)
         mesh[j, AMPLITUDE], mesh[j, LAG] = amplitude[j], lag[j] * N   # the lag in units of 1/N period
+        mesh[j, COS_PHI], mesh[j, SIN_PHI] = math.cos(phi[j]), math.sin(phi[j])  # once, not per δ evaluated
         mesh_i[j, HARMONIC], mesh_i[j, PERIODS], mesh_i[j, WAVED] = harmonic[j], p[j], waved[j]
         mesh_i[j, OWNER] = j
         if tabulate:
@@ -835,6 +836,7 @@ def _case_core(N, tabulate, omega0, em, er, phi, b, switch, p, harmonic, waved, 
     for t in range(K):  # the te_harmonics terms, after the meshes' own rows
         r, j = M + t, te_mesh[t]
         mesh[r, ER], mesh[r, PHI], mesh[r, OMEGA] = te_amplitude[t], te_phase[t], te_p[t] * omega0
+        mesh[r, COS_PHI], mesh[r, SIN_PHI] = math.cos(te_phase[t]), math.sin(te_phase[t])
         mesh_i[r, HARMONIC], mesh_i[r, PERIODS], mesh_i[r, OWNER] = te_harmonic[t], te_p[t], j
         if tabulate:
             for k in range(N + 1):
@@ -1896,7 +1898,7 @@ def _deltas_at(d, slot, z, ang, s, dout, vout):
             dout[j] += dh.real * c - dh.imag * sn
             vout[j] += vh.real * c - vh.imag * sn
             if d.mesh_i[j, HARMONIC] == hh:  # the mesh's own transmission error: sin(a + φ), cos(a + φ)
-                cp, sp = math.cos(d.mesh[j, PHI]), math.sin(d.mesh[j, PHI])
+                cp, sp = d.mesh[j, COS_PHI], d.mesh[j, SIN_PHI]
                 dout[j] -= d.mesh[j, EM] + d.mesh[j, ER] * (sn * cp + c * sp)
                 vout[j] -= d.mesh[j, ER] * d.mesh[j, OMEGA] * (c * cp - sn * sp)
     for m in range(d.modes[slot, 0]):
