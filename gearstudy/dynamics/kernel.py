@@ -2361,7 +2361,7 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
                                          on_sign if on_mesh == j else on_sign * 0)
             if sj >= 0.0 and (sc < 0.0 or sj < sc):
                 sc, jc, nr, thr = sj, j, rj, tj
-        if sc > 0.0:  # (d_end, v_end): δ, δ̇ where this piece ends
+        if sc > 0.0 and (record or M > 1):  # (d_end, v_end): δ, δ̇ where this piece ends
             _deltas_at(d, slot, z, ang, sc, d_end, v_end)
         elif sc == 0.0:
             for j in range(M):
@@ -2415,13 +2415,14 @@ def _slow_step(d, k, x, Y, stats, state, code, stage, slot, cur_key, n_ev, ev_s,
             crossings += 1
             if crossings > MAX_CROSSINGS_PER_STEP * M:
                 return TOO_MANY_SWITCHES, code, cur_key, slot
-        # δ and δ̇ of every mesh at the new piece start (the crossing mesh: on its surface).  Where
-        # _start_piece sets them, they carry over from the piece just ended, whose modal form located
-        # the crossings: recomputed from xs they would jump by the modal round trip, enough to put a
-        # mesh that switched an instant before back across its surface (identical planets: chatter).
+        # δ and δ̇ of every mesh at the new piece start (the crossing mesh: on its surface).  With
+        # several meshes they carry over from the piece just ended, whose modal form located the
+        # crossings: recomputed from xs they would jump by the modal round trip, enough to put a mesh
+        # that switched an instant before back across its surface (identical planets: chatter).  A
+        # single mesh is pinned to its surface below.
         for hh in range(H):
             ang[hh] = ang0[hh] + d.harm[hh] * d.omega0 * s
-        if M > 1 or _block_size(d, slot):
+        if M > 1:
             for j in range(M):
                 dd[j], vv[j] = d_end[j], v_end[j]
         else:
