@@ -47,6 +47,7 @@ SLOW_TESTS = (
     "tests/test_large_trains.py::test_a_200_mesh_chain_end_to_end_against_the_reference",  # ~70 s: 402 states
     "tests/test_train_box.py::test_the_box_is_answered",  # 9 trains of the box, 0.1–11 s each
     "tests/test_train_box.py::test_every_train_of_the_whole_box_is_answered",  # 120 trains (GEARSTUDY_TRAIN_BOX=1)
+    "tests/test_train_box.py::test_a_long_fundamental_period_is_shot_at_the_end_of_its_budget",  # ~130 s
 )
 SLURM_MODULES = ("tests/slurm/",)
 

@@ -113,6 +113,19 @@ def test_every_train_of_the_whole_box_is_answered(i):
     assert res.status == "ok", f"train box {SEED}:{i}: {res.status}: {res.message}"
 
 
+LONG_T0 = 72  # T0 = 2.63 s: 30 s of transient are 11 periods; the shooting stages at 1 and 4 of them see no recurrence
+
+
+def test_a_long_fundamental_period_is_shot_at_the_end_of_its_budget():
+    """A stable period-5 orbit (λ1 = −1.06 1/s) of a train with two loose idlers: shooting at 1 and 4 T0
+    could not see it, the next stage (16 T0) lay beyond the 30-s budget, and the train came back "not
+    converged". A last shot with the budget's 11 periods finds it."""
+    res = simulate(_whole_box()[LONG_T0])
+    assert res.status == "ok", res.message
+    assert (res.period, res.method) == (5, "shooting")
+    assert res.lle_per_s < 0.0
+
+
 def test_the_box_is_seeded():
     again = sample_train_box(3, SEED)
     assert [t.as_dict() for t in again] == [t.as_dict() for t in BOX[:3]]

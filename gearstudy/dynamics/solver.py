@@ -51,6 +51,7 @@ CHUNK_HISTORY = 3 * MIN_CHUNK_PERIODS
 NEWTON_MAX_ITER = 25
 NEWTON_TOL = 1e-6          # Newton runs to NEWTON_TOL·tol (or until rounding stalls it): the orbit to ~1e-14 of its range
 CANDIDATES_PER_STAGE = 3   # periods tried by Newton per stage (k = 1 and the best recurrences)
+FINAL_SHOT_PERIODS = 4 * MAX_PERIOD  # a last stage shorter than this (fundamental periods): shoot again at the budget's end
 LINEAR_CHECK_RTOL = 0.1    # the trajectory follows the linearised approach to within 10 % ...
 LINEAR_CHECK_CYCLES = 4    # ... over its last 4 orbit periods
 QR_CONTRACTION = 4.0       # re-orthonormalise before the fastest mode contracts by e^-4
@@ -885,7 +886,8 @@ def _settle(case: _Case, x, n, region):
     points = []
     x_start = x.copy()
     next_shot = case.in_fundamental(FIRST_STAGE_PERIODS)
-    done = 0
+    done = shot_at = 0
+    recent = np.zeros((0, len(x)))
     while done < max_periods:
         periods = min(chunk, next_shot - done if opts.shooting else chunk, max_periods - done)
         flow = kernel.propagate(case.tab, x, n, region, periods)
@@ -903,19 +905,36 @@ def _settle(case: _Case, x, n, region):
         recent = np.concatenate(points[first:])[-keep:]
         if opts.shooting and done >= next_shot:
             next_shot *= GROWTH
-            trajectory = np.concatenate([x_start[None]] + points)
-            for k in candidate_periods(recent, case.scale):
-                found = _accept_orbit(case, trajectory, n, region, k)
-                if found is not None:
-                    found["history"] = trajectory[1:]
-                    return found
+            shot_at = done
+            found = _shoot_candidates(case, x_start, points, recent, n, region)
+            if found is not None:
+                return found
         period = detect_period(recent, case.scale, case.tol)
         if period:
             return {"status": 0, "x": x, "n": n, "region": region, "period": period, "method": "integration",
                     "transient_s": n * case.tab.h, "history": np.concatenate(points), "multipliers": None}
+    if opts.shooting and shot_at < min(done, FINAL_SHOT_PERIODS):
+        # the budget ended before a stage held the recurrences of every period up to MAX_PERIOD (a long
+        # T0: 30 s of a 2.6-s T0 are 11 periods, and the stages at 1 and 4 of them hold none of a
+        # period-5 orbit): one more shot with all it holds
+        found = _shoot_candidates(case, x_start, points, recent, n, region)
+        if found is not None:
+            return found
     return {"status": 0, "x": x, "n": n, "region": region, "period": None, "method": "",
             "transient_s": n * case.tab.h, "history": np.concatenate(points) if points else np.zeros((0, len(x))),
             "multipliers": None}
+
+
+def _shoot_candidates(case: _Case, x_start, points, recent, n, region):
+    """Newton from the trajectory's last section point for its candidate periods: the first stable
+    orbit it approaches (:func:`_accept_orbit`), or None."""
+    trajectory = np.concatenate([x_start[None]] + points)
+    for k in candidate_periods(recent, case.scale):
+        found = _accept_orbit(case, trajectory, n, region, k)
+        if found is not None:
+            found["history"] = trajectory[1:]
+            return found
+    return None
 
 
 def _accept_orbit(case: _Case, trajectory, n, region, k):
