@@ -88,6 +88,7 @@ import warnings  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+from numba import njit  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from gearstudy.analysis.bifurcation import sweep  # noqa: E402
@@ -505,7 +506,7 @@ def planetary_benchmark(repeats: int = 5) -> dict:
     return out
 
 
-@__import__("numba").njit(cache=True)
+@njit(cache=True)
 def _matvec_loop(A, x, y, reps):
     """y ← A (x − y) + x, reps times: the fast step's product at its size, as the loop writes it."""
     n = x.shape[0]

@@ -887,7 +887,6 @@ def _settle(case: _Case, x, n, region):
     x_start = x.copy()
     next_shot = case.in_fundamental(FIRST_STAGE_PERIODS)
     done = shot_at = 0
-    recent = np.zeros((0, len(x)))
     while done < max_periods:
         periods = min(chunk, next_shot - done if opts.shooting else chunk, max_periods - done)
         flow = kernel.propagate(case.tab, x, n, region, periods)
